@@ -1,0 +1,41 @@
+# inerter: `make demo` runs the whole pipeline on shipped data; `make test` runs the suite.
+PY      := .venv/bin/python
+INERTER := .venv/bin/inerter
+export OPENBLAS_NUM_THREADS := 1
+export OMP_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
+
+.PHONY: demo test bench lint clean venv
+venv: .venv/.stamp
+
+.venv/.stamp: pyproject.toml
+	python3 -m venv .venv
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[dev]'
+	touch $@
+
+test: .venv/.stamp
+	INERTER_NO_PROGRESS=1 MPLBACKEND=Agg $(PY) -m pytest -p no:cacheprovider
+
+lint: .venv/.stamp
+	$(PY) -m ruff check inerter cli tests bench
+
+bench: .venv/.stamp
+	for f in bench/bench_*.py; do echo "== $$f"; $(PY) $$f || exit 1; done
+
+# ---- the pipeline, as file targets (only what changed is rebuilt) ----
+RESULTS := results
+PLOTS   := $(RESULTS)/plots
+
+$(RESULTS)/sdof.h5: .venv/.stamp
+	@mkdir -p $(RESULTS)
+	$(INERTER) sdof --mass 100 --stiffness 20000 --damping 1000 --inertance 0,60,120 \
+	    --plots $(PLOTS)/sdof -o $@ --force
+
+DEMO_TARGETS := $(RESULTS)/sdof.h5
+
+demo: .venv/.stamp $(DEMO_TARGETS)
+	@echo "demo results in $(RESULTS)/, plots in $(PLOTS)/"
+
+clean:
+	rm -rf $(RESULTS)

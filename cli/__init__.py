@@ -1,0 +1,1 @@
+"""The inerter command line: a thin typer skin over the library."""
