@@ -14,8 +14,11 @@ app = typer.Typer(help="inerter: racing-car suspensions with inerters, from rig 
 # (module, attribute, name): plain commands; sub-apps are typer.Typer objects.
 _COMMANDS = [
     ("cli.show", "show", "show"),
+    ("cli.sdof", "sdof", "sdof"),
 ]
-_SUBAPPS: list[tuple[str, str, str]] = []
+_SUBAPPS: list[tuple[str, str, str]] = [
+    ("cli.design", "app", "design"),
+]
 
 
 def _wire() -> None:
