@@ -1,0 +1,200 @@
+"""The surrogate-based optimisation of one layout (fig. 7-8): DoE -> Kriging -> NSGA-II -> SQP -> true model.
+
+:func:`optimise_layout` is problem-agnostic: it takes a module-level function
+``evaluate(payload) -> vector`` of the *true* model (all reported quantities,
+the optimised targets among them), a payload maker, the design and DoE boxes
+and the settings.  True-model evaluations go through an
+:class:`~inerter.solver.optimiser.runner.EvaluationRunner` and are recorded in
+a :class:`~inerter.solver.optimiser.checkpoint.Checkpoint` as they finish,
+together with the fitted surrogates and every NSGA-II state; a resumed run
+skips what is recorded and, all steps being deterministic, ends with the same
+numbers as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from inerter.errors import AnalysisError
+from inerter.progress import log, progress
+from inerter.solver.optimiser.checkpoint import Checkpoint
+from inerter.solver.optimiser.nsga import NsgaSettings, NsgaState, non_dominated, run_nsga
+from inerter.solver.optimiser.runner import EvaluationRunner
+from inerter.solver.optimiser.sqp import refine_front
+from inerter.solver.optimiser.surrogate import KrigingSurrogate, validation_errors
+
+
+@dataclass
+class StudySettings:
+    """Settings of one surrogate-based optimisation (defaults: section 7.5, Tables 7-3, 7-8).
+
+    ``doe_points[j]`` is the LHS size for target j (80, 80, 120 in the thesis).
+    """
+
+    doe_points: list[int] = field(default_factory=lambda: [80, 80, 120])
+    validation_points: int = 50
+    validation_space: str = "doe"          # "doe" (thesis) or "design"
+    nsga: NsgaSettings = field(default_factory=NsgaSettings)
+    sqp: bool = True
+    sqp_maxiter: int = 50
+    kriging_starts: int = 5
+    seed: int = 1
+
+
+def lhs(lower, upper, n: int, seed: int) -> np.ndarray:
+    """A maximin Latin hypercube of ``n`` points in the box (smt LHS)."""
+    from smt.sampling_methods import LHS
+    xl = np.c_[np.asarray(lower, float), np.asarray(upper, float)]
+    return np.asarray(LHS(xlimits=xl, criterion="maximin", seed=int(seed))(int(n)), float)
+
+
+def _values(outcomes, m: int) -> tuple[np.ndarray, np.ndarray]:
+    vals = np.full((len(outcomes), m), np.nan)
+    ok = np.zeros(len(outcomes), bool)
+    for i, o in enumerate(outcomes):
+        if o.ok:
+            v = np.asarray(o.value, float).ravel()
+            if v.size == m and np.all(np.isfinite(v)):
+                vals[i], ok[i] = v, True
+    return vals, ok
+
+
+def _true(name, batch, X, evaluate, payload, runner, ckpt, m, label) -> tuple[np.ndarray, np.ndarray, list]:
+    """Evaluate the true model at X through the runner, checkpointed as ``name/batch``."""
+    key = f"{name}/{batch}"
+    done = ckpt.outcomes(key) if ckpt is not None else {}
+    done = {i: o for i, o in done.items() if i < len(X)}
+    with progress(f"{label}: {batch} ({len(X)} true-model runs)", total=len(X)) as task:
+        task.advance(len(done))
+
+        def hook(o):
+            if ckpt is not None:
+                ckpt.record(key, o)
+            task.advance()
+
+        outs = runner.map(evaluate, [payload(x) for x in X], skip=done, on_result=hook)
+    vals, ok = _values(outs, m)
+    errors = [o.error for o in outs if not o.ok]
+    return vals, ok, errors
+
+
+def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable[[np.ndarray], Any], *,
+                    n_values: int, targets: list[int], design: tuple, doe: tuple, settings: StudySettings,
+                    runner: EvaluationRunner, ckpt: Checkpoint | None = None) -> dict:
+    """Run the whole optimisation of one layout.
+
+    Parameters
+    ----------
+    name : str
+        Layout name (checkpoint keys).
+    evaluate : callable
+        Module-level ``evaluate(payload) -> array (n_values,)``: the true model.
+    payload : callable
+        ``payload(x)`` builds the task payload for design vector x [SI].
+    n_values : int
+        Length of the vector ``evaluate`` returns.
+    targets : list of int
+        Indices of the optimised objectives in that vector.
+    design, doe : (lower, upper)
+        Optimisation box (Table 7-6) and the larger DoE box (Table 7-7).
+    settings : StudySettings
+    runner : EvaluationRunner
+    ckpt : Checkpoint, optional
+
+    Returns
+    -------
+    dict
+        Arrays and summaries (see docs/optimise.md).
+    """
+    s = settings
+    lo, hi = (np.asarray(b, float) for b in design)
+    dlo, dhi = (np.asarray(b, float) for b in doe)
+    if len(s.doe_points) != len(targets):
+        raise AnalysisError(f"{len(s.doe_points)} DoE sizes for {len(targets)} objectives")
+    sizes = sorted(set(s.doe_points))
+    designs = {n: lhs(dlo, dhi, n, s.seed + n) for n in sizes}
+    X_doe = np.vstack([designs[n] for n in sizes])
+    V_doe, ok_doe, err_doe = _true(name, "doe", X_doe, evaluate, payload, runner, ckpt, n_values, name)
+    if err_doe:
+        log(f"{name}: {len(err_doe)} DoE evaluations failed, e.g. {err_doe[0]}")
+    offset = {n: sum(sizes[:k]) for k, n in enumerate(sizes)}
+
+    # -- one Kriging model per target ---------------------------------------
+    surrogates: list[KrigingSurrogate] = []
+    with progress(f"{name}: Kriging fits", total=len(targets)) as task:
+        for j, (t, n) in enumerate(zip(targets, s.doe_points)):
+            key = f"{name}/surrogate/{j}"
+            tree = ckpt.load_state(key) if ckpt is not None else None
+            if tree is not None:
+                sur = KrigingSurrogate.from_tree(tree)
+            else:
+                rows = slice(offset[n], offset[n] + n)
+                okr = ok_doe[rows]
+                sur = KrigingSurrogate(dlo, dhi).fit(X_doe[rows][okr], V_doe[rows][okr, t],
+                                                     n_start=s.kriging_starts, seed=s.seed)
+                if ckpt is not None:
+                    ckpt.save_state(key, sur.to_tree())
+            surrogates.append(sur)
+            task.advance()
+
+    def predict(X):
+        return np.column_stack([sur.predict(X) for sur in surrogates])
+
+    # -- validation on random points (Table 7-3) ------------------------------
+    rng = np.random.default_rng(s.seed + 7)
+    vlo, vhi = (dlo, dhi) if s.validation_space == "doe" else (lo, hi)
+    X_val = vlo + rng.random((s.validation_points, lo.size)) * (vhi - vlo)
+    V_val, ok_val, _ = _true(name, "validation", X_val, evaluate, payload, runner, ckpt, n_values, name)
+    P_val = predict(X_val)
+    accuracy = [validation_errors(P_val[ok_val, j], V_val[ok_val, t]) for j, t in enumerate(targets)]
+
+    # -- NSGA-II on the surrogates, checkpointed per generation ---------------
+    skey = f"{name}/nsga"
+    tree = ckpt.load_state(skey) if ckpt is not None else None
+    state = NsgaState.from_tree(tree) if tree is not None else None
+    with progress(f"{name}: NSGA-II on surrogates", total=s.nsga.generations) as task:
+        task.advance(0 if state is None else state.generation)
+        state = run_nsga(predict, lo, hi, s.nsga, state=state,
+                         on_state=(lambda st: ckpt.save_state(skey, st.to_tree())) if ckpt else None,
+                         on_generation=lambda g: task.advance())
+    nd = non_dominated(state.F)
+    X_nsga, F_nsga = state.X[nd], state.F[nd]
+
+    # -- SQP refinement of each non-dominated point ---------------------------
+    if s.sqp:
+        rkey = f"{name}/sqp"
+        tree = ckpt.load_state(rkey) if ckpt is not None else None
+        if tree is None:
+            with progress(f"{name}: SQP refinement", total=None):
+                X_ref, F_ref, improved = refine_front(predict, X_nsga, F_nsga, lo, hi, maxiter=s.sqp_maxiter)
+            if ckpt is not None:
+                ckpt.save_state(rkey, {"X": X_ref, "F": F_ref, "improved": improved.astype(np.int8)})
+        else:
+            X_ref, F_ref, improved = tree["X"], tree["F"], tree["improved"].astype(bool)
+    else:
+        X_ref, F_ref, improved = X_nsga, F_nsga, np.zeros(len(X_nsga), bool)
+    keep = non_dominated(F_ref)
+    X_par, F_sur = X_ref[keep], F_ref[keep]
+    order = np.lexsort(F_sur.T[::-1])
+    X_par, F_sur = X_par[order], F_sur[order]
+
+    # -- re-evaluation of the final set on the true model ----------------------
+    V_par, ok_par, err_par = _true(name, "pareto", X_par, evaluate, payload, runner, ckpt, n_values, name)
+    F_true = V_par[:, targets]
+    pareto_err = [validation_errors(F_sur[ok_par, j], F_true[ok_par, j]) for j in range(len(targets))]
+    return {
+        "design_lower": lo, "design_upper": hi, "doe_lower": dlo, "doe_upper": dhi,
+        "doe_X": X_doe, "doe_values": V_doe, "doe_ok": ok_doe,
+        "surrogates": [sur.to_tree() for sur in surrogates],
+        "validation_X": X_val, "validation_values": V_val, "validation_pred": P_val, "validation_ok": ok_val,
+        "accuracy": accuracy,
+        "nsga_X": state.X, "nsga_F": state.F, "generations": state.generation,
+        "sqp_improved": int(np.sum(improved)), "sqp_tried": int(len(improved)),
+        "pareto_X": X_par, "pareto_F_surrogate": F_sur, "pareto_values": V_par, "pareto_ok": ok_par,
+        "pareto_F_true": F_true, "pareto_error": pareto_err,
+        "failed": {"doe": int((~ok_doe).sum()), "validation": int((~ok_val).sum()),
+                   "pareto": int((~ok_par).sum())},
+    }
