@@ -1,0 +1,259 @@
+"""The :class:`Network` object: a parsed tree plus evaluation of its admittance.
+
+``Y(s) = F(s)/v(s)`` [N s/m] is the admittance seen between the two terminals
+(force-current analogy, Smith 2002): spring k/s, damper c, inerter b s;
+parallel Y = sum Y_i, series 1/Y = sum 1/Y_i (eq. 5.5 is the parallel case).
+The dynamic stiffness is ``K(jw) = jw Y(jw)`` [N/m] (eq. 5.4, 4.13).
+
+Values are a mapping ``name -> float or array``; arrays broadcast against
+each other to a batch shape and results have shape ``batch_shape + s.shape``.
+Keys that are not parameters of the network are ignored, so one parameter
+set can feed several layouts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from inerter.errors import InputError
+from inerter.model.networks import polynomial
+from inerter.model.networks.parser import parse_tree
+from inerter.model.networks.tree import Element, Node, elements, prune, strip_inerters
+
+#: SI unit of each element kind (for ConfigNode.quantity)
+UNITS = {"spring": "N/m", "damper": "N*s/m", "inerter": "kg"}
+
+
+def batch_values(names, kinds, values: Mapping, *, nonnegative: bool = False):
+    """Validate ``values`` for parameters ``names`` and broadcast them to one batch shape.
+
+    Returns
+    -------
+    vals : dict of str -> ndarray (float)
+        Each broadcast to ``batch_shape``.
+    batch_shape : tuple
+    """
+    if not isinstance(values, Mapping):
+        raise InputError(f"got {type(values).__name__}", field="values",
+                         expected="a mapping of parameter name -> value")
+    raw = {}
+    for name in names:
+        if name not in values:
+            raise InputError("missing value for network parameter", field=name,
+                             expected=f"a {kinds[name]} value in {UNITS[kinds[name]]}")
+        try:
+            arr = np.asarray(values[name], dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"got {values[name]!r}", field=name,
+                             expected=f"a number or array in {UNITS[kinds[name]]}") from None
+        if not np.all(np.isfinite(arr)):
+            raise InputError("value is not finite", field=name, expected="finite numbers")
+        if nonnegative and np.any(arr < 0):
+            raise InputError(f"negative {kinds[name]} value {arr.min():g}", field=name,
+                             expected=f">= 0 {UNITS[kinds[name]]}")
+        raw[name] = arr
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in raw.values())) if raw else ()
+    except ValueError:
+        shapes = ", ".join(f"{n}{a.shape}" for n, a in raw.items())
+        raise InputError(f"parameter arrays do not broadcast: {shapes}", field="values",
+                         expected="arrays of one batch shape (or scalars)") from None
+    return {n: np.broadcast_to(a, shape) for n, a in raw.items()}, shape
+
+
+def zero_groups(names, vals: dict, shape: tuple):
+    """Split a flattened batch by which parameters are exactly zero.
+
+    Yields ``(zero_names, index)`` with ``index`` the flat batch positions sharing that pattern.
+    """
+    n = int(np.prod(shape)) if shape else 1
+    names = list(names)
+    mask = np.stack([vals[k].reshape(n) == 0 for k in names], axis=1) if names else np.zeros((n, 0), bool)
+    patterns, inverse = np.unique(mask, axis=0, return_inverse=True)
+    inverse = np.asarray(inverse).reshape(n)
+    for g, pattern in enumerate(patterns):
+        zero = frozenset(k for k, z in zip(names, pattern, strict=True) if z)
+        yield zero, np.flatnonzero(inverse == g)
+
+
+def _leaf(kind: str, value, s, stiffness: bool):
+    # admittance leaves k/s, c, b s; stiffness leaves (times s) k, c s, b s^2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if kind == "spring":
+            y = value * np.ones_like(s) if stiffness else value / s
+        elif kind == "damper":
+            y = value * s if stiffness else value * np.ones_like(s)
+        else:
+            y = value * s * s if stiffness else value * s
+    return np.where(value == 0, 0.0, y)
+
+
+def _evaluate(node: Node, vals: dict, s, stiffness: bool):
+    if isinstance(node, Element):
+        return _leaf(node.kind, vals[node.name], s, stiffness)
+    parts = [_evaluate(c, vals, s, stiffness) for c in node.children]
+    if node.op == "parallel":
+        return sum(parts[1:], parts[0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        total = sum((1.0 / p for p in parts[1:]), 1.0 / parts[0])
+        out = 1.0 / total
+    # a zero-admittance element disconnects the series branch
+    dead = np.zeros(np.shape(out), dtype=bool)
+    for p in parts:
+        dead |= p == 0
+    return np.where(dead, 0.0, out)
+
+
+@dataclass(frozen=True)
+class Network:
+    """A series-parallel network of springs, dampers and inerters.
+
+    Build one with :func:`parse_network`.  ``parameters`` lists the parameter
+    names in order of appearance, ``kinds`` maps each to "spring", "damper" or
+    "inerter" and ``units`` to its SI unit.
+    """
+
+    tree: Node
+
+    @property
+    def expression(self) -> str:
+        """The canonical expression text (re-parses to the same network)."""
+        return self.tree.expression()
+
+    def __str__(self) -> str:
+        return self.expression
+
+    @property
+    def parameters(self) -> tuple:
+        seen = {}
+        for e in elements(self.tree):
+            seen.setdefault(e.name, e.kind)
+        return tuple(seen)
+
+    @property
+    def kinds(self) -> dict:
+        return {e.name: e.kind for e in elements(self.tree)}
+
+    @property
+    def units(self) -> dict:
+        return {name: UNITS[kind] for name, kind in self.kinds.items()}
+
+    @property
+    def has_inerter(self) -> bool:
+        return any(e.kind == "inerter" for e in elements(self.tree))
+
+    def _vals(self, values, s):
+        vals, shape = batch_values(self.parameters, self.kinds, values)
+        s = np.asarray(s)
+        if not np.all(np.isfinite(s)):
+            raise InputError("frequencies are not finite", field="s", expected="finite values")
+        expand = shape + (1,) * s.ndim
+        return {k: v.reshape(expand) for k, v in vals.items()}, s.astype(complex)
+
+    def admittance(self, s, values: Mapping) -> np.ndarray:
+        """Admittance Y(s) = F/v [N s/m] by complex arithmetic on the tree (fast path).
+
+        Parameters
+        ----------
+        s : complex array_like
+            Laplace variable [rad/s], e.g. ``1j * omega``.  At s = 0 a spring path gives inf.
+        values : mapping of str -> float or ndarray, shape batch_shape
+            Element values [N/m, N s/m, kg]; zero-valued elements are handled
+            as described in :mod:`inerter.model.networks.tree`.
+
+        Returns
+        -------
+        ndarray, complex, shape batch_shape + s.shape
+        """
+        vals, s = self._vals(values, s)
+        return _evaluate(self.tree, vals, s, stiffness=False)  # eq. (5.5) for type 1
+
+    def dynamic_stiffness(self, omega, values: Mapping) -> np.ndarray:
+        """Dynamic stiffness K(jw) = jw Y(jw) [N/m], eq. (5.4); finite at w = 0.
+
+        Parameters
+        ----------
+        omega : array_like
+            Angular frequencies [rad/s].
+        values : mapping
+            As for :meth:`admittance`.
+
+        Returns
+        -------
+        ndarray, complex, shape batch_shape + omega.shape
+        """
+        omega = np.asarray(omega, dtype=float)
+        vals, s = self._vals(values, 1j * omega)
+        return _evaluate(self.tree, vals, s, stiffness=True)  # K = s Y, eq. (5.4)
+
+    def rational(self, values: Mapping):
+        """Admittance as a rational function computed exactly by polynomial algebra.
+
+        Parameters
+        ----------
+        values : mapping
+            As for :meth:`admittance`.
+
+        Returns
+        -------
+        num, den : ndarray, shape batch_shape + (m,)
+            Coefficients of Y(s) = num(s)/den(s) in descending powers of s
+            (``numpy.polyval`` / ``scipy.signal.freqs`` order), padded with
+            leading zeros to a common length over the batch.  Common factors
+            s^j are cancelled.  A network with no force path gives 0/1.
+        """
+        vals, shape = batch_values(self.parameters, self.kinds, values)
+        n = int(np.prod(shape)) if shape else 1
+        flat = {k: v.reshape(n) for k, v in vals.items()}
+        pieces = []
+        for zero, idx in zero_groups(self.parameters, flat, (n,)):
+            tree = prune(self.tree, zero)
+            if tree is None:
+                num, den = np.zeros((len(idx), 1)), np.ones((len(idx), 1))
+            else:
+                num, den = polynomial.tree_rational(tree, {k: v[idx] for k, v in flat.items()})
+            pieces.append((idx, num, den))
+        m = max(max(p[1].shape[1], p[2].shape[1]) for p in pieces)
+        num_out, den_out = np.zeros((n, m)), np.zeros((n, m))
+        for idx, num, den in pieces:
+            num_out[idx] = polynomial.pad_to(num, m)
+            den_out[idx] = polynomial.pad_to(den, m)
+        num_out, den_out = _trim(num_out, den_out)
+        return num_out.reshape(shape + (-1,)), den_out.reshape(shape + (-1,))
+
+
+def _trim(num, den):
+    while num.shape[1] > 1 and not num[:, 0].any() and not den[:, 0].any():
+        num, den = num[:, 1:], den[:, 1:]
+    return num, den
+
+
+def parse_network(text: str, *, file=None, field=None) -> Network:
+    """Parse a network expression such as ``"series(k_i, parallel(k_s, c_s, b_s))"``.
+
+    Names starting with k are springs [N/m], c dampers [N s/m], b inerters [kg];
+    ``spring(x)``, ``damper(x)``, ``inerter(x)`` give any name a kind.  No ``eval``.
+
+    Raises
+    ------
+    InputError
+        On a malformed expression, naming the column (and ``file``/``field`` if given).
+    """
+    return Network(parse_tree(text, file=file, field=field))
+
+
+def remove_inerters(net: Network) -> Network:
+    """The conventional counterpart of ``net``: its inerter branches removed.
+
+    An inerter in parallel is dropped; a series branch (of a parallel
+    combination) containing an inerter is removed whole; an inerter in series
+    with everything disconnects the network, which is an :class:`InputError`.
+    """
+    tree = strip_inerters(net.tree)
+    if tree is None:
+        raise InputError(f"removing the inerters of {net.expression!r} leaves no force path",
+                         field="network", expected="a layout with a path free of inerters")
+    return Network(tree)

@@ -1,0 +1,93 @@
+"""Vertical tyre models: linear and exponential (eq. 5.7-5.8), registry, units, presets."""
+
+import numpy as np
+import pytest
+
+from inerter.config import ConfigNode
+from inerter.errors import InputError
+from inerter.model.tyres import (
+    TYRE_PARAMETER_SETS,
+    VERTICAL_TYRES,
+    ExponentialTyre,
+    make_vertical_tyre,
+    tyre_preset,
+)
+
+FRONT = dict(a=171000.0, b=1250.0, k_t0=195000.0, d=3850.0, n=45.0, c_t0=200.0)  # table 5-6, SI
+
+
+def test_registry_and_unknown_name():
+    assert set(VERTICAL_TYRES) >= {"linear", "exponential"}
+    with pytest.raises(InputError, match="unknown vertical tyre model 'pacejka'.*linear, exponential"):
+        make_vertical_tyre("pacejka", {})
+
+
+def test_linear_tyre():
+    tyre = make_vertical_tyre("linear", {"k_t": "250 N/mm", "c_t": "0.1 N*s/mm"})  # table 5-4
+    assert (tyre.k_t, tyre.c_t) == (pytest.approx(250e3), pytest.approx(100.0))
+    x, v = np.array([0.0, 1e-3, -2e-3]), np.array([0.1, 0.0, -0.2])
+    np.testing.assert_allclose(tyre.force(x, v), 250e3 * x + 100.0 * v, rtol=1e-15)
+    assert tyre.linearised() == (pytest.approx(250e3), pytest.approx(100.0))
+
+
+def test_exponential_equations():
+    tyre = make_vertical_tyre("exponential", FRONT)
+    x = np.array([-5e-3, -1e-4, 0.0, 8e-4, 3e-3])
+    v = np.array([0.3, -0.01, 0.0, 0.022, -0.05])
+    k = 171000.0 * np.exp(-1250.0 * np.abs(x)) + 195000.0  # eq. (5.7)
+    c = 3850.0 * np.exp(-45.0 * np.abs(v)) + 200.0  # eq. (5.8)
+    np.testing.assert_allclose(tyre.stiffness(x), k, rtol=1e-15)
+    np.testing.assert_allclose(tyre.damping(v), c, rtol=1e-15)
+    np.testing.assert_allclose(tyre.force(x, v), k * x + c * v, rtol=1e-15)
+    # force is odd in (x, v) and broadcasts
+    np.testing.assert_allclose(tyre.force(-x, -v), -tyre.force(x, v), rtol=1e-15)
+    assert tyre.force(x[:, None], v[None, :]).shape == (5, 5)
+    # limits: small signal a + k_t0, large deflection the floor k_t0
+    assert tyre.linearised() == (pytest.approx(366000.0), pytest.approx(4050.0))
+    assert tyre.stiffness(1.0) == pytest.approx(195000.0, rel=1e-12)
+    assert tyre.linearised(x=8e-4, v=-0.022) == (pytest.approx(171000 / np.e + 195000),
+                                                 pytest.approx(3850 * np.exp(-0.99) + 200))
+
+
+def test_exponential_jacobian_matches_finite_differences():
+    tyre = make_vertical_tyre("exponential", FRONT)
+    x = np.array([-4e-3, -3e-4, 2e-4, 1.5e-3, 6e-3])
+    v = np.array([-0.2, -0.01, 0.005, 0.04, 0.1])
+    dfdx, dfdv = tyre.jacobian(x, v)
+    h = 1e-8  # central differences: error O(h^2 F''') well below the 1e-6 relative tolerance
+    np.testing.assert_allclose(dfdx, (tyre.force(x + h, v) - tyre.force(x - h, v)) / (2 * h), rtol=1e-6)
+    np.testing.assert_allclose(dfdv, (tyre.force(x, v + h) - tyre.force(x, v - h)) / (2 * h), rtol=1e-6)
+
+
+def test_unit_reading_of_table_5_6():
+    # table 5-6 prints b = 1250 "mm^-1" and n = 45 "s/mm"; physical only as 1/m and s/m
+    tyre = tyre_preset("thesis-table-5-6-front")
+    assert tyre.as_dict() == FRONT
+    assert 1.0 / tyre.b == pytest.approx(0.8e-3)       # 0.8 mm stiffness decay length
+    assert 1.0 / tyre.n == pytest.approx(0.0222, abs=1e-4)  # 22 mm/s damping decay velocity
+    rear = tyre_preset("thesis-table-5-6-rear")
+    assert (rear.a, rear.b, rear.k_t0, rear.d, rear.n, rear.c_t0) == (178000, 1400, 185000, 4100, 50, 350)
+    assert tyre_preset("thesis-table-5-8-rear").b == 1200.0  # table 5-8 prints 1200
+    assert set(TYRE_PARAMETER_SETS) == {f"thesis-table-5-{t}-{a}" for t in (6, 8) for a in ("front", "rear")}
+    # unit strings convert: "1.25 1/mm" is the same tyre
+    same = make_vertical_tyre("exponential", {**FRONT, "b": "1.25 1/mm", "n": "0.045 s/mm", "a": "171 N/mm"})
+    assert same.b == pytest.approx(1250.0) and same.n == pytest.approx(45.0)
+    assert same.a == pytest.approx(171e3)
+
+
+def test_config_node_and_errors():
+    node = ConfigNode({"a": "171 N/mm", "b": 1250, "k_t0": 195000, "d": 3850, "n": 45, "c_t0": 200},
+                      "car.yaml", "tyres.front")
+    tyre = make_vertical_tyre("exponential", node)
+    assert isinstance(tyre, ExponentialTyre) and tyre.a == pytest.approx(171e3)
+    bad = ConfigNode({**FRONT, "a": -1.0}, "car.yaml", "tyres.front")
+    with pytest.raises(InputError, match="car.yaml: tyres.front.a: value -1 N/m out of range"):
+        make_vertical_tyre("exponential", bad)
+    with pytest.raises(InputError, match="car.yaml: c_t0: missing parameter"):
+        make_vertical_tyre("exponential", {k: v for k, v in FRONT.items() if k != "c_t0"}, file="car.yaml")
+    with pytest.raises(InputError, match="k_t: unknown parameter"):
+        make_vertical_tyre("exponential", {**FRONT, "k_t": 1.0})
+    with pytest.raises(InputError, match="d: value -5 out of range"):
+        ExponentialTyre(**{**FRONT, "d": -5.0})
+    with pytest.raises(InputError, match="unknown tyre parameter set"):
+        tyre_preset("f1-2024")
