@@ -1,0 +1,1 @@
+"""Solvers: estimation from rig data, lap-time optimal control, setup optimisation."""

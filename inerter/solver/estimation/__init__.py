@@ -1,0 +1,2 @@
+"""Estimation from rig data: whole-record FRFs and coherence (:mod:`.frf`), static parameters,
+derived FRFs, suspension network and tyre fits."""
