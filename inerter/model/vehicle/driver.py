@@ -1,0 +1,256 @@
+"""Driver models of the lap-time simulation (section 6.2.7, eq. 6.13-6.17, 6.39).
+
+Three small controllers, each chosen by name from a registry:
+
+- steering (:data:`STEERING_DRIVERS`): ``"preview"``, the nonlinear path-preview
+  controller of Casanova (2000), eq. (6.15)-(6.17), with saturated terms;
+- throttle/brake (:data:`PEDAL_DRIVERS`): ``"yaw-feedback"``, the single
+  pedal of eq. (6.13) corrected by the yaw-rate feedback of eq. (6.14);
+- speed tracking (:data:`SPEED_DRIVERS`): ``"pid"``, the closed loop that turns
+  the curvature-limited speed profile of eq. (6.39) into an initial guess.
+
+All functions use casadi operations, so they accept floats and casadi symbols.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Sequence
+
+import casadi as ca
+import numpy as np
+
+from inerter.errors import InputError
+
+STEERING_DRIVERS: dict[str, type] = {}
+PEDAL_DRIVERS: dict[str, type] = {}
+SPEED_DRIVERS: dict[str, type] = {}
+
+
+def _register(registry: dict, name: str) -> Callable[[type], type]:
+    def deco(cls: type) -> type:
+        registry[name] = cls
+        cls.name = name
+        return cls
+    return deco
+
+
+def make_driver(registry: dict, name: str, **params: Any):
+    """Instantiate the driver ``name`` of ``registry``; an unknown name is an InputError."""
+    if name not in registry:
+        raise InputError(f"unknown driver {name!r}", field="driver",
+                         expected="one of " + ", ".join(sorted(registry)))
+    return registry[name](**params)
+
+
+def _sat(x, limit: float):
+    """Smooth saturation ``limit * tanh(x / limit)`` (slope 1 at 0)."""
+    return limit * ca.tanh(x / limit)
+
+
+def _sabs(x, eps: float = 1e-3):
+    """Smooth |x|."""
+    return ca.sqrt(x * x + eps * eps)
+
+
+def preview_geometry(track, s: np.ndarray, lever: np.ndarray) -> np.ndarray:
+    """Centreline geometry of the preview points, in the centreline frame at ``s``.
+
+    The preview point ``l_i`` lies ``L_i`` ahead of the CoG along the heading,
+    eq. (6.15); its error is measured against the path at centreline distance
+    ``s + L_i``.  This returns, per distance and lever, the centreline point at
+    ``s + L`` expressed in the frame (tangent, normal) at ``s`` and the heading
+    change, so that :func:`preview_errors` is a cheap closed form.
+
+    Parameters
+    ----------
+    track : Track
+        With ``position(s)``, ``heading(s)``, ``length``, ``closed``, ``turning``.
+    s : array (K,)
+        Distances where the driver acts [m].
+    lever : array (K, P)
+        Preview distances [m] per distance.
+
+    Returns
+    -------
+    geo : array (K, P, 4)
+        ``A`` (along) [m], ``D`` (across) [m], ``sin dpsi``, ``cos dpsi``.
+    """
+    s = np.asarray(s, float)
+    sl = s[:, None] + np.asarray(lever, float)
+    x0, y0 = track.position(s)
+    x1, y1 = track.position(sl)
+    p0 = track.heading(s)
+    p1 = track.heading(sl)
+    if track.closed:  # the heading gains one turn per lap
+        p0 = p0 + track.turning * np.floor_divide(s, track.length)
+        p1 = p1 + track.turning * np.floor_divide(sl, track.length)
+    dx, dy = x1 - x0[:, None], y1 - y0[:, None]
+    c, sn = np.cos(p0)[:, None], np.sin(p0)[:, None]
+    along = c * dx + sn * dy
+    across = -sn * dx + c * dy
+    dpsi = p1 - p0[:, None]
+    return np.stack([along, across, np.sin(dpsi), np.cos(dpsi)], axis=-1)
+
+
+def preview_errors(n, xi, lever: Sequence[Any], geo: Sequence[Sequence[Any]], n_target: Sequence[Any]):
+    """Lateral errors of the preview points from the target path, eq. (6.15)-(6.16).
+
+    Parameters
+    ----------
+    n, xi : scalars
+        Lateral offset from the centreline [m] and heading relative to it [rad].
+    lever : sequence of P scalars
+        Preview distances ``L_i`` [m].
+    geo : sequence of P (A, D, sin dpsi, cos dpsi)
+        From :func:`preview_geometry`.
+    n_target : sequence of P scalars
+        Target-path offset from the centreline at ``s + L_i`` [m].
+
+    Returns
+    -------
+    list of P scalars
+        Error [m], positive when the preview point is left of the path.
+    """
+    out = []
+    for L, (A, D, sdp, cdp), nt in zip(lever, geo, n_target):
+        px = L * ca.cos(xi) - A          # preview point relative to the centreline point at s + L
+        py = n + L * ca.sin(xi) - D
+        out.append(-px * sdp + py * cdp - nt)
+    return out
+
+
+@_register(STEERING_DRIVERS, "preview")
+@dataclass(frozen=True)
+class PreviewSteering:
+    """Path-preview steering with saturated terms, eq. (6.17).
+
+    ``delta = -sat(K_1 e_1 + K_psi e_psi + sum_i K_i e_i)``; each term is
+    saturated on its own and the sum at ``delta_max`` (smooth ``tanh``), so the
+    tyres are not driven past their peak.  The preview distances are the
+    optical lever ``L_i = T_i V`` (Casanova 2000) with ``V`` the reference
+    speed at that point, never below ``lever_min``.  Preview gains follow the
+    pure-pursuit geometry ``K_i = w_i * 2 l / L_i^2`` (``l`` wheelbase, weights
+    ``w_i`` summing to 1), so they scale with the lever instead of being tuned
+    per speed.
+
+    Parameters
+    ----------
+    preview_times : sequence of float
+        ``T_i`` [s].
+    weights : sequence of float
+        ``w_i`` [-].
+    k_offset : float
+        ``K_1`` on the error at the CoG [rad/m].
+    k_heading : float
+        ``K_psi`` on the heading error [rad/rad].
+    term_limit : float
+        Saturation of each term [rad].
+    delta_max : float
+        Saturation of the road-wheel angle [rad].
+    lever_min : float
+        Shortest preview distance [m].
+    """
+
+    preview_times: tuple[float, ...] = (0.3, 0.6, 1.0)
+    weights: tuple[float, ...] = (0.4, 0.35, 0.25)
+    k_offset: float = 0.0
+    k_heading: float = 0.0
+    term_limit: float = 0.25
+    delta_max: float = 0.35
+    lever_min: float = 4.0
+
+    def levers(self, v_ref: np.ndarray) -> np.ndarray:
+        """Preview distances ``(K, P)`` [m] at reference speeds ``v_ref`` [m/s]."""
+        t = np.asarray(self.preview_times, float)
+        return np.maximum(np.asarray(v_ref, float)[:, None] * t[None, :], self.lever_min)
+
+    def gains(self, levers: np.ndarray, wheelbase: float) -> np.ndarray:
+        """Pure-pursuit preview gains ``(K, P)`` [rad/m]."""
+        w = np.asarray(self.weights, float)
+        return w[None, :] * 2.0 * wheelbase / levers ** 2
+
+    def steer(self, e_offset, e_heading, errors: Sequence[Any], gains: Sequence[Any]):
+        """Road-wheel angle [rad] (positive left) from the errors [m, rad], eq. (6.17)."""
+        total = _sat(self.k_offset * e_offset, self.term_limit) + _sat(self.k_heading * e_heading,
+                                                                        self.term_limit)
+        for e, k in zip(errors, gains):
+            total = total + _sat(k * e, self.term_limit)
+        return -_sat(total, self.delta_max)
+
+
+@_register(PEDAL_DRIVERS, "yaw-feedback")
+@dataclass(frozen=True)
+class YawFeedbackPedal:
+    """Single throttle/brake pedal with yaw-rate feedback, eq. (6.13)-(6.14).
+
+    ``u_tbc = u_tb + K_r r`` with ``K_r`` of the opposite sign of the pedal:
+    a large yaw rate eases the throttle or the brake (it never flips from one to
+    the other).  Written as ``sign(u_tb) * max(|u_tb| - K_r |r|, 0)`` with
+    smooth sign, abs and max so derivatives exist everywhere.
+
+    Parameters
+    ----------
+    k_r : float
+        Yaw-rate gain [1/(rad/s)].
+    smoothing : float
+        Width of the smooth sign/max [-].
+    """
+
+    k_r: float = 0.1
+    smoothing: float = 0.02
+
+    def pedal(self, u_tb, yaw_rate):
+        """Closed-loop pedal in [-1, 1] (positive throttle)."""
+        eps = self.smoothing
+        mag = _sabs(u_tb, eps) - self.k_r * _sabs(yaw_rate, 1e-3)
+        mag = 0.5 * (mag + ca.sqrt(mag * mag + eps * eps))
+        return ca.tanh(u_tb / eps) * ca.fmin(mag, 1.0)
+
+
+@_register(SPEED_DRIVERS, "pid")
+@dataclass(frozen=True)
+class PidSpeed:
+    """PID speed tracker of the initial-guess run (fig. 6-19).
+
+    ``u_tb = sat(K_p e + K_i int e dt + K_d de/dt)``, ``e = V_ref - u``.
+
+    Parameters
+    ----------
+    kp : float
+        [1/(m/s)].
+    ki : float
+        [1/m].
+    kd : float
+        [s^2/m]; multiplies the rate of the error (reference slope times speed
+        minus the acceleration).
+    """
+
+    kp: float = 0.6
+    ki: float = 0.05
+    kd: float = 0.0
+
+    def pedal(self, error, error_integral, error_rate):
+        """Pedal command in [-1, 1]."""
+        return _sat(self.kp * error + self.ki * error_integral + self.kd * error_rate, 1.0)
+
+
+def curvature_speed(kappa: np.ndarray, lateral_acc: float, v_max: float) -> np.ndarray:
+    """Curvature-limited speed ``sqrt(a_y R)`` capped at ``v_max``, eq. (6.39).
+
+    Parameters
+    ----------
+    kappa : array
+        Path curvature [1/m].
+    lateral_acc : float
+        Assumed constant lateral acceleration [m/s^2].
+    v_max : float
+        Cap on straights [m/s].
+
+    Returns
+    -------
+    array
+        Reference speed [m/s].
+    """
+    k = np.maximum(np.abs(np.asarray(kappa, float)), 1e-9)
+    return np.minimum(np.sqrt(lateral_acc / k), v_max)

@@ -1,0 +1,376 @@
+"""MLOA level 2: transient minimum-time lap with suspension dynamics (section 6.4).
+
+The decision vector is the throttle/brake control points on a variable grid
+plus one racing-line weight ``eps`` per section, eq. (6.36)-(6.38), (6.42).
+The car (9-DOF single track, :mod:`inerter.model.vehicle.dynamics`) is driven
+by the closed-loop preview steering along the blended line and by the pedal
+with yaw-rate feedback (:mod:`inerter.model.vehicle.driver`); it is integrated
+in distance with RK4 (:mod:`.mloa_sim`) as a casadi ``mapaccum`` so IPOPT
+(limited-memory Hessian) gets exact gradients.  The cost is
+``q1 * lap time + q2 * RMS deviation from the target line``, eq. (6.40)-(6.41);
+track limits are one smooth-max (Kreisselmeier-Steinhauser) constraint on the
+lateral offset, and the lap must end at least as fast as it started (a flying
+lap).  The initial guess is the PID run along the reference speed profile,
+eq. (6.39) (the QSS profile when one is given).
+
+Public entry: :func:`solve_mloa`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from dataclasses import dataclass, field, fields
+
+import casadi as ca
+import numpy as np
+
+from inerter.errors import AnalysisError, InputError
+from inerter.model.vehicle.driver import (PEDAL_DRIVERS, SPEED_DRIVERS, STEERING_DRIVERS,
+                                          curvature_speed, make_driver)
+from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, static_state
+from inerter import progress as _progress
+from inerter.solver.ocp import mloa_grid as grid
+from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs
+from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar
+
+
+@dataclass
+class MloaSettings:
+    """Settings of the MLOA (defaults: Table 6-1 where it gives them).
+
+    Attributes
+    ----------
+    f_max : float
+        Highest ride frequency to resolve [Hz] (thesis: 0.5-40 Hz).
+    steps_per_cycle : float
+        RK4 steps per period of ``f_max``; the time step is
+        ``1 / (f_max * steps_per_cycle)`` and the distance step follows the
+        reference speed (see :func:`mloa_grid.integration_grid`).
+    ds_min, ds_max : float
+        Bounds of the distance step [m].
+    spacing_min, spacing_max : float
+        Control-point spacing [m] (Table 6-1: 8-80 m).
+    section_min : float
+        Shortest racing-line section [m].
+    q1 : float
+        Weight of the lap time [1/s], eq. (6.41).
+    q2 : float
+        Weight of the RMS line deviation [1/m], eq. (6.41).
+    track_margin : float
+        Distance kept from each boundary by the CoG [m] (half the car's width).
+    ks_rho : float
+        Sharpness of the smooth max of the track-limit constraint [1/m].
+    max_iter, tol : int, float
+        Stopping criteria (Table 6-1: 100, 1e-6).
+    lateral_acc, v_max : float
+        Eq. (6.39) reference when no QSS profile is given [m/s^2], [m/s].
+    steering, pedal, speed_driver : dict
+        Driver parameters (name in ``"model"``).
+    min_relaxation : float
+        Floor of the tyre relaxation lengths [m] (near lift-off they vanish).
+    jit : bool
+        Compile the RK4 step to C (needs a C compiler); faster for long laps.
+    """
+
+    f_max: float = 40.0
+    steps_per_cycle: float = 8.0
+    ds_min: float = 0.05
+    ds_max: float = 0.5
+    spacing_min: float = 8.0
+    spacing_max: float = 80.0
+    section_min: float = 150.0
+    q1: float = 1.0
+    q2: float = 0.5
+    track_margin: float = 1.0
+    ks_rho: float = 20.0
+    max_iter: int = 100
+    tol: float = 1e-6
+    lateral_acc: float = 25.0
+    v_max: float = 90.0
+    steering: dict = field(default_factory=lambda: {"model": "preview"})
+    pedal: dict = field(default_factory=lambda: {"model": "yaw-feedback"})
+    speed_driver: dict = field(default_factory=lambda: {"model": "pid"})
+    min_relaxation: float = 0.1
+    jit: bool = False
+
+    @classmethod
+    def from_mapping(cls, data: dict, file: str = "<settings>") -> "MloaSettings":
+        """Settings from a plain mapping; unknown keys are an InputError."""
+        names = {f.name: f for f in fields(cls)}
+        kw = {}
+        for k, v in (data or {}).items():
+            if k not in names:
+                raise InputError("unknown key", file=file, field=f"mloa.{k}",
+                                 expected="one of " + ", ".join(sorted(names)))
+            kw[k] = v
+        return cls(**kw)
+
+    @classmethod
+    def from_config(cls, node) -> "MloaSettings":
+        """Settings from a ConfigNode (unit strings accepted, ranges checked)."""
+        d = cls()
+        kw = dict(
+            f_max=node.quantity("f_max", "Hz", d.f_max, min=1.0, max=500.0),
+            steps_per_cycle=node.quantity("steps_per_cycle", "1", d.steps_per_cycle, min=2.0, max=100.0),
+            ds_min=node.quantity("ds_min", "m", d.ds_min, min=1e-3, max=5.0),
+            ds_max=node.quantity("ds_max", "m", d.ds_max, min=1e-3, max=5.0),
+            spacing_min=node.quantity("spacing_min", "m", d.spacing_min, min=1.0),
+            spacing_max=node.quantity("spacing_max", "m", d.spacing_max, min=1.0),
+            section_min=node.quantity("section_min", "m", d.section_min, min=1.0),
+            q1=node.quantity("q1", "1/s", d.q1, min=0.0),
+            q2=node.quantity("q2", "1/m", d.q2, min=0.0),
+            track_margin=node.quantity("track_margin", "m", d.track_margin, min=0.0),
+            ks_rho=node.quantity("ks_rho", "1/m", d.ks_rho, min=0.1),
+            max_iter=node.integer("max_iter", d.max_iter, min=0),
+            tol=node.quantity("tol", "1", d.tol, min=1e-12, max=1.0),
+            lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0),
+            v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
+            min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
+            jit=node.boolean("jit", d.jit),
+        )
+        for name in ("steering", "pedal", "speed_driver"):
+            kw[name] = dict(node.raw(name, getattr(d, name)))
+        node.done()
+        if kw["ds_min"] > kw["ds_max"]:
+            raise node.error("ds_min", "larger than ds_max", expected=f"<= {kw['ds_max']:g} m")
+        if kw["spacing_min"] > kw["spacing_max"]:
+            raise node.error("spacing_min", "larger than spacing_max", expected=f"<= {kw['spacing_max']:g} m")
+        return cls(**kw)
+
+    @property
+    def dt(self) -> float:
+        """Target RK4 time step [s]."""
+        return 1.0 / (self.f_max * self.steps_per_cycle)
+
+
+def _drivers(st: MloaSettings):
+    def build(registry, spec):
+        spec = dict(spec)
+        name = spec.pop("model")
+        for k, v in spec.items():
+            if isinstance(v, list):
+                spec[k] = tuple(v)
+        try:
+            return make_driver(registry, name, **spec)
+        except TypeError as exc:
+            raise InputError(str(exc), field=f"mloa.{name}") from None
+    return (build(STEERING_DRIVERS, st.steering), build(PEDAL_DRIVERS, st.pedal),
+            build(SPEED_DRIVERS, st.speed_driver))
+
+
+@contextlib.contextmanager
+def _quiet(description: str, total=None):
+    """A progress context that shows nothing (``progress=False``)."""
+    class _T:
+        def advance(self, *a, **k):
+            pass
+    yield _T()
+
+
+class _Recorder(ca.Callback):
+    """IPOPT iteration callback: progress line and the best feasible iterate."""
+
+    def __init__(self, nx: int, ng: int, evaluate, task) -> None:
+        ca.Callback.__init__(self)
+        self.nx, self.ng = nx, ng
+        self.evaluate, self.task = evaluate, task
+        self.iterations = 0
+        self.best: tuple[float, np.ndarray] | None = None
+        self.last: np.ndarray | None = None
+        self.history: list[dict] = []
+        self.construct("mloa_iter", {})
+
+    def get_n_in(self):
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self):
+        return 1
+
+    def get_name_in(self, i):
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i):
+        return "ret"
+
+    def get_sparsity_in(self, i):
+        n = ca.nlpsol_out(i)
+        if n == "f":
+            return ca.Sparsity.scalar()
+        if n in ("x", "lam_x"):
+            return ca.Sparsity.dense(self.nx)
+        if n in ("g", "lam_g"):
+            return ca.Sparsity.dense(self.ng)
+        return ca.Sparsity(0, 0)
+
+    def eval(self, arg):
+        y = np.asarray(arg[0]).ravel().copy()
+        f = float(arg[1])
+        g = np.asarray(arg[2]).ravel()
+        lap, rms = self.evaluate(y)
+        feasible = bool(np.all(g <= 1e-3))
+        self.history.append({"iteration": self.iterations, "cost": f, "lap_time_s": lap,
+                             "rms_deviation_m": rms, "feasible": feasible})
+        if feasible and (self.best is None or f < self.best[0]):
+            self.best = (f, y)
+        self.last = y
+        self.iterations += 1
+        self.task.advance(1, description=f"mloa it {self.iterations}: cost {f:.4f}, lap {lap:.3f} s")
+        return [0]
+
+
+def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool = True, *,
+               lines: dict | None = None, v_ref: tuple[np.ndarray, np.ndarray] | None = None) -> dict:
+    """Minimum-time lap of the transient 9-DOF car (MLOA level 2, section 6.4.2).
+
+    Parameters
+    ----------
+    car : SingleTrackModel or car object
+        The vehicle; a car object (the lap-time car config) is turned into the
+        model with the suspension of ``ride`` (see :mod:`.mloa_vehicle`).
+    track : Track
+        Closed circuit (``s, x, y, psi, kappa, w_left, w_right, length``).
+    settings : MloaSettings, dict or None
+    ride : optional
+        Car parameter set whose per-corner networks and vertical tyres drive
+        the suspension (an estimated or refined model).
+    road : callable or object with ``height(s)``, optional
+        Road height [m] along the centreline distance; ``None`` is a smooth road.
+    progress : bool
+        Show iterations, cost and lap time on stderr.
+    lines : dict, optional
+        ``{"s": s, "shortest": n_sp, "min_curvature": n_mcp}`` offsets [m] of
+        the level-1 lines (MLOA level 1); default: the track module's lines,
+        else the centreline.
+    v_ref : (s, v), optional
+        Reference speed profile for the initial guess (the QSS result).
+
+    Returns
+    -------
+    dict
+        ``lap_time_s, converged, method, iterations, solve_time_s, message,
+        cost, rms_deviation_m, max_track_excess_m, sections, eps,
+        control_s, u_tb, s`` and ``histories`` (states and signals along the
+        lap, :data:`OUTPUT_NAMES`), ``iterations_log``.
+    """
+    show = bool(progress)
+    t_start = time.perf_counter()
+    st = settings if isinstance(settings, MloaSettings) else MloaSettings.from_mapping(settings or {})
+    if isinstance(car, SingleTrackModel):
+        model = car
+    else:
+        from inerter.solver.ocp.mloa_vehicle import model_from_car
+        model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation)
+    steering, pedal, speed_driver = _drivers(st)
+    loop = ClosedLoopCar(model, steering, pedal, speed_driver)
+
+    inp: LapInputs = build_inputs(loop, track, st, lines=lines, v_ref=v_ref, road=road)
+    K = inp.n_steps
+    if show:
+        _progress.log(f"mloa: {K} RK4 steps, {inp.n_controls} control points, {inp.n_sections} sections")
+
+    opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"]}} if st.jit else {}
+    step_pid = loop.step_function(pid=True, name="rk4_pid")
+    step = loop.step_function(pid=False)
+    if st.jit:
+        step = ca.Function("rk4_jit", step.mx_in(), step.call(step.mx_in()), opts)
+
+    # -- initial guess: PID along the reference speed, eq. (6.39) ---------------
+    x_init = np.append(static_state(model, float(inp.v_ref_nodes[0])), 0.0)
+    sim_pid = step_pid.mapaccum(K)
+    X_pid = np.asarray(sim_pid(x_init, inp.pn, inp.pd_numeric(np.zeros(inp.n_controls),
+                                                               inp.eps_initial), inp.h))
+    # second pass from the settled end state: a flying lap
+    x_fly = X_pid[:, -1].copy()
+    x_fly[IDX["t"]] = 0.0
+    x_fly[-1] = 0.0
+    X_pid = np.asarray(sim_pid(x_fly, inp.pn, inp.pd_numeric(np.zeros(inp.n_controls),
+                                                             inp.eps_initial), inp.h))
+    if not np.all(np.isfinite(X_pid)):
+        raise AnalysisError("initial-guess simulation diverged (non-finite states)")
+    u0 = inp.controls_from_history(loop, X_pid, speed_driver)
+    x0 = X_pid[:model.n_states, -1].copy()
+    x0[IDX["t"]] = 0.0
+
+    # -- the NLP, eq. (6.42) ----------------------------------------------------
+    p, m = inp.n_controls, inp.n_sections
+    Y = ca.MX.sym("y", p + m)
+    PD = inp.pd_symbolic(Y[:p], Y[p:])
+    sim = step.mapaccum(K)
+    X = sim(ca.DM(x0), ca.DM(inp.pn), PD, ca.DM(inp.h).T)
+    lap_time = X[IDX["t"], -1]
+    n_nodes = X[IDX["n"], :].T
+    n_target = inp.target_nodes(Y[p:])
+    dev = n_nodes - n_target
+    rms = ca.sqrt(ca.sum1(ca.DM(inp.h) * dev ** 2) / float(np.sum(inp.h)) + 1e-12)   # eq. (6.40)
+    cost = st.q1 * lap_time + st.q2 * rms                                            # eq. (6.41)
+    gl = ca.vertcat(n_nodes - ca.DM(inp.w_left_lim), -n_nodes - ca.DM(inp.w_right_lim))
+    gmax = ca.mmax(gl)
+    ks = gmax + ca.log(ca.sum1(ca.exp(st.ks_rho * (gl - gmax)))) / st.ks_rho
+    flying = x0[IDX["u"]] - X[IDX["u"], -1]
+    g = ca.vertcat(ks, flying)
+    evaluate = ca.Function("lap_eval", [Y], [lap_time, rms])
+
+    y0 = np.concatenate([u0, inp.eps_initial])
+    lbx = np.concatenate([-np.ones(p), np.zeros(m)])
+    ubx = np.concatenate([np.ones(p), np.ones(m)])
+    bar = _progress.progress if show else _quiet
+    with bar("mloa", total=st.max_iter + 1) as task:
+        rec = _Recorder(p + m, 2, lambda y: tuple(float(v) for v in evaluate(y)), task)
+        ipopt = {"hessian_approximation": "limited-memory", "max_iter": int(st.max_iter),
+                 "tol": float(st.tol), "acceptable_tol": max(float(st.tol) * 100, 1e-4),
+                 "acceptable_iter": 5, "print_level": 0, "sb": "yes",
+                 "limited_memory_max_history": 20, "mu_strategy": "adaptive",
+                 "nlp_scaling_method": "gradient-based"}
+        solver = ca.nlpsol("mloa", "ipopt", {"x": Y, "f": cost, "g": g},
+                           {"ipopt": ipopt, "print_time": False, "iteration_callback": rec,
+                            "iteration_callback_ignore_errors": False})
+        try:
+            sol = solver(x0=y0, lbx=lbx, ubx=ubx, lbg=-np.inf, ubg=0.0)
+            y_sol = np.asarray(sol["x"]).ravel()
+            stats = solver.stats()
+        except RuntimeError as exc:
+            stats = {"success": False, "return_status": f"solver error: {exc}"}
+            y_sol = rec.last if rec.last is not None else y0
+    status = str(stats.get("return_status", ""))
+    converged = bool(stats.get("success", False)) or status == "Solved_To_Acceptable_Level"
+    g_sol = np.asarray(ca.Function("gfun", [Y], [g])(y_sol)).ravel()
+    if not (converged and np.all(g_sol <= 1e-3)):
+        converged = False
+        if rec.best is not None:
+            y_sol = rec.best[1]
+    result = _result(loop, inp, x0, y_sol, step, st)
+    result.update(converged=converged, message=status, iterations=rec.iterations,
+                  solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
+                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]))
+    if show:
+        _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "
+            f"{rec.iterations} iterations, {result['solve_time_s']:.1f} s")
+    return result
+
+
+def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, step, st) -> dict:
+    """Simulate the decision ``y`` and collect lap time, constraints and histories."""
+    p = inp.n_controls
+    u, eps = y[:p], y[p:]
+    pd = inp.pd_numeric(u, eps)
+    X = np.asarray(step.mapaccum(inp.n_steps)(x0, inp.pn, pd, inp.h))
+    X = np.column_stack([x0, X])
+    # outputs at the nodes: start-of-step inputs, plus the end of the last step
+    G = loop.output_function(pid=False).map(inp.n_steps + 1)
+    pn_nodes = np.column_stack([inp.pn[:loop.layout.n_num, :], inp.pn[-loop.layout.n_num:, -1]])
+    pd_nodes = np.column_stack([pd[:loop.layout.n_dec, :], pd[-loop.layout.n_dec:, -1]])
+    Y = np.asarray(G(X, pn_nodes, pd_nodes))
+    n = X[IDX["n"]]
+    excess = np.maximum(n - inp.w_left_lim_all, -n - inp.w_right_lim_all)
+    hist = {name: X[i] for i, name in enumerate(loop.model.state_names())}
+    hist.update({name: Y[i] for i, name in enumerate(OUTPUT_NAMES)})
+    hist.update(inp.extra_histories(loop.model, X, Y))
+    lap = float(X[IDX["t"], -1])
+    rms = float(np.sqrt(np.sum(inp.h * (n[1:] - Y[OUTPUT_NAMES.index("n_target"), 1:]) ** 2)
+                        / np.sum(inp.h)))
+    return {"method": "mloa", "lap_time_s": lap, "cost": st.q1 * lap + st.q2 * rms,
+            "rms_deviation_m": rms, "max_track_excess_m": float(excess.max() + st.track_margin),
+            "within_track": bool(excess.max() <= 1e-6), "sections": inp.section_bounds.tolist(),
+            "eps": eps.tolist(), "control_s": inp.control_s.tolist(), "u_tb": u.tolist(),
+            "s": inp.nodes, "histories": hist, "n_steps": inp.n_steps}

@@ -1,0 +1,136 @@
+"""The closed-loop car as casadi Functions: one RK4 step in distance, and its outputs.
+
+The car (``SingleTrackModel``) driven by the preview steering and the
+yaw-feedback pedal (or, for the initial guess, the PID speed tracker) is
+integrated in distance with the classical RK4 scheme; one step is an SX
+Function and a lap is its ``mapaccum`` (so casadi's algorithmic
+differentiation gives exact gradients of the whole lap).
+
+Per-step inputs hold the values at the step's start, middle and end (RK4 keeps
+its fourth order with distance-varying inputs):
+
+numeric part (``N_NUM`` per sub-point)
+    ``kappa_t, zr_f, dzr_f, zr_r, dzr_r, v_ref, n_mcp, dn, slope_mcp, slope_dn``
+    then per preview point ``L, A, D, sin dpsi, cos dpsi, K, n_mcp, dn``;
+decision part (``N_DEC`` per sub-point)
+    ``u_tb, eps(s), eps(s + L_1) ... eps(s + L_P)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from inerter.model.vehicle.driver import preview_errors
+from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, rk4_step
+
+N_BASE = 10
+N_PER_PREVIEW = 8
+
+#: signals recorded along the lap (the lap artefact's histories)
+OUTPUT_NAMES: tuple[str, ...] = (
+    "steer", "u_tb", "pedal", "speed", "f_ts", "fz_f", "fz_r", "fx_f", "fy_f", "fx_r", "fy_r",
+    "kappa_f_ss", "kappa_r_ss", "alpha_f_ss", "alpha_r_ss", "h_f", "h_r", "drag", "lift_f", "lift_r",
+    "t_drive", "t_bf", "t_br", "fn_f", "fn_r", "n_target", "ax", "ay",
+)
+
+
+@dataclass(frozen=True)
+class Layout:
+    """Sizes of the per-sub-point input vectors."""
+
+    n_preview: int
+
+    @property
+    def n_num(self) -> int:
+        return N_BASE + N_PER_PREVIEW * self.n_preview
+
+    @property
+    def n_dec(self) -> int:
+        return 2 + self.n_preview
+
+
+class ClosedLoopCar:
+    """The car plus its driver, as distance-domain right-hand sides and casadi Functions.
+
+    Parameters
+    ----------
+    model : SingleTrackModel
+    steering : PreviewSteering
+    pedal : YawFeedbackPedal
+    speed_driver : PidSpeed
+    """
+
+    def __init__(self, model: SingleTrackModel, steering, pedal, speed_driver) -> None:
+        self.model = model
+        self.steering = steering
+        self.pedal = pedal
+        self.speed_driver = speed_driver
+        self.layout = Layout(len(steering.preview_times))
+        self.nx = model.n_states
+
+    # -- one sub-point ---------------------------------------------------
+    def _driver(self, x, pn, pd):
+        P = self.layout.n_preview
+        n, xi = x[IDX["n"]], x[IDX["xi"]]
+        eps0 = pd[1]
+        n_t0 = pn[6] + pn[7] * eps0
+        slope = pn[8] + pn[9] * eps0
+        lev, geo, gains, ntar = [], [], [], []
+        for i in range(P):
+            b = N_BASE + N_PER_PREVIEW * i
+            lev.append(pn[b])
+            geo.append((pn[b + 1], pn[b + 2], pn[b + 3], pn[b + 4]))
+            gains.append(pn[b + 5])
+            ntar.append(pn[b + 6] + pn[b + 7] * pd[2 + i])
+        errs = preview_errors(n, xi, lev, geo, ntar)
+        steer = self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains)
+        return steer, n_t0
+
+    def rhs(self, x, pn, pd, pid: bool):
+        """dx/ds of the closed loop at one sub-point (PID mode appends the error integral)."""
+        m = self.model
+        xm = x[:self.nx]
+        steer, n_t0 = self._driver(xm, pn, pd)
+        if pid:
+            err = pn[5] - xm[IDX["u"]]
+            u_cmd = self.speed_driver.pedal(err, x[self.nx], 0.0)
+        else:
+            u_cmd = pd[0]
+        u_tbc = self.pedal.pedal(u_cmd, xm[IDX["r"]])
+        dxds, out = m.space_derivative(xm, steer, u_tbc, pn[0:5])
+        if pid:
+            dxds = ca.vertcat(dxds, out["f_ts"] * err)
+        out.update(steer=steer, u_tb=u_cmd, pedal=u_tbc, n_target=n_t0)
+        return dxds, out
+
+    # -- casadi functions --------------------------------------------------
+    def step_function(self, pid: bool = False, name: str = "rk4") -> ca.Function:
+        """``F(x, pn3, pd3, h) -> x_next``: one RK4 step (inputs at start, middle, end)."""
+        L = self.layout
+        nx = self.nx + (1 if pid else 0)
+        x = ca.SX.sym("x", nx)
+        pn = ca.SX.sym("pn", 3 * L.n_num)
+        pd = ca.SX.sym("pd", 3 * L.n_dec)
+        h = ca.SX.sym("h")
+        subs = [(pn[j * L.n_num:(j + 1) * L.n_num], pd[j * L.n_dec:(j + 1) * L.n_dec]) for j in range(3)]
+
+        def f(xx, sub):
+            return self.rhs(xx, sub[0], sub[1], pid)[0]
+
+        xn = rk4_step(f, x, subs, h)
+        return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"])
+
+    def output_function(self, pid: bool = False) -> ca.Function:
+        """``G(x, pn, pd) -> signals`` (:data:`OUTPUT_NAMES`) at one point."""
+        L = self.layout
+        nx = self.nx + (1 if pid else 0)
+        x = ca.SX.sym("x", nx)
+        pn = ca.SX.sym("pn", L.n_num)
+        pd = ca.SX.sym("pd", L.n_dec)
+        dxds, o = self.rhs(x, pn, pd, pid)
+        o["ax"] = o["du"] - x[IDX["r"]] * x[IDX["v"]]
+        o["ay"] = o["dv"] + x[IDX["r"]] * x[IDX["u"]]
+        vals = [o[k] for k in OUTPUT_NAMES]
+        return ca.Function("outputs", [x, pn, pd], [ca.vertcat(*vals)], ["x", "pn", "pd"], ["y"])
