@@ -12,7 +12,16 @@ type2      series(k_i, parallel(k_s, series(c_s, k_m),                  fig. 5-2
 Type 2 names (table 5-11): k_i installation stiffness, k_s spring, c_s damper
 rate, k_m damper top mount, k_m2/c_m2 inerter top mount stiffness/damping,
 b_s inertance, c_m3 inerter friction.  Bennett's model is the conventional
-spring in parallel with a damper on a compliant top mount k_tm.
+spring in parallel with a damper on a compliant top mount k_tm; its
+admittance is ((k_s + k_tm) c_s s + k_s k_tm) / (s (c_s s + k_tm)), which is
+the expression printed as eq. (4.15).  The thesis labels it K_dyn, but it is
+F/v: the dynamic stiffness is s times it (eq. 5.4), and that is what
+:meth:`Network.dynamic_stiffness` returns.
+
+Section 7 of the thesis obtains the conventional suspension by setting the
+inerter branch's dampers and inertance to 0 and its stiffnesses to 1; here
+the branch is removed from the tree instead (``inerter=False``), which gives
+the same admittance without placeholder values.
 """
 
 from __future__ import annotations

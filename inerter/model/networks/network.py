@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -79,32 +80,84 @@ def zero_groups(names, vals: dict, shape: tuple):
         yield zero, np.flatnonzero(inverse == g)
 
 
-def _leaf(kind: str, value, s, stiffness: bool):
+def _leaf(kind: str, value, s, inv_s, zero_s: bool, stiffness: bool):
+    """Leaf value and its 'no force' mask (zero value, or zero admittance at s = 0)."""
     # admittance leaves k/s, c, b s; stiffness leaves (times s) k, c s, b s^2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if kind == "spring":
-            y = value * np.ones_like(s) if stiffness else value / s
-        elif kind == "damper":
-            y = value * s if stiffness else value * np.ones_like(s)
-        else:
-            y = value * s * s if stiffness else value * s
-    return np.where(value == 0, 0.0, y)
+    dead = value == 0
+    if kind == "spring":
+        y = value.astype(complex) if stiffness else value * inv_s  # broadcasts later
+    elif kind == "damper":
+        y = value * s if stiffness else value.astype(complex)
+        if stiffness and zero_s:
+            dead = dead | (s == 0)
+    else:
+        y = value * (s * s) if stiffness else value * s
+        if zero_s:
+            dead = dead | (s == 0)
+    if zero_s and dead.any():  # 0 * inf at s = 0
+        y = np.where(dead, 0.0, y)
+    return y, dead
 
 
-def _evaluate(node: Node, vals: dict, s, stiffness: bool):
+def _evaluate(node: Node, vals: dict, s, inv_s, zero_s: bool, stiffness: bool):
+    """(value, dead) of a subtree; ``dead`` marks where it transmits no force.
+
+    Admittances of springs are infinite at s = 0 (``zero_s``); the series rule
+    then uses reciprocals (1/inf = 0), otherwise the cheaper pairwise
+    Y1 Y2 / (Y1 + Y2).
+    """
     if isinstance(node, Element):
-        return _leaf(node.kind, vals[node.name], s, stiffness)
-    parts = [_evaluate(c, vals, s, stiffness) for c in node.children]
+        return _leaf(node.kind, vals[node.name], s, inv_s, zero_s, stiffness)
+    parts = [_evaluate(c, vals, s, inv_s, zero_s, stiffness) for c in node.children]
+    out, dead = parts[0]
     if node.op == "parallel":
-        return sum(parts[1:], parts[0])
+        for y, d in parts[1:]:
+            out = out + y
+            dead = dead & d
+        return out, dead
     with np.errstate(divide="ignore", invalid="ignore"):
-        total = sum((1.0 / p for p in parts[1:]), 1.0 / parts[0])
-        out = 1.0 / total
-    # a zero-admittance element disconnects the series branch
-    dead = np.zeros(np.shape(out), dtype=bool)
-    for p in parts:
-        dead |= p == 0
-    return np.where(dead, 0.0, out)
+        if stiffness or not zero_s:
+            for y, _ in parts[1:]:
+                out = out * y / (out + y)
+        else:
+            total = 1.0 / out
+            for y, _ in parts[1:]:
+                total = total + 1.0 / y
+            out = np.where(total == 0, np.inf, 1.0 / total)
+    for _, d in parts[1:]:
+        dead = dead | d
+    if dead.any():  # a zero-admittance child disconnects the series branch (0/0 gives nan)
+        out = np.where(dead, 0.0, out)
+    return out, dead
+
+
+def _finish(result, shape):
+    out, dead = result
+    if dead.any():
+        out = np.where(dead, 0.0, out)
+    return np.array(np.broadcast_to(out, shape), dtype=complex)
+
+
+def _evaluate_root(node: Node, vals: dict, s, batch: tuple, stiffness: bool):
+    zero = s == 0
+    shape = batch + s.shape
+    if stiffness:  # all leaves finite: complex arithmetic throughout
+        return _finish(_evaluate(node, vals, s, None, bool(zero.any()), True), shape)
+    if not zero.any():
+        return _finish(_evaluate(node, vals, s, 1.0 / s, False, False), shape)
+    # Y(0) is real: evaluate the s = 0 entries in real arithmetic, where k/0 = inf and 1/inf = 0
+    flat = {k: v.reshape(batch + (1,)) for k, v in vals.items()}
+    out = np.empty(shape, dtype=complex)
+    nonzero = s[~zero]
+    if nonzero.size:
+        out[..., ~zero] = _finish(_evaluate(node, flat, nonzero, 1.0 / nonzero, False, False),
+                                  batch + nonzero.shape)
+    count = int(zero.sum())
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y0 = _finish(_evaluate(node, flat, np.zeros(count), np.full(count, np.inf), True, False),
+                     batch + (count,))
+    out[..., zero] = y0.real
+    return out
 
 
 @dataclass(frozen=True)
@@ -126,14 +179,14 @@ class Network:
     def __str__(self) -> str:
         return self.expression
 
-    @property
+    @cached_property
     def parameters(self) -> tuple:
         seen = {}
         for e in elements(self.tree):
             seen.setdefault(e.name, e.kind)
         return tuple(seen)
 
-    @property
+    @cached_property
     def kinds(self) -> dict:
         return {e.name: e.kind for e in elements(self.tree)}
 
@@ -151,7 +204,7 @@ class Network:
         if not np.all(np.isfinite(s)):
             raise InputError("frequencies are not finite", field="s", expected="finite values")
         expand = shape + (1,) * s.ndim
-        return {k: v.reshape(expand) for k, v in vals.items()}, s.astype(complex)
+        return {k: v.reshape(expand) for k, v in vals.items()}, s.astype(complex), shape
 
     def admittance(self, s, values: Mapping) -> np.ndarray:
         """Admittance Y(s) = F/v [N s/m] by complex arithmetic on the tree (fast path).
@@ -168,8 +221,8 @@ class Network:
         -------
         ndarray, complex, shape batch_shape + s.shape
         """
-        vals, s = self._vals(values, s)
-        return _evaluate(self.tree, vals, s, stiffness=False)  # eq. (5.5) for type 1
+        vals, s, batch = self._vals(values, s)
+        return _evaluate_root(self.tree, vals, s, batch, stiffness=False)  # eq. (5.5) for type 1
 
     def dynamic_stiffness(self, omega, values: Mapping) -> np.ndarray:
         """Dynamic stiffness K(jw) = jw Y(jw) [N/m], eq. (5.4); finite at w = 0.
@@ -186,8 +239,8 @@ class Network:
         ndarray, complex, shape batch_shape + omega.shape
         """
         omega = np.asarray(omega, dtype=float)
-        vals, s = self._vals(values, 1j * omega)
-        return _evaluate(self.tree, vals, s, stiffness=True)  # K = s Y, eq. (5.4)
+        vals, s, batch = self._vals(values, 1j * omega)
+        return _evaluate_root(self.tree, vals, s, batch, stiffness=True)  # K = s Y, eq. (5.4)
 
     def rational(self, values: Mapping):
         """Admittance as a rational function computed exactly by polynomial algebra.

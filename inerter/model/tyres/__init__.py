@@ -13,10 +13,12 @@ from inerter.model.tyres.vertical import (
     ExponentialTyre,
     LinearTyre,
     VerticalTyre,
+    exponential_damping,
+    exponential_stiffness,
     make_vertical_tyre,
     register,
     tyre_preset,
 )
 
 __all__ = ["TYRE_PARAMETER_SETS", "VERTICAL_TYRES", "ExponentialTyre", "LinearTyre", "VerticalTyre",
-           "make_vertical_tyre", "register", "tyre_preset"]
+           "exponential_damping", "exponential_stiffness", "make_vertical_tyre", "register", "tyre_preset"]

@@ -28,6 +28,38 @@ from inerter.errors import InputError
 VERTICAL_TYRES: dict = {}
 
 
+def exponential_stiffness(x, a, b, k_t0):
+    """Tyre stiffness of eq. (5.7), k_t = a exp(-b |x|) + k_t0 [N/m].
+
+    Pure kernel for plotting and curve fitting; all arguments broadcast.
+
+    Parameters
+    ----------
+    x : array_like
+        Dynamic tyre deflection [m].
+    a, k_t0 : array_like
+        Initial stiffness above the floor and the floor [N/m].
+    b : array_like
+        Decay rate [1/m] (table 5-6's "mm^-1" read as 1/m).
+    """
+    return a * np.exp(-b * np.abs(x)) + k_t0  # eq. (5.7)
+
+
+def exponential_damping(v, d, n, c_t0):
+    """Tyre damping of eq. (5.8), c_t = d exp(-n |v|) + c_t0 [N s/m].
+
+    Parameters
+    ----------
+    v : array_like
+        Dynamic tyre deflection rate [m/s].
+    d, c_t0 : array_like
+        Initial damping above the floor and the floor [N s/m].
+    n : array_like
+        Decay rate [s/m] (table 5-6's "s/mm" read as s/m).
+    """
+    return d * np.exp(-n * np.abs(v)) + c_t0  # eq. (5.8)
+
+
 def register(name: str):
     """Class decorator adding a vertical tyre model to :data:`VERTICAL_TYRES`."""
     def deco(cls):
@@ -140,10 +172,10 @@ class ExponentialTyre(VerticalTyre):
     PARAMETERS = {"a": "N/m", "b": "1/m", "k_t0": "N/m", "d": "N*s/m", "n": "s/m", "c_t0": "N*s/m"}
 
     def stiffness(self, x):
-        return self.a * np.exp(-self.b * np.abs(x)) + self.k_t0  # eq. (5.7)
+        return exponential_stiffness(np.asarray(x, dtype=float), self.a, self.b, self.k_t0)  # eq. (5.7)
 
     def damping(self, v):
-        return self.d * np.exp(-self.n * np.abs(v)) + self.c_t0  # eq. (5.8)
+        return exponential_damping(np.asarray(v, dtype=float), self.d, self.n, self.c_t0)  # eq. (5.8)
 
     def jacobian(self, x, v):
         x = np.asarray(x, dtype=float)

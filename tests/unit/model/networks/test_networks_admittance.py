@@ -164,3 +164,15 @@ def test_value_errors():
     with pytest.raises(InputError, match="k_s"):
         net.admittance(1j, {"k_s": "stiff", "c_s": 1.0})
     assert net.units == {"k_s": "N/m", "c_s": "N*s/m"}
+
+
+def test_admittance_at_s_zero_is_the_static_limit():
+    # Y(0): a static spring path gives +inf, otherwise the DC damping (Maxwell: c); no warnings
+    s = np.array([0.0, 1j])
+    assert np.isposinf(parse_network("parallel(k, c)").admittance(s, {"k": 2.0, "c": 3.0})[0].real)
+    y = parse_network("series(c, k)").admittance(s, {"c": 3.0, "k": 5.0})
+    assert y[0] == 3.0 and y[1] == pytest.approx(15.0 / (3j + 5.0), rel=1e-15)
+    assert parse_network("series(k, b)").admittance(0.0, {"k": 2.0, "b": 1.0}) == 0.0
+    batch = parse_network("parallel(k, series(c, k2))").admittance(
+        np.array([[0.0, 1j]]), {"k": np.array([0.0, 1.0]), "c": 1.0, "k2": 3.0})
+    assert batch.shape == (2, 1, 2) and batch[0, 0, 0] == 1.0 and np.isposinf(batch[1, 0, 0].real)

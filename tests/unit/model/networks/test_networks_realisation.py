@@ -58,6 +58,7 @@ def test_random_networks_realise_exactly():
         ss = realise(net, vals)
         ref = net.admittance(s, vals)
         np.testing.assert_allclose(ss.admittance(s), ref, rtol=1e-9, err_msg=net.expression)
+        assert np.all(ref.real >= -1e-12 * np.abs(ref)), net.expression  # passive: Re Y(jw) >= 0
         # passive networks: no unstable modes (rounding allowance 1e-9 of the spectral scale)
         if ss.n:
             eig = np.linalg.eigvals(ss.A)
