@@ -73,6 +73,9 @@ def zero_groups(names, vals: dict, shape: tuple):
     n = int(np.prod(shape)) if shape else 1
     names = list(names)
     mask = np.stack([vals[k].reshape(n) == 0 for k in names], axis=1) if names else np.zeros((n, 0), bool)
+    if n == 0:  # an empty batch keeps the full structure
+        yield frozenset(), np.arange(0)
+        return
     patterns, inverse = np.unique(mask, axis=0, return_inverse=True)
     inverse = np.asarray(inverse).reshape(n)
     for g, pattern in enumerate(patterns):
@@ -274,8 +277,10 @@ class Network:
         for idx, num, den in pieces:
             num_out[idx] = polynomial.pad_to(num, m)
             den_out[idx] = polynomial.pad_to(den, m)
-        num_out, den_out = _trim(num_out, den_out)
-        return num_out.reshape(shape + (-1,)), den_out.reshape(shape + (-1,))
+        if n:
+            num_out, den_out = _trim(num_out, den_out)
+        m = num_out.shape[1]
+        return num_out.reshape(shape + (m,)), den_out.reshape(shape + (m,))
 
 
 def _trim(num, den):

@@ -153,6 +153,13 @@ class ExponentialTyre(VerticalTyre):
     ``F = k_t(x) x + c_t(v) v``: stiffness and damping decay with the
     instantaneous deflection and rate to the floors k_t0, c_t0.
 
+    The tangent dF/dv = d e^{-n|v|} (1 - n|v|) + c_t0 is negative near
+    |v| = 2/n when d e^{-2} > c_t0, as with the table 5-6 values (front: a
+    minimum of about -320 N s/m at 44 mm/s): the damper force then falls with
+    rate over a band.  That is the published law, kept as is; implicit
+    integrators using :meth:`jacobian` should expect it.  The stiffness
+    tangent stays positive while a e^{-2} < k_t0 (true for table 5-6).
+
     Parameters
     ----------
     a : float

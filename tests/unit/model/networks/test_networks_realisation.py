@@ -116,3 +116,10 @@ def test_time_domain_maxwell_step():
 def test_realise_rejects_negative_values():
     with pytest.raises(InputError, match="c_s: negative damper value"):
         realise(parse_network("parallel(k_s, c_s)"), {"k_s": 1.0, "c_s": -2.0})
+
+
+def test_empty_batch_keeps_structure():
+    net = parse_network(layout_expression("type2"))
+    ss = realise(net, {k: np.zeros(0) for k in net.parameters})
+    assert ss.A.shape == (0, 5, 5) and ss.D.shape == (0,)
+    assert ss.admittance(1j * W).shape == (0, W.size)

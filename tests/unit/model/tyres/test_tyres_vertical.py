@@ -91,3 +91,15 @@ def test_config_node_and_errors():
         ExponentialTyre(**{**FRONT, "d": -5.0})
     with pytest.raises(InputError, match="unknown tyre parameter set"):
         tyre_preset("f1-2024")
+
+
+def test_exponential_tangents_of_table_5_6():
+    tyre = tyre_preset("thesis-table-5-6-front")
+    dfdx, dfdv = tyre.jacobian(np.array([0.0, 2.0 / 1250.0]), np.array([0.0, 2.0 / 45.0]))
+    # closed forms at 0 (a + k_t0, d + c_t0) and at the tangent minimum |x| = 2/b, |v| = 2/n
+    np.testing.assert_allclose(dfdx, [366000.0, 195000.0 - 171000.0 * np.exp(-2)], rtol=1e-14)
+    np.testing.assert_allclose(dfdv, [4050.0, 200.0 - 3850.0 * np.exp(-2)], rtol=1e-14)
+    assert dfdv[1] < 0  # the published damping law has a falling band (documented)
+    lin = make_vertical_tyre("linear", {"k_t": 2e5, "c_t": 300.0})
+    kx, cv = lin.jacobian(np.zeros(3), 0.0)
+    assert kx.shape == (3,) and np.all(kx == 2e5) and np.all(cv == 300.0)
