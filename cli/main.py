@@ -15,6 +15,7 @@ app = typer.Typer(help="inerter: racing-car suspensions with inerters, from rig 
 _COMMANDS = [
     ("cli.show", "show", "show"),
     ("cli.sdof", "sdof", "sdof"),
+    ("cli.optimise", "optimise", "optimise"),
 ]
 _SUBAPPS: list[tuple[str, str, str]] = [
     ("cli.design", "app", "design"),

@@ -1,0 +1,243 @@
+"""The ``inerter decide`` stage: Pareto sets -> N representative setups -> lap times -> the fastest.
+
+Section 7.5.3: each layout's Pareto set (true-model objectives) is clustered
+into N setups spread over the front (:mod:`inerter.solver.optimiser.cluster`),
+each setup is put into the car and driven round the circuit by the lap-time
+simulation (``LAP_SIMULATORS``, default the lts stage's ``simulate_lap``),
+and the fastest is chosen.  Laps run through the evaluation runner and are
+checkpointed in ``OUT.h5.partial``; the result is an inerter-decision/1
+artefact with a Table 7-11-style table and the lap-time gain of inerters
+(conventional best minus inerter best; positive means inerters are faster,
+reported whatever its sign).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from inerter.artefact import file_sha256, read_artefact, read_tree, write_artefact, write_tree
+from inerter.config import ConfigNode, load_yaml
+from inerter.errors import AnalysisError, InputError
+from inerter.objectives.model import design_batch
+from inerter.progress import log, progress
+from inerter.solver.optimiser.checkpoint import Checkpoint, partial_path
+from inerter.solver.optimiser.cluster import CLUSTERINGS, representatives
+from inerter.solver.optimiser.runner import EvaluationRunner
+
+#: name -> module-level ``simulate(payload) -> array [lap_time, n, s(n), v(n)]``
+LAP_SIMULATORS: dict[str, object] = {}
+
+
+def register_lap(name: str):
+    def deco(fn):
+        LAP_SIMULATORS[name] = fn
+        return fn
+    return deco
+
+
+def pack_trace(lap_time: float, s, v) -> np.ndarray:
+    """The flat float vector a lap task returns (checkpoint friendly, no pickle)."""
+    s, v = np.asarray(s, float).ravel(), np.asarray(v, float).ravel()
+    return np.r_[float(lap_time), float(s.size), s, v]
+
+
+def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
+    vec = np.asarray(vec, float)
+    n = int(vec[1])
+    return float(vec[0]), vec[2:2 + n], vec[2 + n:2 + 2 * n]
+
+
+@register_lap("lts")
+def lts_lap(payload: dict) -> np.ndarray:
+    """One lap of the lts stage for a car parameter set (``inerter.solver.ocp.lap.simulate_lap``)."""
+    from inerter.parameters.car import CarParameters
+    from inerter.solver.ocp.lap import simulate_lap
+
+    car = CarParameters.from_tree(payload["car"])
+    lap = simulate_lap(payload["lts_config"], ride=car, method=payload["method"])
+    return pack_trace(lap.lap_time, lap.s, lap.v)
+
+
+def load_decide_config(node: ConfigNode, base: Path) -> dict:
+    """Validate a decide config (configs/decide/*.yaml)."""
+    cfg = {
+        "seed": node.integer("seed", 1, min=0),
+        "candidates": node.integer("candidates", 10, min=1, max=200),
+        "cluster": node.string("cluster", "kmeans", choices=list(CLUSTERINGS)),
+        "simulator": node.string("simulator", "lts", choices=list(LAP_SIMULATORS)),
+        "layouts": node.raw("layouts", None),
+        "retries": node.integer("retries", 1, min=0, max=10),
+    }
+    lts = node.sub("lts", {})
+    path = lts.string("config", None)
+    cfg["lts_config"] = None if path is None else str((base / path) if not Path(path).is_absolute() else path)
+    cfg["method"] = lts.string("method", "qss", choices=["qss", "mloa"])
+    cfg["corner_window"] = lts.quantity("corner_window", "m", 300.0, min=0, strict_min=True)
+    lts.done()
+    if cfg["simulator"] == "lts":
+        if cfg["lts_config"] is None:
+            raise lts.error("config", "missing required key", expected="the path of an lts stage config")
+        if not Path(cfg["lts_config"]).exists():
+            raise lts.error("config", f"file not found: {cfg['lts_config']}", expected="an lts config file")
+    lay = cfg["layouts"]
+    if lay is not None and (not isinstance(lay, list) or not all(isinstance(x, str) for x in lay)):
+        raise node.error("layouts", f"got {lay!r}", expected="a list of layout names")
+    node.done()
+    return cfg
+
+
+def read_pareto(path: str | Path) -> dict:
+    """The Pareto sets, variables, targets and car of an inerter-pareto/1 file."""
+    from inerter.parameters.car import CarParameters
+    with read_artefact(path, "inerter-pareto/1") as h5:
+        targets = json.loads(h5.attrs["targets"])
+        names = json.loads(h5.attrs["value_names"])
+        car = CarParameters.from_tree(read_tree(h5["car"]), file=path)
+        layouts = {}
+        for name, g in h5["layouts"].items():
+            t = read_tree(g)
+            layouts[name] = {"variables": [str(v) for v in t["variables"]], "units": [str(u) for u in t["units"]],
+                             "inerter": bool(g.attrs["inerter"]), "X": t["pareto"]["X"],
+                             "values": t["pareto"]["values"], "ok": t["pareto"]["ok"].astype(bool)}
+    return {"targets": targets, "value_names": names, "car": car, "layouts": layouts}
+
+
+def _telling_corner(traces: dict, window: float):
+    """The distance window where the best laps' speeds differ most (fig. 7-21)."""
+    if len(traces) < 2:
+        return None
+    (s1, v1), (s2, v2) = list(traces.values())[:2]
+    if s1.size < 2 or s2.size < 2:
+        return None
+    grid = np.linspace(max(s1[0], s2[0]), min(s1[-1], s2[-1]), 2000)
+    dv = np.abs(np.interp(grid, s1, v1) - np.interp(grid, s2, v2))
+    s0 = float(grid[int(np.argmax(dv))])
+    return (s0 - window / 2, s0 + window / 2)
+
+
+def run_decide(config: str | Path, pareto: str | Path, out: str | Path, *, workers: int | None = None,
+               scheduler: str | None = None, resume: bool = False, force: bool = False,
+               plots: Path | None = None) -> dict:
+    """Run the decide stage and write the inerter-decision/1 artefact; returns the report."""
+    from inerter.objectives.model import layout_car
+
+    t0 = time.perf_counter()
+    node, text = load_yaml(config)
+    cfg = load_decide_config(node, Path.cwd())      # relative paths: from the working directory
+    out = Path(out)
+    if out.exists() and not force:
+        raise InputError("output exists; pass --force to overwrite", file=out)
+    par = read_pareto(pareto)
+    names = cfg["layouts"] or list(par["layouts"])
+    for n in names:
+        if n not in par["layouts"]:
+            raise InputError(f"no layout {n!r} in the Pareto file", file=config, field="layouts",
+                             expected="one of " + ", ".join(par["layouts"]))
+    tidx = [par["value_names"].index(t) for t in par["targets"]]
+    fp = hashlib.sha256((text + file_sha256(pareto)).encode()).hexdigest()
+    ckpt = Checkpoint(partial_path(out), fp, resume=resume)
+    sim = LAP_SIMULATORS[cfg["simulator"]]
+    layouts, plot_data = {}, {}
+    with EvaluationRunner.from_options(workers, scheduler, cfg["retries"]) as runner:
+        for name in names:
+            d = par["layouts"][name]
+            ok = d["ok"]
+            X, V = d["X"][ok], d["values"][ok]
+            if len(X) == 0:
+                raise AnalysisError(f"layout {name!r} has no valid Pareto point")
+            F = V[:, tidx]
+            idx = representatives(F, cfg["candidates"], cfg["cluster"], cfg["seed"])
+            lcar = layout_car(par["car"], d["inerter"])
+            axes_par = [tuple(v.split(".", 1)) for v in d["variables"]]
+            payloads = []
+            for i in idx:
+                one = design_batch(lcar, axes_par, X[i][None, :])
+                tree = _single(one).to_tree()
+                payloads.append({"car": tree, "lts_config": cfg["lts_config"], "method": cfg["method"]})
+            key = f"{name}/laps"
+            done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(payloads)}
+            with progress(f"{name}: {len(payloads)} laps ({cfg['method']})", total=len(payloads)) as task:
+                task.advance(len(done))
+
+                def hook(o, key=key, task=task):
+                    ckpt.record(key, o)
+                    task.advance()
+
+                outs = runner.map(sim, payloads, skip=done, on_result=hook)
+            laps, traces, errors = [], [], []
+            for o in outs:
+                if o.ok:
+                    lt, s, v = unpack_trace(o.value)
+                    laps.append(lt)
+                    traces.append((s, v))
+                else:
+                    laps.append(float("nan"))
+                    traces.append(None)
+                    errors.append(o.error)
+            laps = np.array(laps)
+            best = int(np.nanargmin(laps)) if np.isfinite(laps).any() else None
+            cands = [{"point": k + 1, "pareto_index": int(i),
+                      "variables": dict(zip(d["variables"], map(float, X[i]))),
+                      "objectives": dict(zip(par["value_names"], map(float, V[i]))),
+                      "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k])}
+                     for k, i in enumerate(idx)]
+            layouts[name] = {"inerter": d["inerter"], "candidates": cands,
+                             "chosen": None if best is None else cands[best],
+                             "failed_laps": len(errors), "errors": errors[:3]}
+            plot_data[name] = {"front_F": F, "cand_F": F[idx], "lap_times": laps, "best": best,
+                               "trace": None if best is None else traces[best], "names": par["targets"],
+                               "X": X[idx]}
+            if errors:
+                log(f"{name}: {len(errors)} laps failed, e.g. {errors[0]}")
+    best_t = {n: (l["chosen"]["lap_time_s"] if l["chosen"] else None) for n, l in layouts.items()}
+    conv = [n for n in layouts if not layouts[n]["inerter"]]
+    iner = [n for n in layouts if layouts[n]["inerter"]]
+    gain = None
+    if conv and iner and best_t[conv[0]] is not None and best_t[iner[0]] is not None:
+        gain = best_t[conv[0]] - best_t[iner[0]]
+    window = _telling_corner({n: p["trace"] for n, p in plot_data.items() if p["trace"] is not None},
+                             cfg["corner_window"])
+    for p in plot_data.values():
+        p["corner"] = window
+    report = {"ok": all(l["chosen"] is not None for l in layouts.values()), "output": str(out),
+              "method": cfg["method"], "cluster": cfg["cluster"], "layouts": layouts,
+              "inerter_gain_s": gain, "thesis_inerter_gain_s": 0.7,
+              "telling_corner_m": None if window is None else list(window),
+              "wall_time_s": time.perf_counter() - t0}
+
+    def fill(h5):
+        h5.attrs["summary"] = json.dumps(report)
+        for n, p in plot_data.items():
+            g = h5.create_group(f"layouts/{n}")
+            write_tree(g, {"candidates_X": p["X"], "candidates_F": p["cand_F"], "lap_times": p["lap_times"],
+                           "variables": np.array(par["layouts"][n]["variables"]),
+                           "chosen": -1 if p["best"] is None else int(p["best"])})
+            if p["trace"] is not None:
+                write_tree(g.create_group("best_trace"), {"s": p["trace"][0], "v": p["trace"][1]})
+
+    write_artefact(out, "inerter-decision/1", fill, config_text=text, config_path=config,
+                   inputs=[pareto] + ([cfg["lts_config"]] if cfg["lts_config"] else []),
+                   seeds={"seed": cfg["seed"]}, force=force)
+    ckpt.discard()
+    if plots is not None:
+        from inerter.objectives.plots import decision_plots
+        report["plots"] = decision_plots(plot_data, plots)
+    return report
+
+
+def _single(batch_car):
+    """A batch-of-one car as a single car (arrays of shape (1,) -> floats)."""
+    import dataclasses
+
+    from inerter.parameters.car import NetworkSpec
+
+    corners = {}
+    for k, c in batch_car.corners.items():
+        vals = {n: (float(np.ravel(v)[0]) if isinstance(v, np.ndarray) else v) for n, v in c.network.values.items()}
+        corners[k] = dataclasses.replace(c, network=NetworkSpec(c.network.expression, vals))
+    return dataclasses.replace(batch_car, corners=corners)
