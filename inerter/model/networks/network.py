@@ -184,6 +184,7 @@ class Network:
 
     @cached_property
     def parameters(self) -> tuple:
+        """Parameter names in order of first appearance."""
         seen = {}
         for e in elements(self.tree):
             seen.setdefault(e.name, e.kind)
@@ -191,14 +192,17 @@ class Network:
 
     @cached_property
     def kinds(self) -> dict:
+        """Parameter name -> element kind ("spring", "damper", "inerter")."""
         return {e.name: e.kind for e in elements(self.tree)}
 
     @property
     def units(self) -> dict:
+        """Parameter name -> SI unit ("N/m", "N*s/m", "kg"), for ``ConfigNode.quantity``."""
         return {name: UNITS[kind] for name, kind in self.kinds.items()}
 
     @property
     def has_inerter(self) -> bool:
+        """True if any element is an inerter."""
         return any(e.kind == "inerter" for e in elements(self.tree))
 
     def _vals(self, values, s):
