@@ -127,6 +127,44 @@ class VerticalTyre:
         """
         return float(self.stiffness(abs(x))), float(self.damping(abs(v)))
 
+    def harmonic(self, x_amp, v_amp) -> tuple:
+        """First-harmonic (describing-function) equivalent linear tyre.
+
+        For x = X sin(wt) the in-phase part of the spring force and the
+        quadrature part of the damper force give, per unit X and V = X w,
+
+        ``k_eq(X) = (4/pi) int_0^{pi/2} k_t(X sin t) sin^2 t dt`` and
+        ``c_eq(V) = (4/pi) int_0^{pi/2} c_t(V sin t) sin^2 t dt``,
+
+        i.e. what a rig FRF reports as K_tyre = k_t + j w c_t (eq. 4.18-4.19,
+        5.6) at that amplitude.  Gauss-Legendre quadrature with 96 nodes.
+
+        Parameters
+        ----------
+        x_amp : array_like
+            Deflection amplitude X >= 0 [m].
+        v_amp : array_like
+            Rate amplitude V >= 0 [m/s] (X w for a harmonic at w [rad/s]).
+
+        Returns
+        -------
+        k_eq : ndarray [N/m]
+        c_eq : ndarray [N s/m]
+            Shapes of ``x_amp`` and ``v_amp``; at 0 they equal :meth:`linearised`.
+        """
+        t, w = _harmonic_nodes()
+        x = np.abs(np.asarray(x_amp, dtype=float))[..., None] * np.sin(t)
+        v = np.abs(np.asarray(v_amp, dtype=float))[..., None] * np.sin(t)
+        weight = (4.0 / np.pi) * w * np.sin(t) ** 2
+        return (np.sum(self.stiffness(x) * weight, axis=-1),
+                np.sum(self.damping(v) * weight, axis=-1))
+
+
+def _harmonic_nodes(n: int = 96):
+    """Gauss-Legendre nodes and weights on [0, pi/2]."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    return (x + 1.0) * np.pi / 4.0, w * np.pi / 4.0
+
 
 @register("linear")
 class LinearTyre(VerticalTyre):

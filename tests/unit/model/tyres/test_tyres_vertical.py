@@ -103,3 +103,24 @@ def test_exponential_tangents_of_table_5_6():
     lin = make_vertical_tyre("linear", {"k_t": 2e5, "c_t": 300.0})
     kx, cv = lin.jacobian(np.zeros(3), 0.0)
     assert kx.shape == (3,) and np.all(kx == 2e5) and np.all(cv == 300.0)
+
+
+@pytest.mark.parametrize("X", [0.0, 2e-4, 1e-3, 8e-3])
+def test_harmonic_equivalent_matches_fourier_of_force(X):
+    # independent check: first Fourier coefficients of F(X sin wt, X w cos wt) over one period
+    tyre = tyre_preset("thesis-table-5-6-rear")
+    w = 2 * np.pi * 12.0
+    k_eq, c_eq = tyre.harmonic(X, X * w)
+    if X == 0:
+        assert (k_eq, c_eq) == (pytest.approx(tyre.linearised()[0]), pytest.approx(tyre.linearised()[1]))
+        return
+    th = 2 * np.pi * np.arange(4096) / 4096  # periodic trapezoid; |sin| kinks limit it to ~1e-7
+    F = tyre.force(X * np.sin(th), X * w * np.cos(th))
+    a1 = 2 * np.mean(F * np.sin(th))
+    b1 = 2 * np.mean(F * np.cos(th))
+    assert k_eq == pytest.approx(a1 / X, rel=1e-6)
+    assert c_eq == pytest.approx(b1 / (X * w), rel=1e-6)
+    lin = make_vertical_tyre("linear", {"k_t": 2e5, "c_t": 300.0})
+    k_lin, c_lin = lin.harmonic([X, 2 * X], X * w)  # shapes follow x_amp and v_amp
+    np.testing.assert_allclose(k_lin, [2e5, 2e5], rtol=1e-14)
+    assert c_lin.shape == () and c_lin == pytest.approx(300.0, rel=1e-14)
