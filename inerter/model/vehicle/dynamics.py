@@ -199,6 +199,48 @@ def combine_corners(realisations: Sequence[Any]) -> tuple[np.ndarray, np.ndarray
     return A, B, C, D, bd
 
 
+def residualise(A, B, C, D, lam_cut: float):
+    """Remove network modes faster than ``lam_cut`` by singular perturbation.
+
+    Modes with ``|lambda| > lam_cut`` [1/s] (e.g. an installation spring in
+    series with a damper: ``k/c`` of several thousand 1/s) are far above the
+    ride band; explicit RK4 would need a step below ``2.8/|lambda|`` for them.
+    They are decoupled (real Schur form + Sylvester equation) and set to their
+    quasi-steady state, so the admittance is exact at DC and its error grows
+    like ``omega / |lambda|`` (about 6 % in the fast branch at 40 Hz for
+    ``|lambda| = 4400 1/s``).
+
+    Parameters
+    ----------
+    A (n, n), B (n,), C (n,), D : network realisation (input rate [m/s], output force [N]).
+    lam_cut : float
+        Modes faster than this are residualised [1/s].
+
+    Returns
+    -------
+    A_r, B_r, C_r, D_r
+        Reduced realisation in modal coordinates (zero state = static equilibrium).
+    """
+    from scipy.linalg import schur, solve_sylvester
+
+    A = np.atleast_2d(np.asarray(A, float))
+    B = np.asarray(B, float).reshape(-1)
+    C = np.asarray(C, float).reshape(-1)
+    n = A.shape[0]
+    if n == 0:
+        return A, B, C, float(D)
+    S, Z, k = schur(A, output="real", sort=lambda re, im: np.hypot(re, im) <= lam_cut)
+    if k == n:
+        return A, B, C, float(D)
+    S11, S12, S22 = S[:k, :k], S[:k, k:], S[k:, k:]
+    bz, cz = Z.T @ B, C @ Z
+    X = solve_sylvester(S11, -S22, S12) if k else np.zeros((0, n - k))
+    b1 = bz[:k] + X @ bz[k:]
+    c2 = cz[k:] - cz[:k] @ X
+    d_r = float(D) - float(c2 @ np.linalg.solve(S22, bz[k:]))
+    return S11, b1, cz[:k], d_r
+
+
 def _smooth_max0(x, eps: float):
     """Smooth max(x, 0) with a transition width ``eps`` (differentiable lift-off)."""
     return 0.5 * (x + ca.sqrt(x * x + eps * eps))
@@ -407,6 +449,28 @@ class SingleTrackModel:
         dxds[IDX["xi"]] = dxds[IDX["xi"]] - inp[0]
         o["f_ts"] = fts
         return dxds, o
+
+
+def stability_step(model: "SingleTrackModel", speeds, safety: float = 0.8) -> np.ndarray:
+    """Largest stable RK4 distance step [m] at each speed, from the linearised car.
+
+    The time-domain Jacobian at straight running is computed by casadi; RK4 is
+    stable for ``|lambda| dt < 2.78`` on the negative real axis (2.83 on the
+    imaginary one), so ``ds = safety * 2.78 V / max |lambda|``.
+
+    Parameters
+    ----------
+    speeds : array
+        Forward speeds [m/s].
+    """
+    x = ca.SX.sym("x", model.n_states)
+    xdot, _ = model.time_derivative(x, 0.0, 0.0, ca.DM.zeros(len(INPUT_NAMES)))
+    jac = ca.Function("car_jacobian", [x], [ca.jacobian(xdot, x)])
+    out = []
+    for v in np.atleast_1d(np.asarray(speeds, float)):
+        lam = np.abs(np.linalg.eigvals(np.asarray(jac(static_state(model, float(v)))))).max()
+        out.append(safety * 2.78 * v / max(lam, 1e-9))
+    return np.asarray(out)
 
 
 def static_state(model: SingleTrackModel, speed: float) -> np.ndarray:

@@ -69,6 +69,12 @@ class MloaSettings:
         Driver parameters (name in ``"model"``).
     min_relaxation : float
         Floor of the tyre relaxation lengths [m] (near lift-off they vanish).
+    residualise_above : float
+        Suspension-network modes faster than this are residualised [1/s]
+        (default 10 x 2 pi x 40 Hz; see ``dynamics.residualise``).
+    guess_attempts, guess_backoff : int, float
+        Initial guess: tries, and the factor on the reference speed after a
+        try that leaves the track.
     jit : bool
         Compile the RK4 step to C (needs a C compiler); faster for long laps.
     """
@@ -92,6 +98,9 @@ class MloaSettings:
     pedal: dict = field(default_factory=lambda: {"model": "yaw-feedback"})
     speed_driver: dict = field(default_factory=lambda: {"model": "pid"})
     min_relaxation: float = 0.1
+    residualise_above: float = 2513.0
+    guess_attempts: int = 6
+    guess_backoff: float = 0.93
     jit: bool = False
 
     @classmethod
@@ -127,6 +136,9 @@ class MloaSettings:
             lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0),
             v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
             min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
+            residualise_above=node.quantity("residualise_above", "1/s", d.residualise_above, min=1.0),
+            guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
+            guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=node.boolean("jit", d.jit),
         )
         for name in ("steering", "pedal", "speed_driver"):
@@ -219,6 +231,44 @@ class _Recorder(ca.Callback):
         return [0]
 
 
+def _initial_guess(model, inp: LapInputs, step_pid, st: MloaSettings):
+    """PID run along the reference speed (fig. 6-19), flying: started from its own end state.
+
+    A reference the car cannot follow (it leaves the track or spins) is scaled
+    down by ``st.guess_backoff`` up to ``st.guess_attempts`` times, so the NLP
+    starts from a lap within the track limits when one is found.
+
+    Returns
+    -------
+    X : array (nx + 1, K)
+        States of the run (plus the PID integral), scale : float
+    """
+    sim = step_pid.mapaccum(inp.n_steps)
+    pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
+    best = None
+    scale = 1.0
+    for _ in range(max(st.guess_attempts, 1)):
+        pn = inp.pn_scaled_reference(scale)
+        x = np.append(static_state(model, float(inp.v_ref_nodes[0]) * scale), 0.0)
+        X = np.asarray(sim(x, pn, pd, inp.h))
+        if np.all(np.isfinite(X)):
+            x = X[:, -1].copy()
+            x[IDX["t"]] = 0.0
+            x[-1] = 0.0
+            X = np.asarray(sim(x, pn, pd, inp.h))
+        if np.all(np.isfinite(X)):
+            n = X[IDX["n"]]
+            excess = float(np.max(np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim)))
+            if best is None or excess < best[0]:
+                best = (excess, X, scale)
+            if excess <= 0.0:
+                break
+        scale *= st.guess_backoff
+    if best is None:
+        raise AnalysisError("initial-guess simulation diverged at every reference-speed scale")
+    return best[1], best[2]
+
+
 def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool = True, *,
                lines: dict | None = None, v_ref: tuple[np.ndarray, np.ndarray] | None = None) -> dict:
     """Minimum-time lap of the transient 9-DOF car (MLOA level 2, section 6.4.2).
@@ -260,7 +310,8 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         model = car
     else:
         from inerter.solver.ocp.mloa_vehicle import model_from_car
-        model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation)
+        model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
+                               residualise_above=st.residualise_above)
     steering, pedal, speed_driver = _drivers(st)
     loop = ClosedLoopCar(model, steering, pedal, speed_driver)
 
@@ -275,20 +326,9 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     if st.jit:
         step = ca.Function("rk4_jit", step.mx_in(), step.call(step.mx_in()), opts)
 
-    # -- initial guess: PID along the reference speed, eq. (6.39) ---------------
-    x_init = np.append(static_state(model, float(inp.v_ref_nodes[0])), 0.0)
-    sim_pid = step_pid.mapaccum(K)
-    X_pid = np.asarray(sim_pid(x_init, inp.pn, inp.pd_numeric(np.zeros(inp.n_controls),
-                                                               inp.eps_initial), inp.h))
-    # second pass from the settled end state: a flying lap
-    x_fly = X_pid[:, -1].copy()
-    x_fly[IDX["t"]] = 0.0
-    x_fly[-1] = 0.0
-    X_pid = np.asarray(sim_pid(x_fly, inp.pn, inp.pd_numeric(np.zeros(inp.n_controls),
-                                                             inp.eps_initial), inp.h))
-    if not np.all(np.isfinite(X_pid)):
-        raise AnalysisError("initial-guess simulation diverged (non-finite states)")
-    u0 = inp.controls_from_history(loop, X_pid, speed_driver)
+    # -- initial guess: PID along the reference speed, eq. (6.39) --------------
+    X_pid, scale = _initial_guess(model, inp, step_pid, st)
+    u0 = inp.controls_from_history(loop, X_pid, speed_driver, scale)
     x0 = X_pid[:model.n_states, -1].copy()
     x0[IDX["t"]] = 0.0
 
@@ -342,7 +382,7 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     result = _result(loop, inp, x0, y_sol, step, st)
     result.update(converged=converged, message=status, iterations=rec.iterations,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
-                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]))
+                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]), initial_guess_speed_scale=scale)
     if show:
         _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "
             f"{rec.iterations} iterations, {result['solve_time_s']:.1f} s")

@@ -11,7 +11,7 @@ from scipy import sparse
 
 
 def integration_grid(s_ref: np.ndarray, v_ref: np.ndarray, length: float, dt: float,
-                     ds_min: float, ds_max: float) -> np.ndarray:
+                     ds_min: float, ds_max: float, ds_cap: np.ndarray | None = None) -> np.ndarray:
     """Integration nodes whose spacing follows the reference speed.
 
     The stiff and oscillatory modes of the car (hub modes, the wheel-spin /
@@ -30,6 +30,9 @@ def integration_grid(s_ref: np.ndarray, v_ref: np.ndarray, length: float, dt: fl
         Target time step [s].
     ds_min, ds_max : float
         Step bounds [m].
+    ds_cap : array, optional
+        Further bound at ``s_ref`` [m] (the RK4 stability step of the car at
+        that speed, :func:`~inerter.model.vehicle.dynamics.stability_step`).
 
     Returns
     -------
@@ -38,7 +41,10 @@ def integration_grid(s_ref: np.ndarray, v_ref: np.ndarray, length: float, dt: fl
     """
     # cumulative "time" along the lap at the target spacing, then equal steps in it
     s_fine = np.linspace(0.0, length, max(int(length / max(ds_min, 1e-3)) + 1, 2))
-    ds = np.clip(np.interp(s_fine, s_ref, v_ref) * dt, ds_min, ds_max)
+    ds = np.interp(s_fine, s_ref, v_ref) * dt
+    if ds_cap is not None:
+        ds = np.minimum(ds, np.interp(s_fine, s_ref, ds_cap))
+    ds = np.clip(ds, ds_min, ds_max)
     tau = np.concatenate([[0.0], np.cumsum(np.diff(s_fine) / ds[:-1])])
     k = max(int(np.ceil(tau[-1])), 1)
     return np.interp(np.linspace(0.0, tau[-1], k + 1), tau, s_fine)

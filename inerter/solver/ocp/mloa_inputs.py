@@ -17,7 +17,7 @@ from scipy.sparse import linalg as sparse_linalg
 
 from inerter.errors import InputError
 from inerter.model.vehicle.driver import curvature_speed, preview_geometry
-from inerter.model.vehicle.dynamics import IDX
+from inerter.model.vehicle.dynamics import IDX, stability_step
 from inerter.solver.ocp import mloa_grid as grid
 from inerter.solver.ocp.mloa_sim import N_BASE, N_PER_PREVIEW
 
@@ -124,10 +124,18 @@ class LapInputs:
         n_mcp, dn, W = self.target_map
         return ca.DM(n_mcp) + ca.DM(dn) * ca.mtimes(_to_casadi(W), yeps)
 
-    def controls_from_history(self, loop, X: np.ndarray, speed_driver) -> np.ndarray:
+    def pn_scaled_reference(self, scale: float) -> np.ndarray:
+        """Numeric inputs with the PID's reference speed times ``scale`` (preview levers unchanged)."""
+        pn = self.pn.copy()
+        n_num = pn.shape[0] // 3
+        for j in range(3):
+            pn[j * n_num + 5] *= scale
+        return pn
+
+    def controls_from_history(self, loop, X: np.ndarray, speed_driver, scale: float = 1.0) -> np.ndarray:
         """Least-squares control points reproducing the PID run's pedal (the initial guess)."""
         nx = loop.nx
-        err = self.v_ref_nodes[1:] - X[IDX["u"]]
+        err = scale * self.v_ref_nodes[1:] - X[IDX["u"]]
         u = np.array([float(speed_driver.pedal(e, i, 0.0)) for e, i in zip(err, X[nx])])
         Phi = self.phi_nodes[1:]
         sol = sparse_linalg.lsqr(Phi, u, atol=1e-10, btol=1e-10)[0]
@@ -175,7 +183,9 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
         v_v = curvature_speed(kap, st.lateral_acc, st.v_max)
         v_v = limited_speed(s_v, v_v, st.lateral_acc, L)
     v_f = _periodic(s_v, v_v, L)
-    nodes = grid.integration_grid(s_v, v_v, L, st.dt, st.ds_min, st.ds_max)
+    v_grid = np.linspace(max(float(v_v.min()), 5.0), max(float(v_v.max()), 6.0), 6)
+    ds_stab = np.interp(v_v, v_grid, stability_step(model, v_grid))
+    nodes = grid.integration_grid(s_v, v_v, L, st.dt, st.ds_min, st.ds_max, ds_cap=ds_stab)
     h = np.diff(nodes)
     K = len(h)
     sub = np.stack([nodes[:-1], nodes[:-1] + 0.5 * h, nodes[1:]])     # (3, K)

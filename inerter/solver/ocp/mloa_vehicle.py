@@ -1,0 +1,222 @@
+"""From the lap-time car and the ride parameter set to the 9-DOF single-track model.
+
+:func:`model_from_car` joins
+
+* the lap car (``inerter.model.vehicle.car.LapCar``): mass, CoG, inertias,
+  tyres (Pacejka / friction ellipse), aero (constant or ride-height map),
+  engine map, gearbox by speed, brakes with bias, rolling resistance, static
+  ride heights;
+* the ride model (``inerter.parameters.car.CarParameters``, from a car YAML or
+  an ``inerter-params/1`` file, i.e. an estimated or refined model): the
+  per-corner suspension networks in the wheel frame (installation spring and
+  strut-frame conversion as the ride models do), axle heave elements, the
+  unsprung masses and the nonlinear vertical tyres.
+
+The two corners of an axle act in parallel in the single-track model (roll is
+neglected, so the anti-roll springs carry no load).  Lap-car submodels are
+evaluated per wheel at half the axle load and doubled.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+import casadi as ca
+import numpy as np
+
+from inerter.errors import InputError
+from inerter.model.vehicle.dynamics import (AxleSuspension, Chassis, SingleTrackModel, combine_corners,
+                                            residualise)
+
+#: Wheel + tyre spin inertia assumed when the car config gives none [kg m^2 per wheel]
+#: (a 13-inch formula-car wheel and tyre, ~0.5-1 kg m^2; the value only sets how fast
+#: the slip ratio settles, not the grip).
+DEFAULT_WHEEL_INERTIA = 0.8
+
+
+def _smooth_abs(x, eps):
+    return ca.sqrt(x * x + eps * eps)
+
+
+#: casadi kernels of the vertical tyres (``inerter.model.tyres`` registry names):
+#: the numpy models there do not accept symbols, so the same equations are written here.
+VERTICAL_TYRE_KERNELS: dict[str, Callable[[Any, Any, dict], Any]] = {
+    "linear": lambda x, v, p: p["k_t"] * x + p["c_t"] * v,
+    "exponential": lambda x, v, p: ((p["a"] * ca.exp(-p["b"] * _smooth_abs(x, 1e-5)) + p["k_t0"]) * x  # eq. (5.7)
+                                    + (p["d"] * ca.exp(-p["n"] * _smooth_abs(v, 1e-4)) + p["c_t0"]) * v),  # (5.8)
+}
+
+
+def vertical_tyre_function(model: str, params: dict, n_tyres: float = 2.0):
+    """Dynamic force [N] of ``n_tyres`` vertical tyres of registry name ``model``."""
+    if model not in VERTICAL_TYRE_KERNELS:
+        raise InputError(f"vertical tyre {model!r} has no casadi kernel", field="tyre.model",
+                         expected="one of " + ", ".join(sorted(VERTICAL_TYRE_KERNELS)))
+    kern = VERTICAL_TYRE_KERNELS[model]
+    p = {k: float(v) for k, v in params.items()}
+    return lambda x, v: n_tyres * kern(x, v, p)
+
+
+class CarParts:
+    """The lap car's force submodels behind the :class:`~inerter.model.vehicle.dynamics.VehicleParts` protocol."""
+
+    def __init__(self, car, min_relaxation: float) -> None:
+        self.car = car
+        self.min_relaxation = float(min_relaxation)
+        self._tyres = {"front": car.tyre_front, "rear": car.tyre_rear}
+        if car.drive != "rear":
+            raise InputError(f"drive {car.drive!r}", field="powertrain.drive",
+                             expected="rear (the MLOA single-track model is RWD, section 6.2.2)")
+
+    def tyre_forces(self, axle, kappa, alpha, fz):
+        fx, fy = self._tyres[axle].forces(kappa, alpha, 0.5 * fz)
+        return 2.0 * fx, 2.0 * fy
+
+    def relaxation_lengths(self, axle, fz):
+        sk, sa = self._tyres[axle].relaxation_lengths(0.5 * fz)
+        return ca.fmax(sk, self.min_relaxation), ca.fmax(sa, self.min_relaxation)
+
+    def aero(self, h_f, h_r, speed):
+        down_f, down_r, drag = self.car.aero.forces(speed, h_f, h_r)   # eq. (6.11)-(6.12)
+        return drag, down_f, down_r
+
+    def aero_coefficients(self, h_f, h_r):
+        return self.car.aero.coefficients(h_f, h_r)
+
+    def drive_torque(self, throttle, omega_r, speed):
+        gb = self.car.gearbox
+        g_r, _ = gb.ratio_at_speed(speed, self.car.tyre_rear.radius)
+        omega_e = omega_r * g_r                                          # eq. (6.2)
+        return self.car.engine.torque(throttle, omega_e) * g_r * gb.efficiency  # eq. (6.3)
+
+    def gear(self, speed):
+        return np.asarray(self.car.gearbox.gear_index(np.asarray(speed, float),
+                                                      self.car.tyre_rear.radius)) + 1
+
+    def brake_torques(self, brake):
+        br = self.car.brakes
+        if br.bias is not None and np.isfinite(br.max_torque):
+            return br.torques(-brake)                                    # eq. (6.4)-(6.6)
+        bias, t_max = self.brake_fallback()
+        t = t_max * brake                                                # eq. (6.4)
+        return t * bias, t * (1.0 - bias)                                # eq. (6.5)-(6.6)
+
+    def brake_fallback(self) -> tuple[float, float]:
+        """Fixed bias and maximum torque for a car whose config gives an ideal split or no limit.
+
+        The dynamic model needs a fixed split (eq. 6.5-6.6): the ideal one at the
+        tyres' peak deceleration, ``B_f = (l_r + h mu) / l``; and a finite torque:
+        enough to reach that deceleration with the downforce at 90 m/s.
+        """
+        car, br = self.car, self.car.brakes
+        g = float(car.gravity)
+        fz_f = car.mass * g * car.lr / car.wheelbase
+        mu = float(np.asarray(car.tyre_front.mu(0.5 * fz_f)[0]))
+        bias = br.bias if br.bias is not None else min((car.lr + car.h_cog * mu) / car.wheelbase, 0.9)
+        if np.isfinite(br.max_torque):
+            return bias, br.max_torque
+        down_f, down_r, _ = car.aero.forces(90.0, *self._static_heights())
+        t_max = mu * (car.mass * g + float(down_f) + float(down_r)) * car.tyre_front.radius
+        return bias, t_max
+
+    def _static_heights(self):
+        rh = self.car.ride_height
+        return (0.0, 0.0) if rh is None else (rh.front, rh.rear)
+
+    def rolling_resistance(self, fz_total, speed):
+        return self.car.rolling.force(fz_total, speed)
+
+
+def load_ride(ride):
+    """A CarParameters from an object, a car ride YAML or an ``inerter-params/1`` file."""
+    from inerter.parameters.car import CarParameters
+    if ride is None or isinstance(ride, CarParameters):
+        return ride
+    path = Path(ride)
+    if path.suffix in (".h5", ".hdf5"):
+        from inerter.artefact import read_artefact, read_tree
+        with read_artefact(path, "inerter-params/1") as h5:
+            if "car" not in h5:
+                raise InputError("no /car group", file=path, field="car",
+                                 expected="an inerter-params/1 file with the car parameter set")
+            return CarParameters.from_tree(read_tree(h5["car"]), file=path)
+    return CarParameters.load(path)
+
+
+def _same_spec(a, b) -> bool:
+    return a.expression == b.expression and set(a.values) == set(b.values) and all(
+        np.array_equal(np.asarray(a.values[k]), np.asarray(b.values[k])) for k in a.values)
+
+
+def _axle_suspension(ride, axle: str, lam_cut: float) -> AxleSuspension:
+    from inerter.model.networks import parse_network, realise
+    from inerter.model.ride.builders import corner_element
+    names = ("FL", "FR") if axle == "front" else ("RL", "RR")
+    specs = [corner_element(ride, name, np.zeros(1)).spec for name in names]
+    if _same_spec(*specs):  # identical corners moving together: one realisation, doubled
+        specs = [specs[0].scaled(2.0)]
+    reals = [realise(parse_network(sp.expression), dict(sp.values)) for sp in specs]
+    ax = ride.axles[axle]
+    if ax.heave is not None:           # third element on the axle heave travel (wheel frame)
+        spec = ax.heave
+        if ride.network_frame == "strut":
+            spec = spec.scaled(1.0 / float(ax.heave_installation_ratio) ** 2)
+        reals.append(realise(parse_network(spec.expression), dict(spec.values)))
+    A, B, C, D, bd = combine_corners(reals)
+    A, B, C, D = residualise(A, B, C, D, lam_cut)
+    tyre = ride.corners[names[0]].tyre
+    if ride.corners[names[1]].tyre != tyre:
+        raise InputError("left and right vertical tyres differ", field=f"corners.{names[1]}.tyre",
+                         expected="equal tyres on an axle (single-track model)")
+    return AxleSuspension(A, B, C, D, bd, vertical_tyre_function(tyre.model, dict(tyre.params)))
+
+
+def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia: float | None = None,
+                   residualise_above: float = 2513.0) -> SingleTrackModel:
+    """The 9-DOF single-track model of ``car`` with the suspension of ``ride``.
+
+    Parameters
+    ----------
+    car : LapCar
+        The lap-time car (``ride:`` in its config names the ride model when
+        ``ride`` is not given).
+    ride : CarParameters, path or None
+        The ride parameter set (car YAML or ``inerter-params/1``).
+    min_relaxation : float
+        Floor of the relaxation lengths [m].
+    wheel_inertia : float, optional
+        Spin inertia per wheel [kg m^2] (default :data:`DEFAULT_WHEEL_INERTIA`).
+    residualise_above : float
+        Network modes faster than this [1/s] are residualised
+        (:func:`~inerter.model.vehicle.dynamics.residualise`; default 10 x 2 pi 40 Hz).
+    """
+    ride = load_ride(ride if ride is not None else getattr(car, "ride", None))
+    if ride is None:
+        raise InputError("the MLOA needs a suspension model", field="ride",
+                         expected="a ride parameter set (--params, or ride: in the car config)")
+    if ride.batch_size is not None:
+        raise InputError("a batch of cars", field="ride", expected="a single car parameter set")
+    m_uf = sum(float(ride.corners[c].unsprung_mass) for c in ("FL", "FR"))
+    m_ur = sum(float(ride.corners[c].unsprung_mass) for c in ("RL", "RR"))
+    m_s = float(car.mass) - m_uf - m_ur
+    if m_s <= 0:
+        raise InputError(f"unsprung masses {m_uf + m_ur:g} kg exceed the car mass {car.mass:g} kg",
+                         field="ride.corners", expected="unsprung mass below the total mass")
+    i_yy = float(car.pitch_inertia) or float(ride.pitch_inertia)
+    if i_yy <= 0:
+        raise InputError("no pitch inertia", field="mass.pitch_inertia", expected="> 0 kg*m^2")
+    a, b = float(car.lf), float(car.lr)
+    i_zz = float(car.yaw_inertia) - m_uf * a * a - m_ur * b * b
+    if i_zz <= 0:
+        raise InputError("yaw inertia too small for the unsprung masses at the axles",
+                         field="mass.yaw_inertia", expected=f"> {m_uf * a * a + m_ur * b * b:g} kg*m^2")
+    jw = DEFAULT_WHEEL_INERTIA if wheel_inertia is None else float(wheel_inertia)
+    rh = car.ride_height
+    chassis = Chassis(m_s=m_s, m_uf=m_uf, m_ur=m_ur, i_yy=i_yy, i_zz=i_zz, a=a, b=b, h_cog=float(car.h_cog),
+                      r_wf=float(car.tyre_front.radius), r_wr=float(car.tyre_rear.radius),
+                      j_wf=2 * jw, j_wr=2 * jw,
+                      ride_height_f=0.0 if rh is None else float(rh.front),
+                      ride_height_r=0.0 if rh is None else float(rh.rear))
+    return SingleTrackModel(chassis, _axle_suspension(ride, "front", residualise_above),
+                            _axle_suspension(ride, "rear", residualise_above), CarParts(car, min_relaxation))
