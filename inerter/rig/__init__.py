@@ -8,9 +8,23 @@
 The format is specified in ``docs/rig-format.md``.
 """
 
-from inerter.rig.format import (CHANNELS, CORNERS, MODES, SCHEMA, SWEEPS, RigRun, RigSession, RigSetup,
-                                RigStatic, channel_name, check_session, detect_clipping, read_rig,
-                                session_summary, write_rig)
+from inerter.rig.format import (
+                                CHANNELS,
+                                CORNERS,
+                                MODES,
+                                SCHEMA,
+                                SWEEPS,
+                                RigRun,
+                                RigSession,
+                                RigSetup,
+                                RigStatic,
+                                channel_name,
+                                check_session,
+                                detect_clipping,
+                                read_rig,
+                                session_summary,
+                                write_rig,
+)
 
 __all__ = ["CHANNELS", "CORNERS", "MODES", "SCHEMA", "SWEEPS", "RigRun", "RigSession", "RigSetup",
            "RigStatic", "channel_name", "check_session", "detect_clipping", "read_rig",

@@ -18,9 +18,9 @@ and what was expected; :func:`write_rig` writes through
 from __future__ import annotations
 
 import datetime as _dt
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
 
 import h5py
 import numpy as np
@@ -570,4 +570,5 @@ def session_summary(session: RigSession) -> dict:
 
 
 __all__ = ["CHANNELS", "CORNERS", "MODES", "SCHEMA", "SWEEPS", "RigRun", "RigSession", "RigSetup",
-           "RigStatic", "channel_name", "read_rig", "session_summary", "check_session", "detect_clipping", "write_rig"]
+           "RigStatic", "channel_name", "check_session", "detect_clipping", "read_rig", "session_summary",
+           "write_rig"]

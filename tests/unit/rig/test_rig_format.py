@@ -10,8 +10,18 @@ import pytest
 from scipy import signal
 
 from inerter.errors import InputError
-from inerter.rig import (CHANNELS, CORNERS, MODES, RigRun, RigSession, RigSetup, RigStatic, channel_name,
-                         read_rig, write_rig)
+from inerter.rig import (
+    CHANNELS,
+    CORNERS,
+    MODES,
+    RigRun,
+    RigSession,
+    RigSetup,
+    RigStatic,
+    channel_name,
+    read_rig,
+    write_rig,
+)
 from inerter.solver.estimation.frf import cpv_sweep
 
 FS = 200.0
@@ -48,7 +58,8 @@ def make_run(mode: str = "heave", setup: str = "soft", amplitude: float = 0.02, 
 def make_session() -> RigSession:
     static = RigStatic(corner_weight_kg=np.array([122.0, 123.0, 179.0, 200.0]),  # Fig. 4-25, car + driver
                        installation_ratio=np.array([1.5, 1.5, 1.67, 1.67]), wheelbase_m=1.6,
-                       track_front_m=1.25, track_rear_m=1.2, unsprung_mass_kg=np.array([15.0, 15.0, 17.0, 17.0]))
+                       track_front_m=1.25, track_rear_m=1.2,
+                       unsprung_mass_kg=np.array([15.0, 15.0, 17.0, 17.0]))
     setups = {"soft": RigSetup("springs: 100 lbf/in\ninerter: none\n", False),
               "inerter": RigSetup("springs: 100 lbf/in\ninertance: 60 kg\n", True)}
     runs = {"heave_20": make_run("heave", "soft"), "warp_4": make_run("warp", "inerter", 0.004, seed=1)}
@@ -195,7 +206,8 @@ BAD_CASES = {
     "negative_ir": (_replace("static/installation_ratio", lambda a: -a), "/static/installation_ratio", "> 0"),
     "no_wheelbase": (_del_attr("static", "wheelbase_m"), "/static/@wheelbase_m", "missing attribute"),
     "no_setups": (_delete("setups"), "/setups", "missing group"),
-    "setup_bool_text": (_set("setups/soft", "inerter_fitted", "no"), "/setups/soft/@inerter_fitted", "boolean"),
+    "setup_bool_text": (_set("setups/soft", "inerter_fitted", "no"), "/setups/soft/@inerter_fitted",
+                        "boolean"),
     "setup_bad_yaml": (_set("setups/soft", "description", "a: [1,"), "/setups/soft/@description", "YAML"),
     "unknown_setup": (_set(R, "setup", "stiff"), f"/{R}/@setup", "unknown setup 'stiff'"),
     "bad_mode": (_set(R, "mode", "bounce"), f"/{R}/@mode", "heave, pitch, roll, warp"),
@@ -204,7 +216,8 @@ BAD_CASES = {
     "f_end_below_start": (_set(R, "f_end_hz", 0.4), f"/{R}/@f_end_hz", "f_end_hz > f_start_hz"),
     "low_sample_rate": (_set(R, "f_end_hz", 90.0), "/@sample_rate_hz", "below 2.5 x f_end_hz"),
     "missing_channel": (_delete(f"{R}/hub_acc_FR"), f"/{R}/hub_acc_FR", "missing channel"),
-    "missing_units": (_del_attr(f"{R}/pad_load_RR", "units"), f"/{R}/pad_load_RR/@units", "missing attribute"),
+    "missing_units": (_del_attr(f"{R}/pad_load_RR", "units"), f"/{R}/pad_load_RR/@units",
+                      "missing attribute"),
     "wrong_units": (_set(f"{R}/strut_disp_FL", "units", "mm"), f"/{R}/strut_disp_FL/@units", "'m'"),
     "int_channel": (_replace(f"{R}/body_acc_RL", lambda a: a.astype(np.int32)), f"/{R}/body_acc_RL", "float"),
     "unequal_lengths": (_replace(f"{R}/body_acc_RR", lambda a: a[:-5]), f"/{R}/body_acc_RR", "equal length"),
