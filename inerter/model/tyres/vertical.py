@@ -2,9 +2,10 @@
 
 Every model is a small class registered by name in :data:`VERTICAL_TYRES`
 and built with :func:`make_vertical_tyre`.  ``x`` is the dynamic tyre
-deflection [m] about the static equilibrium (compression positive, eq. 4.17
-``x_t = x_u - x_input`` with the sign chosen so), ``v`` its rate [m/s]; the
-force is the dynamic contact force [N] added to the static load.  Lift-off
+deflection [m] about the static equilibrium, compression positive (x =
+x_input - x_u, the negative of eq. 4.17's x_tyre; the models are odd in
+(x, v), so the convention only fixes the sign of the force), ``v`` its rate
+[m/s]; the force is the dynamic contact force [N] added to the static load.  Lift-off
 (the total contact force cannot pull) is the ride simulation's business.
 
 Units of the exponential model (eq. 5.7-5.8, table 5-6): the thesis prints
