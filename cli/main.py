@@ -16,6 +16,8 @@ _COMMANDS = [
     ("cli.show", "show", "show"),
     ("cli.sdof", "sdof", "sdof"),
     ("cli.optimise", "optimise", "optimise"),
+    ("cli.decide", "decide", "decide"),
+    ("cli.estimate", "estimate", "estimate"),
 ]
 _SUBAPPS: list[tuple[str, str, str]] = [
     ("cli.design", "app", "design"),
