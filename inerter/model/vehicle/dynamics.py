@@ -242,8 +242,9 @@ def residualise(A, B, C, D, lam_cut: float):
 
 
 def _smooth_max0(x, eps: float):
-    """Smooth max(x, 0) with a transition width ``eps`` (differentiable lift-off)."""
-    return 0.5 * (x + ca.sqrt(x * x + eps * eps))
+    """max(x, 0) with a C1 quadratic blend over ``|x| < eps`` (differentiable lift-off, exact outside)."""
+    blend = (x + eps) ** 2 / (4.0 * eps)
+    return ca.if_else(x >= eps, x, ca.if_else(x <= -eps, 0.0, blend))
 
 
 @dataclass
