@@ -1,0 +1,228 @@
+"""Aerodynamic models: drag and downforce per axle, eq. (6.11)-(6.12), chosen from :data:`AEROS`.
+
+``constant``
+    Constant coefficients: ``cd_a`` and either ``cl_a`` + ``balance`` or
+    ``cl_a_front`` + ``cl_a_rear`` (all [m^2], downforce positive).
+``ride_height_map``
+    C_L, C_D and aero balance as functions of front and rear ride height (fig. 6-8):
+    a quadratic polynomial about reference heights, or a regular table (CSV) interpolated
+    bilinearly.  Inputs outside the table are clamped to its edge.
+
+All methods accept floats, numpy arrays or casadi symbols.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from inerter.config import ConfigNode
+from inerter.errors import InputError
+from inerter.model.vehicle import ops
+from inerter.model.vehicle.registry import Registry
+
+#: aero model registry: name -> class
+AEROS: Registry = Registry("aero", default="constant")
+
+RHO_AIR = 1.225  # [kg/m^3] ISA sea level, the default air density
+
+
+class Aero:
+    """Interface: coefficient areas and forces as functions of ride heights."""
+
+    name = "?"
+    rho: float = RHO_AIR
+    #: True if the coefficients change with ride height (the QSS solver then iterates ride heights)
+    depends_on_ride_height = False
+
+    def areas(self, h_front, h_rear):
+        """Coefficient areas (CL A front, CL A rear, CD A) [m^2] at ride heights [m]."""
+        raise NotImplementedError
+
+    def forces(self, v, h_front=0.0, h_rear=0.0):
+        """Downforce front, downforce rear and drag [N] at speed ``v`` [m/s], eq. (6.11)-(6.12)."""
+        q = 0.5 * self.rho * v * v
+        clf, clr, cd = self.areas(h_front, h_rear)
+        return q * clf, q * clr, q * cd  # eq. (6.12), (6.12), (6.11)
+
+    def coefficients(self, h_front, h_rear):
+        """(C_L A total, balance front fraction, C_D A) at ride heights (for histories)."""
+        clf, clr, cd = self.areas(h_front, h_rear)
+        cl = clf + clr
+        return cl, clf / cl, cd
+
+
+@AEROS.register("constant")
+class ConstantAero(Aero):
+    """Constant drag and downforce areas."""
+
+    def __init__(self, cd_a: float, cl_a_front: float, cl_a_rear: float, rho: float = RHO_AIR) -> None:
+        self.cd_a, self.cl_a_front, self.cl_a_rear, self.rho = (
+            float(cd_a),
+            float(cl_a_front),
+            float(cl_a_rear),
+            float(rho),
+        )
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, **_) -> ConstantAero:
+        rho = node.quantity("rho", "kg/m^3", RHO_AIR, min=0.5, max=2.0)
+        cd_a = node.quantity("cd_a", "m^2", min=0.0)
+        if "cl_a_front" in node or "cl_a_rear" in node:
+            if "cl_a" in node or "balance" in node:
+                raise node.error("cl_a", "give either cl_a + balance or cl_a_front + cl_a_rear, not both")
+            clf = node.quantity("cl_a_front", "m^2")
+            clr = node.quantity("cl_a_rear", "m^2")
+        else:
+            cl = node.quantity("cl_a", "m^2")
+            bal = node.quantity("balance", "1", min=0.0, max=1.0)
+            clf, clr = cl * bal, cl * (1.0 - bal)
+        return cls(cd_a, clf, clr, rho)
+
+    def areas(self, h_front, h_rear):
+        z = 0.0 * h_front + 0.0 * h_rear
+        return self.cl_a_front + z, self.cl_a_rear + z, self.cd_a + z
+
+
+class _Poly2:
+    """c0 + c1 dhf + c2 dhr + c3 dhf^2 + c4 dhf dhr + c5 dhr^2 about (hf_ref, hr_ref)."""
+
+    def __init__(self, c, hf_ref, hr_ref):
+        self.c, self.hf_ref, self.hr_ref = [float(x) for x in c], hf_ref, hr_ref
+
+    def __call__(self, hf, hr):
+        a, b = hf - self.hf_ref, hr - self.hr_ref
+        c = self.c
+        return c[0] + c[1] * a + c[2] * b + c[3] * a * a + c[4] * a * b + c[5] * b * b
+
+
+class _Table2:
+    """Bilinear interpolation on a regular (hf, hr) grid, clamped at the edges; numpy or casadi."""
+
+    def __init__(self, hf, hr, values, label):
+        self.hf, self.hr, self.v = np.asarray(hf, float), np.asarray(hr, float), np.asarray(values, float)
+        self.label = label
+        self._ca = None
+
+    def _casadi(self):
+        if self._ca is None:
+            import casadi as ca
+
+            self._ca = ca.interpolant(self.label, "linear", [self.hf, self.hr], self.v.ravel(order="F"))
+        return self._ca
+
+    def __call__(self, hf, hr):
+        hf = ops.fmin(ops.fmax(hf, self.hf[0]), self.hf[-1])
+        hr = ops.fmin(ops.fmax(hr, self.hr[0]), self.hr[-1])
+        if ops.is_symbolic(hf, hr):
+            import casadi as ca
+
+            f = self._casadi()
+            shape = hf.shape if hasattr(hf, "shape") else (1, 1)
+            if shape == (1, 1):
+                return f(ca.vertcat(hf, hr))
+            return ca.vertcat(
+                *[f(ca.vertcat(hf[i], hr[i] if hr.shape == shape else hr)) for i in range(shape[0])]
+            )
+        hf_a, hr_a = np.broadcast_arrays(np.asarray(hf, float), np.asarray(hr, float))
+        i = np.clip(np.searchsorted(self.hf, hf_a, side="right") - 1, 0, len(self.hf) - 2)
+        j = np.clip(np.searchsorted(self.hr, hr_a, side="right") - 1, 0, len(self.hr) - 2)
+        tx = (hf_a - self.hf[i]) / (self.hf[i + 1] - self.hf[i])
+        ty = (hr_a - self.hr[j]) / (self.hr[j + 1] - self.hr[j])
+        v = self.v
+        out = (
+            (1 - tx) * (1 - ty) * v[i, j]
+            + tx * (1 - ty) * v[i + 1, j]
+            + (1 - tx) * ty * v[i, j + 1]
+            + tx * ty * v[i + 1, j + 1]
+        )
+        return float(out) if out.ndim == 0 else out
+
+
+def read_aero_table(path: Path, field: str):
+    """Read a CSV aero map with header ``h_front,h_rear,cl,cd,balance`` (heights in m) on a full grid.
+
+    Returns
+    -------
+    hf, hr : ndarray
+        Sorted unique grid heights [m].
+    cl, cd, balance : ndarray (len(hf), len(hr))
+    """
+    try:
+        raw = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read aero table: {exc}", file=path, field=field) from None
+    need = ("h_front", "h_rear", "cl", "cd", "balance")
+    names = raw.dtype.names or ()
+    if any(n not in names for n in need):
+        raise InputError(
+            f"columns {list(names)}", file=path, field=field, expected="columns " + ",".join(need)
+        )
+    if any(not np.all(np.isfinite(raw[n])) for n in need):
+        raise InputError("non-finite value", file=path, field=field, expected="finite numbers")
+    hf, hr = np.unique(raw["h_front"]), np.unique(raw["h_rear"])
+    if len(hf) < 2 or len(hr) < 2 or len(raw) != len(hf) * len(hr):
+        raise InputError(
+            f"{len(raw)} rows for {len(hf)} x {len(hr)} heights",
+            file=path,
+            field=field,
+            expected="a full regular grid of at least 2 x 2 heights",
+        )
+    out = []
+    for n in ("cl", "cd", "balance"):
+        grid = np.full((len(hf), len(hr)), np.nan)
+        grid[np.searchsorted(hf, raw["h_front"]), np.searchsorted(hr, raw["h_rear"])] = raw[n]
+        if np.isnan(grid).any():
+            raise InputError(
+                "duplicate grid points", file=path, field=field, expected="each (h_front, h_rear) once"
+            )
+        out.append(grid)
+    return hf, hr, *out
+
+
+@AEROS.register("ride_height_map")
+class RideHeightMapAero(Aero):
+    """C_L, C_D and balance as smooth functions or tables of (h_front, h_rear) (fig. 6-8).
+
+    Parameters
+    ----------
+    area : float
+        Reference (frontal) area A [m^2].
+    cl, cd, balance : callable
+        ``f(h_front, h_rear)`` -> coefficient [-] (balance = front share of downforce).
+    """
+
+    depends_on_ride_height = True
+
+    def __init__(self, area: float, cl, cd, balance, rho: float = RHO_AIR) -> None:
+        self.area, self.cl, self.cd, self.balance, self.rho = float(area), cl, cd, balance, float(rho)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> RideHeightMapAero:
+        rho = node.quantity("rho", "kg/m^3", RHO_AIR, min=0.5, max=2.0)
+        area = node.quantity("area", "m^2", min=0.0, strict_min=True)
+        if "table" in node:
+            rel = node.string("table")
+            p = Path(rel) if Path(rel).is_absolute() else (base_dir or Path(".")) / rel
+            if not p.exists():
+                raise node.error("table", f"file not found: {p}", expected="a CSV aero map")
+            hf, hr, cl, cd, bal = read_aero_table(p, node.key("table"))
+            return cls(
+                area,
+                _Table2(hf, hr, cl, "cl"),
+                _Table2(hf, hr, cd, "cd"),
+                _Table2(hf, hr, bal, "balance"),
+                rho,
+            )
+        poly = node.sub("polynomial")
+        hf_ref = poly.quantity("h_front_ref", "m", min=0.0)
+        hr_ref = poly.quantity("h_rear_ref", "m", min=0.0)
+        fns = [_Poly2(poly.quantities(k, "1", length=6), hf_ref, hr_ref) for k in ("cl", "cd", "balance")]
+        poly.done()
+        return cls(area, *fns, rho=rho)
+
+    def areas(self, h_front, h_rear):
+        cl = self.cl(h_front, h_rear) * self.area
+        bal = self.balance(h_front, h_rear)
+        return cl * bal, cl * (1.0 - bal), self.cd(h_front, h_rear) * self.area

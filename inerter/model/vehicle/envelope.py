@@ -1,0 +1,274 @@
+"""The g-g-V envelope of a lap car: lateral limit and longitudinal limits on a speed grid.
+
+Computed from the car's own tyres, aero and powertrain with four-wheel steady-state load
+transfer (:mod:`.loads`).  Axle-wise friction envelopes are used (a limited-slip differential
+shares the drive torque and the brake balance is applied per axle):
+
+* ``ay_max(v)``: largest |a_y| at a_x = 0 with both axles' lateral potentials sufficient
+  (F_yf = m a_y l_r/l, F_yr = m a_y l_f/l) and enough longitudinal potential left on the driven
+  axle(s) to balance drag and rolling resistance;
+* ``ax_acc(v, a_y)``: full-throttle acceleration, the smaller of the traction limit
+  ``(F_x,traction - R)/m`` and the power limit ``(F_engine - R)/(e_i m)`` (e_i the rotating-mass
+  factor of the gear), with the front axle kept able to corner;
+* ``ax_brk(v, a_y)``: largest deceleration (positive) from the axles' remaining potentials with
+  the brake bias (or an ideal distribution), the brake-torque limit, drag and rolling resistance.
+
+Loads depend on a_x, so the a_x limits are fixed points, found by plain iteration on whole arrays
+(a contraction: the load transfer changes the potentials by about mu h/l < 1 per unit a_x).
+The tables are indexed by the speed and by the lateral fraction ``a_y / ay_max(v)`` in [0, 1].
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from bisect import bisect_right
+
+import numpy as np
+
+from inerter.model.vehicle.loads import aero_state, wheel_loads
+
+#: how lateral feasibility is checked while accelerating (see :func:`compute_ggv`)
+LATERAL_CHECKS = ("loaded", "static")
+
+
+@dataclasses.dataclass
+class GGV:
+    """A g-g-V envelope on a regular speed grid.
+
+    Attributes
+    ----------
+    v : ndarray (nv,)
+        Speed grid [m/s], uniform.
+    frac : ndarray (nf,)
+        Lateral fractions a_y / ay_max [-] from 0 to 1.
+    ay_max : ndarray (nv,)
+        Lateral limit [m/s^2].
+    ax_acc : ndarray (nv, nf)
+        Maximum forward acceleration [m/s^2] (may be negative at top speed).
+    ax_brk : ndarray (nv, nf)
+        Maximum deceleration [m/s^2] (positive).
+    drive_force : ndarray (nv,)
+        Full-throttle tractive force of the powertrain at the wheels [N].
+    """
+
+    v: np.ndarray
+    frac: np.ndarray
+    ay_max: np.ndarray
+    ax_acc: np.ndarray
+    ax_brk: np.ndarray
+    drive_force: np.ndarray
+
+    def _locate(self, v: float, ay: float):
+        v0, dv = self.v[0], self.v[1] - self.v[0]
+        x = (min(max(v, v0), self.v[-1]) - v0) / dv
+        i = min(int(x), len(self.v) - 2)
+        tv = x - i
+        amax = self.ay_max[i] * (1 - tv) + self.ay_max[i + 1] * tv
+        f = min(abs(ay) / amax, 1.0) if amax > 0 else 1.0
+        j = min(max(bisect_right(self.frac, f) - 1, 0), len(self.frac) - 2)
+        tf = (f - self.frac[j]) / (self.frac[j + 1] - self.frac[j])
+        return i, tv, j, tf
+
+    @staticmethod
+    def _bilin(tab, i, tv, j, tf):
+        return (1 - tv) * ((1 - tf) * tab[i, j] + tf * tab[i, j + 1]) + tv * (
+            (1 - tf) * tab[i + 1, j] + tf * tab[i + 1, j + 1]
+        )
+
+    def accel(self, v: float, ay: float) -> float:
+        """Max forward acceleration [m/s^2] at speed ``v`` [m/s] and lateral acceleration ``ay`` (scalar)."""
+        return self._bilin(self.ax_acc, *self._locate(v, ay))
+
+    def decel(self, v: float, ay: float) -> float:
+        """Max deceleration [m/s^2] (positive) at speed ``v`` and lateral acceleration ``ay`` (scalar)."""
+        return self._bilin(self.ax_brk, *self._locate(v, ay))
+
+    def ay_limit(self, v):
+        """Lateral limit [m/s^2] at speeds ``v`` (array, linear interpolation)."""
+        return np.interp(v, self.v, self.ay_max)
+
+    def corner_speed(self, kappa: np.ndarray) -> np.ndarray:
+        """Largest speed [m/s] with |kappa| v^2 <= ay_max(v) for each curvature [1/m] (vectorised)."""
+        k = np.abs(np.asarray(kappa, float))[:, None]
+        g = self.ay_max[None, :] - k * self.v[None, :] ** 2  # >= 0 where feasible
+        bad = g < 0
+        first = np.where(bad.any(axis=1), np.argmax(bad, axis=1), len(self.v))
+        out = np.empty(len(k))
+        top = first >= len(self.v)
+        out[top] = self.v[-1]
+        low = first == 0
+        out[low] = self.v[0]
+        mid = ~top & ~low
+        i = first[mid]
+        g0, g1 = g[mid, i - 1], g[mid, i]
+        out[mid] = self.v[i - 1] + (self.v[i] - self.v[i - 1]) * g0 / (g0 - g1)
+        return out
+
+
+def _axle_potentials(car, v, ax, ay, aero, mu_scale):
+    """Per-wheel loads and pure-slip potentials (arrays broadcast over v, ax, ay)."""
+    fl, fr, rl, rr = wheel_loads(
+        car.mass,
+        car.gravity,
+        car.lf,
+        car.lr,
+        car.h_cog,
+        car.track_front,
+        car.track_rear,
+        car.lltd_front,
+        aero["down_front"],
+        aero["down_rear"],
+        ax,
+        ay,
+    )
+    pf = [car.tyre_front.peak_forces(f) for f in (fl, fr)]
+    pr = [car.tyre_rear.peak_forces(f) for f in (rl, rr)]
+    return {
+        "fz": (fl, fr, rl, rr),
+        "fx": [mu_scale * p[0] for p in pf + pr],
+        "fy": [mu_scale * p[1] for p in pf + pr],
+    }
+
+
+def _remaining(fx_pot, fy_pot, fy_req, n):
+    """Longitudinal potential left on an axle after its lateral requirement (friction ellipse)."""
+    u = np.minimum(np.abs(fy_req) / fy_pot, 1.0)
+    return fx_pot * np.maximum(1.0 - u**n, 0.0) ** (1.0 / n)
+
+
+def drive_force(car, v):
+    """Full-throttle tractive force at the wheels [N] and mass factor e_i [-] at speeds ``v`` (numpy)."""
+    v = np.asarray(v, float)
+    r = car.driven_tyre.rolling_radius(v)
+    gear = car.gearbox.gear_index(v, r)
+    G = car.gearbox.overall[gear]
+    omega = v / r * G  # eq. (6.2)
+    torque = car.engine.torque(1.0, omega)
+    return car.gearbox.efficiency * torque * G / r, car.gearbox.mass_factors[gear]  # eq. (6.3)
+
+
+def _resistance(car, v, fz, drag):
+    return drag + car.rolling.force(sum(fz), v)
+
+
+def compute_ggv(
+    car,
+    v_max: float = 120.0,
+    dv: float = 0.5,
+    v_min: float = 1.0,
+    n_frac: int = 33,
+    mu_scale: float = 1.0,
+    iterations: int = 12,
+    extra_drive=None,
+    lateral_check: str = "loaded",
+) -> GGV:
+    """Compute the g-g-V envelope of ``car``.
+
+    Parameters
+    ----------
+    car : LapCar
+    v_max, dv, v_min : float
+        Speed grid [m/s].
+    n_frac : int
+        Number of lateral fractions (clustered towards 1, where the ellipse is steep).
+    mu_scale : float
+        Track grip factor multiplying every tyre potential [-].
+    iterations : int
+        Fixed-point iterations on a_x (load transfer) and bisection steps / 3.
+    extra_drive : callable, optional
+        ``f(v) -> force [N]`` added to the powertrain force (electric boost).
+    lateral_check : {"loaded", "static"}
+        While accelerating, check the axles' lateral potentials with the load transfer of the
+        actual a_x (``loaded``: the rearward transfer can leave the front unable to hold the line,
+        which caps a_x) or only at a_x = 0 (``static``: the TUM laptime-simulation's assumption).
+
+    Returns
+    -------
+    GGV
+    """
+    v = np.arange(v_min, v_max + 0.5 * dv, dv)
+    frac = np.sin(np.linspace(0.0, 0.5 * np.pi, n_frac))
+    frac[0], frac[-1] = 0.0, 1.0
+    m, l = car.mass, car.wheelbase
+    n_f, n_r = car.tyre_front.ellipse_exponent, car.tyre_rear.ellipse_exponent
+    drive_axles = {"rear": (False, True), "front": (True, False), "all": (True, True)}[car.drive]
+    f_drive, e_i = drive_force(car, v)
+    if extra_drive is not None:
+        f_drive = f_drive + extra_drive(v)
+
+    def state(vv, ax, ay):
+        aero = aero_state(car, vv, ax)
+        pot = _axle_potentials(car, vv, ax, ay, aero, mu_scale)
+        fyf_pot, fyr_pot = pot["fy"][0] + pot["fy"][1], pot["fy"][2] + pot["fy"][3]
+        res = _resistance(car, vv, pot["fz"], aero["drag"])
+        return pot, fyf_pot, fyr_pot, res
+
+    # -- lateral limit at a_x = 0 (bisection on every speed at once) ---------------------------
+    lo, hi = np.zeros_like(v), np.full_like(v, 100.0)
+    for _ in range(3 * iterations + 14):
+        ay = 0.5 * (lo + hi)
+        pot, fyf_pot, fyr_pot, res = state(v, 0.0, ay)
+        fyf, fyr = m * ay * car.lr / l, m * ay * car.lf / l
+        fx_left = 0.0
+        if drive_axles[0]:
+            fx_left = fx_left + _remaining(pot["fx"][0] + pot["fx"][1], fyf_pot, fyf, n_f)
+        if drive_axles[1]:
+            fx_left = fx_left + _remaining(pot["fx"][2] + pot["fx"][3], fyr_pot, fyr, n_r)
+        ok = (fyf <= fyf_pot) & (fyr <= fyr_pot) & (fx_left >= res)
+        lo, hi = np.where(ok, ay, lo), np.where(ok, hi, ay)
+    ay_max = lo
+
+    V, F = np.meshgrid(v, frac, indexing="ij")
+    AY = F * ay_max[:, None]
+    FYF, FYR = m * AY * car.lr / l, m * AY * car.lf / l
+    FD, EI = f_drive[:, None] + 0 * F, e_i[:, None] + 0 * F
+
+    # -- acceleration: fixed point on a_x, then keep the front axle able to corner ---------------
+    ax = np.zeros_like(V)
+    for _ in range(iterations):
+        pot, fyf_pot, fyr_pot, res = state(V, ax, AY)
+        trac = 0.0
+        if drive_axles[0]:
+            trac = trac + _remaining(pot["fx"][0] + pot["fx"][1], fyf_pot, FYF, n_f)
+        if drive_axles[1]:
+            trac = trac + _remaining(pot["fx"][2] + pot["fx"][3], fyr_pot, FYR, n_r)
+        ax_new = np.minimum((trac - res) / m, (FD - res) / (EI * m))
+        ax = ax_new
+    pot, fyf_pot, _, _ = state(V, np.maximum(ax, 0.0), AY)
+    if lateral_check not in LATERAL_CHECKS:
+        raise ValueError(f"lateral_check must be one of {LATERAL_CHECKS}")
+    bad = (FYF > fyf_pot * (1 + 1e-9)) & (ax > 0) & (lateral_check == "loaded")
+    if bad.any():
+        lo_a, hi_a = np.zeros(bad.sum()), ax[bad]
+        for _ in range(3 * iterations):
+            mid = 0.5 * (lo_a + hi_a)
+            _, fyf_b, _, _ = state(V[bad], mid, AY[bad])
+            ok = FYF[bad] <= fyf_b
+            lo_a, hi_a = np.where(ok, mid, lo_a), np.where(ok, hi_a, mid)
+        ax[bad] = lo_a
+    ax_acc = ax
+
+    # -- braking: fixed point on the deceleration b (a_x = -b) ------------------------------------
+    b = np.zeros_like(V)
+    br = car.brakes
+    r_f = car.tyre_front.rolling_radius(V)
+    r_r = car.tyre_rear.rolling_radius(V)
+    for _ in range(iterations):
+        pot, fyf_pot, fyr_pot, res = state(V, -b, AY)
+        fxp = pot["fx"]
+        fx_f = 2 * np.minimum(fxp[0], fxp[1]) if br.weak_side in ("front", "both") else fxp[0] + fxp[1]
+        fx_r = 2 * np.minimum(fxp[2], fxp[3]) if br.weak_side in ("rear", "both") else fxp[2] + fxp[3]
+        cap_f = _remaining(fx_f, fyf_pot, FYF, n_f)
+        cap_r = _remaining(fx_r, fyr_pot, FYR, n_r)
+        if br.bias is None:
+            fb = cap_f + cap_r
+        else:
+            with np.errstate(divide="ignore"):
+                fb = np.minimum(
+                    cap_f / br.bias if br.bias > 0 else np.inf,
+                    cap_r / (1 - br.bias) if br.bias < 1 else np.inf,
+                )
+        r_mean = 0.5 * (r_f + r_r)
+        fb = np.minimum(fb, br.max_torque / r_mean)
+        b = (fb + res) / m
+    return GGV(v=v, frac=frac, ay_max=ay_max, ax_acc=ax_acc, ax_brk=b, drive_force=f_drive)

@@ -1,0 +1,361 @@
+"""Engine, gearbox, brakes and rolling resistance (thesis sec. 6.2.2, eq. 6.2-6.6).
+
+Engines are chosen from :data:`ENGINES` (``power_curve``, ``torque_map``) and rolling-resistance
+laws from :data:`ROLLING`.  The gearbox selects its gear by forward speed (upshift when the
+engine would pass the shift speed of the gear) and multiplies each ratio by the final drive
+(G_R = eta_i eta_F).  Brakes split a total torque by a fixed bias (eq. 6.5-6.6) or, with
+``bias: ideal``, by the tyres' potentials.  Functions accept floats, numpy arrays or casadi symbols
+unless stated otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from inerter.config import ConfigNode
+from inerter.errors import InputError
+from inerter.model.vehicle import ops
+from inerter.model.vehicle.registry import Registry
+
+#: engine model registry: name -> class
+ENGINES: Registry = Registry("engine")
+#: rolling-resistance model registry: name -> class
+ROLLING: Registry = Registry("rolling_resistance", default="constant")
+
+
+class Engine:
+    """Interface: full-load and part-load torque as a function of engine speed."""
+
+    name = "?"
+    omega_min: float = 0.0
+    omega_max: float = math.inf
+
+    def torque(self, throttle, omega):
+        """Engine torque [N m] at ``throttle`` in [0, 1] and engine speed ``omega`` [rad/s]."""
+        raise NotImplementedError
+
+    def power(self, throttle, omega):
+        """Engine power [W] = torque * omega."""
+        return self.torque(throttle, omega) * omega
+
+
+@ENGINES.register("power_curve")
+class PowerCurveEngine(Engine):
+    """Full-load power as a cubic through three points: P_max at n_peak (zero slope) and
+    P_max - P_drop at n_begin and n_end; torque = throttle * P(n)/omega.
+
+    The speed is clamped to [omega_min, omega_max] before the cubic is evaluated (defaults
+    0.75 n_begin and 1.2 n_end, as the TUM laptime-simulation does), negative power is cut to 0.
+    """
+
+    def __init__(self, p_max, p_drop, n_begin, n_peak, n_end, omega_min=None, omega_max=None):
+        if not n_begin < n_peak < n_end:
+            raise ValueError("need n_begin < n_peak < n_end")
+        self.p_max, self.p_drop = float(p_max), float(p_drop)
+        self.n_begin, self.n_peak, self.n_end = float(n_begin), float(n_peak), float(n_end)
+        self.omega_min = 0.75 * self.n_begin if omega_min is None else float(omega_min)
+        self.omega_max = 1.2 * self.n_end if omega_max is None else float(omega_max)
+        a = np.array(
+            [
+                [n_begin**3, n_begin**2, n_begin, 1.0],
+                [3 * n_peak**2, 2 * n_peak, 1.0, 0.0],
+                [n_peak**3, n_peak**2, n_peak, 1.0],
+                [n_end**3, n_end**2, n_end, 1.0],
+            ]
+        )
+        b = np.array([p_max - p_drop, 0.0, p_max, p_max - p_drop])
+        self.coef = np.linalg.solve(a, b)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, **_) -> PowerCurveEngine:
+        kw = dict(
+            p_max=node.quantity("max_power", "W", min=0.0, strict_min=True),
+            p_drop=node.quantity("power_drop", "W", min=0.0),
+            n_begin=node.quantity("speed_begin", "rad/s", min=0.0, strict_min=True),
+            n_peak=node.quantity("speed_peak", "rad/s", min=0.0, strict_min=True),
+            n_end=node.quantity("speed_end", "rad/s", min=0.0, strict_min=True),
+            omega_min=node.quantity("speed_min", "rad/s", None, min=0.0),
+            omega_max=node.quantity("speed_max", "rad/s", None, min=0.0),
+        )
+        try:
+            return cls(**kw)
+        except ValueError as exc:
+            raise node.error("speed_peak", str(exc)) from None
+
+    def full_power(self, omega):
+        """Full-load power [W] at engine speed ``omega`` [rad/s]."""
+        n = ops.fmin(ops.fmax(omega, self.omega_min), self.omega_max)
+        c = self.coef
+        return ops.fmax(((c[0] * n + c[1]) * n + c[2]) * n + c[3], 0.0)
+
+    def torque(self, throttle, omega):
+        return throttle * self.full_power(omega) / ops.fmax(omega, 1e-3)
+
+
+@ENGINES.register("torque_map")
+class TorqueMapEngine(Engine):
+    """2-D lookup table torque(throttle, speed) (thesis fig. 6-5), optionally power-limited.
+
+    Bilinear interpolation, clamped at the table edges.  ``power_limit`` [W] caps the torque
+    to P_lim/omega.
+    """
+
+    def __init__(self, throttle, speed, torque, power_limit=math.inf):
+        self.throttle = np.asarray(throttle, float)
+        self.speed = np.asarray(speed, float)
+        self.table = np.asarray(torque, float)  # shape (len(throttle), len(speed))
+        if self.table.shape != (len(self.throttle), len(self.speed)):
+            raise ValueError(
+                f"torque table shape {self.table.shape} != ({len(self.throttle)}, {len(self.speed)})"
+            )
+        if np.any(np.diff(self.throttle) <= 0) or np.any(np.diff(self.speed) <= 0):
+            raise ValueError("throttle and speed breakpoints must increase")
+        self.power_limit = float(power_limit)
+        self.omega_min, self.omega_max = float(self.speed[0]), float(self.speed[-1])
+        self._ca = None
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> TorqueMapEngine:
+        thr = node.quantities("throttle", "1", min=0.0, max=1.0)
+        spd = node.quantities("speed", "rad/s", min=0.0)
+        if "torque_csv" in node:
+            rel = node.string("torque_csv")
+            p = Path(rel) if Path(rel).is_absolute() else (base_dir or Path(".")) / rel
+            try:
+                tab = np.loadtxt(p, delimiter=",", comments="#", ndmin=2)
+            except (OSError, ValueError) as exc:
+                raise node.error("torque_csv", f"cannot read {p}: {exc}", expected="a CSV table") from None
+        else:
+            rows = node.raw("torque")
+            if not isinstance(rows, list) or not all(isinstance(r, list) for r in rows):
+                raise node.error(
+                    "torque", "not a list of rows", expected="one row of torques [N m] per throttle"
+                )
+            try:
+                tab = np.array(rows, dtype=float)
+            except (TypeError, ValueError):
+                raise node.error("torque", "non-numeric entry", expected="numbers in N m") from None
+        if not np.all(np.isfinite(tab)):
+            raise node.error("torque", "non-finite torque", expected="finite numbers")
+        plim = node.quantity("power_limit", "W", None, min=0.0, strict_min=True)
+        plim = math.inf if plim is None else plim
+        try:
+            return cls(thr, spd, tab, plim)
+        except ValueError as exc:
+            raise node.error("torque", str(exc)) from None
+
+    def _interp(self, throttle, omega):
+        th = ops.fmin(ops.fmax(throttle, self.throttle[0]), self.throttle[-1])
+        w = ops.fmin(ops.fmax(omega, self.speed[0]), self.speed[-1])
+        if ops.is_symbolic(th, w):
+            import casadi as ca
+
+            if self._ca is None:
+                self._ca = ca.interpolant(
+                    "engine", "linear", [self.throttle, self.speed], self.table.ravel(order="F")
+                )
+            return self._ca(ca.vertcat(th, w))
+        th_a, w_a = np.broadcast_arrays(np.asarray(th, float), np.asarray(w, float))
+        i = np.clip(np.searchsorted(self.throttle, th_a, side="right") - 1, 0, len(self.throttle) - 2)
+        j = np.clip(np.searchsorted(self.speed, w_a, side="right") - 1, 0, len(self.speed) - 2)
+        tx = (th_a - self.throttle[i]) / (self.throttle[i + 1] - self.throttle[i])
+        ty = (w_a - self.speed[j]) / (self.speed[j + 1] - self.speed[j])
+        t = self.table
+        out = (
+            (1 - tx) * (1 - ty) * t[i, j]
+            + tx * (1 - ty) * t[i + 1, j]
+            + (1 - tx) * ty * t[i, j + 1]
+            + tx * ty * t[i + 1, j + 1]
+        )
+        return float(out) if out.ndim == 0 else out
+
+    def torque(self, throttle, omega):
+        tq = self._interp(throttle, omega)
+        if math.isfinite(self.power_limit):
+            tq = ops.fmin(tq, self.power_limit / ops.fmax(omega, 1e-3))
+        return tq
+
+
+class Gearbox:
+    """Gear ratios eta_i, final drive eta_F, shift by speed; eq. (6.2)-(6.3).
+
+    Parameters
+    ----------
+    ratios : sequence of float
+        Gear ratios eta_i (engine speed / gearbox output speed) [-], first gear first.
+    final_drive : float
+        Final drive ratio eta_F [-].
+    shift_speed : sequence of float
+        Engine speed [rad/s] at which each gear is left for the next (the last entry is the
+        limiter of top gear).
+    efficiency : float
+        Driveline efficiency eta_g [-].
+    mass_factors : sequence of float
+        Rotating-mass factors e_i [-] of the driveline in each gear (1 = none).
+    """
+
+    def __init__(self, ratios, final_drive, shift_speed, efficiency=1.0, mass_factors=None):
+        self.ratios = np.asarray(ratios, float)
+        self.final_drive = float(final_drive)
+        n = len(self.ratios)
+        self.shift_speed = np.broadcast_to(np.asarray(shift_speed, float), (n,)).copy()
+        self.efficiency = float(efficiency)
+        self.mass_factors = (
+            np.ones(n)
+            if mass_factors is None
+            else np.broadcast_to(np.asarray(mass_factors, float), (n,)).copy()
+        )
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> Gearbox:
+        ratios = node.quantities("ratios", "1", min=0.0)
+        n = len(ratios)
+        if n == 0 or any(r <= 0 for r in ratios):
+            raise node.error("ratios", "need at least one positive ratio", expected="ratios > 0")
+        if any(b >= a for a, b in zip(ratios, ratios[1:], strict=False)):
+            raise node.error(
+                "ratios", "ratios must decrease from first to top gear", expected="decreasing ratios"
+            )
+        gb = cls(
+            ratios,
+            node.quantity("final_drive", "1", 1.0, min=0.0, strict_min=True),
+            node.quantities("shift_speed", "rad/s", length=n, min=0.0),
+            node.quantity("efficiency", "1", 1.0, min=0.0, max=1.0, strict_min=True),
+            node.quantities("mass_factors", "1", 1.0, length=n, min=1.0),
+        )
+        node.done()
+        return gb
+
+    @property
+    def overall(self) -> np.ndarray:
+        """Global ratios G_R = eta_i eta_F per gear (eq. 6.3)."""
+        return self.ratios * self.final_drive
+
+    def shift_road_speeds(self, radius: float) -> np.ndarray:
+        """Road speeds [m/s] at which each gear reaches its shift speed (wheel radius [m])."""
+        return self.shift_speed * radius / self.overall
+
+    def gear_index(self, v, radius) -> np.ndarray:
+        """Gear (0-based) at road speed ``v`` [m/s]: the lowest gear below its shift speed (numpy only)."""
+        v = np.asarray(v, float)
+        r = np.broadcast_to(np.asarray(radius, float), v.shape)
+        omega = v[..., None] / r[..., None] * self.overall  # eq. (6.2)
+        below = omega < self.shift_speed
+        return np.where(below.any(axis=-1), np.argmax(below, axis=-1), len(self.ratios) - 1)
+
+    def ratio_at_speed(self, v, radius):
+        """(G_R, e_i) of the gear selected at speed ``v`` (numpy or casadi, piecewise constant)."""
+        vs = self.shift_road_speeds(1.0) * radius
+        G = self.overall
+        g_out, e_out = G[-1] + 0.0 * v, self.mass_factors[-1] + 0.0 * v
+        for k in range(len(G) - 2, -1, -1):
+            g_out = ops.if_else(v < vs[k], G[k], g_out)
+            e_out = ops.if_else(v < vs[k], self.mass_factors[k], e_out)
+        return g_out, e_out
+
+    def to_dict(self) -> dict:
+        return {
+            "ratios": self.ratios,
+            "final_drive": self.final_drive,
+            "shift_speed": self.shift_speed,
+            "efficiency": self.efficiency,
+            "mass_factors": self.mass_factors,
+        }
+
+
+class Brakes:
+    """Brake torque T = T_bmax u_tb for u_tb < 0 (eq. 6.4), split by bias B_f (eq. 6.5-6.6).
+
+    Parameters
+    ----------
+    max_torque : float
+        Total maximum brake torque T_bMAX [N m] (all four wheels).
+    bias : float or None
+        Front share B_f [-]; ``None`` is an ideal (load-proportional) distribution.
+    weak_side : str
+        Which axles brake with equal torque left/right, so the less loaded wheel limits the axle:
+        ``none``, ``front``, ``rear`` or ``both``.
+    """
+
+    WEAK_SIDES = ("none", "front", "rear", "both")
+
+    def __init__(self, max_torque=math.inf, bias=None, weak_side="none"):
+        self.max_torque = float(max_torque)
+        self.bias = None if bias is None else float(bias)
+        if weak_side not in self.WEAK_SIDES:
+            raise ValueError(f"weak_side must be one of {self.WEAK_SIDES}")
+        self.weak_side = weak_side
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> Brakes:
+        tq = node.quantity("max_torque", "N*m", None, min=0.0, strict_min=True)
+        tq = math.inf if tq is None else tq
+        raw = node.raw("bias", "ideal")
+        if raw == "ideal":
+            bias = None
+        else:
+            bias = node.quantity("bias", "1", min=0.0, max=1.0)
+        b = cls(tq, bias, node.string("weak_side_limit", "none", choices=cls.WEAK_SIDES))
+        node.done()
+        return b
+
+    def torques(self, u_tb):
+        """(front, rear) brake torque [N m] (positive = retarding) for control u_tb in [-1, 1]."""
+        if self.bias is None:
+            raise InputError(
+                "an ideal brake distribution has no fixed torque split",
+                field="brakes.bias",
+                expected="a number for the dynamic model",
+            )
+        t = self.max_torque * ops.fmax(-u_tb, 0.0)  # eq. (6.4)
+        return t * self.bias, t * (1.0 - self.bias)  # eq. (6.5), (6.6)
+
+    def to_dict(self) -> dict:
+        return {
+            "max_torque": self.max_torque,
+            "bias": "ideal" if self.bias is None else self.bias,
+            "weak_side_limit": self.weak_side,
+        }
+
+
+class RollingResistance:
+    """Interface: rolling-resistance force from total tyre load and speed."""
+
+    name = "?"
+
+    def force(self, fz_total, v):
+        """Rolling resistance [N] for total vertical tyre load ``fz_total`` [N] at speed ``v`` [m/s]."""
+        raise NotImplementedError
+
+
+@ROLLING.register("constant")
+class ConstantRolling(RollingResistance):
+    """F = f_r * sum(Fz)."""
+
+    def __init__(self, coefficient: float) -> None:
+        self.coefficient = float(coefficient)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, **_) -> ConstantRolling:
+        return cls(node.quantity("coefficient", "1", min=0.0, max=0.5))
+
+    def force(self, fz_total, v):
+        return self.coefficient * fz_total + 0.0 * v
+
+
+@ROLLING.register("speed_dependent")
+class SpeedRolling(RollingResistance):
+    """F = (f0 + f2 v^2) * sum(Fz)  (quadratic speed law)."""
+
+    def __init__(self, f0: float, f2: float) -> None:
+        self.f0, self.f2 = float(f0), float(f2)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode, **_) -> SpeedRolling:
+        return cls(node.quantity("f0", "1", min=0.0, max=0.5), node.quantity("f2", "s^2/m^2", min=0.0))
+
+    def force(self, fz_total, v):
+        return (self.f0 + self.f2 * v * v) * fz_total

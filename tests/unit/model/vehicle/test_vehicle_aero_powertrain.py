@@ -1,0 +1,152 @@
+"""Aero (eq. 6.11-6.12, maps of fig. 6-8), engine, gearbox (eq. 6.2-6.3), brakes (eq. 6.4-6.6)."""
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from inerter.config import ConfigNode
+from inerter.errors import InputError
+from inerter.model.vehicle.aero import AEROS, ConstantAero
+from inerter.model.vehicle.powertrain import (
+    ENGINES,
+    Brakes,
+    ConstantRolling,
+    Gearbox,
+    PowerCurveEngine,
+    TorqueMapEngine,
+)
+
+
+def test_constant_aero_closed_form():
+    a = ConstantAero(cd_a=1.56, cl_a_front=2.2, cl_a_rear=2.68, rho=1.18)
+    df, dr, d = a.forces(80.0)
+    q = 0.5 * 1.18 * 80.0**2
+    assert (df, dr, d) == pytest.approx((q * 2.2, q * 2.68, q * 1.56))  # eq. (6.11)-(6.12)
+    b = AEROS.build(
+        ConfigNode({"cd_a": "1.56 m^2", "cl_a": 4.88, "balance": 2.2 / 4.88, "rho": 1.18}, "c.yaml", "aero")
+    )
+    assert b.forces(80.0) == pytest.approx((df, dr, d))
+    with pytest.raises(InputError, match="not both"):
+        AEROS.build(ConfigNode({"cd_a": 1, "cl_a": 4, "balance": 0.4, "cl_a_front": 2}, "c.yaml", "aero"))
+
+
+def _map_node(tmp_path=None, table=False):
+    if table:
+        p = tmp_path / "map.csv"
+        rows = ["h_front,h_rear,cl,cd,balance"]
+        for hf in (0.02, 0.04, 0.06):
+            for hr in (0.03, 0.05, 0.07, 0.09):
+                # planes are reproduced exactly by bilinear interpolation
+                rows.append(f"{hf},{hr},{3 - 10 * hf - 5 * hr},{1.1 - 2 * hf},{0.45 + hf - hr}")
+        p.write_text("\n".join(rows) + "\n")
+        return ConfigNode({"model": "ride_height_map", "area": 1.0, "table": "map.csv"}, "c.yaml", "aero")
+    return ConfigNode(
+        {
+            "model": "ride_height_map",
+            "area": "1 m^2",
+            "polynomial": {
+                "h_front_ref": "40 mm",
+                "h_rear_ref": "55 mm",
+                "cl": [3.0, -8, -13, -60, 0, -100],
+                "cd": [1.1, -1.5, -2.5, 0, 0, 0],
+                "balance": [0.45, -2, 2, 0, 0, 0],
+            },
+        },
+        "c.yaml",
+        "aero",
+    )
+
+
+def test_ride_height_map_polynomial_and_table(tmp_path):
+    poly = AEROS.build(_map_node())
+    cl, bal, cd = poly.coefficients(0.04, 0.055)
+    assert (cl, bal, cd) == pytest.approx((3.0, 0.45, 1.1))
+    cl2, _, _ = poly.coefficients(0.03, 0.045)
+    assert cl2 == pytest.approx(3.0 + 0.08 + 0.13 - 60e-4 - 100e-4)
+    tab = AEROS.build(_map_node(tmp_path, table=True), base_dir=tmp_path)
+    hf, hr = 0.033, 0.061
+    cl, bal, cd = tab.coefficients(hf, hr)
+    assert cl == pytest.approx(3 - 10 * hf - 5 * hr) and cd == pytest.approx(1.1 - 2 * hf)
+    assert bal == pytest.approx(0.45 + hf - hr)
+    # clamped outside the table
+    assert tab.coefficients(0.0, 0.2)[0] == pytest.approx(3 - 10 * 0.02 - 5 * 0.09)
+    for model in (poly, tab):
+        a, b = ca.MX.sym("a"), ca.MX.sym("b")
+        f = ca.Function("f", [a, b], list(model.forces(50.0, a, b)))
+        np.testing.assert_allclose(
+            [float(o) for o in f(0.031, 0.058)], model.forces(50.0, 0.031, 0.058), rtol=1e-12
+        )
+
+
+def test_aero_table_errors(tmp_path):
+    p = tmp_path / "map.csv"
+    p.write_text("h_front,h_rear,cl,cd\n0.02,0.03,3,1\n")
+    with pytest.raises(InputError, match="expected columns h_front,h_rear,cl,cd,balance"):
+        AEROS.build(
+            ConfigNode({"model": "ride_height_map", "area": 1.0, "table": "map.csv"}, "c.yaml", "aero"),
+            base_dir=tmp_path,
+        )
+    with pytest.raises(InputError, match="file not found"):
+        AEROS.build(
+            ConfigNode({"model": "ride_height_map", "area": 1.0, "table": "no.csv"}, "c.yaml", "aero"),
+            base_dir=tmp_path,
+        )
+
+
+def test_power_curve_through_its_three_points():
+    e = PowerCurveEngine(575e3, 41e3, 10500 * math.pi / 30, 11400 * math.pi / 30, 12200 * math.pi / 30)
+    w = np.array([10500, 11400, 12200]) * math.pi / 30
+    np.testing.assert_allclose(e.full_power(w), [534e3, 575e3, 534e3], rtol=1e-12)
+    h = 1e-3
+    assert (e.full_power(w[1] + h) - e.full_power(w[1] - h)) / (2 * h) == pytest.approx(0.0, abs=1e-2)
+    assert e.torque(0.5, w[1]) == pytest.approx(0.5 * 575e3 / w[1])
+    x = ca.SX.sym("x")
+    f = ca.Function("f", [x], [e.torque(1.0, x)])
+    assert float(f(900.0)) == pytest.approx(e.torque(1.0, 900.0), rel=1e-12)
+
+
+def test_torque_map_bilinear_and_power_limit():
+    e = TorqueMapEngine(
+        [0.0, 1.0], [100.0, 200.0, 300.0], [[0.0, 0.0, 0.0], [50.0, 80.0, 60.0]], power_limit=15e3
+    )
+    assert e.torque(1.0, 150.0) == pytest.approx(65.0)
+    assert e.torque(0.5, 200.0) == pytest.approx(40.0)
+    assert e.torque(1.0, 250.0) == pytest.approx(min(70.0, 15e3 / 250.0))
+    t, w = ca.MX.sym("t"), ca.MX.sym("w")
+    f = ca.Function("f", [t, w], [e.torque(t, w)])
+    assert float(f(0.7, 180.0)) == pytest.approx(e.torque(0.7, 180.0), rel=1e-12)
+    with pytest.raises(InputError, match="torque"):
+        ENGINES.build(
+            ConfigNode(
+                {"model": "torque_map", "throttle": [0, 1], "speed": [1, 2], "torque": [[1, 2]]},
+                "c.yaml",
+                "engine",
+            )
+        )
+
+
+def test_gearbox_shift_by_speed_and_casadi():
+    gb = Gearbox([3.0, 2.0, 1.0], 2.0, [100.0, 100.0, 120.0], 0.9, [1.2, 1.1, 1.05])
+    r = 0.3
+    # gear k is left when omega = v/r*G_k reaches 100 rad/s: v = 100*0.3/6 = 5, 100*0.3/4 = 7.5 m/s
+    v = np.array([1.0, 4.99, 5.01, 7.49, 7.51, 30.0])
+    np.testing.assert_array_equal(gb.gear_index(v, r), [0, 0, 1, 1, 2, 2])
+    x = ca.SX.sym("v")
+    f = ca.Function("f", [x], list(gb.ratio_at_speed(x, r)))
+    for vv, g in zip(v, gb.gear_index(v, r), strict=True):
+        out = f(vv)
+        assert float(out[0]) == gb.overall[g] and float(out[1]) == gb.mass_factors[g]
+    with pytest.raises(InputError, match="decrease"):
+        Gearbox.from_config(ConfigNode({"ratios": [1, 2], "shift_speed": 100}, "c.yaml", "gearbox"))
+
+
+def test_brakes_bias_split_and_rolling():
+    b = Brakes(max_torque=3000.0, bias=0.6)
+    tf, tr = b.torques(-0.5)  # eq. (6.4)-(6.6)
+    assert (tf, tr) == pytest.approx((900.0, 600.0))
+    assert b.torques(0.3) == pytest.approx((0.0, 0.0))
+    assert ConstantRolling(0.03).force(10000.0, 50.0) == pytest.approx(300.0)
+    with pytest.raises(InputError, match="brakes.bias"):
+        Brakes.from_config(ConfigNode({"bias": 1.5}, "c.yaml", "brakes"))

@@ -1,0 +1,142 @@
+"""Car config loader, steady-state loads and the g-g-V envelope against closed forms."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from inerter.errors import InputError
+from inerter.model.vehicle.aero import ConstantAero
+from inerter.model.vehicle.car import load_car
+from inerter.model.vehicle.envelope import compute_ggv
+from inerter.model.vehicle.loads import car_wheel_loads, wheel_loads
+from inerter.model.vehicle.powertrain import Brakes, ConstantRolling
+from inerter.model.vehicle.tyre import FrictionEllipseTyre
+
+ROOT = Path(__file__).resolve().parents[4]
+CARS = ROOT / "configs" / "cars"
+
+
+def test_both_shipped_cars_load():
+    f1, text = load_car(CARS / "f1_shanghai.yaml")
+    assert "F1_Shanghai.ini" in text
+    assert (f1.mass, f1.lf, f1.lr, f1.h_cog) == pytest.approx((733.0, 1.968, 1.632, 0.335))
+    assert f1.aero.forces(1.0)[2] == pytest.approx(0.5 * 1.18 * 1.56)
+    assert f1.gearbox.overall[0] == pytest.approx(25.0) and len(f1.gearbox.ratios) == 8
+    assert f1.engine.full_power(11400 * math.pi / 30) == pytest.approx(575e3)
+    assert f1.tyre_rear.rolling_radius(60 / 3.6) == pytest.approx(2.073 / (2 * math.pi))
+    gen, _ = load_car(CARS / "generic_formula.yaml")
+    assert gen.aero.depends_on_ride_height and gen.ride_height is not None
+    assert gen.tyre_front.name == "pacejka" and gen.engine.name == "torque_map"
+
+
+def _write(tmp_path, mutate):
+    data = yaml.safe_load((CARS / "f1_shanghai.yaml").read_text())
+    mutate(data)
+    p = tmp_path / "car.yaml"
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+@pytest.mark.parametrize(
+    "mutate, match",
+    [
+        (lambda d: d["mass"].update(totl=1), r"mass.totl: unknown key"),
+        (lambda d: d["geometry"].pop("cog_height"), r"geometry.cog_height: missing required key"),
+        (lambda d: d["mass"].update(total="733 m"), r"mass.total: '733 m' has the wrong dimension"),
+        (lambda d: d["mass"].update(total=-1), r"mass.total: value -1 kg out of range"),
+        (lambda d: d["aero"].update(model="cfd"), r"aero.model: unknown aero model 'cfd'"),
+        (lambda d: d["powertrain"].update(drive="both"), r"powertrain.drive: unknown value 'both'"),
+        (lambda d: d.update(ride="missing.h5"), r"ride: file not found"),
+    ],
+)
+def test_bad_car_configs_name_file_and_field(tmp_path, mutate, match):
+    with pytest.raises(InputError, match=match):
+        load_car(_write(tmp_path, mutate))
+
+
+def test_map_aero_needs_ride_heights(tmp_path):
+    data = yaml.safe_load((CARS / "generic_formula.yaml").read_text())
+    del data["ride_height"]
+    p = tmp_path / "g.yaml"
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(InputError, match="ride_height"):
+        load_car(p)
+
+
+def test_wheel_loads_balance_forces_and_moments():
+    m, g, lf, lr, h, tf, tr = 700.0, 9.81, 1.9, 1.7, 0.3, 1.6, 1.5
+    df, dr, ax, ay, lltd = 3000.0, 4000.0, 5.0, 12.0, 0.55
+    fl, fr, rl, rr = wheel_loads(m, g, lf, lr, h, tf, tr, lltd, df, dr, ax, ay)
+    assert fl + fr + rl + rr == pytest.approx(m * g + df + dr)
+    # pitch: moment of the loads about the CoG balances m ax h (aero acting at the axles)
+    assert (rl + rr) * lr - (fl + fr) * lf == pytest.approx(m * ax * h + dr * lr - df * lf - m * g * 0.0)
+    # roll: the lateral transfer moment is m ay h, shared lltd : 1 - lltd
+    assert ((fr - fl) * tf / 2 + (rr - rl) * tr / 2) == pytest.approx(m * ay * h)
+    assert (fr - fl) * tf / 2 == pytest.approx(lltd * m * ay * h)
+
+
+def _simple_car(cl_a=0.0, cd_a=0.0, mu=1.5, dmu=0.0, froll=0.0, weak="none", fz0=3000.0):
+    car, _ = load_car(CARS / "f1_shanghai.yaml")
+    tyre = FrictionEllipseTyre(fz0=fz0, mu_x=mu, mu_y=mu, dmu_x_dfz=dmu, dmu_y_dfz=dmu, radius=0.33)
+    bal = car.lr / car.wheelbase  # downforce split like the weight: both axles saturate together
+    return car.replace(
+        tyre_front=tyre,
+        tyre_rear=tyre,
+        aero=ConstantAero(cd_a, bal * cl_a, (1 - bal) * cl_a, 1.2),
+        rolling=ConstantRolling(froll),
+        brakes=Brakes(weak_side=weak),
+    )
+
+
+def test_envelope_closed_forms_without_load_sensitivity():
+    g = 9.81
+    # no aero, constant mu: ay_max = mu g, pure braking = mu g (ideal distribution)
+    ggv = compute_ggv(_simple_car(), v_max=60.0)
+    np.testing.assert_allclose(ggv.ay_max, 1.5 * g, rtol=1e-6)  # bisection to ~1e-8 relative
+    np.testing.assert_allclose(
+        ggv.ax_brk[:, 0], 1.5 * g, rtol=1e-9
+    )  # fixed point: exact without load sensitivity
+    # with downforce (no drag): mu (m g + q ClA) = m ay  ->  ay = mu (g + q ClA / m)
+    car = _simple_car(cl_a=4.0)
+    ggv = compute_ggv(car, v_max=60.0)
+    q = 0.5 * 1.2 * ggv.v**2
+    np.testing.assert_allclose(ggv.ay_max, 1.5 * (g + q * 4.0 / car.mass), rtol=1e-6)
+    # cornering speed on a circle of radius R: v^2 / R = mu (g + rho v^2 ClA / (2 m))
+    R = 100.0
+    v_exact = math.sqrt(1.5 * g * R / (1 - 1.5 * 1.2 * 4.0 * R / (2 * car.mass)))
+    assert ggv.corner_speed(np.array([1 / R]))[0] == pytest.approx(
+        v_exact, rel=1e-4
+    )  # linear on a 0.5 m/s grid
+
+
+def test_envelope_traction_limit_on_the_rear_axle():
+    # rear-wheel drive, no aero: a_x = mu Fz_r / m with Fz_r = m (g lf + a_x h)/l  ->  closed form
+    car = _simple_car()
+    ggv = compute_ggv(car, v_max=30.0, iterations=40)
+    mu, l = 1.5, car.wheelbase
+    ax = mu * 9.81 * car.lf / (l - mu * car.h_cog)
+    i = np.searchsorted(ggv.v, 5.0)  # low speed: traction, not power, limits
+    assert ggv.ax_acc[i, 0] == pytest.approx(ax, rel=1e-6)
+
+
+def test_more_load_sensitivity_means_less_grip():
+    # with Fz0 at the load floor, mu = mu0 + dmu (Fz - Fz0) < mu0 for every real load
+    a = compute_ggv(_simple_car(cl_a=4.0, fz0=30.0), v_max=80.0).ay_max
+    b = compute_ggv(_simple_car(cl_a=4.0, dmu=-5e-5, fz0=30.0), v_max=80.0).ay_max
+    assert np.all(b < a)
+
+
+def test_generic_car_ride_heights_drop_with_speed():
+    car, _ = load_car(CARS / "generic_formula.yaml")
+    fl, fr, rl, rr = car_wheel_loads(car, np.array([10.0, 40.0]), 0.0, 0.0)
+    assert np.all(np.diff(fl + fr + rl + rr) > 0)
+    from inerter.model.vehicle.loads import aero_state
+
+    st = aero_state(car, np.array([5.0, 45.0]))
+    assert st["h_front"][1] < st["h_front"][0] and st["h_rear"][1] < st["h_rear"][0]
+    # consistency of the fixed point: heights reproduce the downforce that produced them
+    df, dr, _ = car.aero.forces(45.0, st["h_front"][1], st["h_rear"][1])
+    assert df == pytest.approx(st["down_front"][1], rel=1e-6)
