@@ -1,0 +1,65 @@
+"""Virtual rig sessions: a valid inerter-rig/1 session, static tests, seeds, lift-off."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from inerter.config.node import ConfigNode
+from inerter.errors import InputError
+from inerter.rig.format import check_session
+from inerter.rig.virtual import simulate_session
+from inerter.rig.virtual_config import load_session
+
+THESIS = Path(__file__).resolve().parents[3] / "configs" / "rig" / "thesis_session.yaml"
+
+
+def short_config(seed=1, duration="8 s", runs=None, **over):
+    """The shipped thesis session with short sweeps and few runs (fast tests)."""
+    cfg = yaml.safe_load(THESIS.read_text())
+    cfg["seed"] = seed
+    cfg["sweep"]["duration"] = duration
+    cfg["runs"] = runs or [{"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
+                           {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"}]
+    cfg.update(over)
+    return cfg
+
+
+def test_session_is_valid_rig_data_with_static_tests_and_liftoff():
+    spec = load_session(ConfigNode(short_config(), "short.yaml"))
+    sess, rep = simulate_session(spec)
+    check_session(sess, "virtual")                 # the reader's own rules (format, clipping, phasing)
+    st = sess.static
+    # IR test: 5 um / 10 um noise on 20 mm strokes -> < 0.1 %; unsprung test: 3 N on ~80 N -> < 1 %
+    assert np.allclose(st.installation_ratio, [1.52, 1.52, 1.57, 1.57], rtol=1e-3)
+    assert np.allclose(st.unsprung_mass_kg, [14, 14, 15, 15], rtol=1e-2)
+    assert st.corner_weight_kg.sum() == pytest.approx(250 + 58, abs=1.0)
+    lo = rep["liftoff"]
+    assert min(lo["r01_conventional_heave_25mm"]["min_pad_ratio"]) > 0.3
+    assert min(lo["r02_setup5_heave_35mm"]["min_pad_ratio"]) == 0.0        # heavy inertance lifts off
+    run = sess.runs["r01_conventional_heave_25mm"]
+    assert run.n_samples == int(8 * sess.sample_rate_hz)
+    assert rep["truth"]["setups"]["setup5"]["values"]["rear"]["b_s"] == 56.5
+
+
+def test_same_seed_same_numbers_other_seed_other_noise():
+    runs = [{"setup": "setup1", "mode": "roll", "amplitude": "20 mm", "duration": "3 s"}]
+    a, _ = simulate_session(load_session(ConfigNode(short_config(seed=3, runs=runs), "s.yaml")))
+    b, _ = simulate_session(load_session(ConfigNode(short_config(seed=3, runs=runs), "s.yaml")))
+    c, _ = simulate_session(load_session(ConfigNode(short_config(seed=4, runs=runs), "s.yaml")))
+    ra, rb, rc = (next(iter(s.runs.values())).signals["hub_acc"] for s in (a, b, c))
+    assert np.array_equal(ra, rb)
+    assert not np.array_equal(ra, rc)
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"sweep": {"f_start": "0.5 Hz", "f_end": "90 Hz", "duration": "5 s"}}, "rates.export"),
+    ({"runs": [{"setup": "nope", "mode": "heave", "amplitude": "25 mm"}]}, "runs[0].setup"),
+    ({"runs": [{"setup": "setup1", "mode": "heave", "amplitude": "25 mm", "colour": "red"}]}, "runs[0].colour"),
+    ({"effects": {"damper_top_mount": {"k_m": {"front": 1, "rear": 1}}}}, "effects.damper_top_mount"),
+])
+def test_bad_config_names_the_field(change, field):
+    with pytest.raises(InputError) as err:
+        load_session(ConfigNode(short_config(**change), "bad.yaml"))
+    assert field in str(err.value) and "bad.yaml" in str(err.value)
