@@ -1,0 +1,191 @@
+"""Build quarter (2 DOF), half (4 DOF, pitch plane) and full (7 DOF) car ride models.
+
+>>> car = CarParameters.load("configs/cars/thesis_test_car.yaml")
+>>> full_car(car)        # heave, pitch, roll, 4 unsprung; inputs FL, FR, RL, RR posts
+>>> half_car(car)        # heave, pitch, 2 unsprung; inputs front, rear posts
+>>> quarter_car(car, "RL")
+
+The half car is the full car with left and right wheels of an axle moving together
+(symmetric inputs, thesis section 5.3.2): both corners' networks act on the axle travel
+(merged into one element of twice the admittance when identical) and the unsprung mass
+is the axle's.  Its station outputs are axle totals for forces (CPL, suspension force).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from inerter.errors import InputError
+from inerter.model.ride.model import Element, RideModel, Station, TyreLink
+from inerter.parameters.car import CORNERS, CarParameters, Corner, G, NetworkSpec, TyreSpec
+
+_INST = "k_installation"
+
+
+def _b(x, B: int) -> np.ndarray:
+    return np.broadcast_to(np.asarray(x, dtype=float), (B,)).copy()
+
+
+def corner_element(car: CarParameters, corner: str, G_row: np.ndarray, weight: float = 1.0) -> Element:
+    """The wheel-frame element of a corner: frame conversion and installation spring applied."""
+    return _element(corner, car.corners[corner], car.network_frame, G_row, car.batch_size or 1, weight)
+
+
+def _element(name: str, c: Corner, frame: str, G_row, B: int, weight: float = 1.0) -> Element:
+    ir = _b(c.installation_ratio, B)
+    spec = c.network
+    if frame == "strut":  # admittance is homogeneous of degree 1 in the element values
+        spec = spec.scaled(1.0 / np.asarray(c.installation_ratio, dtype=float) ** 2)
+    k_inst = None
+    if c.installation_stiffness is not None:
+        if _INST in spec.values:
+            raise InputError(f"parameter name {_INST!r} is reserved", field=f"corners.{name}.network",
+                             expected="another name (the installation spring is added by the model)")
+        spec = NetworkSpec(f"series({_INST}, {spec.expression})",
+                           {_INST: c.installation_stiffness, **spec.values})
+        k_inst = _b(c.installation_stiffness, B) * weight
+    if weight != 1.0:
+        spec = spec.scaled(weight)
+    return Element(name, np.asarray(G_row, dtype=float), spec, ir, k_inst)
+
+
+def _same(c1: Corner, c2: Corner) -> bool:
+    if c1.network.expression != c2.network.expression or c1.tyre != c2.tyre:
+        return False
+    pairs = [(c1.installation_ratio, c2.installation_ratio), (c1.installation_stiffness, c2.installation_stiffness)]
+    pairs += [(c1.network.values[k], c2.network.values[k]) for k in c1.network.values]
+    for x, y in pairs:
+        if (x is None) != (y is None):
+            return False
+        if x is not None and not np.array_equal(np.asarray(x), np.asarray(y)):
+            return False
+    return True
+
+
+def _heave_and_arb(car, axle: str, G_heave, G_roll, B: int, name: str) -> list:
+    """Heave (third) element on the mean travel and anti-roll spring on the half difference."""
+    ax = car.axles[axle]
+    out = []
+    if ax.heave is not None:
+        spec = ax.heave
+        if car.network_frame == "strut":
+            spec = spec.scaled(1.0 / np.asarray(ax.heave_installation_ratio, dtype=float) ** 2)
+        out.append(Element(f"{name}_heave", G_heave, spec, _b(ax.heave_installation_ratio, B)))
+    if G_roll is not None and np.any(np.asarray(ax.anti_roll_stiffness) != 0):
+        # V = k_ar (x_L - x_R)^2 / 4 = (2 k_ar) ((x_L - x_R)/2)^2 / 2
+        spec = NetworkSpec("k_ar", {"k_ar": 2.0 * np.asarray(ax.anti_roll_stiffness, dtype=float)})
+        out.append(Element(f"{name}_arb", G_roll, spec, np.ones(B)))
+    return out
+
+
+def _tyre(name, c: Corner, u, road, weight, load, B) -> TyreLink:
+    return TyreLink(name, u, road, c.tyre.make(), weight, _b(load, B))
+
+
+def full_car(car: CarParameters) -> RideModel:
+    """7-DOF full car: heave, pitch, roll and four unsprung masses; four post inputs."""
+    B = car.batch_size or 1
+    coords = ("heave", "pitch", "roll") + tuple(f"unsprung_{c}" for c in CORNERS)
+    nq = len(coords)
+    M = np.zeros((B, nq, nq))
+    M[:, 0, 0] = _b(car.sprung_mass, B)
+    M[:, 1, 1] = _b(car.pitch_inertia, B)
+    M[:, 2, 2] = _b(car.roll_inertia, B)
+    loads = np.broadcast_to(car.static_loads(), (B, 4))
+    elements, tyres, stations, body, Gs = [], [], [], {}, {}
+    for i, name in enumerate(CORNERS):
+        c = car.corners[name]
+        u = 3 + i
+        M[:, u, u] = _b(c.unsprung_mass, B)
+        row = np.zeros((B, nq))
+        row[:, 0], row[:, 1], row[:, 2] = 1.0, _b(car.corner_x(name), B), _b(car.corner_y(name), B)
+        Grow = -row.copy()
+        Grow[:, u] += 1.0
+        body[name], Gs[name] = row, Grow
+        elements.append(corner_element(car, name, Grow))
+        tyres.append(_tyre(name, c, u, i, 1.0, loads[:, i], B))
+        stations.append(Station(name, u, row, [i], [i], _b(c.unsprung_mass, B), i,
+                                "front" if name[0] == "F" else "rear"))
+    for axle, (L, R) in (("front", ("FL", "FR")), ("rear", ("RL", "RR"))):
+        elements += _heave_and_arb(car, axle, 0.5 * (Gs[L] + Gs[R]), 0.5 * (Gs[L] - Gs[R]), B, axle)
+    return RideModel("full", coords, M, elements, tyres, stations, CORNERS, car.batch_size)
+
+
+def half_car(car: CarParameters) -> RideModel:
+    """4-DOF half car in the pitch plane: heave, pitch, front and rear axle unsprung masses."""
+    B = car.batch_size or 1
+    coords = ("heave", "pitch", "unsprung_front", "unsprung_rear")
+    M = np.zeros((B, 4, 4))
+    M[:, 0, 0] = _b(car.sprung_mass, B)
+    M[:, 1, 1] = _b(car.pitch_inertia, B)
+    loads = np.broadcast_to(car.static_loads(), (B, 4))
+    elements, tyres, stations = [], [], []
+    for k, (axle, pair, x) in enumerate((("front", ("FL", "FR"), car.a), ("rear", ("RL", "RR"), -np.asarray(car.b)))):
+        u = 2 + k
+        c1, c2 = (car.corners[p] for p in pair)
+        m_u = _b(c1.unsprung_mass, B) + _b(c2.unsprung_mass, B)
+        M[:, u, u] = m_u
+        row = np.zeros((B, 4))
+        row[:, 0], row[:, 1] = 1.0, _b(x, B)
+        Grow = -row.copy()
+        Grow[:, u] += 1.0
+        i0, t0 = len(elements), len(tyres)
+        load = loads[:, CORNERS.index(pair[0])] + loads[:, CORNERS.index(pair[1])]
+        if _same(c1, c2):
+            elements.append(_element(axle, c1, car.network_frame, Grow, B, weight=2.0))
+            tyres.append(_tyre(axle, c1, u, k, 2.0, load, B))
+        else:
+            for p, c in zip(pair, (c1, c2)):
+                elements.append(_element(p, c, car.network_frame, Grow, B))
+                tyres.append(_tyre(p, c, u, k, 1.0, loads[:, CORNERS.index(p)], B))
+        stations.append(Station(axle, u, row, list(range(i0, len(elements))), list(range(t0, len(tyres))),
+                                m_u, k, axle))
+        elements += _heave_and_arb(car, axle, Grow, None, B, axle)
+    return RideModel("half", coords, M, elements, tyres, stations, ("front", "rear"), car.batch_size)
+
+
+def quarter_car(car: CarParameters, corner: str = "FL") -> RideModel:
+    """2-DOF quarter car of one corner: the corner's share of the sprung mass on its network.
+
+    The sprung mass is the corner's static load / g minus its unsprung mass (by default
+    the lever-rule share ``M b / (2 l)`` for a front corner).
+    """
+    if corner not in CORNERS:
+        raise InputError(f"unknown corner {corner!r}", field="corner", expected="one of " + ", ".join(CORNERS))
+    c = car.corners[corner]
+    load = car.static_loads()[..., CORNERS.index(corner)]
+    m_s = load / G - np.asarray(c.unsprung_mass, dtype=float)
+    return _quarter(m_s, c, car.network_frame, load, car.batch_size, corner)
+
+
+def quarter_car_model(sprung_mass, unsprung_mass, network: NetworkSpec, tyre: TyreSpec, *,
+                      installation_ratio=1.0, installation_stiffness=None, static_load=None,
+                      network_frame: str = "wheel") -> RideModel:
+    """A quarter car from explicit values (SI); ``static_load`` defaults to (m_s + m_u) g."""
+    c = Corner(unsprung_mass, installation_ratio, network, tyre, installation_stiffness)
+    vals = [sprung_mass, unsprung_mass, installation_ratio, installation_stiffness, static_load,
+            *network.values.values()]
+    sizes = {np.asarray(v).shape[0] for v in vals if v is not None and np.ndim(v) == 1}
+    if len(sizes) > 1:
+        raise InputError(f"batch sizes {sorted(sizes)} differ", field="batch", expected="one batch size")
+    batch = sizes.pop() if sizes else None
+    load = (np.asarray(sprung_mass) + np.asarray(unsprung_mass)) * G if static_load is None else static_load
+    return _quarter(sprung_mass, c, network_frame, load, batch, "corner")
+
+
+def _quarter(m_s, c: Corner, frame: str, load, batch, name: str) -> RideModel:
+    B = batch or 1
+    M = np.zeros((B, 2, 2))
+    M[:, 0, 0] = _b(m_s, B)
+    M[:, 1, 1] = _b(c.unsprung_mass, B)
+    if np.any(M[:, 0, 0] <= 0):
+        raise InputError("sprung mass share is not positive", field="sprung_mass", expected="> 0 kg")
+    row = np.tile([1.0, 0.0], (B, 1))
+    Grow = np.tile([-1.0, 1.0], (B, 1))
+    el = _element(name, c, frame, Grow, B)
+    ty = _tyre(name, c, 1, 0, 1.0, load, B)
+    st = Station(name, 1, row, [0], [0], _b(c.unsprung_mass, B), 0, "")
+    return RideModel("quarter", ("body", "unsprung"), M, [el], [ty], [st], ("post",), batch)
+
+
+__all__ = ["corner_element", "full_car", "half_car", "quarter_car", "quarter_car_model"]

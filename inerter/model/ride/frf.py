@@ -1,0 +1,164 @@
+"""Exact frequency responses of the linear ride models, batched over designs and frequencies.
+
+The second-order form is solved directly: with the network dynamic stiffness
+``K_e(jw) = jw Y_e(jw)`` (eq. 5.4, inerters and internal states included exactly)
+
+    [-w^2 M + sum_e K_e G_e^T G_e + sum_t (k_t + jw c_t) e_u e_u^T] q = sum_t (k_t + jw c_t) e_u r
+
+for every design and frequency at once (``numpy.linalg.solve`` on (batch, freq, n_q, n_q)),
+then every output is a linear map of ``[q, q'', F_e, F_t, r]`` (:mod:`.model`).  Tyres
+enter linearised about the static equilibrium (``tyre.linearised()``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from inerter.errors import InputError
+from inerter.model.ride.model import RideModel
+
+#: rig input modes (thesis section 4.5.1) per model kind, as post-displacement patterns
+MODES = {
+    "quarter": {"heave": [1.0]},
+    "half": {"heave": [1.0, 1.0], "pitch": [1.0, -1.0]},
+    "full": {"heave": [1.0, 1.0, 1.0, 1.0], "pitch": [1.0, 1.0, -1.0, -1.0],
+             "roll": [1.0, -1.0, 1.0, -1.0], "warp": [1.0, -1.0, -1.0, 1.0]},
+}
+
+#: outputs computed from others (FRF only)
+DERIVED = ("apparent_mass",)
+
+
+@dataclass
+class FrequencyResponse:
+    """FRFs ``data[name]``: complex, shape (batch,) + (freq, channel, input); no batch axis
+    for a single car.  Units: output unit per metre of post displacement."""
+
+    freqs: np.ndarray
+    data: dict
+    labels: dict
+    inputs: tuple
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+
+def input_matrix(model: RideModel, inputs) -> tuple:
+    """Post-displacement patterns (n_posts, m) and their labels.
+
+    ``None``: each post alone; a mode name or list of names from :data:`MODES`; or an
+    array (n_posts, m).
+    """
+    n = len(model.inputs)
+    if inputs is None:
+        return np.eye(n), tuple(model.inputs)
+    modes = MODES[model.kind]
+    if isinstance(inputs, str):
+        inputs = [inputs]
+    if isinstance(inputs, (list, tuple)) and all(isinstance(x, str) for x in inputs):
+        for x in inputs:
+            if x not in modes:
+                raise InputError(f"unknown input mode {x!r} for the {model.kind} car", field="inputs",
+                                 expected="one of " + ", ".join(modes))
+        return np.array([modes[x] for x in inputs]).T, tuple(inputs)
+    U = np.asarray(inputs, dtype=float)
+    if U.ndim == 1:
+        U = U[:, None]
+    if U.shape[0] != n or not np.all(np.isfinite(U)):
+        raise InputError(f"input pattern of shape {U.shape}", field="inputs",
+                         expected=f"finite array with {n} rows (posts {', '.join(model.inputs)})")
+    return U, tuple(f"input{i}" for i in range(U.shape[1]))
+
+
+def element_stiffness(model: RideModel, omega: np.ndarray) -> list:
+    """Dynamic stiffness K_e(jw) [N/m] of every element, each (batch, freq)."""
+    out = []
+    for el in model.elements:
+        K = el.spec.network.dynamic_stiffness(omega, el.spec.values)
+        out.append(np.broadcast_to(K, (model.B, omega.size)))
+    return out
+
+
+def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> FrequencyResponse:
+    """FRFs of ``outputs`` (default: all available) for ``inputs`` at ``freqs`` [Hz].
+
+    Parameters
+    ----------
+    model : RideModel
+        From :func:`~inerter.model.ride.builders.full_car` etc.
+    freqs : array_like, shape (F,)
+        Frequencies [Hz], > 0.
+    outputs : sequence of str, optional
+        Names from :data:`~inerter.model.ride.model.OUTPUTS` plus ``"apparent_mass"``
+        (eq. 5.1: axle suspension force / axle body acceleration [kg]).
+    inputs : see :func:`input_matrix`.
+
+    Returns
+    -------
+    FrequencyResponse
+    """
+    f = np.asarray(freqs, dtype=float).ravel()
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise InputError("frequencies must be finite and > 0", field="freqs", expected="positive Hz")
+    names = list(outputs) if outputs is not None else model.available_outputs() + (
+        ["apparent_mass"] if model.kind != "quarter" else [])
+    base = [n for n in names if n not in DERIVED]
+    if "apparent_mass" in names:
+        if model.kind == "quarter":
+            raise InputError("apparent mass is defined per axle", field="outputs", expected="half or full car")
+        base += [n for n in ("susp_force", "body_acc") if n not in base]
+    U, in_labels = input_matrix(model, inputs)
+    w = 2 * np.pi * f
+    B, nq, F, m = model.B, model.n_q, f.size, U.shape[1]
+    Z = -(w ** 2)[None, :, None, None] * model.M[:, None].astype(complex)
+    Ke = element_stiffness(model, w)
+    for el, K in zip(model.elements, Ke):
+        Z += K[..., None, None] * (el.G[:, None, :, None] * el.G[:, None, None, :])
+    R = np.zeros((B, F, nq, len(model.inputs)), complex)
+    kts = []
+    for t in model.tyres:
+        k, c = t.tyre.linearised()
+        kt = t.weight * (k + 1j * w * c)
+        kts.append(kt)
+        Z[:, :, t.u, t.u] += kt
+        R[:, :, t.u, t.road] += kt
+    q = np.linalg.solve(Z, R @ U)  # (B, F, nq, m)
+    sig = np.empty((B, F, model.n_sig, m), complex)
+    sig[:, :, :nq] = q
+    sig[:, :, nq:2 * nq] = -(w ** 2)[None, :, None, None] * q
+    for i, (el, K) in enumerate(zip(model.elements, Ke)):
+        sig[:, :, model.sig("F", i)] = K[..., None] * np.einsum("bj,bfjm->bfm", el.G, q)
+    for i, (t, kt) in enumerate(zip(model.tyres, kts)):
+        sig[:, :, model.sig("Ft", i)] = kt[None, :, None] * (U[t.road][None, None, :] - q[:, :, t.u])
+    sig[:, :, model.sig("r"):] = U[None, None]
+    S, blocks = model.output_matrix(base)
+    out = np.matmul(S[:, None].astype(complex), sig)  # (B, F, channels, m)
+    data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
+    labels = {k: lab for k, (_, lab) in blocks.items()}
+    if "apparent_mass" in names:
+        data["apparent_mass"], labels["apparent_mass"] = _apparent_mass(model, data, labels)
+    data = {k: data[k] for k in names}
+    labels = {k: labels[k] for k in names}
+    if model.batch is None:
+        data = {k: v[0] for k, v in data.items()}
+    return FrequencyResponse(f, data, labels, in_labels)
+
+
+def _apparent_mass(model: RideModel, data: dict, labels: dict):
+    """Eq. (5.1) per axle: sum of the axle's suspension forces over its mean body acceleration."""
+    axles, cols = [], []
+    for axle in ("front", "rear"):
+        idx = [i for i, st in enumerate(model.stations) if st.axle == axle]
+        if not idx:
+            continue
+        force = data["susp_force"][:, :, idx].sum(axis=2)
+        acc = data["body_acc"][:, :, idx].mean(axis=2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cols.append(force / acc)  # eq. (5.1)
+        axles.append(axle)
+    return np.stack(cols, axis=2), tuple(axles)
+
+
+__all__ = ["DERIVED", "MODES", "FrequencyResponse", "element_stiffness", "frequency_response", "input_matrix"]

@@ -1,0 +1,231 @@
+"""Time-domain simulation with nonlinear tyres and lift-off, batched over designs.
+
+Scheme.  The linear model (tyres linearised about static equilibrium, :mod:`.statespace`)
+is discretised exactly with a first-order hold on its inputs (``scipy.linalg.expm`` of
+the augmented matrix; exact for piecewise-linear road displacement and rate)::
+
+    X_{k+1} = Phi X_k + G0 u_k + G1 u_{k+1}
+
+The tyre force correction ``f = max(F_tyre(x, v), -F_static) - (k x + c v)`` (nonlinear
+tyre and lift-off: the contact force cannot pull) is an extra input, evaluated once per
+step from the tyre deflection and rate at step k; its first-order hold uses the
+second-order extrapolation ``f_{k+1} ~ 2 f_k - f_{k-1}``.  The scheme is exact for the
+linear model and second-order accurate in the step for smooth nonlinear tyres.
+
+Each step is a few array operations on all rows (designs) at once.  A single long run
+(few rows) is cut into segments simulated side by side and stitched by parareal
+iterations (:mod:`.segments`) whose coarse propagator is the exact linear map; the
+result equals the step-by-step one to ``tol``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from inerter.errors import InputError
+from inerter.model.ride.model import RideModel
+from inerter.model.ride.statespace import LinearSystem, state_space
+from inerter.model.ride.tyrebank import TyreBank
+
+CHUNK = 2000  # steps per block of precomputed inputs
+
+
+@dataclass
+class SimulationResult:
+    """Time histories ``data[name]``: (batch,) + (N, channel); no batch axis for one car.
+
+    ``static`` holds the static contact-patch load of each tyre link [N];
+    ``lift_off`` the fraction of steps each link spent without contact; ``segments`` the
+    number of parareal segments used (1: step by step), ``passes`` the fine passes.
+    """
+
+    t: np.ndarray
+    data: dict
+    labels: dict
+    static: np.ndarray
+    lift_off: np.ndarray
+    segments: int = 1
+    passes: int = 1
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[name]
+
+
+def discretise(sys: LinearSystem, dt: float):
+    """Exact FOH discretisation: Phi (B, n, n), G0, G1 (B, n, n_u)."""
+    B, n, nu = sys.Bu.shape
+    Maug = np.zeros((B, n + 2 * nu, n + 2 * nu))
+    Maug[:, :n, :n] = sys.A * dt
+    Maug[:, :n, n:n + nu] = sys.Bu * dt
+    Maug[:, n:n + nu, n + nu:] = np.eye(nu)
+    E = scipy.linalg.expm(Maug)
+    Phi, E12, E13 = E[:, :n, :n], E[:, :n, n:n + nu], E[:, :n, n + nu:]
+    return Phi, E12 - E13, E13
+
+
+def _road(model: RideModel, t, road, road_velocity):
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
+        raise InputError("time vector must be 1-D, finite, >= 2 samples", field="t", expected="uniform samples")
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:
+        raise InputError("time vector is not uniformly increasing", field="t", expected="a uniform grid")
+    nr = len(model.inputs)
+    r = np.asarray(road, dtype=float)
+    if r.ndim == 1 and nr == 1:
+        r = r[:, None]
+    if r.shape[-2:] != (t.size, nr) or r.ndim not in (2, 3) or (r.ndim == 3 and r.shape[0] != model.B):
+        raise InputError(f"road of shape {r.shape}", field="road",
+                         expected=f"(N={t.size}, {nr}) or (batch={model.B}, N, {nr}) [m]")
+    if not np.all(np.isfinite(r)):
+        raise InputError("road contains NaN or inf", field="road", expected="finite displacements [m]")
+    if road_velocity is None:
+        rd = np.gradient(r, dt, axis=-2)
+    else:
+        rd = np.asarray(road_velocity, dtype=float)
+        if rd.shape != r.shape or not np.all(np.isfinite(rd)):
+            raise InputError(f"road velocity of shape {rd.shape}", field="road_velocity",
+                             expected=f"finite, shape {r.shape} [m/s]")
+    return t, dt, np.broadcast_to(r, (model.B, t.size, nr)), np.broadcast_to(rd, (model.B, t.size, nr))
+
+
+class Stepper:
+    """The per-step map on rows: ``[X, f, f_prev] -> [X_next, y_next]`` plus the tyre law."""
+
+    def __init__(self, model: RideModel, dt: float) -> None:
+        self.model = model
+        self.sys = sys = state_space(model)
+        self.Phi, G0, G1 = discretise(sys, dt)
+        n, nr, nt = sys.n, sys.n_r, sys.n_t
+        self.n, self.nr, self.nt = n, nr, nt
+        self.G0r, self.G1r = G0[:, :, :2 * nr], G1[:, :, :2 * nr]
+        G0f, G1f = G0[:, :, 2 * nr:], G1[:, :, 2 * nr:]
+        top = np.concatenate([self.Phi, G0f + 2 * G1f, -G1f], axis=2)
+        Cy = sys.Cy
+        M = np.concatenate([top, Cy @ top], axis=1)  # (B, n + 2nt, n + 2nt)
+        self.MT = np.swapaxes(M, 1, 2).copy()
+        self.Dyr = sys.Dy[:, :, :2 * nr]
+        tr = lambda a: np.ascontiguousarray(np.swapaxes(a, 1, 2))  # noqa: E731
+        self.G0T, self.G1T, self.CyT, self.DyT = tr(self.G0r), tr(self.G1r), tr(sys.Cy), tr(self.Dyr)
+        self.bank = TyreBank(model)
+
+    def inputs(self, ur: np.ndarray) -> np.ndarray:
+        """V_k = [W_k; Cy W_k + Dy u_{k+1}] for u = [r, r'] of shape (B, L+1, 2nr) -> (B, L, n+2nt)."""
+        ur = np.ascontiguousarray(ur)
+        W = ur[:, :-1] @ self.G0T + ur[:, 1:] @ self.G1T
+        Y = W @ self.CyT + ur[:, 1:] @ self.DyT
+        return np.concatenate([W, Y], axis=2)
+
+    def y0(self, X: np.ndarray, ur0: np.ndarray) -> np.ndarray:
+        return np.einsum("bij,bj->bi", self.sys.Cy, X) + np.einsum("bij,bj->bi", self.Dyr, ur0)
+
+
+def march(step: Stepper, V, static, X0, fprev0, y0, Xs=None, fs=None):
+    """Advance rows through ``V.shape[2]`` steps.  Returns (X_end, f_last, y_end).
+
+    Rows are grouped as (batch, P): ``V`` (L, B, P, m') (time first: each step reads and
+    writes contiguous memory), ``static`` (B, 1, nt), ``X0`` (B, P, n), ``fprev0``, ``y0``
+    likewise; each group shares the batch member's step matrix, so a step is one matrix
+    product per design.  The states X_k and corrections f_k of every step are written to
+    ``Xs`` (L, B, P, n) and ``fs`` (L, B, P, nt) if given.
+    """
+    n, nt = step.n, step.nt
+    L, B, P = V.shape[:3]
+    z = np.empty((B, P, n + 2 * nt))
+    z[..., :n], z[..., n + nt:] = X0, fprev0
+    y = y0
+    corr = step.bank.correction
+    MT = step.MT[0] if B == 1 else step.MT
+    zz = z[0] if B == 1 else z
+    for j in range(L):
+        f = corr(y[..., :nt], y[..., nt:], static)
+        z[..., n:n + nt] = f
+        if Xs is not None:
+            Xs[j] = z[..., :n]
+            fs[j] = f
+        out = np.matmul(zz, MT)
+        out = (out[None] if B == 1 else out) + V[j]
+        z[..., n + nt:] = f
+        z[..., :n] = out[..., :n]
+        y = out[..., n:]
+    return z[..., :n].copy(), z[..., n + nt:].copy(), y
+
+
+def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, nonlinear: bool = True,
+             segments: int | None = None, tol: float = 1e-7) -> SimulationResult:
+    """Simulate ``model`` driven by post displacements ``road`` on the uniform grid ``t``.
+
+    Parameters
+    ----------
+    model : RideModel
+    t : array_like (N,)
+        Uniform time grid [s]; the model starts at rest in static equilibrium (let the
+        road start at 0).
+    road : array_like (N, n_posts) or (batch, N, n_posts)
+        Post displacements [m].
+    road_velocity : array_like, optional
+        Their rates [m/s] (default: ``numpy.gradient`` of ``road``).
+    outputs : sequence of str, optional
+        Output names (default all; ``wdist`` is eq. 4.23 of the total loads minus its
+        static value [%]).
+    nonlinear : bool
+        False: linearised tyres and no lift-off (the exact discrete linear model).
+    segments : int, optional
+        Number of parareal segments (default: automatic, 1 for large batches).
+    tol : float
+        Parareal stopping tolerance on the state, relative to its largest value.
+
+    Returns
+    -------
+    SimulationResult
+    """
+    from inerter.model.ride.segments import run_segmented
+
+    t, dt, r, rd = _road(model, t, road, road_velocity)
+    names = list(outputs) if outputs is not None else model.available_outputs()
+    base = list(dict.fromkeys([n for n in names if n != "wdist"] + (["cpl"] if "wdist" in names else [])))
+    step = Stepper(model, dt)
+    if not nonlinear:
+        step.bank.linear = True
+        step.bank.static = np.full_like(step.bank.static, np.inf)
+    ur = np.concatenate([r, rd], axis=2)  # (B, N, 2nr)
+    S, blocks = model.output_matrix(base)
+    ft_rows = [model.sig("Ft", i) for i in range(len(model.tyres))]
+    tr = lambda a: np.ascontiguousarray(np.swapaxes(a, 1, 2))  # noqa: E731
+    OxT, OuT = tr(S @ step.sys.Cs), tr(S @ step.sys.Ds)
+    FxT, FuT = tr(step.sys.Cs[:, ft_rows]), tr(step.sys.Ds[:, ft_rows])
+    out = np.empty((model.B, t.size, S.shape[1]))
+    lifted = np.zeros((model.B, len(model.tyres)))
+    static_links = np.stack([tl.static_load for tl in model.tyres], axis=-1)
+
+    def sink(k0, Xs, fs):
+        u = np.concatenate([ur[:, k0:k0 + Xs.shape[1]], fs], axis=2)
+        Xs = np.ascontiguousarray(Xs)
+        out[:, k0:k0 + Xs.shape[1]] = Xs @ OxT + u @ OuT
+        Ft = Xs @ FxT + u @ FuT
+        lifted[:] += np.sum(Ft + static_links[:, None] <= 1e-9 * static_links[:, None], axis=1)
+
+    segments_used, passes = run_segmented(step, ur, segments, tol, sink)
+    data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
+    labels = {k: lab for k, (_, lab) in blocks.items()}
+    if "wdist" in names:
+        W = model.static_axle_loads()
+        front = [i for i, st in enumerate(model.stations) if st.axle == "front"]
+        rear = [i for i, st in enumerate(model.stations) if st.axle == "rear"]
+        FF = W["front"][:, None] + data["cpl"][:, :, front].sum(axis=2)
+        FR = W["rear"][:, None] + data["cpl"][:, :, rear].sum(axis=2)
+        wd = 100 * FF / (FF + FR) - (100 * W["front"] / (W["front"] + W["rear"]))[:, None]  # eq. (4.23)
+        data["wdist"], labels["wdist"] = wd[:, :, None], ("front",)
+    data = {k: data[k] for k in names}
+    labels = {k: labels[k] for k in names}
+    static, frac = static_links, lifted / t.size
+    if model.batch is None:
+        data = {k: v[0] for k, v in data.items()}
+        static, frac = static[0], frac[0]
+    return SimulationResult(t, data, labels, static, frac, segments_used, passes)
+
+
+__all__ = ["SimulationResult", "Stepper", "discretise", "march", "simulate"]

@@ -1,0 +1,127 @@
+"""First-order state-space form of a ride model (the time-domain simulation's linear part).
+
+States ``X = [q, q', z_1, ..., z_E]``: coordinates, their rates and the internal states
+of every element's realisation (:func:`inerter.model.networks.realise`, ``b_direct``
+joining the mass matrix).  Inputs ``u = [r, r', f]``: post displacements and rates and a
+per-tyre-link force correction ``f`` [N] (the nonlinear tyre minus its linearisation, see
+:mod:`.simulate`; zero for the linear model)::
+
+    X' = A X + Bu u
+    s  = Cs X + Ds u        signals [q, q'', F_e, F_t, r] of :mod:`.model`
+    y  = Cy X + Dy u        tyre deflections and rates [x_t, v_t] per link
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from inerter.model.networks import realise
+from inerter.model.ride.model import RideModel
+
+
+@dataclass
+class LinearSystem:
+    """Batched matrices (leading axis = batch) of the state-space form."""
+
+    A: np.ndarray
+    Bu: np.ndarray
+    Cs: np.ndarray
+    Ds: np.ndarray
+    Cy: np.ndarray
+    Dy: np.ndarray
+    n_r: int
+    n_t: int
+
+    @property
+    def n(self) -> int:
+        return self.A.shape[-1]
+
+
+def state_space(model: RideModel) -> LinearSystem:
+    """Assemble the state-space form of ``model`` (see the module docstring)."""
+    B, nq = model.B, model.n_q
+    nr, nt, ne = len(model.inputs), len(model.tyres), len(model.elements)
+    nu = 2 * nr + nt
+    reals = []
+    for el in model.elements:
+        ss = realise(el.spec.network, el.spec.values)
+        reals.append(tuple(np.broadcast_to(np.asarray(x, dtype=float), (B,) + np.shape(x)[np.ndim(ss.D):])
+                           for x in (ss.A, ss.B, ss.C, ss.D, ss.b_direct)))
+    nz = [r[0].shape[-1] for r in reals]
+    n = 2 * nq + sum(nz)
+    zoff = np.cumsum([2 * nq] + nz)[:-1]
+    Meff = model.M.copy()
+    Kx = np.zeros((B, nq, n))  # generalised force Q = Kx X + Ku u (inerters moved to Meff)
+    Ku = np.zeros((B, nq, nu))
+    v = slice(nq, 2 * nq)
+    for el, (Ae, Be, Ce, De, be), o, k in zip(model.elements, reals, zoff, nz):
+        GG = el.G[:, :, None] * el.G[:, None, :]
+        Meff += be[:, None, None] * GG
+        Kx[:, :, o:o + k] -= el.G[:, :, None] * Ce[:, None, :]
+        Kx[:, :, v] -= De[:, None, None] * GG
+    for i, t in enumerate(model.tyres):
+        k, c = t.tyre.linearised()
+        Kx[:, t.u, t.u] -= t.weight * k
+        Kx[:, t.u, nq + t.u] -= t.weight * c
+        Ku[:, t.u, t.road] += t.weight * k
+        Ku[:, t.u, nr + t.road] += t.weight * c
+        Ku[:, t.u, 2 * nr + i] += 1.0
+    Minv = np.linalg.inv(Meff)
+    Ax, Au = Minv @ Kx, Minv @ Ku  # q'' = Ax X + Au u
+    A = np.zeros((B, n, n))
+    Bu = np.zeros((B, n, nu))
+    A[:, :nq, v] = np.eye(nq)
+    A[:, v] = Ax
+    Bu[:, v] = Au
+    for el, (Ae, Be, Ce, De, be), o, k in zip(model.elements, reals, zoff, nz):
+        A[:, o:o + k, o:o + k] = Ae
+        A[:, o:o + k, v] = Be[:, :, None] * el.G[:, None, :]
+    ns = model.n_sig
+    Cs = np.zeros((B, ns, n))
+    Ds = np.zeros((B, ns, nu))
+    Cs[:, :nq, :nq] = np.eye(nq)
+    Cs[:, nq:2 * nq], Ds[:, nq:2 * nq] = Ax, Au
+    for i, (el, (Ae, Be, Ce, De, be), o, k) in enumerate(zip(model.elements, reals, zoff, nz)):
+        row = model.sig("F", i)  # F = C z + D G q' + b G q''
+        Cs[:, row, o:o + k] = Ce
+        Cs[:, row, v] += De[:, None] * el.G
+        Cs[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Ax)
+        Ds[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Au)
+    Cy = np.zeros((B, 2 * nt, n))
+    Dy = np.zeros((B, 2 * nt, nu))
+    for i, t in enumerate(model.tyres):
+        k, c = t.tyre.linearised()
+        row = model.sig("Ft", i)
+        Cs[:, row, t.u] = -t.weight * k
+        Cs[:, row, nq + t.u] = -t.weight * c
+        Ds[:, row, t.road] = t.weight * k
+        Ds[:, row, nr + t.road] = t.weight * c
+        Ds[:, row, 2 * nr + i] = 1.0
+        Cy[:, i, t.u] = -1.0
+        Cy[:, nt + i, nq + t.u] = -1.0
+        Dy[:, i, t.road] = 1.0
+        Dy[:, nt + i, nr + t.road] = 1.0
+    Ds[:, model.sig("r"):model.sig("r") + nr, :nr] = np.eye(nr)
+    return LinearSystem(A, Bu, Cs, Ds, Cy, Dy, nr, nt)
+
+
+def state_space_frf(model: RideModel, freqs, outputs, U: np.ndarray) -> np.ndarray:
+    """FRF of ``outputs`` from the state-space form, (batch, F, channels, m): a cross-check
+    of :func:`~inerter.model.ride.frf.frequency_response` by an independent route."""
+    sys = state_space(model)
+    w = 2 * np.pi * np.asarray(freqs, dtype=float)
+    s = 1j * w
+    nr = sys.n_r
+    Uu = np.zeros((w.size, sys.Bu.shape[-1], U.shape[1]), complex)
+    Uu[:, :nr] = U
+    Uu[:, nr:2 * nr] = s[:, None, None] * U
+    Msys = s[None, :, None, None] * np.eye(sys.n) - sys.A[:, None]
+    X = np.linalg.solve(Msys, sys.Bu[:, None] @ Uu[None])
+    S, blocks = model.output_matrix(outputs)
+    out = (S @ sys.Cs)[:, None] @ X + (S @ sys.Ds)[:, None] @ Uu[None]
+    return out, blocks
+
+
+__all__ = ["LinearSystem", "state_space", "state_space_frf"]

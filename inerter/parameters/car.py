@@ -1,0 +1,365 @@
+"""Car parameter sets: everything the ride models need, loaded once at the unit boundary.
+
+A :class:`CarParameters` holds (SI units throughout)
+
+* sprung mass [kg], pitch and roll inertia [kg m^2], CoG position ``a`` (to the front
+  axle) and ``b`` (to the rear axle) [m], front and rear track [m];
+* four :class:`Corner` s (``FL, FR, RL, RR``): unsprung mass [kg], installation ratio
+  ``IR = wheel travel / damper-line travel`` [-], suspension :class:`NetworkSpec`
+  (expression + values), optional installation stiffness [N/m] (a spring in series
+  between the wheel and the strut), vertical :class:`TyreSpec` (registry name + params),
+  optional static contact-patch load [N];
+* two :class:`Axle` s (``front, rear``): optional heave (third) element network acting
+  on the axle's mean wheel travel, its installation ratio, and the anti-roll stiffness.
+
+Frames.  ``network_frame="wheel"`` (default, the thesis convention: Table 5-11 lists
+wheel rates, e.g. k_s = 38 N/mm for a 500 lbf/in spring) means network values act at
+the wheel.  ``network_frame="strut"`` means they are the component rates on the damper
+line; the ride model then divides every value by IR^2 (a network admittance is
+homogeneous of degree one in its element values, so this is exact).  Heave elements use
+their own ``heave_installation_ratio`` the same way.
+
+Anti-roll stiffness ``k_ar`` [N/m] is the wheel rate it adds in pure roll: wheel forces
+``+-k_ar (x_L - x_R)/2``; zero in heave.  The heave element acts on the axle heave
+travel ``(x_L + x_R)/2`` and its wheel-frame force is shared equally by the two wheels,
+so its wheel-frame stiffness is the axle heave rate.
+
+Batches.  Every number except tyre parameters may be an array of shape ``(batch,)``
+(one car per row, e.g. 1000 damper/inerter designs for the optimiser);
+:attr:`CarParameters.batch_size` is ``None`` for a single car.  Use
+:meth:`CarParameters.with_network_values` to make such a batch.
+
+YAML (``CarParameters.from_config``)::
+
+    name: thesis test car
+    source: "thesis tables 5-7, 5-8, 5-11"
+    sprung_mass: 250 kg
+    pitch_inertia: 30.5 kg*m^2
+    roll_inertia: 28 kg*m^2
+    wheelbase: 1565 mm                 # with front_weight_distribution (eq. 4.5-4.6),
+    front_weight_distribution: 50.5 %  # or give cog_to_front_axle (a) instead
+    track_front: 1320 mm
+    track_rear: 1210 mm
+    network_frame: wheel               # or strut
+    axles:
+      front:                           # defaults for FL and FR
+        unsprung_mass: 14 kg
+        installation_ratio: 1.52
+        installation_stiffness: 1225 kN/m     # optional
+        network: {layout: type2, values: {k_s: 38 N/mm, ...}}   # or expression: "..."
+        tyre: {model: exponential, params: {a: 171000 N/m, ...}}
+        static_corner_load: 1300 N     # optional; default from masses and CoG
+        heave: {expression: "parallel(k_h, c_h)", values: {...}}  # optional
+        heave_installation_ratio: 1.0  # optional
+        anti_roll_stiffness: 0 N/mm    # optional
+      rear: {...}
+    corners:                           # optional per-corner overrides of the axle values
+      FL: {unsprung_mass: 14.5 kg}
+
+HDF5: :meth:`CarParameters.to_tree` / :meth:`CarParameters.from_tree` give a nested dict
+for :func:`inerter.artefact.write_tree` / :func:`read_tree` (the inerter-params/1 file
+stores it under ``/car``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from inerter.config import ConfigNode, load_yaml
+from inerter.errors import InputError
+from inerter.model.networks import UNITS, Network, layout_expression, parse_network
+from inerter.model.tyres import VERTICAL_TYRES, VerticalTyre, make_vertical_tyre
+
+#: corner order used by every array of four
+CORNERS = ("FL", "FR", "RL", "RR")
+AXLES = ("front", "rear")
+G = 9.80665  # standard gravity [m/s^2]
+
+
+def _value(x, what: str):
+    """A float or a 1-D float array (a batch), finite."""
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim > 1:
+        raise InputError(f"got an array of shape {arr.shape}", field=what, expected="a number or a 1-D batch")
+    if not np.all(np.isfinite(arr)):
+        raise InputError("value is not finite", field=what, expected="finite numbers")
+    return float(arr) if arr.ndim == 0 else arr
+
+
+def _batch(values) -> int | None:
+    n = None
+    for v in values:
+        if isinstance(v, np.ndarray):
+            if n is not None and n != v.shape[0]:
+                raise InputError(f"batch sizes {n} and {v.shape[0]} differ", field="batch",
+                                 expected="one batch size for all batched parameters")
+            n = v.shape[0]
+    return n
+
+
+@dataclass(frozen=True)
+class NetworkSpec:
+    """A suspension network: expression (see :func:`parse_network`) and element values (SI)."""
+
+    expression: str
+    values: Mapping[str, float | np.ndarray]
+
+    @property
+    def network(self) -> Network:
+        return parse_network(self.expression)
+
+    def scaled(self, factor) -> NetworkSpec:
+        """The network with every element value times ``factor`` (admittance times ``factor``)."""
+        return NetworkSpec(self.expression, {k: v * factor for k, v in self.values.items()})
+
+    def to_tree(self) -> dict:
+        return {"expression": self.expression, "values": dict(self.values)}
+
+    @classmethod
+    def from_tree(cls, tree: Mapping) -> NetworkSpec:
+        vals = {k: _value(v, f"values.{k}") for k, v in tree["values"].items()}
+        return cls(str(tree["expression"]), vals)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> NetworkSpec:
+        """``{layout: type2, inerter: true}`` or ``{expression: ...}`` plus ``values``."""
+        if "layout" in node and "expression" in node:
+            raise node.error("expression", "give either layout or expression, not both")
+        if "layout" in node:
+            expr = layout_expression(node.string("layout"), node.boolean("inerter", True),
+                                     file=node.file, field=node.key("layout"))
+        else:
+            expr = node.string("expression")
+        net = parse_network(expr, file=node.file, field=node.key("expression"))
+        vnode = node.sub("values")
+        vals = {name: vnode.quantity(name, UNITS[kind], min=0) for name, kind in net.kinds.items()}
+        vnode.done()
+        node.done()
+        return cls(net.expression, vals)
+
+
+@dataclass(frozen=True)
+class TyreSpec:
+    """A vertical tyre: registry name (``VERTICAL_TYRES``) and parameters (SI floats)."""
+
+    model: str
+    params: Mapping[str, float]
+
+    def make(self) -> VerticalTyre:
+        return make_vertical_tyre(self.model, dict(self.params))
+
+    def to_tree(self) -> dict:
+        return {"model": self.model, "params": {k: float(v) for k, v in self.params.items()}}
+
+    @classmethod
+    def from_tree(cls, tree: Mapping) -> TyreSpec:
+        return cls(str(tree["model"]), {k: float(v) for k, v in tree["params"].items()})
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> TyreSpec:
+        model = node.string("model", choices=list(VERTICAL_TYRES))
+        tyre = make_vertical_tyre(model, node.sub("params"), file=node.file, field=node.key("model"))
+        pnode = node.sub("params")
+        for k in tyre.as_dict():  # mark read, then reject unknown keys
+            pnode.raw(k)
+        pnode.done()
+        node.done()
+        return cls(model, tyre.as_dict())
+
+
+@dataclass(frozen=True)
+class Corner:
+    """One corner: unsprung mass [kg], IR [-], network, installation stiffness [N/m], tyre."""
+
+    unsprung_mass: float | np.ndarray
+    installation_ratio: float | np.ndarray
+    network: NetworkSpec
+    tyre: TyreSpec
+    installation_stiffness: float | np.ndarray | None = None
+    static_load: float | np.ndarray | None = None
+
+    def to_tree(self) -> dict:
+        return {"unsprung_mass": self.unsprung_mass, "installation_ratio": self.installation_ratio,
+                "installation_stiffness": self.installation_stiffness, "static_load": self.static_load,
+                "network": self.network.to_tree(), "tyre": self.tyre.to_tree()}
+
+    @classmethod
+    def from_tree(cls, t: Mapping) -> Corner:
+        opt = lambda k: None if t.get(k) is None else _value(t[k], k)  # noqa: E731
+        return cls(_value(t["unsprung_mass"], "unsprung_mass"),
+                   _value(t["installation_ratio"], "installation_ratio"),
+                   NetworkSpec.from_tree(t["network"]), TyreSpec.from_tree(t["tyre"]),
+                   opt("installation_stiffness"), opt("static_load"))
+
+
+@dataclass(frozen=True)
+class Axle:
+    """Per-axle elements: heave (third) element, its IR, anti-roll stiffness [N/m]."""
+
+    heave: NetworkSpec | None = None
+    heave_installation_ratio: float | np.ndarray = 1.0
+    anti_roll_stiffness: float | np.ndarray = 0.0
+
+    def to_tree(self) -> dict:
+        out = {"heave_installation_ratio": self.heave_installation_ratio,
+               "anti_roll_stiffness": self.anti_roll_stiffness}
+        if self.heave is not None:
+            out["heave"] = self.heave.to_tree()
+        return out
+
+    @classmethod
+    def from_tree(cls, t: Mapping) -> Axle:
+        heave = NetworkSpec.from_tree(t["heave"]) if "heave" in t else None
+        return cls(heave, _value(t["heave_installation_ratio"], "heave_installation_ratio"),
+                   _value(t["anti_roll_stiffness"], "anti_roll_stiffness"))
+
+
+_SCALARS = ("sprung_mass", "pitch_inertia", "roll_inertia", "a", "b", "track_front", "track_rear")
+
+
+@dataclass(frozen=True)
+class CarParameters:
+    """A car for the ride models (see the module docstring for conventions)."""
+
+    sprung_mass: float | np.ndarray
+    pitch_inertia: float | np.ndarray
+    roll_inertia: float | np.ndarray
+    a: float | np.ndarray
+    b: float | np.ndarray
+    track_front: float | np.ndarray
+    track_rear: float | np.ndarray
+    corners: Mapping[str, Corner]
+    axles: Mapping[str, Axle] = field(default_factory=lambda: {"front": Axle(), "rear": Axle()})
+    network_frame: str = "wheel"
+    name: str = ""
+    source: str = ""
+
+    def __post_init__(self) -> None:
+        if set(self.corners) != set(CORNERS):
+            raise InputError(f"corners {sorted(self.corners)}", field="corners", expected="FL, FR, RL, RR")
+        if set(self.axles) != set(AXLES):
+            raise InputError(f"axles {sorted(self.axles)}", field="axles", expected="front, rear")
+        if self.network_frame not in ("wheel", "strut"):
+            raise InputError(f"unknown frame {self.network_frame!r}", field="network_frame",
+                             expected="wheel or strut")
+        self.batch_size  # noqa: B018  (validates batch consistency)
+
+    # -- derived quantities ------------------------------------------------
+    @property
+    def wheelbase(self):
+        """a + b [m]."""
+        return self.a + self.b
+
+    @property
+    def batch_size(self) -> int | None:
+        """Number of cars in the batch, or ``None`` for a single car."""
+        vals = [getattr(self, k) for k in _SCALARS]
+        for c in self.corners.values():
+            vals += [c.unsprung_mass, c.installation_ratio, c.installation_stiffness, c.static_load,
+                     *c.network.values.values()]
+        for ax in self.axles.values():
+            vals += [ax.heave_installation_ratio, ax.anti_roll_stiffness]
+            if ax.heave is not None:
+                vals += list(ax.heave.values.values())
+        return _batch(vals)
+
+    def corner_x(self, corner: str):
+        """Longitudinal position of a corner's wheel from the CoG, forward positive [m]."""
+        return self.a if corner[0] == "F" else -self.b
+
+    def corner_y(self, corner: str):
+        """Lateral position of a corner's wheel from the CoG, left positive [m]."""
+        t = self.track_front if corner[0] == "F" else self.track_rear
+        return 0.5 * t if corner[1] == "L" else -0.5 * t
+
+    def static_loads(self) -> np.ndarray:
+        """Static contact-patch loads [N], shape batch + (4,) in ``CORNERS`` order.
+
+        A corner's ``static_load`` if given; otherwise the sprung weight shared by the
+        lever rule (front axle M g b / l, eq. 4.5-4.6 inverted), half per wheel, plus
+        the corner's unsprung weight.
+        """
+        out = []
+        for name in CORNERS:
+            c = self.corners[name]
+            if c.static_load is not None:
+                out.append(np.asarray(c.static_load, dtype=float))
+                continue
+            share = (self.b if name[0] == "F" else self.a) / self.wheelbase
+            out.append(np.asarray(0.5 * self.sprung_mass * G * share + c.unsprung_mass * G))
+        n = self.batch_size
+        return np.stack([np.broadcast_to(o, (n,) if n else ()) for o in out], axis=-1)
+
+    def tyre(self, corner: str) -> VerticalTyre:
+        return self.corners[corner].tyre.make()
+
+    # -- batches -----------------------------------------------------------
+    def with_network_values(self, corners=CORNERS, **values) -> CarParameters:
+        """A copy whose corner networks (``corners``: names or "front"/"rear") get new values.
+
+        ``car.with_network_values("front", c_s=np.linspace(700, 3500, 100))`` makes a
+        batch of 100 cars differing in the front damper rate.
+        """
+        if isinstance(corners, str):
+            corners = {"front": ("FL", "FR"), "rear": ("RL", "RR")}.get(corners, (corners,))
+        new = dict(self.corners)
+        for name in corners:
+            if name not in CORNERS:
+                raise InputError(f"unknown corner {name!r}", field="corners", expected="FL, FR, RL, RR")
+            c = new[name]
+            unknown = set(values) - set(c.network.values)
+            if unknown:
+                raise InputError(f"{sorted(unknown)} not in {c.network.expression!r}", field="values",
+                                 expected="parameters of the corner network")
+            vals = {**c.network.values, **{k: _value(v, k) for k, v in values.items()}}
+            new[name] = dataclasses.replace(c, network=NetworkSpec(c.network.expression, vals))
+        return dataclasses.replace(self, corners=new)
+
+    def replace(self, **changes) -> CarParameters:
+        """``dataclasses.replace`` (e.g. ``car.replace(sprung_mass=np.array([240., 260.]))``)."""
+        return dataclasses.replace(self, **changes)
+
+    # -- HDF5 tree -----------------------------------------------------------
+    def to_tree(self) -> dict:
+        """Nested dict for :func:`inerter.artefact.write_tree` (``None`` stored as "null")."""
+        out = {k: getattr(self, k) for k in _SCALARS}
+        out.update(name=self.name, source=self.source, network_frame=self.network_frame,
+                   corners={k: c.to_tree() for k, c in self.corners.items()},
+                   axles={k: a.to_tree() for k, a in self.axles.items()})
+        return out
+
+    @classmethod
+    def from_tree(cls, tree: Mapping, *, file=None) -> CarParameters:
+        """Inverse of :meth:`to_tree`; a missing key is an :class:`InputError` naming it."""
+        try:
+            return cls(**{k: _value(tree[k], k) for k in _SCALARS},
+                       corners={k: Corner.from_tree(tree["corners"][k]) for k in CORNERS},
+                       axles={k: Axle.from_tree(tree["axles"][k]) for k in AXLES},
+                       network_frame=str(tree.get("network_frame", "wheel")),
+                       name=str(tree.get("name", "")), source=str(tree.get("source", "")))
+        except KeyError as exc:
+            raise InputError(f"missing {exc.args[0]!r}", file=file, field="car",
+                             expected="a car parameter tree (CarParameters.to_tree)") from None
+        except InputError as err:
+            raise InputError(err.message, file=file, field=f"car.{err.field}", expected=err.expected) from None
+
+    # -- YAML ----------------------------------------------------------------
+    @classmethod
+    def load(cls, path: str | Path) -> CarParameters:
+        """Load a car YAML file (see the module docstring)."""
+        node, _ = load_yaml(path)
+        return cls.from_config(node)
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> CarParameters:
+        """Build from a ConfigNode; unit strings accepted, unknown keys are errors."""
+        from inerter.parameters.car_config import car_from_config
+
+        return car_from_config(cls, node)
+
+
