@@ -74,7 +74,7 @@ segments:
   - {type: clothoid, length: 15 m}
   - {name: t15, type: arc, radius: 70 m, angle: 12.7 deg, turn: right}
   - {type: clothoid, length: 15 m}
-  - {name: finish, type: straight, length: 487 m}
+  - {name: finish, type: straight, length: 486 m}
 
 closure:
   adjust: [t3_t4.length, t10_t11.length, t13_t14.length, t11.angle]
