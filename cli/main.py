@@ -21,6 +21,7 @@ _COMMANDS = [
 ]
 _SUBAPPS: list[tuple[str, str, str]] = [
     ("cli.design", "app", "design"),
+    ("cli.rig", "app", "rig"),
 ]
 
 
