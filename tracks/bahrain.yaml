@@ -4,10 +4,12 @@
 # T6 R, T7 L, T8 R, T9 L, T10 L, T11 L, T12 R, T13 R, T14 R, T15 R); radii and angles are
 # estimates of the centreline, not survey data.  Every corner is entered and left through a
 # clothoid (curvature linear in distance); an arc's `angle` is the arc's own heading change, the
-# corner turns by that plus length/(2 R) for each of its clothoids.  The start/finish line lies on the main straight, whose
-# two parts (finish + start) make the 1090 m longest straight.  The closure solve changes the
-# parameters listed under closure.adjust (as little as it can) until the centreline ends where it
-# starts, with the start heading minus one full turn, and the lap is 5412 m long.
+# corner turns by that plus length/(2 R) for each of its clothoids.
+# The start/finish line lies on the main straight, whose two parts (finish + start, 1086 m) make
+# the 1090 m longest straight (a straight, as counted by inerter.track.features, runs into the
+# clothoids until |kappa| exceeds 1/500 1/m).  The closure solve changes the parameters listed
+# under closure.adjust (as little as it can) until the centreline ends where it starts, with the
+# start heading minus one full turn, and the lap is 5412 m long.
 name: bahrain-like
 closed: true
 ds: 1 m
