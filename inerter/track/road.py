@@ -167,12 +167,24 @@ class RoadProfile:
             return np.interp(np.mod(s, self.length), grid, vals)
         return np.interp(s, self.s, self.z[line])
 
+    @property
+    def main_line(self) -> str:
+        """The line a single-track model drives on: "centre" if present, else "left", else the first."""
+        for name in ("centre", "left"):
+            if name in self.z:
+                return name
+        return next(iter(self.z))
+
+    def height(self, s):
+        """Elevation [m] of :attr:`main_line` at ``s`` [m] (the single-track road input)."""
+        return self.elevation(self.main_line, s)
+
     def axle_inputs(self, s, wheelbase: float, line: str | None = None):
         """Front and rear wheel inputs of one side: ``z(s)`` and ``z(s - wheelbase)`` [m].
 
-        ``s`` is the front axle's distance [m]; ``line`` defaults to the first line.
+        ``s`` is the front axle's distance [m]; ``line`` defaults to :attr:`main_line`.
         """
-        line = line or next(iter(self.z))
+        line = line or self.main_line
         s = np.asarray(s, dtype=float)
         return self.elevation(line, s), self.elevation(line, s - wheelbase)
 

@@ -69,6 +69,7 @@ def test_rear_wheel_follows_front_delayed_by_wheelbase():
     np.testing.assert_allclose(prof.elevation("left", s + 800.0), prof.elevation("left", s), atol=1e-12)
     front, rear = prof.axle_inputs(np.array([10.0]), wb)
     assert rear[0] == pytest.approx(prof.elevation("left", 10.0 - wb))
+    np.testing.assert_array_equal(prof.height(s), prof.elevation("left", s))   # single-track input
 
 
 def test_temporal_psd_eq_4_11():
