@@ -1,0 +1,69 @@
+"""`inerter decide` with the real lts stage (QSS on a short test track): the lap of every
+candidate equals what `inerter lts` computes for the same config."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from inerter.artefact import write_artefact, write_tree
+from inerter.objectives.optimise import run_optimise
+from inerter.parameters.car import CarParameters
+
+ROOT = Path(__file__).resolve().parents[2]
+
+OPT = """
+seed: 5
+design:
+  front.c_s: {design: [850 N*s/m, 3500 N*s/m], doe: [750 N*s/m, 4000 N*s/m]}
+  rear.b_s:  {design: [1 kg, 40 kg], doe: [0 kg, 45 kg]}
+objectives: {frequency: {points: 40}}
+doe: {points: [10, 10, 10], validation: 4, kriging_starts: 1}
+nsga: {population: 10, generations: 2}
+sqp: {enabled: false}
+"""
+
+
+@pytest.fixture(scope="module")
+def setup(tmp_path_factory):
+    d = tmp_path_factory.mktemp("declts")
+    car = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    params = d / "params.h5"
+    write_artefact(params, "inerter-params/1", lambda h5: write_tree(h5.create_group("car"), car.to_tree()))
+    (d / "opt.yaml").write_text(OPT)
+    run_optimise(d / "opt.yaml", params, d / "pareto.h5")
+    lts = d / "lts.yaml"
+    lts.write_text(f"car: {ROOT / 'configs' / 'cars' / 'generic_formula.yaml'}\n"
+                   f"track: {ROOT / 'tracks' / 'hairpin.yaml'}\nmethod: qss\nstep: 5 m\n")
+    dec = d / "decide.yaml"
+    dec.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {lts}, method: qss}}\n")
+    return d, params, lts, dec
+
+
+def test_decide_qss_equals_lts(setup):
+    d, params, lts, dec = setup
+    res = CliRunner().invoke(app, ["decide", str(dec), str(d / "pareto.h5"), "-o", str(d / "dec.h5"), "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    from inerter.solver.ocp.lap import run_lts
+    ref = run_lts(lts, output=d / "lap.h5", params=params, progress=False)
+    for L in rep["layouts"].values():
+        for c in L["candidates"]:
+            # QSS is quasi-static: the dampers/inerters do not enter it, so every candidate's lap
+            # is the lts stage's lap for this config (same code path, same numbers)
+            assert c["lap_time_s"] == pytest.approx(ref["lap_time_s"], rel=1e-12)
+    assert rep["inerter_gain_s"] == pytest.approx(0.0, abs=1e-9)
+    assert np.isfinite(rep["layouts"]["inerter"]["chosen"]["lap_time_s"])
+
+
+def test_bad_lts_config_exit_2(setup, tmp_path):
+    d, params, lts, dec = setup
+    bad = tmp_path / "lts.yaml"
+    bad.write_text(f"car: {ROOT / 'configs' / 'cars' / 'nope.yaml'}\ntrack: {ROOT / 'tracks' / 'hairpin.yaml'}\n")
+    cfg = tmp_path / "d.yaml"
+    cfg.write_text(f"lts: {{config: {bad}}}\n")
+    res = CliRunner().invoke(app, ["decide", str(cfg), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5")])
+    assert res.exit_code == 2 and "car" in res.stderr and len(res.stderr.strip().splitlines()) == 1
