@@ -86,6 +86,8 @@ def _road(model: RideModel, t, road, road_velocity):
         rd = np.gradient(r, dt, axis=-2)
     else:
         rd = np.asarray(road_velocity, dtype=float)
+        if rd.ndim == 1 and nr == 1:
+            rd = rd[:, None]
         if rd.shape != r.shape or not np.all(np.isfinite(rd)):
             raise InputError(f"road velocity of shape {rd.shape}", field="road_velocity",
                              expected=f"finite, shape {r.shape} [m/s]")
@@ -170,7 +172,7 @@ def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, non
         Their rates [m/s] (default: ``numpy.gradient`` of ``road``).
     outputs : sequence of str, optional
         Output names (default all; ``wdist`` is eq. 4.23 of the total loads minus its
-        static value [%]).
+        static value [%], NaN while all wheels are airborne).
     nonlinear : bool
         False: linearised tyres and no lift-off (the exact discrete linear model).
     segments : int, optional
@@ -217,7 +219,8 @@ def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, non
         rear = [i for i, st in enumerate(model.stations) if st.axle == "rear"]
         FF = W["front"][:, None] + data["cpl"][:, :, front].sum(axis=2)
         FR = W["rear"][:, None] + data["cpl"][:, :, rear].sum(axis=2)
-        wd = 100 * FF / (FF + FR) - (100 * W["front"] / (W["front"] + W["rear"]))[:, None]  # eq. (4.23)
+        with np.errstate(divide="ignore", invalid="ignore"):  # NaN while every wheel is airborne
+            wd = 100 * FF / (FF + FR) - (100 * W["front"] / (W["front"] + W["rear"]))[:, None]  # eq. (4.23)
         data["wdist"], labels["wdist"] = wd[:, :, None], ("front",)
     data = {k: data[k] for k in names}
     labels = {k: labels[k] for k in names}
