@@ -101,3 +101,33 @@ def test_narrow_track_and_no_convergence():
         offset_bounds(tr, 1.0)
     with pytest.raises(AnalysisError, match="did not converge"):
         minimum_curvature(ellipse(), ipopt_options={"ipopt.max_iter": 1})
+
+
+def test_open_s_bend_symmetric_crossing():
+    import yaml
+
+    from inerter.config import ConfigNode
+    from inerter.track import track_from_segments
+
+    text = """
+width: 12
+closed: false
+segments:
+  - {type: straight, length: 150}
+  - {type: clothoid, length: 20}
+  - {type: arc, radius: 40, angle: 60 deg, turn: left}
+  - {type: clothoid, length: 20}
+  - {type: straight, length: 60}
+  - {type: clothoid, length: 20}
+  - {type: arc, radius: 40, angle: 60 deg, turn: right}
+  - {type: clothoid, length: 20}
+  - {type: straight, length: 150}
+"""
+    tr = track_from_segments(ConfigNode(yaml.safe_load(text), "s.yaml"))
+    res = plan(tr)
+    s = res.summary()
+    assert s["shortest"]["length"] < s["centreline"]["length"]
+    assert s["min_curvature"]["max_curvature"] < s["centreline"]["max_curvature"]
+    # the layout is point-symmetric about its middle: the lines cross once, there
+    assert res.crossings.size == 1 and res.crossings[0] == pytest.approx(tr.length / 2, abs=1.0)
+    np.testing.assert_allclose(res.n_shortest, -res.n_shortest[::-1], atol=1e-4)
