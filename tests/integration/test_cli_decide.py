@@ -150,7 +150,10 @@ def test_bad_inputs(pareto, tmp_path):
     res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "simulator: analytic\n")),
                                    str(d / "params.h5"), "-o", str(tmp_path / "o.h5")])
     assert res.exit_code == 2 and "simulator" in res.stderr       # not registered outside the fixture
-    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "layouts: [sport]\nsimulator: lts\n"
-                                                     "lts: {config: " + str(tmp_path / "decide.yaml") + "}\n")),
+
+
+def test_unknown_layout(pareto, sim, tmp_path):
+    d, par = pareto
+    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "layouts: [sport]\nsimulator: analytic\n")),
                                    str(par), "-o", str(tmp_path / "o.h5")])
-    assert res.exit_code == 2 and "sport" in res.stderr
+    assert res.exit_code == 2 and "sport" in res.stderr and "conventional" in res.stderr
