@@ -226,6 +226,7 @@ class SegmentLayout:
 
     def __init__(self, node: ConfigNode) -> None:
         self.file = node.file
+        self.adjusted: dict[str, float] = {}
         self.name = node.string("name", default="")
         self.closed = node.boolean("closed", default=True)
         self.ds = node.quantity("ds", "m", default=1.0, min=0, strict_min=True)

@@ -249,8 +249,10 @@ class Track:
 
     @classmethod
     def from_dict(cls, data: dict) -> Track:
-        """Inverse of :meth:`to_dict`."""
-        return cls(**{f.name: data[f.name] for f in dataclasses.fields(cls)})
+        """Inverse of :meth:`to_dict` (also accepts ``read_tree``'s numpy scalars)."""
+        kw = {f.name: data[f.name] for f in dataclasses.fields(cls)}
+        kw.update(length=float(kw["length"]), closed=bool(kw["closed"]), name=str(kw["name"]))
+        return cls(**kw)
 
 
 def _validate_points(x, y, w_left, w_right, file):

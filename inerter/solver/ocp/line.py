@@ -12,7 +12,9 @@ with the centreline point ``C_i`` and unit left normal ``N_i``; this is eq.
 NLPs in ``n`` with these bounds (eq. 6.30), built with casadi and solved by
 IPOPT with exact second derivatives:
 
-* shortest path (SP): ``J = sum_i |P_{i+1} - P_i|`` (eq. 6.31-6.32);
+* shortest path (SP): ``J = sum_i |P_{i+1} - P_i|`` (eq. 6.31-6.32; the
+  thesis prints the increment as ``sqrt(x_i^2 + y_i^2)``, the chord length
+  ``sqrt(dx_i^2 + dy_i^2)`` is meant);
 * minimum curvature (MCP): ``J = sum_i k_i^2`` (eq. 6.35 without its square
   root, which has the same minimiser), ``k_i = dpsi_i / ds_i`` (eq. 6.34) with
   the turning angle ``dpsi_i = atan2(a x b, a . b)`` between the chords

@@ -107,3 +107,18 @@ def test_bad_points_raise_input_error(field, mutate):
 def test_too_few_points():
     with pytest.raises(InputError, match="at least 4 points"):
         from_centreline([0, 1, 2], [0, 1, 0], [1, 1, 1], [1, 1, 1])
+
+
+def test_hdf5_roundtrip_through_write_tree(tmp_path):
+    import h5py
+
+    from inerter.artefact import read_tree, write_tree
+
+    tr = from_centreline(*circle(50.0, 100), ds=2.0, name="c")
+    with h5py.File(tmp_path / "t.h5", "w") as h5:
+        write_tree(h5.create_group("track"), tr.to_dict())
+    with h5py.File(tmp_path / "t.h5", "r") as h5:
+        back = Track.from_dict(read_tree(h5["track"]))
+    assert back.closed is True
+    assert back.name == "c" and back.length == tr.length
+    np.testing.assert_array_equal(back.x, tr.x)
