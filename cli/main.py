@@ -18,6 +18,7 @@ _COMMANDS = [
     ("cli.optimise", "optimise", "optimise"),
     ("cli.decide", "decide", "decide"),
     ("cli.estimate", "estimate", "estimate"),
+    ("cli.validate", "validate", "validate"),
 ]
 _SUBAPPS: list[tuple[str, str, str]] = [
     ("cli.design", "app", "design"),

@@ -1,0 +1,89 @@
+"""Drive the ride model with a run's measured post displacements (time domain).
+
+The full-car model (:func:`inerter.model.ride.full_car`: nonlinear tyres, lift-off) is
+simulated at an internal rate of at least :data:`MIN_INTERNAL_HZ` (the measured post
+signals are band-limited interpolated up by an integer factor), and its outputs are
+decimated back to the rig rate with the same zero-phase polyphase filter, giving the
+channels a rig would have recorded from the model: ``body_acc``, ``hub_acc``,
+``pad_load`` (static + dynamic, compression positive) and ``strut_disp``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+from scipy.signal import resample_poly
+
+from inerter.model.networks import parse_network
+from inerter.model.networks.tree import Combo, Element
+from inerter.model.ride import full_car
+from inerter.model.ride.simulate import simulate
+from inerter.parameters.car import CORNERS, CarParameters, NetworkSpec
+from inerter.rig.format import RigRun
+
+MIN_INTERNAL_HZ = 1000.0
+
+
+def split_installation_spring(car: CarParameters, name: str | None) -> CarParameters:
+    """Move a top-level series spring ``name`` out of each corner network into
+    ``Corner.installation_stiffness`` (so the model's strut potentiometer does not span it)."""
+    if not name:
+        return car
+    corners = {}
+    for cn in CORNERS:
+        c = car.corners[cn]
+        tree = parse_network(c.network.expression).tree
+        if (c.installation_stiffness is not None or not isinstance(tree, Combo) or tree.op != "series"
+                or not any(isinstance(ch, Element) and ch.name == name for ch in tree.children)):
+            corners[cn] = c
+            continue
+        rest = [ch for ch in tree.children if not (isinstance(ch, Element) and ch.name == name)]
+        expr = rest[0].expression() if len(rest) == 1 else Combo("series", tuple(rest)).expression()
+        vals = {k: v for k, v in c.network.values.items() if k != name}
+        corners[cn] = dataclasses.replace(c, network=NetworkSpec(parse_network(expr).expression, vals),
+                                          installation_stiffness=c.network.values[name])
+    return car.replace(corners=corners)
+
+
+def simulate_run(car: CarParameters, run: RigRun, fs: float, *, min_internal_hz: float = MIN_INTERNAL_HZ) -> dict:
+    """Channels the model produces for the run's measured post displacements.
+
+    Parameters
+    ----------
+    car : CarParameters
+        One car (no batch); installation springs already split off.
+    run : RigRun
+        The measured run (its ``actuator_disp`` drives the model).
+    fs : float
+        Rig sample rate [Hz].
+    min_internal_hz : float
+        Lowest internal simulation rate [Hz].
+
+    Returns
+    -------
+    dict
+        ``actuator_disp``, ``pad_acc`` (measured, passed through), ``body_acc``, ``hub_acc``,
+        ``pad_load`` [N], ``strut_disp`` [m]: arrays (4, n); and ``lift_off`` (4,), the
+        fraction of time each tyre spent without contact.
+    """
+    up = max(1, int(np.ceil(min_internal_hz / fs)))
+    act = np.asarray(run.signals["actuator_disp"], float)
+    n = act.shape[1]
+    road = resample_poly(act - act[:, :1], up, 1, axis=1).T if up > 1 else (act - act[:, :1]).T
+    road = np.ascontiguousarray(road)
+    t = np.arange(road.shape[0]) / (fs * up)
+    model = full_car(car)
+    res = simulate(model, t, road, outputs=["body_acc", "hub_acc", "cpl", "strut_disp"])
+    static = car.static_loads()
+    out = {"actuator_disp": act, "pad_acc": np.asarray(run.signals["pad_acc"], float)}
+    for name, q in (("body_acc", "body_acc"), ("hub_acc", "hub_acc"), ("pad_load", "cpl"),
+                    ("strut_disp", "strut_disp")):
+        y = res[q]
+        y = resample_poly(y, 1, up, axis=0) if up > 1 else y
+        y = y[:n].T
+        if name == "pad_load":
+            y = y + static[:, None]
+        out[name] = y
+    out["lift_off"] = np.asarray(res.lift_off, float)
+    return out
