@@ -47,6 +47,7 @@ import casadi as ca
 import numpy as np
 
 from inerter.errors import AnalysisError, InputError
+from inerter.progress import progress
 from inerter.track.sections import (
     CROSSING_TOL,
     MIN_SECTION,
@@ -361,8 +362,11 @@ def plan(track: Track, *, ds: float = DEFAULT_DS, half_width: float = DEFAULT_HA
         raise InputError(f"{half_width!r} m", field="half_width", expected=">= 0 m")
     grid = track.resample(ds)
     lo, hi = offset_bounds(grid, half_width)
-    n_sp, st_sp = shortest_path(grid, half_width=half_width, ipopt_options=ipopt_options)
-    n_mcp, st_mcp = minimum_curvature(grid, half_width=half_width, ipopt_options=ipopt_options)
+    with progress(f"level 1: racing lines on {track.name or 'track'}", total=2) as task:
+        n_sp, st_sp = shortest_path(grid, half_width=half_width, ipopt_options=ipopt_options)
+        task.advance()
+        n_mcp, st_mcp = minimum_curvature(grid, half_width=half_width, ipopt_options=ipopt_options)
+        task.advance()
     cross = crossing_points(grid.s, n_sp - n_mcp, grid.length, grid.closed, tol=crossing_tol,
                             min_section=min_section)
     secs = sections_from_crossings(cross, grid.length, grid.closed, split_at_start=split_at_start)
