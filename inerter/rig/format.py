@@ -186,7 +186,12 @@ def detect_clipping(x: np.ndarray) -> str | None:
     span = hi - lo
     if span <= 1e-12 * max(abs(hi), abs(lo), 1e-300):
         return "constant"
-    levels = np.unique(x)
+    # quantisation step: the smallest step between distinct values near the extremes (uniform
+    # converters step alike everywhere; sorting only those samples keeps this O(n))
+    near = x[(hi - x <= 0.05 * span) | (x - lo <= 0.05 * span)]
+    levels = np.unique(near)
+    if levels.size < 6:
+        levels = np.unique(x)
     q = float(np.min(np.diff(levels)))
     outer = max(CLIP_BAND * span, 32.0 * q)
     inner = outer / 16.0

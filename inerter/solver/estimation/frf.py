@@ -306,11 +306,10 @@ def run_frfs(run, fs: float, *, outputs: tuple[str, ...] = RUN_OUTPUTS, referenc
 
     band = band or swept_band(run.f_start_hz, run.f_end_hz, margin)
     x = np.asarray(run.signals[reference], dtype=float)
-    out = {}
-    for q in outputs:
-        try:
-            out[q] = frf_whole_record(x, np.asarray(run.signals[q], dtype=float), fs, band, **options)
-        except ValueError as exc:
-            raise InputError(str(exc), field=f"run {q}",
-                             expected="a record resolving the swept band") from None
-    return out
+    y = np.stack([np.asarray(run.signals[q], dtype=float) for q in outputs])      # (q, 4, n)
+    try:
+        frf = frf_whole_record(x, y, fs, band, **options)                          # one FFT of x
+    except ValueError as exc:
+        raise InputError(str(exc), field="run", expected="a record resolving the swept band") from None
+    return {q: FRF(freq=frf.freq, H=frf.H[i], coherence=frf.coherence[i], std=frf.std[i], bins=frf.bins)
+            for i, q in enumerate(outputs)}

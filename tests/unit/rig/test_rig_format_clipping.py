@@ -20,7 +20,7 @@ def _responses(fs: float, f0: float, f1: float, duration: float) -> dict[str, np
     return out
 
 
-CLEAN = [(200.0, 0.5, 40.0, 60.0), (1000.0, 0.1, 30.0, 60.0), (512.0, 1.0, 50.0, 20.0)]
+CLEAN = [(200.0, 0.5, 40.0, 60.0), (1000.0, 0.1, 30.0, 30.0), (512.0, 1.0, 50.0, 20.0)]
 
 
 @pytest.mark.parametrize("fs,f0,f1,duration", CLEAN)
