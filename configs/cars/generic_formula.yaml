@@ -34,8 +34,8 @@ aero:
   rho: 1.225 kg/m^3                 # ISA sea-level air density
   area: 1.0 m^2                     # estimate: frontal area of a small formula car with wings
   polynomial:                       # c0 + c1 dhf + c2 dhr + c3 dhf^2 + c4 dhf dhr + c5 dhr^2
-    h_front_ref: 0.040 m            # = static front ride height below
-    h_rear_ref: 0.055 m             # = static rear ride height below
+    h_front_ref: 0.050 m            # = static front ride height below
+    h_rear_ref: 0.065 m             # = static rear ride height below
     # C_L 3.0 and C_D 1.1 at static height: [K] ch. 1, open-wheel high-downforce cars C_L 2.5-3.5,
     # C_D 1.0-1.2.  Slopes: C_L rises ~17 % (i.e. it is ~15 % lower at static height) when both
     # ends sink 25 mm, as the thesis reports for low- vs high-speed corners ([T] sec. 6.5.2);
@@ -45,12 +45,12 @@ aero:
     balance: [0.45, -2.0, 2.0, 0.0, 0.0, 0.0]    # estimate: front share 45 %, rises as the nose drops
 
 ride_height:
-  front: 0.040 m                    # estimate: static ride height of a ground-effect formula car
-  rear: 0.055 m                     # estimate: with 15 mm rake
-  # axle heave rate: 2 x (spring 500 lbf/in [T] table 5-9, motion ratio 1) in series with the
-  # tyre 171000 N/m front / 178000 N/m rear [T] table 5-8: 2 / (1/87563 + 1/171000) = 115.8 kN/m
-  heave_rate_front: 115.8 kN/m
-  heave_rate_rear: 117.4 kN/m       # 2 / (1/87563 + 1/178000)
+  front: 0.050 m                    # estimate: static ride height of a small formula car
+  rear: 0.065 m                     # estimate: with 15 mm rake
+  # axle heave rate: 2 x (wheel rate k_s in series with installation stiffness k_i, [T] table 5-11,
+  # and the tyre k_t, [T] table 5-8): front 2 / (1/38000 + 1/1225000 + 1/171000) = 60.6 kN/m
+  heave_rate_front: 60.6 kN/m
+  heave_rate_rear: 58.3 kN/m        # 2 / (1/35500 + 1/1950000 + 1/178000)
 
 tyres:
   front:
@@ -122,7 +122,7 @@ powertrain:
     power_limit: 86 kW
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
     ratios: [2.750, 2.000, 1.667, 1.444, 1.304, 1.208]   # 600 cm^3 sports-bike gearbox ratios
-    final_drive: 6.33               # estimate: primary 2.111 x chain 3.0, top speed ~180 km/h
+    final_drive: 8.0                # estimate: primary x chain reduction for a ~140 km/h top speed
     shift_speed: 13500 rpm
     efficiency: 0.92                # [G] ch. 2: chain/gear driveline 0.90-0.95
     mass_factors: [1.30, 1.18, 1.12, 1.09, 1.07, 1.06]  # estimate: [G] ch. 2 rule 1 + 0.04 + 0.0025 G^2

@@ -99,8 +99,9 @@ class PowerCurveEngine(Engine):
 class TorqueMapEngine(Engine):
     """2-D lookup table torque(throttle, speed) (thesis fig. 6-5), optionally power-limited.
 
-    Bilinear interpolation, clamped at the table edges.  ``power_limit`` [W] caps the torque
-    to P_lim/omega.
+    Bilinear interpolation, clamped at the table edges in throttle and at the lowest speed; above
+    the highest speed of the table the torque is zero (the rev limiter).  ``power_limit`` [W] caps
+    the torque to P_lim/omega.
     """
 
     def __init__(self, throttle, speed, torque, power_limit=math.inf):
@@ -173,7 +174,7 @@ class TorqueMapEngine(Engine):
         return float(out) if out.ndim == 0 else out
 
     def torque(self, throttle, omega):
-        tq = self._interp(throttle, omega)
+        tq = ops.if_else(omega > self.omega_max, 0.0, self._interp(throttle, omega))
         if math.isfinite(self.power_limit):
             tq = ops.fmin(tq, self.power_limit / ops.fmax(omega, 1e-3))
         return tq

@@ -114,6 +114,7 @@ def test_torque_map_bilinear_and_power_limit():
     assert e.torque(1.0, 150.0) == pytest.approx(65.0)
     assert e.torque(0.5, 200.0) == pytest.approx(40.0)
     assert e.torque(1.0, 250.0) == pytest.approx(min(70.0, 15e3 / 250.0))
+    assert e.torque(1.0, 301.0) == 0.0  # rev limiter above the table
     t, w = ca.MX.sym("t"), ca.MX.sym("w")
     f = ca.Function("f", [t, w], [e.torque(t, w)])
     assert float(f(0.7, 180.0)) == pytest.approx(e.torque(0.7, 180.0), rel=1e-12)

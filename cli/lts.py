@@ -1,0 +1,66 @@
+"""``inerter lts CONFIG -o LAP.h5``: lap-time simulation (QSS or MLOA) of a car on a track."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from cli.common import FORCE, JSON, OUTPUT, PLOTS, SEED, check_output, plots_dir, print_table, run
+
+
+def lts(
+    config: Path = typer.Argument(..., help="lts stage config (configs/lts/*.yaml).", dir_okay=False),
+    output: Path = OUTPUT,
+    params: Optional[Path] = typer.Option(
+        None, "--params", help="Ride parameter set (inerter-params/1).", dir_okay=False
+    ),
+    method: Optional[str] = typer.Option(None, "--method", help="qss or mloa (overrides the config)."),
+    track: Optional[Path] = typer.Option(
+        None, "--track", help="Track file (overrides the config).", dir_okay=False
+    ),
+    car: Optional[Path] = typer.Option(
+        None, "--car", help="Car config (overrides the config).", dir_okay=False
+    ),
+    line: Optional[Path] = typer.Option(
+        None, "--line", help="Racing line CSV (overrides the config).", dir_okay=False
+    ),
+    json_: bool = JSON,
+    plots: Optional[Path] = PLOTS,
+    force: bool = FORCE,
+    seed: Optional[int] = SEED,
+) -> None:
+    """Simulate a lap; write the inerter-lap/1 artefact (lap and sector times, all histories)."""
+    check_output(output, force)
+
+    def body() -> dict:
+        from inerter import progress
+        from inerter.solver.ocp.lap import run_lts
+
+        with progress.progress("lap-time simulation", total=None):
+            return run_lts(
+                config,
+                output=output,
+                params=params,
+                method=method,
+                track=track,
+                car=car,
+                line=line,
+                plots=plots_dir(plots),
+                force=force,
+                seed=seed,
+                progress=progress.enabled(),
+            )
+
+    def render(rep: dict) -> None:
+        rows = [["lap", f"{rep['lap_time_s']:.3f}"]]
+        rows += [[f"sector {i + 1}", f"{t:.3f}"] for i, t in enumerate(rep["sector_times_s"])]
+        print_table(
+            rows, ["", "time [s]"], title=f"{rep['method']}: {rep['car']} on {Path(rep['line']).stem}"
+        )
+        typer.echo(
+            f"converged: {rep['converged']}  solve time {rep['solve_time_s']:.2f} s  -> {rep['output']}"
+        )
+
+    run(body, json_=json_, render=render)

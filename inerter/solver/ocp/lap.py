@@ -1,0 +1,493 @@
+"""Lap results: the :class:`LapResult` object, the ``inerter-lap/1`` artefact, plots, and the lts stage.
+
+``run_lts(config_path, ...)`` is the library side of ``inerter lts``: it reads an lts stage config
+(``configs/lts/*.yaml``: car, track, line, method, method settings, road, sectors, seed), solves
+the lap with the method chosen from :data:`METHODS` (``qss`` here, ``mloa`` dispatched to
+:mod:`inerter.solver.ocp.mloa`), writes the artefact and returns the JSON report.
+
+Artefact layout (``inerter-lap/1``): root attrs ``summary`` (the report JSON) and provenance;
+``/lap`` attrs (method, lap_time_s, converged, solve_time_s, line_length_m); ``/sectors``
+(``bounds_m``, ``times_s``); ``/histories`` (one dataset per signal on the samples ``s``);
+``/line`` (``x``, ``y`` of the driven line); ``/ggv`` (``v``, ``frac``, ``ay_max``, ``ax_acc``,
+``ax_brk``; QSS only); ``/car`` (attrs of the car summary).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from inerter.artefact import read_artefact, read_tree, write_artefact, write_tree
+from inerter.config import ConfigNode, load_yaml
+from inerter.errors import AnalysisError, InputError
+
+SCHEMA = "inerter-lap/1"
+
+
+@dataclasses.dataclass
+class LapResult:
+    """One simulated lap.  Histories are arrays on the samples ``histories["s"]`` [m]."""
+
+    method: str
+    lap_time_s: float
+    converged: bool
+    solve_time_s: float
+    sector_bounds_m: np.ndarray
+    sector_times_s: np.ndarray
+    histories: dict
+    line_xy: tuple[np.ndarray, np.ndarray] | None = None
+    ggv: dict | None = None
+    info: dict = dataclasses.field(default_factory=dict)
+
+    def report(self) -> dict:
+        """The JSON-serialisable summary (the ``--json`` output)."""
+        v = np.asarray(self.histories.get("v", []), float)
+        rep = {
+            "method": self.method,
+            "lap_time_s": float(self.lap_time_s),
+            "converged": bool(self.converged),
+            "solve_time_s": float(self.solve_time_s),
+            "sector_times_s": [float(x) for x in self.sector_times_s],
+            "sector_bounds_m": [float(x) for x in self.sector_bounds_m],
+        }
+        if v.size:
+            rep.update(
+                v_max_kmh=float(v.max() * 3.6),
+                v_min_kmh=float(v.min() * 3.6),
+                v_mean_kmh=float(self.sector_bounds_m[-1] / self.lap_time_s * 3.6),
+            )
+        rep.update(self.info)
+        return rep
+
+
+def sector_times(s: np.ndarray, t: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    """Time spent in each sector [s]; ``bounds`` = [0, b1, ..., length] distances [m]."""
+    tb = np.interp(bounds, s, t)
+    return np.diff(tb)
+
+
+# -- artefact -------------------------------------------------------------------------------
+def write_lap(
+    path,
+    result: LapResult,
+    *,
+    report: dict,
+    config_text=None,
+    config_path=None,
+    inputs=(),
+    seeds=None,
+    force=False,
+) -> Path:
+    """Write ``result`` as an ``inerter-lap/1`` artefact (atomic; refuses to overwrite unless ``force``)."""
+    from cli.common import to_json
+
+    def fill(h5):
+        h5.attrs["summary"] = to_json(report)
+        g = h5.create_group("lap")
+        for k in ("method", "lap_time_s", "converged", "solve_time_s"):
+            g.attrs[k] = getattr(result, k)
+        g.attrs["info"] = to_json(result.info)
+        write_tree(
+            h5.create_group("sectors"),
+            {
+                "bounds_m": np.asarray(result.sector_bounds_m, float),
+                "times_s": np.asarray(result.sector_times_s, float),
+            },
+        )
+        hist = {k: np.asarray(v) for k, v in result.histories.items()}
+        write_tree(h5.create_group("histories"), hist)
+        if result.line_xy is not None:
+            write_tree(
+                h5.create_group("line"),
+                {"x": np.asarray(result.line_xy[0], float), "y": np.asarray(result.line_xy[1], float)},
+            )
+        if result.ggv is not None:
+            write_tree(h5.create_group("ggv"), {k: np.asarray(v, float) for k, v in result.ggv.items()})
+
+    return write_artefact(
+        path,
+        SCHEMA,
+        fill,
+        config_text=config_text,
+        config_path=config_path,
+        inputs=inputs,
+        seeds=seeds,
+        force=force,
+    )
+
+
+def read_lap(path) -> LapResult:
+    """Read an ``inerter-lap/1`` artefact back into a :class:`LapResult`."""
+    with read_artefact(path, SCHEMA) as h5:
+        a = h5["lap"].attrs
+        sec = read_tree(h5["sectors"])
+        hist = read_tree(h5["histories"])
+        line = read_tree(h5["line"]) if "line" in h5 else None
+        ggv = read_tree(h5["ggv"]) if "ggv" in h5 else None
+        info = json.loads(a["info"]) if "info" in a else {}
+        return LapResult(
+            method=str(a["method"]),
+            lap_time_s=float(a["lap_time_s"]),
+            converged=bool(a["converged"]),
+            solve_time_s=float(a["solve_time_s"]),
+            sector_bounds_m=sec["bounds_m"],
+            sector_times_s=sec["times_s"],
+            histories=hist,
+            line_xy=None if line is None else (line["x"], line["y"]),
+            ggv=ggv,
+            info=info,
+        )
+
+
+# -- methods --------------------------------------------------------------------------------
+@dataclasses.dataclass
+class LapProblem:
+    """Everything a method needs: the car, the track (for MLOA), the line, settings and extras."""
+
+    car: object
+    line: object  # a Track-like line (s, x, y, kappa, closed, length)
+    track: object | None = None  # the circuit with widths (MLOA)
+    settings: ConfigNode | None = None
+    ride: object | None = None  # ride parameters (path or CarParameters) for the suspension
+    road: object | None = None
+    progress: bool = True
+
+
+def _method_qss(p: LapProblem) -> LapResult:
+    from inerter.solver.ocp.qss import QSSOptions, qss_histories, solve_qss
+
+    opt = QSSOptions.from_node(p.settings) if p.settings is not None else QSSOptions()
+    if p.settings is not None:
+        p.settings.done()
+    res = solve_qss(p.car, p.line, opt)
+    hist = qss_histories(p.car, res)
+    g = res["ggv"]
+    return LapResult(
+        "qss",
+        res["lap_time_s"],
+        True,
+        res["solve_time_s"],
+        np.array([]),
+        np.array([]),
+        hist,
+        ggv={"v": g.v, "frac": g.frac, "ay_max": g.ay_max, "ax_acc": g.ax_acc, "ax_brk": g.ax_brk},
+        info={"boost_energy_J": res["boost_energy_J"]},
+    )
+
+
+def _method_mloa(p: LapProblem) -> LapResult:
+    try:
+        from inerter.solver.ocp.mloa import MloaSettings, solve_mloa
+    except ImportError as exc:  # the MLOA module is another stage's; say so plainly
+        raise AnalysisError(f"the mloa method is not available: {exc}") from None
+    from inerter.solver.ocp.qss import solve_qss
+
+    st = MloaSettings.from_config(p.settings) if p.settings is not None else MloaSettings()
+    if p.settings is not None:
+        p.settings.done()
+    if p.track is None:
+        raise InputError("the mloa method needs a track with widths", field="track", expected="a track file")
+    ref = solve_qss(p.car, p.line)
+    res = solve_mloa(
+        p.car, p.track, st, ride=p.ride, road=p.road, progress=p.progress, v_ref=(ref["s"], ref["v"])
+    )
+    hist = {k: np.asarray(v) for k, v in res.get("histories", {}).items()}
+    hist.setdefault("s", np.asarray(res["s"], float))
+    if "v" not in hist and "speed" in hist:
+        hist["v"] = hist["speed"]
+    info = {
+        k: res[k]
+        for k in ("iterations", "message", "cost", "rms_deviation_m", "max_track_excess_m")
+        if k in res
+    }
+    info["qss_lap_time_s"] = ref["lap_time_s"]
+    return LapResult(
+        "mloa",
+        float(res["lap_time_s"]),
+        bool(res.get("converged", False)),
+        float(res.get("solve_time_s", 0.0)),
+        np.array([]),
+        np.array([]),
+        hist,
+        info=info,
+    )
+
+
+#: lap-time methods by name: ``f(LapProblem) -> LapResult``
+METHODS: dict[str, Callable[[LapProblem], LapResult]] = {"qss": _method_qss, "mloa": _method_mloa}
+
+
+def solve_lap(method: str, problem: LapProblem, sectors=None) -> LapResult:
+    """Solve with ``METHODS[method]`` and fill the sector times (``sectors``: inner bounds [m])."""
+    if method not in METHODS:
+        raise InputError(
+            f"unknown method {method!r}", field="method", expected="one of " + ", ".join(METHODS)
+        )
+    res = METHODS[method](problem)
+    h = res.histories
+    if "t" not in h and "v" in h:
+        s, v = np.asarray(h["s"], float), np.asarray(h["v"], float)
+        h["t"] = np.concatenate([[0.0], np.cumsum(2 * np.diff(s) / (v[1:] + v[:-1]))])
+    length = float(getattr(problem.line, "length", h["s"][-1]))
+    inner = np.asarray(sectors if sectors is not None else [length / 3, 2 * length / 3], float)
+    if np.any(inner <= 0) or np.any(inner >= length) or np.any(np.diff(inner) <= 0):
+        raise InputError(
+            f"sector bounds {inner.tolist()} m",
+            field="sectors",
+            expected=f"increasing distances inside (0, {length:.1f}) m",
+        )
+    res.sector_bounds_m = np.concatenate([[0.0], inner, [length]])
+    res.sector_times_s = sector_times(
+        np.asarray(h["s"], float), np.asarray(h["t"], float), res.sector_bounds_m
+    )
+    if res.line_xy is None and hasattr(problem.line, "x"):
+        res.line_xy = (np.asarray(problem.line.x), np.asarray(problem.line.y))
+    return res
+
+
+# -- the lts stage ------------------------------------------------------------------------------
+def _path(node: ConfigNode, key: str, base: Path, override=None, required=True):
+    if override is not None:
+        node.raw(key, None)  # the config's value is overridden, not unknown
+        p = Path(override)
+        if not p.exists():
+            raise InputError("file not found", file=p, field=f"--{key}")
+        return p
+    if key not in node:
+        node.raw(key, None)
+        if required:
+            raise node.error(key, "missing required key", expected="a file path")
+        return None
+    rel = Path(node.string(key))
+    p = rel if rel.is_absolute() else base / rel
+    if not p.exists():
+        raise node.error(key, f"file not found: {p}", expected="an existing file")
+    return p
+
+
+def run_lts(
+    config: str | Path,
+    *,
+    output: str | Path,
+    params=None,
+    method=None,
+    track=None,
+    car=None,
+    line=None,
+    plots=None,
+    force: bool = False,
+    seed: int | None = None,
+    progress: bool = True,
+) -> dict:
+    """Run the lts stage: load config and inputs, solve the lap, write ``output``, return the report.
+
+    Parameters
+    ----------
+    config : path
+        lts stage config (see the module docstring and ``configs/lts/*.yaml``).
+    output : path
+        The ``inerter-lap/1`` artefact to write.
+    params : path, optional
+        Ride parameter set (``inerter-params/1``) for the suspension; overrides the car's ``ride:``.
+    method, track, car, line : optional
+        Overrides of the config's keys (CLI options).
+    plots : path, optional
+        Folder for PNG plots.
+    seed : int, optional
+        Overrides the config's ``seed`` (road profile synthesis).
+    """
+    from inerter.model.vehicle.car import load_car
+    from inerter.track.io import load_raceline, load_track
+
+    cfg_path = Path(config)
+    root, text = load_yaml(cfg_path)
+    base = cfg_path.resolve().parent
+    meth = method or root.string("method", "qss", choices=list(METHODS))
+    if meth not in METHODS:
+        raise InputError(
+            f"unknown method {meth!r}", field="--method", expected="one of " + ", ".join(METHODS)
+        )
+    car_path = _path(root, "car", base, car)
+    track_path = _path(root, "track", base, track, required=False)
+    line_path = _path(root, "line", base, line, required=False)
+    step = root.quantity("step", "m", 5.0, min=0.1, max=50.0)
+    smooth = root.quantity("smoothing_length", "m", None, min=0.0)
+    sectors = root.quantities("sectors", "m", None, min=0.0)
+    seed_v = root.integer("seed", 1) if seed is None else int(seed)
+    settings = root.sub(meth, {})
+    for other in METHODS:
+        if other != meth:
+            root.raw(other, None)  # settings of the other method may stay in the file
+    road_node = root.sub("road", None)
+    root.done()
+    if track_path is None and line_path is None:
+        raise root.error("line", "neither a line nor a track given", expected="line: or track: (a file path)")
+    if params is not None and not Path(params).exists():
+        raise InputError("file not found", file=params, field="--params")
+
+    car_obj, _ = load_car(car_path)
+    trk = load_track(track_path, smoothing_length=smooth, ds=step) if track_path is not None else None
+    ln = load_raceline(line_path, trk, smoothing_length=smooth, ds=step) if line_path is not None else trk
+    ride = params if params is not None else car_obj.ride
+    if params is not None:
+        _check_params(params)
+    road = None
+    if road_node is not None:
+        from inerter.track.road import profile_from_config
+
+        road = profile_from_config(road_node, float((trk or ln).length), seed=seed_v, base_dir=base)
+    problem = LapProblem(car_obj, ln, trk, settings, ride, road, progress)
+    res = solve_lap(meth, problem, sectors)
+    report = res.report()
+    report.update(
+        car=car_obj.name,
+        line=str(line_path or track_path),
+        line_length_m=float(ln.length),
+        n_points=int(len(ln.s)),
+        seed=seed_v,
+        output=str(output),
+    )
+    if meth == "qss" and road is not None:
+        report["note"] = "qss is quasi-static: the road profile does not affect it"
+    files = []
+    if plots is not None:
+        files = [str(p) for p in plot_lap(res, Path(plots))]
+    report["plots"] = files
+    inputs = [p for p in (car_path, track_path, line_path, params) if p is not None]
+    write_lap(
+        output,
+        res,
+        report=report,
+        config_text=text,
+        config_path=cfg_path,
+        inputs=inputs,
+        seeds={"road": seed_v},
+        force=force,
+    )
+    return report
+
+
+def _check_params(path) -> None:
+    """Fail early (exit 2) if ``--params`` is not a readable ride parameter set."""
+    with read_artefact(path, "inerter-params/1") as h5:
+        if "car" not in h5:
+            raise InputError(
+                "no /car group", file=path, field="car", expected="an inerter-params/1 car parameter set"
+            )
+
+
+# -- plots (fig. 6-24 .. 6-33) ----------------------------------------------------------------
+def _first(h: dict, *names):
+    for n in names:
+        if n in h and np.size(h[n]) and np.any(np.isfinite(np.asarray(h[n], float))):
+            return n, np.asarray(h[n], float)
+    return None, None
+
+
+def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
+    """Write the lap's PNG plots into ``outdir``; returns the files."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    h = res.histories
+    s = np.asarray(h["s"], float)
+    v = np.asarray(h["v"], float)
+    out = []
+
+    def save(fig, name):
+        p = outdir / name
+        fig.tight_layout()
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        out.append(p)
+
+    if res.line_xy is not None:  # fig. 6-25
+        x, y = res.line_xy
+        fig, ax = plt.subplots(figsize=(6, 5))
+        sc = ax.scatter(x, y, c=v[: len(x)] * 3.6, s=4, cmap="viridis")
+        fig.colorbar(sc, label="speed [km/h]")
+        ax.set_aspect("equal")
+        ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{res.method}: lap {res.lap_time_s:.2f} s")
+        save(fig, "line_speed.png")
+    fig, ax = plt.subplots(figsize=(8, 3.5))  # fig. 6-26
+    ax.plot(s, v * 3.6, "b-", lw=1)
+    ax.set(xlabel="distance [m]", ylabel="speed [km/h]")
+    _, gear = _first(h, "gear")
+    if gear is not None:
+        ax2 = ax.twinx()
+        ax2.step(s, gear, "r-", lw=0.8, where="post")
+        ax2.set_ylabel("gear")
+    save(fig, "speed_gear.png")
+    fig, ax = plt.subplots(figsize=(8, 3.5))  # fig. 6-24
+    for key in ("u_tb", "throttle", "brake", "steer"):
+        if key in h:
+            ax.plot(s[: np.size(h[key])], np.asarray(h[key], float), lw=0.8, label=key)
+    ax.set(xlabel="distance [m]", ylabel="control [-]")
+    ax.legend(loc="lower right")
+    save(fig, "controls.png")
+    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)  # fig. 6-29, 6-30
+    for key in ("h_front", "h_rear", "h_f", "h_r"):
+        if key in h and np.any(np.isfinite(np.asarray(h[key], float))):
+            axs[0].plot(s, np.asarray(h[key], float) * 1e3, lw=0.8, label=key)
+    axs[0].set_ylabel("ride height [mm]")
+    _, pitch = _first(h, "pitch")
+    if pitch is not None:
+        axs[0].twinx().plot(s, np.degrees(pitch), "k:", lw=0.8)
+    for key in ("cl_a", "balance"):
+        if key in h:
+            axs[1].plot(s, np.asarray(h[key], float), lw=0.8, label=key)
+    axs[1].set(xlabel="distance [m]", ylabel="C_L A [m^2] / balance [-]")
+    for a in axs:
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="lower right")
+    save(fig, "ride_aero.png")
+    _, ax_h = _first(h, "ax")
+    _, ay_h = _first(h, "ay")
+    if ax_h is not None and ay_h is not None:  # fig. 6-31
+        fig, ax = plt.subplots(figsize=(5.5, 5))
+        sc = ax.scatter(ay_h / 9.81, ax_h / 9.81, c=v[: len(ax_h)] * 3.6, s=3, cmap="viridis")
+        if res.ggv is not None:
+            g = res.ggv
+            for vv in np.linspace(g["v"][0] + 10, min(g["v"][-1], v.max()), 4):
+                i = int(np.argmin(np.abs(g["v"] - vv)))
+                ay = g["frac"] * g["ay_max"][i] / 9.81
+                axg = np.r_[g["ax_acc"][i], -g["ax_brk"][i][::-1]] / 9.81
+                for side in (1.0, -1.0):  # the envelope at speed vv
+                    ax.plot(side * np.r_[ay, ay[::-1]], axg, "k-", lw=0.5)
+        fig.colorbar(sc, label="speed [km/h]")
+        ax.set(xlabel="a_y [g]", ylabel="a_x [g]", title="g-g-V")
+        save(fig, "ggv.png")
+    keys = [k for k in ("fz_fl", "fz_fr", "fz_rl", "fz_rr", "fz_f", "fz_r") if k in h]
+    if keys:  # fig. 6-32, 6-33
+        fig, axs = plt.subplots(2, 1, figsize=(8, 6))
+        t = np.asarray(h["t"], float)
+        for k in keys:
+            fz = np.asarray(h[k], float)
+            axs[0].plot(s[: len(fz)], fz, lw=0.7, label=k)
+            n = len(fz)
+            tu = np.linspace(t[0], t[n - 1], n)
+            fu = np.interp(tu, t[:n], fz)
+            spec = np.abs(np.fft.rfft(fu - fu.mean())) * 2 / n
+            axs[1].semilogy(np.fft.rfftfreq(n, tu[1] - tu[0])[1:], spec[1:] + 1e-9, lw=0.7, label=k)
+        axs[0].set(xlabel="distance [m]", ylabel="tyre load [N]")
+        axs[1].set(xlabel="frequency [Hz]", ylabel="amplitude [N]")
+        axs[0].legend(loc="upper right", fontsize=7)
+        save(fig, "tyre_loads.png")
+    slip_keys = [
+        k for k in ("alpha_fl", "alpha_rl", "kappa_rl", "alpha_f_ss", "alpha_r_ss", "kappa_r_ss") if k in h
+    ]
+    if slip_keys:  # fig. 6-27, 6-28
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        for k in slip_keys:
+            ax.plot(s[: np.size(h[k])], np.asarray(h[k], float), lw=0.7, label=k)
+        ax.set(xlabel="distance [m]", ylabel="slip angle [rad] / slip ratio [-]")
+        ax.legend(loc="upper right", fontsize=7)
+        save(fig, "slips.png")
+    return out

@@ -1,0 +1,137 @@
+"""`inerter lts` through the CLI: --json equals the library, the artefact, plots, bad inputs exit 2."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from cli.main import app
+from inerter.artefact import read_artefact
+from inerter.solver.ocp.lap import read_lap, run_lts
+
+ROOT = Path(__file__).resolve().parents[2]
+CAR = ROOT / "configs" / "cars" / "f1_shanghai.yaml"
+
+
+@pytest.fixture(autouse=True)
+def _quiet(monkeypatch):
+    monkeypatch.setenv("INERTER_NO_PROGRESS", "1")
+
+
+def _line_csv(path: Path, a=500.0, b=250.0, n=600, nan=False):
+    """A smooth closed superellipse (long straights, tight ends), ~5 m point spacing."""
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    x = a * np.sign(np.cos(t)) * np.abs(np.cos(t)) ** 0.5
+    y = b * np.sign(np.sin(t)) * np.abs(np.sin(t)) ** 0.5
+    if nan:
+        x[10] = np.nan
+    rows = "\n".join(f"{xi:.6f},{yi:.6f}" for xi, yi in zip(x, y, strict=True))
+    path.write_text("# x_m,y_m\n" + rows + "\n")
+    return path
+
+
+@pytest.fixture()
+def cfg(tmp_path):
+    _line_csv(tmp_path / "line.csv")
+    p = tmp_path / "lts.yaml"
+    p.write_text(
+        f"car: {CAR}\nline: line.csv\nmethod: qss\nstep: 5 m\nsectors: [1000 m, 2000 m]\nseed: 3\n"
+        "qss: {curvature_filter: 10 m}\n"
+    )
+    return p
+
+
+def test_json_equals_library_and_artefact(cfg, tmp_path):
+    out = tmp_path / "lap.h5"
+    res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    lib = run_lts(cfg, output=tmp_path / "lap2.h5", progress=False)
+    for key in (
+        "lap_time_s",
+        "sector_times_s",
+        "sector_bounds_m",
+        "converged",
+        "method",
+        "v_max_kmh",
+        "line_length_m",
+        "n_points",
+    ):
+        assert rep[key] == lib[key], key  # same code path and inputs: identical numbers
+    assert rep["method"] == "qss" and rep["converged"] is True and "solve_time_s" in rep
+    assert sum(rep["sector_times_s"]) == pytest.approx(rep["lap_time_s"], rel=1e-12)
+    with read_artefact(out, "inerter-lap/1") as h5:
+        assert json.loads(h5.attrs["summary"])["lap_time_s"] == rep["lap_time_s"]
+        assert json.loads(h5.attrs["seeds"]) == {"road": 3}
+    lap = read_lap(out)
+    assert lap.lap_time_s == rep["lap_time_s"]
+    for k in ("v", "t", "gear", "fz_fl", "alpha_fl", "kappa_rl", "cl_a", "h_front", "throttle", "brake"):
+        assert k in lap.histories
+    assert lap.histories["t"][-1] == pytest.approx(rep["lap_time_s"])
+    # refuses to overwrite, --force overwrites
+    again = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out)])
+    assert again.exit_code == 2 and "--force" in again.stderr
+    assert CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out), "--force", "--json"]).exit_code == 0
+
+
+def test_plots_and_overrides(cfg, tmp_path):
+    out = tmp_path / "lap.h5"
+    gen = ROOT / "configs" / "cars" / "generic_formula.yaml"
+    res = CliRunner().invoke(
+        app,
+        ["lts", str(cfg), "-o", str(out), "--car", str(gen), "--plots", str(tmp_path / "plots"), "--json"],
+    )
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    assert rep["car"].startswith("generic")
+    names = {Path(p).name for p in rep["plots"]}
+    assert {
+        "line_speed.png",
+        "speed_gear.png",
+        "controls.png",
+        "ride_aero.png",
+        "ggv.png",
+        "tyre_loads.png",
+        "slips.png",
+    } <= names
+    assert all(Path(p).stat().st_size > 1000 for p in rep["plots"])
+
+
+@pytest.mark.parametrize(
+    "edit, args, match",
+    [
+        (lambda t: t.replace("method: qss", "method: qss\nmethd: mloa"), [], "methd: unknown key"),
+        (lambda t: t.replace("step: 5 m", "step: five"), [], "step: cannot parse 'five'"),
+        (lambda t: t.replace("step: 5 m", "step: 500 m"), [], "step: value 500 m out of range"),
+        (lambda t: t.replace("line: line.csv", "line: none.csv"), [], "line: file not found"),
+        (lambda t: t.replace("line: line.csv", "line: nan.csv"), [], "nan.csv"),
+        (
+            lambda t: t.replace("curvature_filter: 10 m", "curvature_fltr: 10 m"),
+            [],
+            "qss.curvature_fltr: unknown key",
+        ),
+        (lambda t: t.replace("sectors: [1000 m, 2000 m]", "sectors: [2000 m, 1000 m]"), [], "sectors"),
+        (lambda t: t, ["--method", "foo"], "--method: unknown method 'foo'"),
+        (lambda t: t, ["--method", "mloa"], "track"),
+        (lambda t: t, ["--car", "nocar.yaml"], "nocar.yaml: --car: file not found"),
+    ],
+)
+def test_bad_inputs_exit_2_with_one_line(cfg, tmp_path, edit, args, match):
+    _line_csv(tmp_path / "nan.csv", nan=True)
+    cfg.write_text(edit(cfg.read_text()))
+    out = tmp_path / "bad.h5"
+    res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out), *args])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and match in lines[0] and "Traceback" not in res.output
+    assert not out.exists()  # no partial artefact
+
+
+def test_params_of_the_wrong_schema_exit_2(cfg, tmp_path):
+    lap = tmp_path / "lap.h5"
+    assert CliRunner().invoke(app, ["lts", str(cfg), "-o", str(lap)]).exit_code == 0
+    res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(tmp_path / "b.h5"), "--params", str(lap)])
+    assert res.exit_code == 2 and "inerter-params/1" in res.stderr
