@@ -34,6 +34,22 @@ $(RESULTS)/sdof.h5: .venv/.stamp
 
 DEMO_TARGETS := $(RESULTS)/sdof.h5
 
+# ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
+OPT_PARAMS    ?= $(RESULTS)/params.h5
+OPT_CONFIG    ?= configs/optimise/demo.yaml
+DECIDE_CONFIG ?= configs/decide/demo.yaml
+
+$(RESULTS)/pareto.h5: $(OPT_PARAMS) $(OPT_CONFIG)
+	$(INERTER) optimise $(OPT_CONFIG) --params $(OPT_PARAMS) --plots $(PLOTS)/optimise -o $@ --force
+
+$(RESULTS)/decision.h5: $(RESULTS)/pareto.h5 $(DECIDE_CONFIG)
+	$(INERTER) decide $(DECIDE_CONFIG) $(RESULTS)/pareto.h5 --plots $(PLOTS)/decide -o $@ --force
+
+# joined to the demo once an earlier stage builds (or someone provides) the params file
+ifneq ($(filter $(OPT_PARAMS),$(DEMO_TARGETS))$(wildcard $(OPT_PARAMS)),)
+DEMO_TARGETS += $(RESULTS)/pareto.h5 $(RESULTS)/decision.h5
+endif
+
 demo: .venv/.stamp $(DEMO_TARGETS)
 	@echo "demo results in $(RESULTS)/, plots in $(PLOTS)/"
 
