@@ -34,6 +34,13 @@ $(RESULTS)/sdof.h5: .venv/.stamp
 
 DEMO_TARGETS := $(RESULTS)/sdof.h5
 
+RIG_CSV := tests/fixtures/rig_csv
+$(RESULTS)/rig_import.h5: .venv/.stamp $(RIG_CSV)/rig_import.yaml $(RIG_CSV)/heave_20.csv $(RIG_CSV)/warp_4.csv
+	@mkdir -p $(RESULTS)
+	$(INERTER) rig import $(RIG_CSV)/rig_import.yaml --plots $(PLOTS)/rig_import -o $@ --force
+
+DEMO_TARGETS += $(RESULTS)/rig_import.h5
+
 # ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
 OPT_PARAMS    ?= $(RESULTS)/params.h5
 OPT_CONFIG    ?= configs/optimise/demo.yaml
