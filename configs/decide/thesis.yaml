@@ -1,0 +1,10 @@
+# inerter decide: the thesis settings (section 7.6.1): 10 setups spread over each Pareto front,
+# each driven round the circuit by the MLOA (transient lap with suspension dynamics).
+#   inerter decide configs/decide/thesis.yaml results/pareto.h5 -o results/decision.h5 --workers 2
+seed: 1
+candidates: 10
+cluster: kmeans
+lts:
+  config: configs/lts/generic_bahrain_qss.yaml   # an lts stage config: car, track (Bahrain in the thesis), settings
+  method: mloa
+  corner_window: 300 m            # width of the speed-trace window at the most telling corner
