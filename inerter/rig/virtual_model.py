@@ -181,6 +181,19 @@ def _discretise(A, Bin, dt):
     return ex[:, :N, :N], ex[:, :N, N:]
 
 
+def _vectorised(tyres: list):
+    """One tyre object whose parameters are arrays (4,), when all corners share a model class
+    with a ``PARAMETERS`` table (the registry's elementwise numpy laws); else None."""
+    cls = type(tyres[0])
+    params = getattr(cls, "PARAMETERS", None)
+    if not params or any(type(t) is not cls for t in tyres):
+        return None
+    v = object.__new__(cls)
+    for k in params:
+        setattr(v, k, np.array([getattr(t, k) for t in tyres], float))
+    return v
+
+
 def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
              road: Callable[[np.ndarray], tuple], duration: float, fs: float, *,
              corner_forces: CornerForces | None = None, chunk: int = 2000, progress=None) -> dict:
@@ -218,15 +231,20 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
     nq = asm.nq
     Phi, Gam = _discretise(asm.A, np.concatenate([asm.Bu, asm.Bq], axis=2), dt)
     Gu, Gq = Gam[:, :, :8], Gam[:, :, 8:]
+    N = Phi.shape[-1]
+    PG = np.ascontiguousarray(np.concatenate([Phi, Gu], axis=2))     # one product per step
     W = car.static_loads(m_u)
     kl, cl = asm.k_lin, asm.c_lin
     E = asm.E
     cf = corner_forces.fn if corner_forces is not None else None
     linear_tyres = all(getattr(t, "name", "") == "linear" for t in car.tyres)
+    vector_tyre = _vectorised(car.tyres)
 
     def tyre_force(d, dd):
         if linear_tyres:
             return kl * d + cl * dd
+        if vector_tyre is not None:
+            return vector_tyre.force(d, dd)
         return np.stack([car.tyres[i].force(d[:, i], dd[:, i]) for i in range(4)], axis=1)
 
     def residual(X, r, rd):
@@ -242,7 +260,7 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
         return Q, contact
 
     t = np.arange(nsteps) * dt
-    X = np.zeros((Bn, Phi.shape[-1]))
+    X = np.zeros((Bn, N))
     out = {k: np.zeros((Bn, nsteps, 4), np.float32) for k in
            ("post_disp", "post_acc", "body_acc", "hub_acc", "pad_load", "susp_force", "net_force",
             "wheel_travel")}
@@ -252,17 +270,24 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
         r, rd, rdd = road(tc)
         rm, rdm, _ = road(tc + dt / 2)
         rn, rdn, _ = road(tc + dt)
-        Xs = np.zeros((Bn, k1 - k0, X.shape[1]))
+        Xs = np.zeros((Bn, k1 - k0, N))
         Qs = np.zeros((Bn, k1 - k0, nq))
         Cs = np.zeros((Bn, k1 - k0, 4))
+        Z = np.zeros((Bn, N + 8, 1))
+        U = np.concatenate([rm, rdm], axis=2)
         for j in range(k1 - k0):
             Q, contact = residual(X, r[:, j], rd[:, j])
             Xs[:, j], Qs[:, j], Cs[:, j] = X, Q, contact
-            ulin = np.concatenate([rm[:, j], rdm[:, j]], axis=1)
-            base = np.einsum("bij,bj->bi", Phi, X) + np.einsum("bij,bj->bi", Gu, ulin)
-            Xp = base + np.einsum("bij,bj->bi", Gq, Q)
+            Z[:, :N, 0] = X
+            Z[:, N:, 0] = U[:, j]
+            base = (PG @ Z)[..., 0]
+            active = Q.any()
+            Xp = base + (Gq @ Q[..., None])[..., 0] if active else base
             Qp, _ = residual(Xp, rn[:, j], rdn[:, j])
-            X = base + np.einsum("bij,bj->bi", Gq, 0.5 * (Q + Qp))
+            if active or Qp.any():         # Heun corrector on the nonlinear generalised force
+                X = base + (Gq @ (0.5 * (Q + Qp))[..., None])[..., 0]
+            else:
+                X = base
         # outputs of the block
         u = np.concatenate([r, rd], axis=2)
         Xd = (np.einsum("bij,bkj->bki", asm.A, Xs) + np.einsum("bij,bkj->bki", asm.Bu, u)

@@ -77,7 +77,8 @@ class FitData:
     k_meas : complex array (m,)
         Measured dynamic stiffness [N/m].
     weight : array (m,)
-        Non-negative weights, e.g. coherence.
+        Non-negative weights: the inverse relative variance of each point
+        (:func:`inverse_variance_weight`).
     n_independent : float, optional
         Independent points among the m (see :func:`independent_points`); default m.
     """
@@ -87,6 +88,34 @@ class FitData:
     k_meas: np.ndarray
     weight: np.ndarray
     n_independent: float | None = None
+
+
+def frf_relative_variance(coherence: np.ndarray, bins: np.ndarray) -> np.ndarray:
+    """Relative variance of a band-averaged FRF estimate from its coherence [-].
+
+    For K averaged DFT bins with coherence gamma^2, var(H)/|H|^2 = (1 - gamma^2) / (2 K gamma^2)
+    (Bendat & Piersol, random error of the frequency response estimate).
+    """
+    g = np.clip(np.asarray(coherence, float), 1e-6, 1.0)
+    return (1.0 - g) / (2.0 * np.maximum(np.asarray(bins, float), 1.0) * g)
+
+
+def inverse_variance_weight(rel_variances, floor: float = 0.01) -> np.ndarray:
+    """Weight 1 / (sum of relative variances + floor^2) of a ratio of FRF estimates.
+
+    ``floor`` [-] is a relative error no estimate beats (model and sensor calibration
+    error), so a spuriously perfect coherence cannot dominate a fit.
+    """
+    return 1.0 / (np.sum(np.asarray(rel_variances, float), axis=0) + floor**2)
+
+
+def residual_autocorrelation(res: np.ndarray) -> float:
+    """Lag-1 autocorrelation of a residual sequence, clipped to [0, 0.95] [-]."""
+    r = np.asarray(res, float)
+    den = float(r @ r)
+    if r.size < 3 or den <= 0:
+        return 0.0
+    return float(np.clip((r[1:] @ r[:-1]) / den, 0.0, 0.95))
 
 
 def _clean(d: FitData):
@@ -119,8 +148,10 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
                 rel_se_flag: float = REL_SE_FLAG) -> FitResult:
     """Fit free network parameters to one or more measured dynamic stiffnesses.
 
-    The residual is the coherence-weighted relative complex error
-    ``sqrt(w) (K_model - K_meas) / |K_meas|`` (real and imaginary parts) of every data set.
+    The residual of every data point is ``sqrt(w) log(K_model / K_meas)`` (log-magnitude and
+    phase error; unbiased for multiplicative noise, unlike a relative error divided by the
+    noisy measurement), with ``w`` the inverse relative variance of the measured point (see
+    :func:`frf_relative_variance`).
 
     Parameters
     ----------
@@ -156,7 +187,9 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
         vals.update({n: float(np.exp(v)) for n, v in zip(names, p)})
         out = []
         for model, om, k, w, _ in clean:
-            e = (np.asarray(model(om, vals)) - k) / np.abs(k) * w
+            km = np.asarray(model(om, vals))
+            # complex log error: log-magnitude and phase, symmetric in multiplicative noise
+            e = (np.log(np.abs(km) / np.abs(k)) + 1j * np.angle(km / k)) * w
             out += [e.real, e.imag]
         return np.concatenate(out)
 
@@ -174,6 +207,10 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
     if best is None or not np.isfinite(best.cost):
         raise AnalysisError("network fit failed from every start")
     p, res = best.x, best.fun
+    rho = residual_autocorrelation(res)
+    # oversampled grid and smooth misfit both make neighbouring residuals correlated: count
+    # the independent information as n_ind (1 - rho) / (1 + rho) (AR(1) effective sample size)
+    n_ind = n_ind * (1.0 - rho) / (1.0 + rho)
     n_ind = float(min(max(n_ind, len(names) + 1), m))
     # 2m residuals carry the information of 2 n_ind independent ones (oversampled FRF grid)
     s2 = float(res @ res) / (2 * m) * (2 * n_ind) / max(2 * n_ind - len(names), 1.0)

@@ -15,6 +15,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from inerter.errors import AnalysisError
+from inerter.solver.estimation.network_fit import residual_autocorrelation
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
 _THETA = (_GL_X + 1.0) * np.pi / 4.0          # nodes on [0, pi/2]
@@ -45,25 +46,49 @@ def describing_exponential(amplitude: np.ndarray, k0: float, a: float, b: float)
     return k0 + a * (4.0 / np.pi) * np.sum(_W_THETA * np.exp(-b * x * s) * s**2, axis=-1)
 
 
+def _starts(x, y, w, free: dict, names: list) -> list:
+    """Variable-projection starts: for each decay rate on a log grid, the floor and the excess
+    are linear in the describing function, so solve them by weighted least squares."""
+    b_name = names[2]
+    lo, hi = free[b_name][1], free[b_name][2]
+    s = np.sin(_THETA)
+    out = []
+    for b in np.geomspace(lo, hi, 40):
+        g = (4.0 / np.pi) * np.sum(_W_THETA * np.exp(-b * x[:, None] * s) * s**2, axis=-1)
+        A = np.stack([np.ones_like(x), g], axis=1) * (np.sqrt(w) / y)[:, None]
+        coef, *_ = np.linalg.lstsq(A, np.sqrt(w), rcond=None)
+        if np.all(coef > 0):
+            resid = A @ coef - np.sqrt(w)
+            out.append((float(resid @ resid), [coef[0], coef[1], b]))
+    out.sort(key=lambda t: t[0])
+    return [c for _, c in out[:4]]
+
+
 def _log_fit(fun, x, y, w, free: dict, n_independent: float | None, seed: int, n_starts: int = 6) -> dict:
     names = list(free)
     lo = np.log([free[n][1] for n in names])
     hi = np.log([free[n][2] for n in names])
     p0 = np.clip(np.log([free[n][0] for n in names]), lo + 1e-9, hi - 1e-9)
     sw = np.sqrt(w)
-    yscale = np.maximum(np.abs(y), 1e-30)
+    ok = y > 0
+    x, y, sw = x[ok], y[ok], sw[ok]
 
-    def resid(p):
-        return (fun(x, *np.exp(p)) - y) / yscale * sw
+    def resid(p):                      # log error: symmetric in multiplicative noise
+        return np.log(np.maximum(fun(x, *np.exp(p)), 1e-30) / y) * sw
 
     rng = np.random.default_rng(seed)
+    starts = [p0] + [np.clip(np.log(c), lo + 1e-9, hi - 1e-9) for c in _starts(x, y, sw**2, free, names)]
+    starts += [lo + rng.random(len(names)) * (hi - lo) for _ in range(n_starts - 1)]
     best = None
-    for s in [p0] + [lo + rng.random(len(names)) * (hi - lo) for _ in range(n_starts - 1)]:
+    for s in starts:
         r = least_squares(resid, s, bounds=(lo, hi), method="trf")
         if best is None or r.cost < best.cost:
             best = r
     m = y.size
-    n_ind = float(m if n_independent is None else min(max(n_independent, len(names) + 1), m))
+    order = np.argsort(x)
+    rho = residual_autocorrelation(best.fun[order])     # smooth misfit along the curve
+    n_ind = float(m if n_independent is None else n_independent) * (1.0 - rho) / (1.0 + rho)
+    n_ind = float(min(max(n_ind, len(names) + 1), m))
     s2 = float(best.fun @ best.fun) / m * n_ind / max(n_ind - len(names), 1.0)
     jac = best.jac * np.sqrt(n_ind / m)
     cov = np.linalg.pinv(jac.T @ jac, rcond=1e-12) * s2
@@ -72,7 +97,7 @@ def _log_fit(fun, x, y, w, free: dict, n_independent: float | None, seed: int, n
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = np.where(np.outer(sd, sd) > 0, cov / np.outer(sd, sd), 0.0)
     return {"values": dict(zip(names, vals.tolist())),
-            "stderr": {n: float(v * np.expm1(e)) for n, v, e in zip(names, vals, sd)},
+            "stderr": {n: float(v * np.expm1(e)) if e < 50 else float("inf") for n, v, e in zip(names, vals, sd)},
             "corr": corr, "at_bound": [n for n, p, l, h in zip(names, best.x, lo, hi)
                                        if min(p - l, h - p) < 1e-3 * (h - l)],
             "rms_rel_residual": float(np.sqrt(np.mean((best.fun / np.maximum(sw, 1e-12)) ** 2)))}

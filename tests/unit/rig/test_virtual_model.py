@@ -90,3 +90,14 @@ def test_tyre_cannot_pull_and_static_load_balances_weight():
     out = simulate(car, [net] * 4, _values({"k_s": 38000.0, "c_s": 300.0}), mu, _sine(17.0, 8e-3), 2.0, 2000.0)
     pad = out["pad_load"][0]
     assert pad.min() >= 0.0 and np.any(pad == 0.0)           # lifted off, never negative
+
+
+def test_vectorised_tyre_equals_per_corner_tyres():
+    from inerter.model.tyres.vertical import tyre_preset
+    from inerter.rig.virtual_model import _vectorised
+    tyres = [tyre_preset("thesis-table-5-8-front")] * 2 + [tyre_preset("thesis-table-5-8-rear")] * 2
+    rng = np.random.default_rng(0)
+    d, v = rng.normal(0, 2e-3, (3, 4)), rng.normal(0, 0.1, (3, 4))
+    ref = np.stack([tyres[i].force(d[:, i], v[:, i]) for i in range(4)], axis=1)
+    assert np.array_equal(_vectorised(tyres).force(d, v), ref)
+    assert _vectorised([tyres[0], make_vertical_tyre("linear", {"k_t": 1.0, "c_t": 1.0})] * 2) is None
