@@ -98,3 +98,14 @@ def test_csv_errors_name_line_and_column(tmp_path):
         load_track(tmp_path / "t.txt")
     with pytest.raises(InputError, match="file not found"):
         load_track(tmp_path / "missing.csv")
+
+
+@needs_db
+def test_every_raceline_lies_within_its_track():
+    # load_raceline raises InputError for a point outside the track; the database's lines keep
+    # at least 0.2 m from the smoothed limits
+    for path in sorted((DB / "racelines").glob("*.csv")):
+        line = load_raceline(path, load_track(DB / "tracks" / path.name))
+        assert min(line.w_left.min(), line.w_right.min()) > 0.2, path.name
+        turns = line.turning / (2 * np.pi)         # whole turns: +-1, 0 for figure-eight Suzuka
+        assert abs(turns - round(turns)) < 1e-9 and round(abs(turns)) == (0 if path.stem == "Suzuka" else 1)

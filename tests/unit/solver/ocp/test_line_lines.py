@@ -14,7 +14,7 @@ from inerter.solver.ocp.line import (
     plan,
     shortest_path,
 )
-from inerter.track import Track, from_centreline, load_track
+from inerter.track import Track, from_centreline, load_raceline, load_track
 
 ROOT = Path(__file__).resolve().parents[4]
 SAKHIR = ROOT / ".." / "shared" / "tracks" / "racetrack-database" / "tracks" / "Sakhir.csv"
@@ -93,6 +93,14 @@ def test_sakhir_solves():
     # time is a benchmark (bench/bench_track.py), not asserted; iterations show a clean solve
     assert s["solver"]["shortest"]["iterations"] < 200
     assert s["solver"]["min_curvature"]["iterations"] < 200
+    # an independent implementation of the same objective: the database's raceline (TUMFTM's
+    # minimum-curvature optimiser, staying ~0.7 m from the edges, closer than our 1 m) has
+    # sum(kappa^2) ds = 0.385 1/m on a 5 m grid; ours, with less room, must not be worse (2 %
+    # allowance for the different centreline smoothing; measured 0.383)
+    line = load_raceline(SAKHIR.parents[1] / "racelines" / "Sakhir.csv", res.track).resample(5.0)
+    k_ref = path_curvature(line, np.zeros(line.n_points))
+    k_ours = path_curvature(res.track, res.n_min_curvature)
+    assert np.sum(k_ours**2) * res.track.ds < 1.02 * np.sum(k_ref**2) * line.ds
 
 
 def test_narrow_track_and_no_convergence():
