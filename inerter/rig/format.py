@@ -383,7 +383,8 @@ class _Reader:
         ds = group.get(name)
         if ds is None:
             raise self.err(where, "missing channel", f"a 1-D float dataset in {unit}")
-        if not isinstance(ds, h5py.Dataset) or ds.ndim != 1 or ds.dtype not in (np.float32, np.float64):
+        if (not isinstance(ds, h5py.Dataset) or ds.ndim != 1 or ds.dtype.kind != "f"
+                or ds.dtype.itemsize not in (4, 8)):                  # either byte order
             raise self.err(where, f"got {getattr(ds, 'shape', '?')} {getattr(ds, 'dtype', 'group')}",
                            "a 1-D float32 or float64 dataset")
         units = ds.attrs.get("units")

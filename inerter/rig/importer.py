@@ -274,9 +274,8 @@ def _static(node: ConfigNode) -> RigStatic:
                    track_front_m=node.quantity("track_front", "m", min=0, strict_min=True),
                    track_rear_m=node.quantity("track_rear", "m", min=0, strict_min=True),
                    unsprung_mass_kg=None if um is None else np.array(um))
-    for name in ("corner_weight", "installation_ratio", "unsprung_mass"):
-        v = getattr(st, {"corner_weight": "corner_weight_kg", "installation_ratio": "installation_ratio",
-                         "unsprung_mass": "unsprung_mass_kg"}[name])
+    for name, v in (("corner_weight", st.corner_weight_kg), ("installation_ratio", st.installation_ratio),
+                    ("unsprung_mass", st.unsprung_mass_kg)):
         if v is not None and np.any(v <= 0):
             raise node.error(name, f"got {v.tolist()}", "4 values > 0 (FL, FR, RL, RR)")
     node.done()

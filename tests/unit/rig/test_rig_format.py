@@ -264,3 +264,17 @@ def test_pad_load_flat_at_zero_is_lift_off_not_clipping(tmp_path):
     load[2] = -load[2] + 4000.0
     with pytest.raises(InputError, match="pad_load_RL: channel is clipped"):
         write_rig(tmp_path / "clip.h5", s)
+
+
+def test_big_endian_float32_channels_from_other_tools_are_read(tmp_path, good_file, session):
+    def to_big_endian(h5):
+        for name in list(h5["runs/heave_20"]):
+            path = f"runs/heave_20/{name}"
+            data, units = h5[path][()], h5[path].attrs["units"]
+            del h5[path]
+            h5.create_dataset(path, data=data.astype(">f4"))
+            h5[path].attrs["units"] = units
+    p = _edit(good_file, tmp_path / "be.h5", to_big_endian)
+    back = read_rig(p)
+    np.testing.assert_allclose(back.runs["heave_20"].signals["hub_acc"],
+                               session.runs["heave_20"].signals["hub_acc"], rtol=2 ** -24)
