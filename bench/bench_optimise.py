@@ -37,7 +37,7 @@ from inerter.solver.optimiser.pipeline import StudySettings, optimise_layout  # 
 from inerter.solver.optimiser.runner import EvaluationRunner  # noqa: E402
 from inerter.solver.optimiser.sqp import refine_front  # noqa: E402
 
-THESIS_RATIO = 5988.0 / 375.0   # Table 7-5: original 5988 s vs Kriging 375 s
+THESIS_RATIO = 5988.0 / 375.0  # Table 7-5: original 5988 s vs Kriging 375 s
 
 
 def _fun(car, s, variables):
@@ -46,6 +46,7 @@ def _fun(car, s, variables):
 
 def _hv(F, ref_lo, ref_hi):
     from pymoo.indicators.hv import HV
+
     Z = (F - ref_lo) / (ref_hi - ref_lo)
     return float(HV(ref_point=np.full(F.shape[1], 1.1))(Z))
 
@@ -60,13 +61,22 @@ def main(quick: bool) -> None:
     fun = _fun(car, s, variables)
 
     from inerter.objectives.model import evaluate_payload, make_payload
+
     tree = car.to_tree()
     study = StudySettings(doe_points=[80, 80, 120], validation_points=50, nsga=nsga, sqp_maxiter=50, seed=1)
     t0 = time.perf_counter()
     with EvaluationRunner("serial") as r:
-        res = optimise_layout("bench", evaluate_payload, lambda x: make_payload(tree, "bench", s, variables, x),
-                              n_values=6, targets=[0, 1, 2], design=(lo, hi), doe=(dlo, dhi), settings=study,
-                              runner=r)
+        res = optimise_layout(
+            "bench",
+            evaluate_payload,
+            lambda x: make_payload(tree, "bench", s, variables, x),
+            n_values=6,
+            targets=[0, 1, 2],
+            design=(lo, hi),
+            doe=(dlo, dhi),
+            settings=study,
+            runner=r,
+        )
     t_sur = time.perf_counter() - t0
 
     t0 = time.perf_counter()
@@ -81,34 +91,54 @@ def main(quick: bool) -> None:
     allF = np.vstack([F_sur_opt, F_true_opt])
     a, b = allF.min(0), allF.max(0)
     hv_s, hv_t = _hv(F_sur_opt, a, b), _hv(F_true_opt, a, b)
-    print("== surrogate vs true-model optimisation (inerter layout, NSGA-II 50 x "
-          f"{nsga.generations} + SQP; Table 7-5 case)")
-    print(f"surrogate pipeline (DoE + fits + NSGA/SQP + re-evaluation): {t_sur:8.2f} s "
-          f"({len(F_sur_opt)} Pareto points)")
-    print(f"true-model NSGA-II + SQP:                                  {t_true:8.2f} s "
-          f"({len(F_true_opt)} Pareto points)")
-    print(f"speed-up true/surrogate: {t_true / t_sur:6.2f}x   (thesis Table 7-5: {THESIS_RATIO:.1f}x; "
-          f"ratio to target {t_true / t_sur / THESIS_RATIO:.2f})")
-    print(f"hypervolume of the true-model objectives (common normalisation): surrogate {hv_s:.4f}, "
-          f"true-model {hv_t:.4f} (ratio {hv_s / hv_t:.3f})")
+    print(
+        "== surrogate vs true-model optimisation (inerter layout, NSGA-II 50 x "
+        f"{nsga.generations} + SQP; Table 7-5 case)"
+    )
+    print(
+        f"surrogate pipeline (DoE + fits + NSGA/SQP + re-evaluation): {t_sur:8.2f} s "
+        f"({len(F_sur_opt)} Pareto points)"
+    )
+    print(
+        f"true-model NSGA-II + SQP:                                  {t_true:8.2f} s "
+        f"({len(F_true_opt)} Pareto points)"
+    )
+    print(
+        f"speed-up true/surrogate: {t_true / t_sur:6.2f}x   (thesis Table 7-5: {THESIS_RATIO:.1f}x; "
+        f"ratio to target {t_true / t_sur / THESIS_RATIO:.2f})"
+    )
+    print(
+        f"hypervolume of the true-model objectives (common normalisation): surrogate {hv_s:.4f}, "
+        f"true-model {hv_t:.4f} (ratio {hv_s / hv_t:.3f})"
+    )
     acc = res["accuracy"]
-    print("Kriging validation (50 random DoE points), mean/max relative error [%]: " + ", ".join(
-        f"J{k + 1} {100 * e['mean']:.2f}/{100 * e['max']:.2f}" for k, e in enumerate(acc))
-        + "   (thesis Table 7-3: J1 0.33/0.96, J2 0.31/1.05, J3 1.77/5.76)")
+    print(
+        "Kriging validation (50 random DoE points), mean/max relative error [%]: "
+        + ", ".join(f"J{k + 1} {100 * e['mean']:.2f}/{100 * e['max']:.2f}" for k, e in enumerate(acc))
+        + "   (thesis Table 7-3: J1 0.33/0.96, J2 0.31/1.05, J3 1.77/5.76)"
+    )
 
     cfg = ROOT / "configs" / "optimise" / ("demo.yaml" if quick else "thesis.yaml")
     with tempfile.TemporaryDirectory() as d:
         params = Path(d) / "params.h5"
-        write_artefact(params, "inerter-params/1", lambda h5: write_tree(h5.create_group("car"), car.to_tree()))
+        write_artefact(
+            params, "inerter-params/1", lambda h5: write_tree(h5.create_group("car"), car.to_tree())
+        )
         t0 = time.perf_counter()
         rep = run_optimise(cfg, params, Path(d) / "pareto.h5")
         t_stage = time.perf_counter() - t0
-    target = 180.0   # "a few minutes at most" for the stage's share of make demo
-    print(f"== whole optimise stage, {cfg.name} (both layouts, serial): {t_stage:.1f} s "
-          f"(target < {target:.0f} s for the demo share; ratio {t_stage / target:.2f})")
+    target = 180.0  # "a few minutes at most" for the stage's share of make demo
+    print(
+        f"== whole optimise stage, {cfg.name} (both layouts, serial): {t_stage:.1f} s "
+        f"(target < {target:.0f} s for the demo share; ratio {t_stage / target:.2f})"
+    )
     for lay, dd in rep["layouts"].items():
-        print(f"  {lay}: " + ", ".join(f"{k} {v['mean_pct']:.2f}/{v['max_pct']:.2f} %"
-                                      for k, v in dd["surrogate_accuracy"].items()))
+        print(
+            f"  {lay}: "
+            + ", ".join(
+                f"{k} {v['mean_pct']:.2f}/{v['max_pct']:.2f} %" for k, v in dd["surrogate_accuracy"].items()
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -36,17 +36,37 @@ def render(rep: dict) -> None:
             typer.echo(f"{k}: point {ch['point']} fastest, {_fmt(ch['lap_time_s'])} ({vs})")
     g = rep["inerter_gain_s"]
     if g is not None:
-        typer.echo(f"lap-time gain of inerters: {g:+.3f} s (positive = inerters faster; thesis ~0.7 s on Bahrain)")
+        typer.echo(
+            f"lap-time gain of inerters: {g:+.3f} s (positive = inerters faster; thesis ~0.7 s on Bahrain)"
+        )
 
 
-def decide(config: Path = typer.Argument(..., help="Decide stage config (configs/decide/*.yaml).", dir_okay=False),
-           pareto: Path = typer.Argument(..., help="inerter-pareto/1 file from `inerter optimise`.", dir_okay=False),
-           output: Path = OUTPUT, json_: bool = JSON, plots: Optional[Path] = PLOTS,
-           workers: Optional[int] = WORKERS, scheduler: Optional[str] = SCHEDULER,
-           resume: bool = RESUME, force: bool = FORCE) -> None:
+def decide(
+    config: Path = typer.Argument(..., help="Decide stage config (configs/decide/*.yaml).", dir_okay=False),
+    pareto: Path = typer.Argument(..., help="inerter-pareto/1 file from `inerter optimise`.", dir_okay=False),
+    output: Path = OUTPUT,
+    json_: bool = JSON,
+    plots: Optional[Path] = PLOTS,
+    workers: Optional[int] = WORKERS,
+    scheduler: Optional[str] = SCHEDULER,
+    resume: bool = RESUME,
+    force: bool = FORCE,
+) -> None:
     """Cluster each Pareto set, run the lap-time simulation for each setup, choose the fastest."""
     from inerter.objectives.decide import run_decide
 
     check_output(output, force)
-    run(lambda: run_decide(config, pareto, output, workers=workers, scheduler=scheduler, resume=resume,
-                           force=force, plots=plots_dir(plots)), json_=json_, render=render)
+    run(
+        lambda: run_decide(
+            config,
+            pareto,
+            output,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            force=force,
+            plots=plots_dir(plots),
+        ),
+        json_=json_,
+        render=render,
+    )

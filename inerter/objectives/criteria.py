@@ -55,11 +55,21 @@ def cog_shift(cpl_front, cpl_rear, w_front: float, w_rear: float, wb: float):
         Wheelbase [m].
     """
     W = w_front + w_rear
-    return wb * (w_front * np.asarray(cpl_rear) - w_rear * np.asarray(cpl_front)) / W ** 2
+    return wb * (w_front * np.asarray(cpl_rear) - w_rear * np.asarray(cpl_front)) / W**2
 
 
-def weighted_objectives(frf: dict, wf_heave, wf_pitch, *, a: float, b: float, w_front: float,
-                        w_rear: float, q_front: float = 0.5, q_rear: float = 0.5) -> np.ndarray:
+def weighted_objectives(
+    frf: dict,
+    wf_heave,
+    wf_pitch,
+    *,
+    a: float,
+    b: float,
+    w_front: float,
+    w_rear: float,
+    q_front: float = 0.5,
+    q_rear: float = 0.5,
+) -> np.ndarray:
     """J1, J2, J3 of eq. (7.4)-(7.16).
 
     Parameters
@@ -84,9 +94,17 @@ def weighted_objectives(frf: dict, wf_heave, wf_pitch, *, a: float, b: float, w_
     wb = a + b
     modes = {k: modal(*frf[k], a, b) for k in ("cpl_front", "cpl_rear", "rh_front", "rh_rear")}
     j1 = j2 = j3 = 0.0
-    for m, wf in enumerate((wf_heave, wf_pitch)):      # eq. (7.10), (7.11), (7.16): heave + pitch
-        j1 = j1 + q_front * weighted_rms(modes["cpl_front"][m], wf) + q_rear * weighted_rms(modes["cpl_rear"][m], wf)
-        j2 = j2 + q_front * weighted_rms(modes["rh_front"][m], wf) + q_rear * weighted_rms(modes["rh_rear"][m], wf)
+    for m, wf in enumerate((wf_heave, wf_pitch)):  # eq. (7.10), (7.11), (7.16): heave + pitch
+        j1 = (
+            j1
+            + q_front * weighted_rms(modes["cpl_front"][m], wf)
+            + q_rear * weighted_rms(modes["cpl_rear"][m], wf)
+        )
+        j2 = (
+            j2
+            + q_front * weighted_rms(modes["rh_front"][m], wf)
+            + q_rear * weighted_rms(modes["rh_rear"][m], wf)
+        )
         e = cog_shift(modes["cpl_front"][m], modes["cpl_rear"][m], w_front, w_rear, wb)
         j3 = j3 + weighted_rms(e, wf)
     return np.stack(np.broadcast_arrays(j1, j2, j3), axis=-1)

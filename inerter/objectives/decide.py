@@ -37,6 +37,7 @@ def register_lap(name: str):
     def deco(fn):
         LAP_SIMULATORS[name] = fn
         return fn
+
     return deco
 
 
@@ -49,7 +50,7 @@ def pack_trace(lap_time: float, s, v) -> np.ndarray:
 def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
     vec = np.asarray(vec, float)
     n = int(vec[1])
-    return float(vec[0]), vec[2:2 + n], vec[2 + n:2 + 2 * n]
+    return float(vec[0]), vec[2 : 2 + n], vec[2 + n : 2 + 2 * n]
 
 
 def _lts_problem(config: str, method: str, ride):
@@ -93,6 +94,7 @@ def _lts_problem(config: str, method: str, ride):
     road = None
     if road_node is not None:
         from inerter.track.road import profile_from_config
+
         road = profile_from_config(road_node, float((trk or ln).length), seed=seed, base_dir=base)
     return LapProblem(car_obj, ln, trk, settings, ride, road, False), sectors
 
@@ -148,6 +150,7 @@ def load_decide_config(node: ConfigNode, base: Path) -> dict:
 def read_pareto(path: str | Path) -> dict:
     """The Pareto sets, variables, targets and car of an inerter-pareto/1 file."""
     from inerter.parameters.car import CarParameters
+
     with read_artefact(path, "inerter-pareto/1") as h5:
         targets = json.loads(h5.attrs["targets"])
         names = json.loads(h5.attrs["value_names"])
@@ -155,9 +158,14 @@ def read_pareto(path: str | Path) -> dict:
         layouts = {}
         for name, g in h5["layouts"].items():
             t = read_tree(g)
-            layouts[name] = {"variables": [str(v) for v in t["variables"]], "units": [str(u) for u in t["units"]],
-                             "inerter": bool(g.attrs["inerter"]), "X": t["pareto"]["X"],
-                             "values": t["pareto"]["values"], "ok": t["pareto"]["ok"].astype(bool)}
+            layouts[name] = {
+                "variables": [str(v) for v in t["variables"]],
+                "units": [str(u) for u in t["units"]],
+                "inerter": bool(g.attrs["inerter"]),
+                "X": t["pareto"]["X"],
+                "values": t["pareto"]["values"],
+                "ok": t["pareto"]["ok"].astype(bool),
+            }
     return {"targets": targets, "value_names": names, "car": car, "layouts": layouts}
 
 
@@ -174,15 +182,23 @@ def _telling_corner(traces: dict, window: float):
     return (s0 - window / 2, s0 + window / 2)
 
 
-def run_decide(config: str | Path, pareto: str | Path, out: str | Path, *, workers: int | None = None,
-               scheduler: str | None = None, resume: bool = False, force: bool = False,
-               plots: Path | None = None) -> dict:
+def run_decide(
+    config: str | Path,
+    pareto: str | Path,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    plots: Path | None = None,
+) -> dict:
     """Run the decide stage and write the inerter-decision/1 artefact; returns the report."""
     from inerter.objectives.model import layout_car
 
     t0 = time.perf_counter()
     node, text = load_yaml(config)
-    cfg = load_decide_config(node, Path.cwd())      # relative paths: from the working directory
+    cfg = load_decide_config(node, Path.cwd())  # relative paths: from the working directory
     out = Path(out)
     if out.exists() and not force:
         raise InputError("output exists; pass --force to overwrite", file=out)
@@ -192,8 +208,12 @@ def run_decide(config: str | Path, pareto: str | Path, out: str | Path, *, worke
     names = cfg["layouts"] or list(par["layouts"])
     for n in names:
         if n not in par["layouts"]:
-            raise InputError(f"no layout {n!r} in the Pareto file", file=config, field="layouts",
-                             expected="one of " + ", ".join(par["layouts"]))
+            raise InputError(
+                f"no layout {n!r} in the Pareto file",
+                file=config,
+                field="layouts",
+                expected="one of " + ", ".join(par["layouts"]),
+            )
     tidx = [par["value_names"].index(t) for t in par["targets"]]
     fp = hashlib.sha256((text + file_sha256(pareto)).encode()).hexdigest()
     ckpt = Checkpoint(partial_path(out), fp, resume=resume)
@@ -237,17 +257,32 @@ def run_decide(config: str | Path, pareto: str | Path, out: str | Path, *, worke
                     errors.append(o.error)
             laps = np.array(laps)
             best = int(np.nanargmin(laps)) if np.isfinite(laps).any() else None
-            cands = [{"point": k + 1, "pareto_index": int(i),
-                      "variables": dict(zip(d["variables"], map(float, X[i]))),
-                      "objectives": dict(zip(par["value_names"], map(float, V[i]))),
-                      "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k])}
-                     for k, i in enumerate(idx)]
-            layouts[name] = {"inerter": d["inerter"], "candidates": cands,
-                             "chosen": None if best is None else cands[best],
-                             "failed_laps": len(errors), "errors": errors[:3]}
-            plot_data[name] = {"front_F": F, "cand_F": F[idx], "lap_times": laps, "best": best,
-                               "trace": None if best is None else traces[best], "names": par["targets"],
-                               "X": X[idx]}
+            cands = [
+                {
+                    "point": k + 1,
+                    "pareto_index": int(i),
+                    "variables": dict(zip(d["variables"], map(float, X[i]), strict=False)),
+                    "objectives": dict(zip(par["value_names"], map(float, V[i]), strict=False)),
+                    "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k]),
+                }
+                for k, i in enumerate(idx)
+            ]
+            layouts[name] = {
+                "inerter": d["inerter"],
+                "candidates": cands,
+                "chosen": None if best is None else cands[best],
+                "failed_laps": len(errors),
+                "errors": errors[:3],
+            }
+            plot_data[name] = {
+                "front_F": F,
+                "cand_F": F[idx],
+                "lap_times": laps,
+                "best": best,
+                "trace": None if best is None else traces[best],
+                "names": par["targets"],
+                "X": X[idx],
+            }
             if errors:
                 log(f"{name}: {len(errors)} laps failed, e.g. {errors[0]}")
     best_t = {n: (l["chosen"]["lap_time_s"] if l["chosen"] else None) for n, l in layouts.items()}
@@ -256,32 +291,54 @@ def run_decide(config: str | Path, pareto: str | Path, out: str | Path, *, worke
     gain = None
     if conv and iner and best_t[conv[0]] is not None and best_t[iner[0]] is not None:
         gain = best_t[conv[0]] - best_t[iner[0]]
-    window = _telling_corner({n: p["trace"] for n, p in plot_data.items() if p["trace"] is not None},
-                             cfg["corner_window"])
+    window = _telling_corner(
+        {n: p["trace"] for n, p in plot_data.items() if p["trace"] is not None}, cfg["corner_window"]
+    )
     for p in plot_data.values():
         p["corner"] = window
-    report = {"ok": all(l["chosen"] is not None for l in layouts.values()), "output": str(out),
-              "method": cfg["method"], "cluster": cfg["cluster"], "layouts": layouts,
-              "inerter_gain_s": gain, "thesis_inerter_gain_s": 0.7,
-              "telling_corner_m": None if window is None else list(window),
-              "wall_time_s": time.perf_counter() - t0}
+    report = {
+        "ok": all(l["chosen"] is not None for l in layouts.values()),
+        "output": str(out),
+        "method": cfg["method"],
+        "cluster": cfg["cluster"],
+        "layouts": layouts,
+        "inerter_gain_s": gain,
+        "thesis_inerter_gain_s": 0.7,
+        "telling_corner_m": None if window is None else list(window),
+        "wall_time_s": time.perf_counter() - t0,
+    }
 
     def fill(h5):
         h5.attrs["summary"] = json.dumps(report)
         for n, p in plot_data.items():
             g = h5.create_group(f"layouts/{n}")
-            write_tree(g, {"candidates_X": p["X"], "candidates_F": p["cand_F"], "lap_times": p["lap_times"],
-                           "variables": np.array(par["layouts"][n]["variables"]),
-                           "chosen": -1 if p["best"] is None else int(p["best"])})
+            write_tree(
+                g,
+                {
+                    "candidates_X": p["X"],
+                    "candidates_F": p["cand_F"],
+                    "lap_times": p["lap_times"],
+                    "variables": np.array(par["layouts"][n]["variables"]),
+                    "chosen": -1 if p["best"] is None else int(p["best"]),
+                },
+            )
             if p["trace"] is not None:
                 write_tree(g.create_group("best_trace"), {"s": p["trace"][0], "v": p["trace"][1]})
 
-    write_artefact(out, "inerter-decision/1", fill, config_text=text, config_path=config,
-                   inputs=[pareto] + ([cfg["lts_config"]] if cfg["lts_config"] else []),
-                   seeds={"seed": cfg["seed"]}, force=force)
+    write_artefact(
+        out,
+        "inerter-decision/1",
+        fill,
+        config_text=text,
+        config_path=config,
+        inputs=[pareto] + ([cfg["lts_config"]] if cfg["lts_config"] else []),
+        seeds={"seed": cfg["seed"]},
+        force=force,
+    )
     ckpt.discard()
     if plots is not None:
         from inerter.objectives.plots import decision_plots
+
         report["plots"] = decision_plots(plot_data, plots)
     return report
 
@@ -294,6 +351,9 @@ def _single(batch_car):
 
     corners = {}
     for k, c in batch_car.corners.items():
-        vals = {n: (float(np.ravel(v)[0]) if isinstance(v, np.ndarray) else v) for n, v in c.network.values.items()}
+        vals = {
+            n: (float(np.ravel(v)[0]) if isinstance(v, np.ndarray) else v)
+            for n, v in c.network.values.items()
+        }
         corners[k] = dataclasses.replace(c, network=NetworkSpec(c.network.expression, vals))
     return dataclasses.replace(batch_car, corners=corners)

@@ -79,7 +79,7 @@ def ride_frfs(car, omega) -> dict:
     i_f, i_r = fr.inputs.index("front"), fr.inputs.index("rear")
     out = {}
     for short, key in (("cpl", "cpl"), ("rh", "ride_height")):
-        d = np.moveaxis(np.asarray(fr[key]), -3, -1)          # (..., channel, input, freq)
+        d = np.moveaxis(np.asarray(fr[key]), -3, -1)  # (..., channel, input, freq)
         for axle in ("front", "rear"):
             ch = fr.labels[key].index(axle)
             out[f"{short}_{axle}"] = (d[..., ch, i_f, :], d[..., ch, i_r, :])
@@ -130,8 +130,13 @@ _CAR_CACHE: dict[str, object] = {}
 
 def make_payload(car_tree: dict, car_key: str, settings, variables, x) -> dict:
     """Plain-data payload of one evaluation (shipped to workers)."""
-    return {"car": car_tree, "car_key": car_key, "settings": dataclasses.asdict(settings),
-            "variables": [list(v) for v in variables], "x": [float(v) for v in np.ravel(x)]}
+    return {
+        "car": car_tree,
+        "car_key": car_key,
+        "settings": dataclasses.asdict(settings),
+        "variables": [list(v) for v in variables],
+        "x": [float(v) for v in np.ravel(x)],
+    }
 
 
 def evaluate_payload(payload: dict) -> np.ndarray:

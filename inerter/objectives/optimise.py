@@ -19,8 +19,15 @@ import numpy as np
 from inerter.artefact import file_sha256, read_artefact, read_tree, write_artefact, write_tree
 from inerter.config import load_yaml
 from inerter.errors import InputError
-from inerter.objectives.model import (TARGET_INDEX, VALUE_NAMES, VALUE_UNITS, evaluate_payload, layout_car,
-                                      layout_parameters, make_payload)
+from inerter.objectives.model import (
+    TARGET_INDEX,
+    VALUE_NAMES,
+    VALUE_UNITS,
+    evaluate_payload,
+    layout_car,
+    layout_parameters,
+    make_payload,
+)
 from inerter.objectives.study import OptimiseConfig, load_optimise_config
 from inerter.progress import log
 from inerter.solver.optimiser.checkpoint import Checkpoint, partial_path
@@ -33,15 +40,21 @@ PARAMS_SCHEMAS = ("inerter-params/1", "inerter-refined/1")
 def load_car(params_path: str | Path):
     """The car parameter set stored under ``/car`` of an inerter-params/1 (or refined) file."""
     from inerter.parameters.car import CarParameters
+
     with read_artefact(params_path, PARAMS_SCHEMAS) as h5:
         if "car" not in h5:
-            raise InputError("no /car group", file=params_path, field="car",
-                             expected="a car parameter set (CarParameters.to_tree)")
+            raise InputError(
+                "no /car group",
+                file=params_path,
+                field="car",
+                expected="a car parameter set (CarParameters.to_tree)",
+            )
         tree = read_tree(h5["car"])
     car = CarParameters.from_tree(tree, file=params_path)
     if car.batch_size is not None:
-        raise InputError(f"holds a batch of {car.batch_size} cars", file=params_path, field="car",
-                         expected="a single car")
+        raise InputError(
+            f"holds a batch of {car.batch_size} cars", file=params_path, field="car", expected="a single car"
+        )
     return car
 
 
@@ -52,34 +65,54 @@ def layout_variables(cfg: OptimiseConfig, car, inerter: bool, params_path) -> tu
     full = {ax: layout_parameters(car, ax) for ax in ("front", "rear")}
     for v in cfg.variables:
         if v.parameter not in full[v.axle]:
-            raise InputError(f"the {v.axle} network has no parameter {v.parameter!r}", file=params_path,
-                             field=f"design.{v.name}", expected="one of " + ", ".join(full[v.axle]))
+            raise InputError(
+                f"the {v.axle} network has no parameter {v.parameter!r}",
+                file=params_path,
+                field=f"design.{v.name}",
+                expected="one of " + ", ".join(full[v.axle]),
+            )
     return [v for v in cfg.variables if v.parameter in have[v.axle]], lcar
 
 
 def _summary_layout(name, res, variables, targets) -> dict:
     tnames = [VALUE_NAMES[t] for t in targets]
-    acc = {n: {"mean_pct": 100 * a["mean"], "max_pct": 100 * a["max"], "n": a["n"]}
-           for n, a in zip(tnames, res["accuracy"])}
-    perr = {n: {"mean_pct": 100 * a["mean"], "max_pct": 100 * a["max"]} for n, a in zip(tnames, res["pareto_error"])}
+    acc = {
+        n: {"mean_pct": 100 * a["mean"], "max_pct": 100 * a["max"], "n": a["n"]}
+        for n, a in zip(tnames, res["accuracy"], strict=False)
+    }
+    perr = {
+        n: {"mean_pct": 100 * a["mean"], "max_pct": 100 * a["max"]}
+        for n, a in zip(tnames, res["pareto_error"], strict=False)
+    }
     V = res["pareto_values"]
     ok = res["pareto_ok"]
     best = {}
     for j, n in enumerate(VALUE_NAMES):
         if ok.any():
             i = int(np.nanargmin(np.where(ok, V[:, j], np.nan)))
-            best[n] = {"value": float(V[i, j]), "x": dict(zip([v.name for v in variables], res["pareto_X"][i]))}
+            best[n] = {
+                "value": float(V[i, j]),
+                "x": dict(zip([v.name for v in variables], res["pareto_X"][i], strict=False)),
+            }
     # agreement of the heuristic and the road-spectrum objectives over the Pareto set
     agree = {}
     if ok.sum() >= 3:
         from scipy.stats import spearmanr
+
         for k in range(3):
             rho = spearmanr(V[ok, k], V[ok, k + 3]).statistic
             agree[f"{VALUE_NAMES[k]}~{VALUE_NAMES[k + 3]}"] = float(rho)
-    return {"variables": [v.name for v in variables], "n_pareto": int(len(res["pareto_X"])),
-            "surrogate_accuracy": acc, "pareto_surrogate_error": perr,
-            "sqp_improved": res["sqp_improved"], "sqp_tried": res["sqp_tried"],
-            "failed_evaluations": res["failed"], "best": best, "spearman_weighted_vs_spectrum": agree}
+    return {
+        "variables": [v.name for v in variables],
+        "n_pareto": int(len(res["pareto_X"])),
+        "surrogate_accuracy": acc,
+        "pareto_surrogate_error": perr,
+        "sqp_improved": res["sqp_improved"],
+        "sqp_tried": res["sqp_tried"],
+        "failed_evaluations": res["failed"],
+        "best": best,
+        "spearman_weighted_vs_spectrum": agree,
+    }
 
 
 def _fill(h5, cfg, results, variables_by_layout, targets, car, params_path, report):
@@ -92,29 +125,51 @@ def _fill(h5, cfg, results, variables_by_layout, targets, car, params_path, repo
     write_tree(h5.create_group("car"), car.to_tree())
     st = h5.create_group("settings")
     st.attrs["objectives"] = json.dumps(cfg.objectives.__dict__)
-    st.attrs["study"] = json.dumps({k: (v.__dict__ if hasattr(v, "__dict__") else v)
-                                    for k, v in cfg.study.__dict__.items()})
+    st.attrs["study"] = json.dumps(
+        {k: (v.__dict__ if hasattr(v, "__dict__") else v) for k, v in cfg.study.__dict__.items()}
+    )
     for name, res in results.items():
         g = h5.create_group(f"layouts/{name}")
         vs = variables_by_layout[name]
         g.attrs["inerter"] = bool(cfg.layouts[name])
-        tree = {"variables": np.array([v.name for v in vs]), "units": np.array([v.unit for v in vs]),
-                "design_lower": res["design_lower"], "design_upper": res["design_upper"],
-                "doe_lower": res["doe_lower"], "doe_upper": res["doe_upper"],
-                "doe": {"X": res["doe_X"], "values": res["doe_values"], "ok": res["doe_ok"].astype(np.int8)},
-                "validation": {"X": res["validation_X"], "values": res["validation_values"],
-                               "predicted": res["validation_pred"], "ok": res["validation_ok"].astype(np.int8)},
-                "nsga": {"X": res["nsga_X"], "F": res["nsga_F"], "generations": res["generations"]},
-                "pareto": {"X": res["pareto_X"], "F_surrogate": res["pareto_F_surrogate"],
-                           "F_true": res["pareto_F_true"], "values": res["pareto_values"],
-                           "ok": res["pareto_ok"].astype(np.int8)},
-                "surrogates": {VALUE_NAMES[t]: s for t, s in zip(targets, res["surrogates"])}}
+        tree = {
+            "variables": np.array([v.name for v in vs]),
+            "units": np.array([v.unit for v in vs]),
+            "design_lower": res["design_lower"],
+            "design_upper": res["design_upper"],
+            "doe_lower": res["doe_lower"],
+            "doe_upper": res["doe_upper"],
+            "doe": {"X": res["doe_X"], "values": res["doe_values"], "ok": res["doe_ok"].astype(np.int8)},
+            "validation": {
+                "X": res["validation_X"],
+                "values": res["validation_values"],
+                "predicted": res["validation_pred"],
+                "ok": res["validation_ok"].astype(np.int8),
+            },
+            "nsga": {"X": res["nsga_X"], "F": res["nsga_F"], "generations": res["generations"]},
+            "pareto": {
+                "X": res["pareto_X"],
+                "F_surrogate": res["pareto_F_surrogate"],
+                "F_true": res["pareto_F_true"],
+                "values": res["pareto_values"],
+                "ok": res["pareto_ok"].astype(np.int8),
+            },
+            "surrogates": {VALUE_NAMES[t]: s for t, s in zip(targets, res["surrogates"], strict=False)},
+        }
         write_tree(g, tree)
 
 
-def run_optimise(config: str | Path, params: str | Path, out: str | Path, *, workers: int | None = None,
-                 scheduler: str | None = None, resume: bool = False, force: bool = False,
-                 plots: Path | None = None) -> dict:
+def run_optimise(
+    config: str | Path,
+    params: str | Path,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    force: bool = False,
+    plots: Path | None = None,
+) -> dict:
     """Run the optimise stage and write the inerter-pareto/1 artefact; returns the report."""
     t0 = time.perf_counter()
     node, text = load_yaml(config)
@@ -131,8 +186,12 @@ def run_optimise(config: str | Path, params: str | Path, out: str | Path, *, wor
         for name, with_inerter in cfg.layouts.items():
             variables, lcar = layout_variables(cfg, car, with_inerter, params)
             if not variables:
-                raise InputError(f"layout {name!r} keeps no design variable", file=config, field="design",
-                                 expected="at least one variable the layout's network has")
+                raise InputError(
+                    f"layout {name!r} keeps no design variable",
+                    file=config,
+                    field="design",
+                    expected="at least one variable the layout's network has",
+                )
             vbl[name] = variables
             tree = lcar.to_tree()
             key = hashlib.sha256(json.dumps(name + fp).encode()).hexdigest()[:16]
@@ -143,20 +202,43 @@ def run_optimise(config: str | Path, params: str | Path, out: str | Path, *, wor
             dlo = np.array([v.doe[0] for v in variables])
             dhi = np.array([v.doe[1] for v in variables])
             log(f"layout {name}: {len(variables)} variables ({', '.join(v.name for v in variables)})")
-            res = optimise_layout(name, evaluate_payload, payload, n_values=len(VALUE_NAMES), targets=targets,
-                                  design=(lo, hi), doe=(dlo, dhi), settings=cfg.study, runner=runner, ckpt=ckpt)
+            res = optimise_layout(
+                name,
+                evaluate_payload,
+                payload,
+                n_values=len(VALUE_NAMES),
+                targets=targets,
+                design=(lo, hi),
+                doe=(dlo, dhi),
+                settings=cfg.study,
+                runner=runner,
+                ckpt=ckpt,
+            )
             results[name] = res
             summaries[name] = _summary_layout(name, res, variables, targets)
-    report = {"ok": all(r["pareto_ok"].any() for r in results.values()), "output": str(out),
-              "objectives": [VALUE_NAMES[t] for t in targets], "values": list(VALUE_NAMES),
-              "units": dict(zip(VALUE_NAMES, VALUE_UNITS)),
-              "thesis_table_7_3_pct": {"J1": [0.33, 0.96], "J2": [0.31, 1.05], "J3": [1.77, 5.76]},
-              "layouts": summaries, "wall_time_s": time.perf_counter() - t0}
-    write_artefact(out, "inerter-pareto/1", lambda h5: _fill(h5, cfg, results, vbl, targets, car, params, report),
-                   config_text=text, config_path=config, inputs=[params], seeds={"seed": cfg.study.seed},
-                   force=force)
+    report = {
+        "ok": all(r["pareto_ok"].any() for r in results.values()),
+        "output": str(out),
+        "objectives": [VALUE_NAMES[t] for t in targets],
+        "values": list(VALUE_NAMES),
+        "units": dict(zip(VALUE_NAMES, VALUE_UNITS, strict=False)),
+        "thesis_table_7_3_pct": {"J1": [0.33, 0.96], "J2": [0.31, 1.05], "J3": [1.77, 5.76]},
+        "layouts": summaries,
+        "wall_time_s": time.perf_counter() - t0,
+    }
+    write_artefact(
+        out,
+        "inerter-pareto/1",
+        lambda h5: _fill(h5, cfg, results, vbl, targets, car, params, report),
+        config_text=text,
+        config_path=config,
+        inputs=[params],
+        seeds={"seed": cfg.study.seed},
+        force=force,
+    )
     ckpt.discard()
     if plots is not None:
         from inerter.objectives.plots import pareto_plots
+
         report["plots"] = pareto_plots(results, vbl, targets, plots)
     return report

@@ -17,10 +17,10 @@ import numpy as np
 
 from inerter.config import ConfigNode
 
-ROADS: dict[str, type["RoadSpectrum"]] = {}
+ROADS: dict[str, type[RoadSpectrum]] = {}
 
 #: ISO 8608 class -> geometric-mean G_d(n0) [m^3] at n0 = 0.1 cycle/m
-ISO8608_CLASSES = {c: 16e-6 * 4 ** k for k, c in enumerate("ABCDEFGH")}
+ISO8608_CLASSES = {c: 16e-6 * 4**k for k, c in enumerate("ABCDEFGH")}
 
 
 def register(name: str):
@@ -28,6 +28,7 @@ def register(name: str):
         ROADS[name] = cls
         cls.name = name
         return cls
+
     return deco
 
 
@@ -52,7 +53,9 @@ class Iso8608(RoadSpectrum):
 
     def __init__(self, node: ConfigNode) -> None:
         cls = node.string("class", None, choices=list(ISO8608_CLASSES))
-        self.gd0 = node.quantity("gd0", "m^3", None if cls is None else ISO8608_CLASSES[cls], min=0, strict_min=True)
+        self.gd0 = node.quantity(
+            "gd0", "m^3", None if cls is None else ISO8608_CLASSES[cls], min=0, strict_min=True
+        )
         if self.gd0 is None:
             raise node.error("class", "missing: give class or gd0", expected="class A..H or gd0")
         self.waviness = node.quantity("waviness", "1", 2.0, min=0.5, max=4.0)
@@ -103,8 +106,19 @@ def correlated_rms(h_front, h_rear, f, psd, tau: float) -> np.ndarray:
     return np.sqrt(np.trapezoid(np.abs(h) ** 2 * psd, f, axis=-1))
 
 
-def spectrum_objectives(frf: dict, f, psd, *, speed: float, a: float, b: float, w_front: float,
-                        w_rear: float, q_front: float = 0.5, q_rear: float = 0.5) -> np.ndarray:
+def spectrum_objectives(
+    frf: dict,
+    f,
+    psd,
+    *,
+    speed: float,
+    a: float,
+    b: float,
+    w_front: float,
+    w_rear: float,
+    q_front: float = 0.5,
+    q_rear: float = 0.5,
+) -> np.ndarray:
     """S1, S2, S3: road-spectrum counterparts of J1-J3.
 
     S1 = q_f sigma(dF_F) + q_r sigma(dF_R) [N]; S2 = q_f sigma(RH_F) + q_r sigma(RH_R) [m];

@@ -39,11 +39,11 @@ class Variable:
 class ObjectiveSettings:
     """How the objectives are computed from the ride model (section 7.4)."""
 
-    target: str = "weighted"          # optimise J1-J3 (thesis) or S1-S3 (road spectrum)
-    speed: float = 70.0               # V [m/s] of the modal weights and the road spectrum (fig. 7-5)
-    q_front: float = 0.5              # q_f, eq. (7.4), (7.12)
-    q_rear: float = 0.5               # q_r
-    f_min: float = 0.5                # analysis band [Hz]
+    target: str = "weighted"  # optimise J1-J3 (thesis) or S1-S3 (road spectrum)
+    speed: float = 70.0  # V [m/s] of the modal weights and the road spectrum (fig. 7-5)
+    q_front: float = 0.5  # q_f, eq. (7.4), (7.12)
+    q_rear: float = 0.5  # q_r
+    f_min: float = 0.5  # analysis band [Hz]
     f_max: float = 25.0
     points: int = 300
     road: dict = field(default_factory=lambda: {"kind": "iso8608", "class": "B"})
@@ -54,7 +54,7 @@ class OptimiseConfig:
     """Everything the optimise stage reads from its YAML."""
 
     variables: list[Variable]
-    layouts: dict[str, bool]          # name -> with inerters
+    layouts: dict[str, bool]  # name -> with inerters
     objectives: ObjectiveSettings
     study: StudySettings
     retries: int = 1
@@ -62,23 +62,34 @@ class OptimiseConfig:
 
 def _variable(name: str, node: ConfigNode) -> Variable:
     if "." not in name or name.split(".", 1)[0] not in AXLES:
-        raise node.error(name, "bad design variable name", expected="<front|rear>.<network parameter>, e.g. front.c_s")
+        raise node.error(
+            name, "bad design variable name", expected="<front|rear>.<network parameter>, e.g. front.c_s"
+        )
     axle, par = name.split(".", 1)
     unit = _UNIT.get(par[:1])
     if unit is None:
-        raise node.error(name, f"parameter {par!r} is not a spring, damper or inerter",
-                         expected="a name starting with k, c or b")
+        raise node.error(
+            name,
+            f"parameter {par!r} is not a spring, damper or inerter",
+            expected="a name starting with k, c or b",
+        )
     sub = node.sub(name)
     design = sub.quantities("design", unit, length=2, min=0)
     doe = sub.quantities("doe", unit, design, length=2, min=0)
     sub.done()
     for box, what in ((design, "design"), (doe, "doe")):
         if not box[0] < box[1]:
-            raise sub.error(what, f"lower bound {box[0]:g} not below upper bound {box[1]:g}",
-                            expected="[lower, upper] with lower < upper")
+            raise sub.error(
+                what,
+                f"lower bound {box[0]:g} not below upper bound {box[1]:g}",
+                expected="[lower, upper] with lower < upper",
+            )
     if doe[0] > design[0] or doe[1] < design[1]:
-        raise sub.error("doe", "the DoE box must contain the design box (Table 7-7 vs 7-6)",
-                        expected=f"lower <= {design[0]:g} and upper >= {design[1]:g} {unit}")
+        raise sub.error(
+            "doe",
+            "the DoE box must contain the design box (Table 7-7 vs 7-6)",
+            expected=f"lower <= {design[0]:g} and upper >= {design[1]:g} {unit}",
+        )
     return Variable(name, axle, par, unit, (design[0], design[1]), (doe[0], doe[1]))
 
 
@@ -114,7 +125,8 @@ def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
         f_min=fr.quantity("min", "Hz", 0.5, min=0, strict_min=True),
         f_max=fr.quantity("max", "Hz", 25.0, min=0, strict_min=True),
         points=fr.integer("points", 300, min=20, max=20000),
-        road=road)
+        road=road,
+    )
     fr.done()
     ob.done()
     if obj.f_max <= obj.f_min:
@@ -122,13 +134,19 @@ def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
     if obj.q_front + obj.q_rear <= 0:
         raise ob.error("q_front", "q_front and q_rear are both zero", expected="at least one > 0")
     from inerter.objectives.road import make_road
-    make_road(ConfigNode(dict(road), ob.file, ob.key("road")))      # validate now, not in a worker
+
+    make_road(ConfigNode(dict(road), ob.file, ob.key("road")))  # validate now, not in a worker
 
     doe = node.sub("doe", {})
     pts = doe.raw("points", [80, 80, 120])
-    if (not isinstance(pts, list) or len(pts) != 3
-            or not all(isinstance(p, int) and not isinstance(p, bool) and p >= 5 for p in pts)):
-        raise doe.error("points", f"got {pts!r}", expected="three integers >= 5 (J1, J2, J3), e.g. [80, 80, 120]")
+    if (
+        not isinstance(pts, list)
+        or len(pts) != 3
+        or not all(isinstance(p, int) and not isinstance(p, bool) and p >= 5 for p in pts)
+    ):
+        raise doe.error(
+            "points", f"got {pts!r}", expected="three integers >= 5 (J1, J2, J3), e.g. [80, 80, 120]"
+        )
     ns = node.sub("nsga", {})
     sq = node.sub("sqp", {})
     study = StudySettings(
@@ -136,15 +154,18 @@ def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
         validation_points=doe.integer("validation", 50, min=1),
         validation_space=doe.string("validation_space", "doe", choices=["doe", "design"]),
         kriging_starts=doe.integer("kriging_starts", 5, min=1, max=50),
-        nsga=NsgaSettings(pop_size=ns.integer("population", 100, min=4),
-                          generations=ns.integer("generations", 100, min=1),
-                          crossover_prob=ns.quantity("crossover", "1", 0.8, min=0, max=1),
-                          crossover_eta=ns.quantity("crossover_eta", "1", 15.0, min=0),
-                          mutation_eta=ns.quantity("mutation_eta", "1", 20.0, min=0),
-                          seed=seed),
+        nsga=NsgaSettings(
+            pop_size=ns.integer("population", 100, min=4),
+            generations=ns.integer("generations", 100, min=1),
+            crossover_prob=ns.quantity("crossover", "1", 0.8, min=0, max=1),
+            crossover_eta=ns.quantity("crossover_eta", "1", 15.0, min=0),
+            mutation_eta=ns.quantity("mutation_eta", "1", 20.0, min=0),
+            seed=seed,
+        ),
         sqp=sq.boolean("enabled", True),
         sqp_maxiter=sq.integer("maxiter", 50, min=1),
-        seed=seed)
+        seed=seed,
+    )
     for sub in (doe, ns, sq):
         sub.done()
     rn = node.sub("runner", {})

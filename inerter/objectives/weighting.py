@@ -43,14 +43,22 @@ def modal_weights(omega, speed: float, a: float, b: float) -> tuple[np.ndarray, 
     wb = a + b
     tau = wb / speed
     e = np.exp(-1j * w * tau)
-    heave = np.abs(a * e + b) / wb                    # |Z_h / Z_rF|, eq. (7.5)
-    pitch = np.abs(1.0 - e) / wb * (wb / 2.0)         # |P / Z_rF| = |phi| wb / 2, eq. (7.6)
+    heave = np.abs(a * e + b) / wb  # |Z_h / Z_rF|, eq. (7.5)
+    pitch = np.abs(1.0 - e) / wb * (wb / 2.0)  # |P / Z_rF| = |phi| wb / 2, eq. (7.6)
     tot = heave + pitch
-    return heave / tot, pitch / tot                   # eq. (7.7), (7.8)
+    return heave / tot, pitch / tot  # eq. (7.7), (7.8)
 
 
-def iwn_modal_weights(speed: float, a: float, b: float, *, length: float = 4000.0, dx: float = 0.01,
-                      seed: int = 0, bins: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def iwn_modal_weights(
+    speed: float,
+    a: float,
+    b: float,
+    *,
+    length: float = 4000.0,
+    dx: float = 0.01,
+    seed: int = 0,
+    bins: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The thesis' route: FFT of a simulated integrated-white-noise road (fig. 7-4, 7-5).
 
     Parameters
@@ -77,13 +85,13 @@ def iwn_modal_weights(speed: float, a: float, b: float, *, length: float = 4000.
     wb = a + b
     n = int(length / dx)
     lag = int(round(wb / dx))
-    road = np.cumsum(rng.standard_normal(n + lag)) * np.sqrt(dx)   # integrated white noise
-    z_f, z_r = road[lag:], road[:-lag]                               # rear sees the front delayed by wb
-    heave = (a * z_r + b * z_f) / wb                                 # eq. (7.5)
-    pitch = (z_f - z_r) / wb * (wb / 2.0)                            # eq. (7.6), scaled to length
+    road = np.cumsum(rng.standard_normal(n + lag)) * np.sqrt(dx)  # integrated white noise
+    z_f, z_r = road[lag:], road[:-lag]  # rear sees the front delayed by wb
+    heave = (a * z_r + b * z_f) / wb  # eq. (7.5)
+    pitch = (z_f - z_r) / wb * (wb / 2.0)  # eq. (7.6), scaled to length
     dt = dx / speed
     f = np.fft.rfftfreq(n, dt)
-    win = np.hanning(n)                     # the random walk's end jump would leak ~1/f^2
+    win = np.hanning(n)  # the random walk's end jump would leak ~1/f^2
     H = np.abs(np.fft.rfft((heave - heave.mean()) * win))
     P = np.abs(np.fft.rfft((pitch - pitch.mean()) * win))
     edges = np.linspace(0.5, 30.0, 61) if bins is None else np.asarray(bins, float)

@@ -85,7 +85,10 @@ def test_json_equals_library(pareto, sim, tmp_path):
         expect = 85.0 + ((v["front.c_s"] - 2000.0) / 1000.0) ** 2 - 0.01 * v.get("rear.b_s", 0.0)
         assert L["chosen"]["lap_time_s"] == pytest.approx(expect, rel=1e-12)
         assert set(L["chosen"]["objectives"]) == {"J1", "J2", "J3", "S1", "S2", "S3"}
-    gain = rep["layouts"]["conventional"]["chosen"]["lap_time_s"] - rep["layouts"]["inerter"]["chosen"]["lap_time_s"]
+    gain = (
+        rep["layouts"]["conventional"]["chosen"]["lap_time_s"]
+        - rep["layouts"]["inerter"]["chosen"]["lap_time_s"]
+    )
     assert rep["inerter_gain_s"] == pytest.approx(gain)
     with read_artefact(out, "inerter-decision/1") as h5:
         assert json.loads(h5.attrs["summary"])["inerter_gain_s"] == pytest.approx(gain)
@@ -95,12 +98,16 @@ def test_json_equals_library(pareto, sim, tmp_path):
 def test_table_and_plots(pareto, sim, tmp_path):
     d, par = pareto
     cfg = _cfg(tmp_path, "simulator: analytic\ncandidates: 3\ncluster: maxmin\n")
-    res = CliRunner().invoke(app, ["decide", str(cfg), str(par), "-o", str(tmp_path / "o.h5"),
-                                   "--plots", str(tmp_path / "pl")])
+    res = CliRunner().invoke(
+        app, ["decide", str(cfg), str(par), "-o", str(tmp_path / "o.h5"), "--plots", str(tmp_path / "pl")]
+    )
     assert res.exit_code == 0, res.output
     assert "Table 7-11" in res.stdout and "gain of inerters" in res.stdout
     assert {p.name for p in (tmp_path / "pl").iterdir()} == {
-        "decision_candidates.png", "decision_lap_times.png", "decision_speed_trace.png"}
+        "decision_candidates.png",
+        "decision_lap_times.png",
+        "decision_speed_trace.png",
+    }
 
 
 def test_failed_lap_recorded_and_resume(pareto, sim, tmp_path, monkeypatch):
@@ -109,6 +116,7 @@ def test_failed_lap_recorded_and_resume(pareto, sim, tmp_path, monkeypatch):
     out = tmp_path / "o.h5"
     ref = dec.run_decide(cfg, par, tmp_path / "ref.h5")
     from inerter.solver.optimiser.checkpoint import Checkpoint
+
     orig = Checkpoint.record
     n = {"k": 0}
 
@@ -132,7 +140,7 @@ def test_failed_lap_recorded_and_resume(pareto, sim, tmp_path, monkeypatch):
     assert res.exit_code == 0, res.output
     rep = json.loads(res.stdout)
     total = sum(len(L["candidates"]) for L in rep["layouts"].values())
-    assert calls["n"] == total - 4            # nothing finished was redone
+    assert calls["n"] == total - 4  # nothing finished was redone
     assert rep["layouts"] == json.loads(json.dumps(ref["layouts"]))
     failed = sum(L["failed_laps"] for L in rep["layouts"].values())
     rear = [c["variables"]["rear.c_s"] for L in rep["layouts"].values() for c in L["candidates"]]
@@ -141,19 +149,37 @@ def test_failed_lap_recorded_and_resume(pareto, sim, tmp_path, monkeypatch):
 
 def test_bad_inputs(pareto, tmp_path):
     d, par = pareto
-    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "candidates: 0\n")), str(par), "-o",
-                                   str(tmp_path / "o.h5")])
+    res = CliRunner().invoke(
+        app, ["decide", str(_cfg(tmp_path, "candidates: 0\n")), str(par), "-o", str(tmp_path / "o.h5")]
+    )
     assert res.exit_code == 2 and "candidates" in res.stderr and len(res.stderr.strip().splitlines()) == 1
-    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "lts: {method: qss}\n")), str(par), "-o",
-                                   str(tmp_path / "o.h5")])
+    res = CliRunner().invoke(
+        app, ["decide", str(_cfg(tmp_path, "lts: {method: qss}\n")), str(par), "-o", str(tmp_path / "o.h5")]
+    )
     assert res.exit_code == 2 and "lts.config" in res.stderr
-    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "simulator: analytic\n")),
-                                   str(d / "params.h5"), "-o", str(tmp_path / "o.h5")])
-    assert res.exit_code == 2 and "simulator" in res.stderr       # not registered outside the fixture
+    res = CliRunner().invoke(
+        app,
+        [
+            "decide",
+            str(_cfg(tmp_path, "simulator: analytic\n")),
+            str(d / "params.h5"),
+            "-o",
+            str(tmp_path / "o.h5"),
+        ],
+    )
+    assert res.exit_code == 2 and "simulator" in res.stderr  # not registered outside the fixture
 
 
 def test_unknown_layout(pareto, sim, tmp_path):
     d, par = pareto
-    res = CliRunner().invoke(app, ["decide", str(_cfg(tmp_path, "layouts: [sport]\nsimulator: analytic\n")),
-                                   str(par), "-o", str(tmp_path / "o.h5")])
+    res = CliRunner().invoke(
+        app,
+        [
+            "decide",
+            str(_cfg(tmp_path, "layouts: [sport]\nsimulator: analytic\n")),
+            str(par),
+            "-o",
+            str(tmp_path / "o.h5"),
+        ],
+    )
     assert res.exit_code == 2 and "sport" in res.stderr and "conventional" in res.stderr

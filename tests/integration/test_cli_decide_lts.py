@@ -36,8 +36,10 @@ def setup(tmp_path_factory):
     (d / "opt.yaml").write_text(OPT)
     run_optimise(d / "opt.yaml", params, d / "pareto.h5")
     lts = d / "lts.yaml"
-    lts.write_text(f"car: {ROOT / 'configs' / 'cars' / 'generic_formula.yaml'}\n"
-                   f"track: {ROOT / 'tracks' / 'hairpin.yaml'}\nmethod: qss\nstep: 5 m\n")
+    lts.write_text(
+        f"car: {ROOT / 'configs' / 'cars' / 'generic_formula.yaml'}\n"
+        f"track: {ROOT / 'tracks' / 'hairpin.yaml'}\nmethod: qss\nstep: 5 m\n"
+    )
     dec = d / "decide.yaml"
     dec.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {lts}, method: qss}}\n")
     return d, params, lts, dec
@@ -45,10 +47,13 @@ def setup(tmp_path_factory):
 
 def test_decide_qss_equals_lts(setup):
     d, params, lts, dec = setup
-    res = CliRunner().invoke(app, ["decide", str(dec), str(d / "pareto.h5"), "-o", str(d / "dec.h5"), "--json"])
+    res = CliRunner().invoke(
+        app, ["decide", str(dec), str(d / "pareto.h5"), "-o", str(d / "dec.h5"), "--json"]
+    )
     assert res.exit_code == 0, res.output
     rep = json.loads(res.stdout)
     from inerter.solver.ocp.lap import run_lts
+
     ref = run_lts(lts, output=d / "lap.h5", params=params, progress=False)
     for L in rep["layouts"].values():
         for c in L["candidates"]:
@@ -62,7 +67,9 @@ def test_decide_qss_equals_lts(setup):
 def test_bad_lts_config_exit_2(setup, tmp_path):
     d, params, lts, dec = setup
     bad = tmp_path / "lts.yaml"
-    bad.write_text(f"car: {ROOT / 'configs' / 'cars' / 'nope.yaml'}\ntrack: {ROOT / 'tracks' / 'hairpin.yaml'}\n")
+    bad.write_text(
+        f"car: {ROOT / 'configs' / 'cars' / 'nope.yaml'}\ntrack: {ROOT / 'tracks' / 'hairpin.yaml'}\n"
+    )
     cfg = tmp_path / "d.yaml"
     cfg.write_text(f"lts: {{config: {bad}}}\n")
     res = CliRunner().invoke(app, ["decide", str(cfg), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5")])

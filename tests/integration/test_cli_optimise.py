@@ -57,9 +57,10 @@ def test_json_equals_library_and_artefact(files):
     assert res.exit_code == 0, res.output
     cli_rep = json.loads(res.stdout)
     lib_rep = run_optimise(cfg, params, d / "pareto_lib.h5")
-    assert json.dumps(_strip(cli_rep), sort_keys=True) == json.dumps(_strip(json.loads(json.dumps(lib_rep))),
-                                                                     sort_keys=True)
-    assert cli_rep["layouts"]["conventional"]["variables"] == ["front.c_s", "rear.c_s"]   # b_s dropped
+    assert json.dumps(_strip(cli_rep), sort_keys=True) == json.dumps(
+        _strip(json.loads(json.dumps(lib_rep))), sort_keys=True
+    )
+    assert cli_rep["layouts"]["conventional"]["variables"] == ["front.c_s", "rear.c_s"]  # b_s dropped
     assert cli_rep["layouts"]["inerter"]["variables"] == ["front.c_s", "rear.c_s", "front.b_s"]
     with read_artefact(out, "inerter-pareto/1") as h5:
         assert json.loads(h5.attrs["summary"])["objectives"] == ["J1", "J2", "J3"]
@@ -72,8 +73,19 @@ def test_json_equals_library_and_artefact(files):
 
 def test_plots(files, tmp_path):
     d, params, cfg = files
-    res = CliRunner().invoke(app, ["optimise", str(cfg), "--params", str(params), "-o", str(tmp_path / "p.h5"),
-                                   "--plots", str(tmp_path / "pl")])
+    res = CliRunner().invoke(
+        app,
+        [
+            "optimise",
+            str(cfg),
+            "--params",
+            str(params),
+            "-o",
+            str(tmp_path / "p.h5"),
+            "--plots",
+            str(tmp_path / "pl"),
+        ],
+    )
     assert res.exit_code == 0, res.output
     assert {p.name for p in (tmp_path / "pl").iterdir()} == {"pareto_3d.png", "pareto_2d.png"}
 
@@ -89,7 +101,7 @@ def test_resume_after_kill_gives_same_file(files, tmp_path, monkeypatch):
     def dying(self, batch, o):
         orig(self, batch, o)
         n["k"] += 1
-        if n["k"] == 30:                       # inside the inerter layout's DoE
+        if n["k"] == 30:  # inside the inerter layout's DoE
             raise KeyboardInterrupt
 
     monkeypatch.setattr(ck.Checkpoint, "record", dying)
@@ -107,18 +119,23 @@ def test_resume_after_kill_gives_same_file(files, tmp_path, monkeypatch):
                 np.testing.assert_array_equal(a[f"layouts/{lay}/{k}"][()], b[f"layouts/{lay}/{k}"][()])
 
 
-@pytest.mark.parametrize("edit,needle", [
-    ("doe: {points: [12, 12, 14], validation: 6, kriging_starts: 1}", "doe.points"),
-    ("  front.b_s: {design: [1 kg, 40 kg], doe: [0 kg, 45 kg]}", "front.b_s"),
-    ("nsga: {population: 12, generations: 4}", "nsga.popsize"),
-    ("objectives: {frequency: {points: 60}, road: {kind: iso8608, class: A}}", "objectives.road.class"),
-])
+@pytest.mark.parametrize(
+    "edit,needle",
+    [
+        ("doe: {points: [12, 12, 14], validation: 6, kriging_starts: 1}", "doe.points"),
+        ("  front.b_s: {design: [1 kg, 40 kg], doe: [0 kg, 45 kg]}", "front.b_s"),
+        ("nsga: {population: 12, generations: 4}", "nsga.popsize"),
+        ("objectives: {frequency: {points: 60}, road: {kind: iso8608, class: A}}", "objectives.road.class"),
+    ],
+)
 def test_bad_config_one_line_exit_2(files, tmp_path, edit, needle):
     d, params, cfg = files
-    bad_line = {"doe.points": "doe: {points: [12, 12], validation: 6}",
-                "front.b_s": "  front.b_s: {design: [1 kg, 40 kg], doe: [2 kg, 45 kg]}",
-                "nsga.popsize": "nsga: {popsize: 12}",
-                "objectives.road.class": "objectives: {road: {kind: iso8608, class: Z}}"}[needle]
+    bad_line = {
+        "doe.points": "doe: {points: [12, 12], validation: 6}",
+        "front.b_s": "  front.b_s: {design: [1 kg, 40 kg], doe: [2 kg, 45 kg]}",
+        "nsga.popsize": "nsga: {popsize: 12}",
+        "objectives.road.class": "objectives: {road: {kind: iso8608, class: Z}}",
+    }[needle]
     p = tmp_path / "bad.yaml"
     p.write_text(TINY.replace(edit, bad_line))
     out = tmp_path / "o.h5"
@@ -137,7 +154,9 @@ def test_bad_params_and_existing_output(files, tmp_path):
     assert res.exit_code == 2 and "schema" in res.stderr and len(res.stderr.strip().splitlines()) == 1
     unknown = tmp_path / "unk.yaml"
     unknown.write_text(TINY.replace("front.b_s:", "front.x_s:"))
-    res = CliRunner().invoke(app, ["optimise", str(unknown), "--params", str(params), "-o", str(tmp_path / "o.h5")])
+    res = CliRunner().invoke(
+        app, ["optimise", str(unknown), "--params", str(params), "-o", str(tmp_path / "o.h5")]
+    )
     assert res.exit_code == 2 and "design.front.x_s" in res.stderr
     exists = tmp_path / "exists.h5"
     exists.write_text("x")

@@ -58,8 +58,12 @@ class Checkpoint:
             except OSError:
                 raise InputError("checkpoint unreadable; rerun without --resume", file=self.path) from None
             if found != fingerprint:
-                raise InputError("checkpoint belongs to another config or input", file=self.path,
-                                 field="--resume", expected="the same config, inputs and seed")
+                raise InputError(
+                    "checkpoint belongs to another config or input",
+                    file=self.path,
+                    field="--resume",
+                    expected="the same config, inputs and seed",
+                )
             log(f"resuming from {self.path}")
         else:
             if self.path.exists():
@@ -81,8 +85,9 @@ class Checkpoint:
                 d = g[name]
                 i = int(d.attrs["index"])
                 ok = bool(d.attrs["ok"])
-                out[i] = Outcome(i, ok, np.array(d[()]) if ok else None, str(d.attrs["error"]),
-                                 int(d.attrs["attempts"]))
+                out[i] = Outcome(
+                    i, ok, np.array(d[()]) if ok else None, str(d.attrs["error"]), int(d.attrs["attempts"])
+                )
             return out
 
     def record(self, batch: str, outcome: Outcome) -> None:

@@ -26,6 +26,7 @@ def register(name: str):
     def deco(fn):
         CLUSTERINGS[name] = fn
         return fn
+
     return deco
 
 
@@ -42,7 +43,7 @@ def kmeans_representatives(F, n: int, seed: int = 0, iterations: int = 100) -> n
     Z = normalise(F)
     rng = np.random.default_rng(seed)
     centres = [Z[rng.integers(len(Z))]]
-    for _ in range(1, n):                                # k-means++ seeding
+    for _ in range(1, n):  # k-means++ seeding
         d2 = np.min([((Z - c) ** 2).sum(1) for c in centres], axis=0)
         p = d2 / d2.sum() if d2.sum() > 0 else np.full(len(Z), 1.0 / len(Z))
         centres.append(Z[rng.choice(len(Z), p=p)])
@@ -66,7 +67,7 @@ def kmeans_representatives(F, n: int, seed: int = 0, iterations: int = 100) -> n
 def maxmin_representatives(F, n: int, seed: int = 0) -> np.ndarray:
     """Indices of ``n`` farthest-point representatives (deterministic; ``seed`` unused)."""
     Z = normalise(F)
-    chosen = [int(np.argmin((Z ** 2).sum(1)))]
+    chosen = [int(np.argmin((Z**2).sum(1)))]
     d = ((Z - Z[chosen[0]]) ** 2).sum(1)
     while len(chosen) < n:
         i = int(np.argmax(d))
@@ -80,8 +81,9 @@ def maxmin_representatives(F, n: int, seed: int = 0) -> np.ndarray:
 def representatives(F, n: int, method: str = "kmeans", seed: int = 0) -> np.ndarray:
     """``n`` representative row indices of ``F`` (all rows if there are at most ``n``), by J1."""
     if method not in CLUSTERINGS:
-        raise InputError(f"unknown clustering {method!r}", field="cluster",
-                         expected="one of " + ", ".join(CLUSTERINGS))
+        raise InputError(
+            f"unknown clustering {method!r}", field="cluster", expected="one of " + ", ".join(CLUSTERINGS)
+        )
     F = np.asarray(F, float)
     idx = np.arange(len(F)) if len(F) <= n else CLUSTERINGS[method](F, n, seed=seed)
     return idx[np.argsort(F[idx, 0], kind="stable")]

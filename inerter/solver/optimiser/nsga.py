@@ -17,12 +17,12 @@ MATLAB's "elite fraction" has no separate knob.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
-ObjFun = Callable[[np.ndarray], np.ndarray]   # (n, d) -> (n, m)
+ObjFun = Callable[[np.ndarray], np.ndarray]  # (n, d) -> (n, m)
 
 
 @dataclass
@@ -50,7 +50,7 @@ class NsgaState:
         return {"X": self.X, "F": self.F, "generation": int(self.generation), "rng": self.rng}
 
     @classmethod
-    def from_tree(cls, t: dict) -> "NsgaState":
+    def from_tree(cls, t: dict) -> NsgaState:
         return cls(np.asarray(t["X"], float), np.asarray(t["F"], float), int(t["generation"]), str(t["rng"]))
 
 
@@ -59,8 +59,9 @@ def _problem(fun: ObjFun, lower, upper, n_obj: int):
 
     class _P(Problem):
         def __init__(self):
-            super().__init__(n_var=len(lower), n_obj=n_obj, xl=np.asarray(lower, float),
-                             xu=np.asarray(upper, float))
+            super().__init__(
+                n_var=len(lower), n_obj=n_obj, xl=np.asarray(lower, float), xu=np.asarray(upper, float)
+            )
 
         def _evaluate(self, x, out, *args, **kwargs):
             out["F"] = np.asarray(fun(np.asarray(x, float)), float)
@@ -88,24 +89,40 @@ def step(state: NsgaState, fun: ObjFun, lower, upper, s: NsgaSettings) -> NsgaSt
     pop = Population.new(X=state.X, F=state.F)
     for ind in pop:
         ind.evaluated = {"F"}
-    alg = NSGA2(pop_size=s.pop_size, sampling=pop, crossover=SBX(prob=s.crossover_prob, eta=s.crossover_eta),
-                mutation=PM(eta=s.mutation_eta), eliminate_duplicates=True)
-    alg.setup(problem, termination=("n_gen", 10 ** 9), seed=s.seed, verbose=False)
+    alg = NSGA2(
+        pop_size=s.pop_size,
+        sampling=pop,
+        crossover=SBX(prob=s.crossover_prob, eta=s.crossover_eta),
+        mutation=PM(eta=s.mutation_eta),
+        eliminate_duplicates=True,
+    )
+    alg.setup(problem, termination=("n_gen", 10**9), seed=s.seed, verbose=False)
     alg.random_state.bit_generator.state = json.loads(state.rng)
     init = alg.ask()
-    alg.tell(infills=init)                      # survival of the stored population
+    alg.tell(infills=init)  # survival of the stored population
     off = alg.ask()
     off.set("F", np.asarray(fun(off.get("X")), float))
     for ind in off:
         ind.evaluated = {"F"}
     alg.tell(infills=off)
-    return NsgaState(np.asarray(alg.pop.get("X"), float), np.asarray(alg.pop.get("F"), float),
-                     state.generation + 1, json.dumps(alg.random_state.bit_generator.state))
+    return NsgaState(
+        np.asarray(alg.pop.get("X"), float),
+        np.asarray(alg.pop.get("F"), float),
+        state.generation + 1,
+        json.dumps(alg.random_state.bit_generator.state),
+    )
 
 
-def run_nsga(fun: ObjFun, lower, upper, s: NsgaSettings, *, state: NsgaState | None = None,
-             on_state: Callable[[NsgaState], None] | None = None,
-             on_generation: Callable[[int], None] | None = None) -> NsgaState:
+def run_nsga(
+    fun: ObjFun,
+    lower,
+    upper,
+    s: NsgaSettings,
+    *,
+    state: NsgaState | None = None,
+    on_state: Callable[[NsgaState], None] | None = None,
+    on_generation: Callable[[int], None] | None = None,
+) -> NsgaState:
     """Run NSGA-II to ``s.generations``, starting from ``state`` (resume) or from scratch.
 
     ``on_state`` sees every new state (the checkpoint stores it).

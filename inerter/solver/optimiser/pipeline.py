@@ -13,8 +13,9 @@ numbers as an uninterrupted one.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -36,7 +37,7 @@ class StudySettings:
 
     doe_points: list[int] = field(default_factory=lambda: [80, 80, 120])
     validation_points: int = 50
-    validation_space: str = "doe"          # "doe" (thesis) or "design"
+    validation_space: str = "doe"  # "doe" (thesis) or "design"
     nsga: NsgaSettings = field(default_factory=NsgaSettings)
     sqp: bool = True
     sqp_maxiter: int = 50
@@ -47,6 +48,7 @@ class StudySettings:
 def lhs(lower, upper, n: int, seed: int) -> np.ndarray:
     """A maximin Latin hypercube of ``n`` points in the box (smt LHS)."""
     from smt.sampling_methods import LHS
+
     xl = np.c_[np.asarray(lower, float), np.asarray(upper, float)]
     return np.asarray(LHS(xlimits=xl, criterion="maximin", seed=int(seed))(int(n)), float)
 
@@ -81,9 +83,19 @@ def _true(name, batch, X, evaluate, payload, runner, ckpt, m, label) -> tuple[np
     return vals, ok, errors
 
 
-def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable[[np.ndarray], Any], *,
-                    n_values: int, targets: list[int], design: tuple, doe: tuple, settings: StudySettings,
-                    runner: EvaluationRunner, ckpt: Checkpoint | None = None) -> dict:
+def optimise_layout(
+    name: str,
+    evaluate: Callable[[Any], Any],
+    payload: Callable[[np.ndarray], Any],
+    *,
+    n_values: int,
+    targets: list[int],
+    design: tuple,
+    doe: tuple,
+    settings: StudySettings,
+    runner: EvaluationRunner,
+    ckpt: Checkpoint | None = None,
+) -> dict:
     """Run the whole optimisation of one layout.
 
     Parameters
@@ -125,7 +137,7 @@ def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable
     # -- one Kriging model per target ---------------------------------------
     surrogates: list[KrigingSurrogate] = []
     with progress(f"{name}: Kriging fits", total=len(targets)) as task:
-        for j, (t, n) in enumerate(zip(targets, s.doe_points)):
+        for j, (t, n) in enumerate(zip(targets, s.doe_points, strict=False)):
             key = f"{name}/surrogate/{j}"
             tree = ckpt.load_state(key) if ckpt is not None else None
             if tree is not None:
@@ -133,8 +145,9 @@ def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable
             else:
                 rows = slice(offset[n], offset[n] + n)
                 okr = ok_doe[rows]
-                sur = KrigingSurrogate(dlo, dhi).fit(X_doe[rows][okr], V_doe[rows][okr, t],
-                                                     n_start=s.kriging_starts, seed=s.seed)
+                sur = KrigingSurrogate(dlo, dhi).fit(
+                    X_doe[rows][okr], V_doe[rows][okr, t], n_start=s.kriging_starts, seed=s.seed
+                )
                 if ckpt is not None:
                     ckpt.save_state(key, sur.to_tree())
             surrogates.append(sur)
@@ -157,9 +170,15 @@ def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable
     state = NsgaState.from_tree(tree) if tree is not None else None
     with progress(f"{name}: NSGA-II on surrogates", total=s.nsga.generations) as task:
         task.advance(0 if state is None else state.generation)
-        state = run_nsga(predict, lo, hi, s.nsga, state=state,
-                         on_state=(lambda st: ckpt.save_state(skey, st.to_tree())) if ckpt else None,
-                         on_generation=lambda g: task.advance())
+        state = run_nsga(
+            predict,
+            lo,
+            hi,
+            s.nsga,
+            state=state,
+            on_state=(lambda st: ckpt.save_state(skey, st.to_tree())) if ckpt else None,
+            on_generation=lambda g: task.advance(),
+        )
     nd = non_dominated(state.F)
     X_nsga, F_nsga = state.X[nd], state.F[nd]
 
@@ -186,15 +205,33 @@ def optimise_layout(name: str, evaluate: Callable[[Any], Any], payload: Callable
     F_true = V_par[:, targets]
     pareto_err = [validation_errors(F_sur[ok_par, j], F_true[ok_par, j]) for j in range(len(targets))]
     return {
-        "design_lower": lo, "design_upper": hi, "doe_lower": dlo, "doe_upper": dhi,
-        "doe_X": X_doe, "doe_values": V_doe, "doe_ok": ok_doe,
+        "design_lower": lo,
+        "design_upper": hi,
+        "doe_lower": dlo,
+        "doe_upper": dhi,
+        "doe_X": X_doe,
+        "doe_values": V_doe,
+        "doe_ok": ok_doe,
         "surrogates": [sur.to_tree() for sur in surrogates],
-        "validation_X": X_val, "validation_values": V_val, "validation_pred": P_val, "validation_ok": ok_val,
+        "validation_X": X_val,
+        "validation_values": V_val,
+        "validation_pred": P_val,
+        "validation_ok": ok_val,
         "accuracy": accuracy,
-        "nsga_X": state.X, "nsga_F": state.F, "generations": state.generation,
-        "sqp_improved": int(np.sum(improved)), "sqp_tried": int(len(improved)),
-        "pareto_X": X_par, "pareto_F_surrogate": F_sur, "pareto_values": V_par, "pareto_ok": ok_par,
-        "pareto_F_true": F_true, "pareto_error": pareto_err,
-        "failed": {"doe": int((~ok_doe).sum()), "validation": int((~ok_val).sum()),
-                   "pareto": int((~ok_par).sum())},
+        "nsga_X": state.X,
+        "nsga_F": state.F,
+        "generations": state.generation,
+        "sqp_improved": int(np.sum(improved)),
+        "sqp_tried": int(len(improved)),
+        "pareto_X": X_par,
+        "pareto_F_surrogate": F_sur,
+        "pareto_values": V_par,
+        "pareto_ok": ok_par,
+        "pareto_F_true": F_true,
+        "pareto_error": pareto_err,
+        "failed": {
+            "doe": int((~ok_doe).sum()),
+            "validation": int((~ok_val).sum()),
+            "pareto": int((~ok_par).sum()),
+        },
     }

@@ -25,8 +25,9 @@ from __future__ import annotations
 
 import os
 import traceback
-from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 from inerter.errors import InputError
 
@@ -40,6 +41,7 @@ def pin_threads() -> None:
         os.environ[var] = "1"
     try:  # pools already started in this process
         from threadpoolctl import threadpool_limits
+
         threadpool_limits(1)
     except Exception:  # noqa: BLE001 - optional
         pass
@@ -85,15 +87,17 @@ def _attempt(func: Callable[[Any], Any], payload: Any, index: int, retries: int)
 
 
 OnResult = Callable[[Outcome], None]
-BACKENDS: dict[str, type["Backend"]] = {}
+BACKENDS: dict[str, type[Backend]] = {}
 
 
 def register(name: str):
     """Class decorator adding a backend to :data:`BACKENDS`."""
+
     def deco(cls):
         BACKENDS[name] = cls
         cls.name = name
         return cls
+
     return deco
 
 
@@ -118,7 +122,7 @@ class Backend:
 class SerialBackend(Backend):
     def map(self, func, payloads, indices, retries, on_result):
         out = []
-        for i, p in zip(indices, payloads):
+        for i, p in zip(indices, payloads, strict=False):
             o = _attempt(func, p, i, retries)
             on_result(o)
             out.append(o)
@@ -135,16 +139,20 @@ class ProcessBackend(Backend):
         if self._pool is None:
             import multiprocessing as mp
             from concurrent.futures import ProcessPoolExecutor
+
             pin_threads()  # inherited by the children's environment
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
-                                             initializer=pin_threads)
+            self._pool = ProcessPoolExecutor(
+                self.workers, mp_context=mp.get_context("spawn"), initializer=pin_threads
+            )
         return self._pool
 
     def map(self, func, payloads, indices, retries, on_result):
         from concurrent.futures import as_completed
         from concurrent.futures.process import BrokenProcessPool
+
         pool = self._get()
-        futs = {pool.submit(_attempt, func, p, i, retries): i for i, p in zip(indices, payloads)}
+        futs = {pool.submit(_attempt, func, p, i, retries): i
+                for i, p in zip(indices, payloads, strict=False)}
         out = []
         for fut in as_completed(futs):
             try:
@@ -171,16 +179,24 @@ class DaskBackend(Backend):
     def _get(self):
         if self._client is None:
             from distributed import Client, LocalCluster
+
             pin_threads()
             if self.scheduler:
                 try:
                     self._client = Client(self.scheduler, timeout="10s")
                 except (OSError, TimeoutError) as exc:
-                    raise InputError(f"cannot connect: {exc}", field="--scheduler",
-                                     expected="a running Dask scheduler tcp://host:port") from None
+                    raise InputError(
+                        f"cannot connect: {exc}",
+                        field="--scheduler",
+                        expected="a running Dask scheduler tcp://host:port",
+                    ) from None
             else:
-                kw = dict(n_workers=self.workers, threads_per_worker=1, processes=self.processes,
-                          dashboard_address=None)
+                kw = dict(
+                    n_workers=self.workers,
+                    threads_per_worker=1,
+                    processes=self.processes,
+                    dashboard_address=None,
+                )
                 if self.processes:
                     kw["env"] = {v: "1" for v in _THREAD_VARS}
                 self._cluster = LocalCluster(**kw)
@@ -189,10 +205,13 @@ class DaskBackend(Backend):
 
     def map(self, func, payloads, indices, retries, on_result):
         from distributed import as_completed
+
         client = self._get()
-        futs = [client.submit(_attempt, func, p, i, retries, pure=False, retries=retries)
-                for i, p in zip(indices, payloads)]
-        where = {f.key: i for f, i in zip(futs, indices)}
+        futs = [
+            client.submit(_attempt, func, p, i, retries, pure=False, retries=retries)
+            for i, p in zip(indices, payloads, strict=False)
+        ]
+        where = {f.key: i for f, i in zip(futs, indices, strict=False)}
         out = []
         for fut in as_completed(futs):
             try:
@@ -229,18 +248,25 @@ class EvaluationRunner:
         For a Dask ``LocalCluster``: worker processes (True) or threads (False).
     """
 
-    def __init__(self, backend: str = "serial", workers: int = 1, scheduler: str | None = None,
-                 retries: int = 1, processes: bool = True) -> None:
+    def __init__(
+        self,
+        backend: str = "serial",
+        workers: int = 1,
+        scheduler: str | None = None,
+        retries: int = 1,
+        processes: bool = True,
+    ) -> None:
         if scheduler:
             backend = "dask"
         if backend not in BACKENDS:
-            raise InputError(f"unknown backend {backend!r}", field="backend",
-                             expected="one of " + ", ".join(BACKENDS))
+            raise InputError(
+                f"unknown backend {backend!r}", field="backend", expected="one of " + ", ".join(BACKENDS)
+            )
         self.retries = int(retries)
         self.backend = BACKENDS[backend](workers=workers, scheduler=scheduler, processes=processes)
 
     @classmethod
-    def from_options(cls, workers: int | None, scheduler: str | None, retries: int = 1) -> "EvaluationRunner":
+    def from_options(cls, workers: int | None, scheduler: str | None, retries: int = 1) -> EvaluationRunner:
         """The CLI's choice: ``--scheduler`` -> dask; ``--workers N>1`` -> Dask LocalCluster; else serial."""
         if scheduler:
             return cls("dask", scheduler=scheduler, retries=retries)
@@ -248,8 +274,14 @@ class EvaluationRunner:
             return cls("dask", workers=workers, retries=retries)
         return cls("serial", retries=retries)
 
-    def map(self, func: Callable[[Any], Any], payloads: Sequence[Any], *,
-            skip: dict[int, Outcome] | None = None, on_result: OnResult | None = None) -> list[Outcome]:
+    def map(
+        self,
+        func: Callable[[Any], Any],
+        payloads: Sequence[Any],
+        *,
+        skip: dict[int, Outcome] | None = None,
+        on_result: OnResult | None = None,
+    ) -> list[Outcome]:
         """Evaluate ``func`` on every payload not in ``skip``.
 
         Parameters
@@ -278,7 +310,7 @@ class EvaluationRunner:
     def close(self) -> None:
         self.backend.close()
 
-    def __enter__(self) -> "EvaluationRunner":
+    def __enter__(self) -> EvaluationRunner:
         return self
 
     def __exit__(self, *exc) -> None:

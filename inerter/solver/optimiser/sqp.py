@@ -15,7 +15,7 @@ discarded and x0 kept.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from scipy.optimize import minimize
@@ -23,8 +23,9 @@ from scipy.optimize import minimize
 ObjFun = Callable[[np.ndarray], np.ndarray]
 
 
-def refine_point(fun: ObjFun, x0, f0, weights, lower, upper, *, rho: float = 1e-3,
-                 maxiter: int = 50, ftol: float = 1e-9) -> tuple[np.ndarray, np.ndarray, bool]:
+def refine_point(
+    fun: ObjFun, x0, f0, weights, lower, upper, *, rho: float = 1e-3, maxiter: int = 50, ftol: float = 1e-9
+) -> tuple[np.ndarray, np.ndarray, bool]:
     """Refine one point; returns (x, f, improved)."""
     lo, hi = np.asarray(lower, float), np.asarray(upper, float)
     f0 = np.asarray(f0, float)
@@ -47,8 +48,14 @@ def refine_point(fun: ObjFun, x0, f0, weights, lower, upper, *, rho: float = 1e-
     u0 = (np.asarray(x0, float) - lo) / span
     z0 = np.r_[u0, 0.0]
     bounds = [(0.0, 1.0)] * len(u0) + [(None, None)]
-    res = minimize(obj, z0, method="SLSQP", bounds=bounds, constraints=[{"type": "ineq", "fun": cons}],
-                   options={"maxiter": maxiter, "ftol": ftol})
+    res = minimize(
+        obj,
+        z0,
+        method="SLSQP",
+        bounds=bounds,
+        constraints=[{"type": "ineq", "fun": cons}],
+        options={"maxiter": maxiter, "ftol": ftol},
+    )
     u = np.clip(res.x[:-1], 0, 1)
     f = f_of(u)
     if np.all(np.isfinite(f)) and np.all(f <= f0 + 1e-12 * np.abs(f0)) and np.any(f < f0):
@@ -61,5 +68,5 @@ def refine_front(fun: ObjFun, X, F, lower, upper, **kw) -> tuple[np.ndarray, np.
     X, F = np.asarray(X, float), np.asarray(F, float)
     rng = F.max(0) - F.min(0)
     w = 1.0 / np.where(rng > 0, rng, 1.0)
-    out = [refine_point(fun, x, f, w, lower, upper, **kw) for x, f in zip(X, F)]
+    out = [refine_point(fun, x, f, w, lower, upper, **kw) for x, f in zip(X, F, strict=False)]
     return (np.array([o[0] for o in out]), np.array([o[1] for o in out]), np.array([o[2] for o in out]))

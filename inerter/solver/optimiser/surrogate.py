@@ -21,8 +21,16 @@ from inerter.solver.optimiser.runner import pin_threads
 
 def _krg(theta0, hyper_opt: str, n_start: int, seed: int):
     from smt.surrogate_models import KRG
-    return KRG(theta0=list(theta0), poly="constant", corr="squar_exp", hyper_opt=hyper_opt,
-               n_start=n_start, print_global=False, seed=seed)
+
+    return KRG(
+        theta0=list(theta0),
+        poly="constant",
+        corr="squar_exp",
+        hyper_opt=hyper_opt,
+        n_start=n_start,
+        print_global=False,
+        seed=seed,
+    )
 
 
 class KrigingSurrogate:
@@ -43,7 +51,7 @@ class KrigingSurrogate:
     def _scale(self, X) -> np.ndarray:
         return (np.atleast_2d(np.asarray(X, float)) - self.lower) / (self.upper - self.lower)
 
-    def fit(self, X, y, *, n_start: int = 5, seed: int = 0) -> "KrigingSurrogate":
+    def fit(self, X, y, *, n_start: int = 5, seed: int = 0) -> KrigingSurrogate:
         """Fit to samples ``X`` (n, d) [SI] and values ``y`` (n,), optimising theta (smt TNC)."""
         pin_threads()
         X = np.asarray(X, float)
@@ -65,11 +73,17 @@ class KrigingSurrogate:
 
     def to_tree(self) -> dict:
         """Plain data for :func:`inerter.artefact.write_tree`: training data and theta."""
-        return {"X": self.X, "y": self.y, "theta": self.theta, "lower": self.lower, "upper": self.upper,
-                "model": json.dumps({"smt": "KRG", "poly": "constant", "corr": "squar_exp"})}
+        return {
+            "X": self.X,
+            "y": self.y,
+            "theta": self.theta,
+            "lower": self.lower,
+            "upper": self.upper,
+            "model": json.dumps({"smt": "KRG", "poly": "constant", "corr": "squar_exp"}),
+        }
 
     @classmethod
-    def from_tree(cls, tree: dict) -> "KrigingSurrogate":
+    def from_tree(cls, tree: dict) -> KrigingSurrogate:
         """Rebuild from :meth:`to_tree` data without re-optimising theta."""
         pin_threads()
         s = cls(tree["lower"], tree["upper"])

@@ -28,21 +28,24 @@ def test_weighted_rms_eq_7_9():
 def test_cog_shift_is_the_linearised_exact_ratio():
     wf, wr, wb = 3000.0, 3500.0, 2.6
     a = wb * wr / (wf + wr)
-    dF, dR = 12.0, -7.0          # small dynamic loads [N]
-    exact = (1 - (wf + dF) / (wf + wr + dF + dR)) * wb - a        # eq. (7.14) with eq. (4.23)
-    assert cog_shift(dF, dR, wf, wr, wb) == pytest.approx(exact, rel=5e-3)   # first order in dF/W
+    dF, dR = 12.0, -7.0  # small dynamic loads [N]
+    exact = (1 - (wf + dF) / (wf + wr + dF + dR)) * wb - a  # eq. (7.14) with eq. (4.23)
+    assert cog_shift(dF, dR, wf, wr, wb) == pytest.approx(exact, rel=5e-3)  # first order in dF/W
 
 
 def test_weighted_objectives_shapes_and_axle_weights():
     n = 5
     rng = np.random.default_rng(0)
-    frf = {k: (rng.standard_normal((2, n)) + 1j, rng.standard_normal((2, n))) for k in
-           ("cpl_front", "cpl_rear", "rh_front", "rh_rear")}
+    frf = {
+        k: (rng.standard_normal((2, n)) + 1j, rng.standard_normal((2, n)))
+        for k in ("cpl_front", "cpl_rear", "rh_front", "rh_rear")
+    }
     wh = np.full(n, 0.6)
     J = weighted_objectives(frf, wh, 1 - wh, a=1.2, b=1.3, w_front=3000, w_rear=3200)
     assert J.shape == (2, 3) and np.all(J > 0)
-    J_front = weighted_objectives(frf, wh, 1 - wh, a=1.2, b=1.3, w_front=3000, w_rear=3200,
-                                  q_front=1.0, q_rear=0.0)
+    J_front = weighted_objectives(
+        frf, wh, 1 - wh, a=1.2, b=1.3, w_front=3000, w_rear=3200, q_front=1.0, q_rear=0.0
+    )
     heave, pitch = modal(*frf["cpl_front"], 1.2, 1.3)
     np.testing.assert_allclose(J_front[:, 0], weighted_rms(heave, wh) + weighted_rms(pitch, 1 - wh))
 
@@ -53,13 +56,16 @@ def test_correlated_rms_closed_form():
     f = np.linspace(0.5, 20.0, 20001)
     G0, tau = 1e-6, 0.04
     s = correlated_rms(np.ones_like(f), np.ones_like(f), f, np.full_like(f, G0), tau)
-    exact = G0 * (2 * (f[-1] - f[0]) + (np.sin(2 * np.pi * f[-1] * tau) - np.sin(2 * np.pi * f[0] * tau)) / (np.pi * tau))
-    assert s == pytest.approx(np.sqrt(exact), rel=1e-7)   # trapezoid error O(df^2)
+    exact = G0 * (
+        2 * (f[-1] - f[0])
+        + (np.sin(2 * np.pi * f[-1] * tau) - np.sin(2 * np.pi * f[0] * tau)) / (np.pi * tau)
+    )
+    assert s == pytest.approx(np.sqrt(exact), rel=1e-7)  # trapezoid error O(df^2)
 
 
 def test_iso8608_psd_and_classes():
     road = make_road(ConfigNode({"kind": "iso8608", "class": "C"}))
-    assert ISO8608_CLASSES["C"] == pytest.approx(256e-6)     # ISO 8608 class C geometric mean
+    assert ISO8608_CLASSES["C"] == pytest.approx(256e-6)  # ISO 8608 class C geometric mean
     V = 50.0
     # G(f) = G_d(n0) (f / (V n0))^-2 / V
     assert road.psd(np.array([5.0]), V)[0] == pytest.approx(256e-6 * (5.0 / (V * 0.1)) ** -2 / V)
@@ -71,13 +77,15 @@ def test_iso8608_psd_and_classes():
 
 def test_power_law_eq_4_10():
     road = make_road(ConfigNode({"kind": "power_law", "gf0": 2e-5, "n": 2.5}))
-    assert road.psd(np.array([2.0]), 30.0)[0] == pytest.approx(2e-5 * 2.0 ** -2.5)
+    assert road.psd(np.array([2.0]), 30.0)[0] == pytest.approx(2e-5 * 2.0**-2.5)
 
 
 def test_spectrum_objectives_positive():
     f = np.linspace(0.5, 25, 300)
     rng = np.random.default_rng(1)
-    frf = {k: (rng.standard_normal(300) + 1j, rng.standard_normal(300)) for k in
-           ("cpl_front", "cpl_rear", "rh_front", "rh_rear")}
+    frf = {
+        k: (rng.standard_normal(300) + 1j, rng.standard_normal(300))
+        for k in ("cpl_front", "cpl_rear", "rh_front", "rh_rear")
+    }
     S = spectrum_objectives(frf, f, np.full(300, 1e-6), speed=40, a=1.2, b=1.3, w_front=3e3, w_rear=3.2e3)
     assert S.shape == (3,) and np.all(S > 0)

@@ -36,7 +36,7 @@ def test_heave_frf_matches_ride_heave_mode(car):
     fr = frequency_response(half_car(car), f, outputs=["cpl"], inputs="heave")
     heave, _ = modal(*frf["cpl_front"], car.a, car.b)
     ch = fr.labels["cpl"].index("front")
-    np.testing.assert_allclose(heave, fr["cpl"][:, ch, 0], rtol=1e-10)   # same linear solve
+    np.testing.assert_allclose(heave, fr["cpl"][:, ch, 0], rtol=1e-10)  # same linear solve
 
 
 def test_batch_equals_single_evaluations(car):
@@ -65,8 +65,15 @@ def test_spectrum_objectives_match_time_simulation(car):
     spectral integral up to the residual transient (decay of the slowest mode, < 0.1 %).
     """
     V = 40.0
-    s = ObjectiveSettings(speed=V, q_front=1.0, q_rear=0.0, f_min=0.5, f_max=25.0, points=246,
-                          road={"kind": "iso8608", "class": "A"})
+    s = ObjectiveSettings(
+        speed=V,
+        q_front=1.0,
+        q_rear=0.0,
+        f_min=0.5,
+        f_max=25.0,
+        points=246,
+        road={"kind": "iso8608", "class": "A"},
+    )
     x = np.array([[1500.0, 1300, 10, 12]])
     S = objective_values(car, s, VARS, x)[0, 3:]
     one = design_batch(car, VARS, x)
@@ -79,11 +86,12 @@ def test_spectrum_objectives_match_time_simulation(car):
     tau = (car.a + car.b) / V
     dt = 1e-3
     t = np.arange(0, 30.0, dt)
-    ramp = np.clip(t / 2.0, 0, 1)                         # start from rest
+    ramp = np.clip(t / 2.0, 0, 1)  # start from rest
     zf = ramp * (amp * np.cos(2 * np.pi * f * t[:, None] + phase)).sum(1)
     zr = ramp * (amp * np.cos(2 * np.pi * f * (t[:, None] - tau) + phase)).sum(1)
-    res = simulate(half_car(one), t, np.column_stack([zf, zr])[None], outputs=["cpl", "ride_height"],
-                   nonlinear=False)
+    res = simulate(
+        half_car(one), t, np.column_stack([zf, zr])[None], outputs=["cpl", "ride_height"], nonlinear=False
+    )
     keep = t >= 10.0
     ch = res.labels["cpl"].index("front")
     cpl = np.asarray(res["cpl"])[0, keep, ch]

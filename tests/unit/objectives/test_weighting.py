@@ -6,11 +6,11 @@ from inerter.objectives.weighting import iwn_modal_weights, modal_weights
 
 
 def test_closed_form_limits():
-    a, b, V = 1.2, 1.365, 70.0        # fig. 7-5: wb = 2.565 m at 70 m/s
+    a, b, V = 1.2, 1.365, 70.0  # fig. 7-5: wb = 2.565 m at 70 m/s
     w = 2 * np.pi * np.array([1e-6, V / (2 * (a + b))])
     h, p = modal_weights(w, V, a, b)
     np.testing.assert_allclose(h + p, 1.0)
-    assert h[0] > 0.999999                        # slow undulations lift both axles: pure heave
+    assert h[0] > 0.999999  # slow undulations lift both axles: pure heave
     # at f = V / (2 wb) the rear is in antiphase: |Z_h| = |b - a| / wb, |P| = 1
     np.testing.assert_allclose(h[1], (abs(b - a) / (a + b)) / (abs(b - a) / (a + b) + 1.0), rtol=1e-12)
 

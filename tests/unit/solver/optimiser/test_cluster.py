@@ -17,7 +17,7 @@ def test_spread_over_the_front(method):
     F = front()
     idx = representatives(F, 10, method, seed=3)
     assert len(idx) == 10 and len(set(idx)) == 10
-    assert np.all(np.diff(F[idx, 0]) > 0)           # sorted along J1
+    assert np.all(np.diff(F[idx, 0]) > 0)  # sorted along J1
     Z = normalise(F)[idx]
     gaps = np.sqrt(((Z[:, None] - Z[None]) ** 2).sum(-1)) + np.eye(10) * 9
     # 10 points on a curve of normalised length ~2: neighbours ~0.2 apart; none closer than 0.05

@@ -20,7 +20,7 @@ def test_zdt1_front_reached():
     # the weakly-Pareto line f1 = 0 (f2 = g > 1), so the bound is on the 90th percentile.
     gap = F[:, 1] - (1.0 - np.sqrt(F[:, 0]))
     assert np.percentile(gap, 90) < 0.01
-    assert np.ptp(F[:, 0]) > 0.8            # spread over the front
+    assert np.ptp(F[:, 0]) > 0.8  # spread over the front
     assert st.generation == 80
 
 
@@ -28,8 +28,13 @@ def test_resume_equals_uninterrupted():
     s = NsgaSettings(pop_size=20, generations=12, seed=9)
     full = run_nsga(zdt1, [0] * 3, [1] * 3, s)
     saved = {}
-    run_nsga(zdt1, [0] * 3, [1] * 3, NsgaSettings(pop_size=20, generations=5, seed=9),
-             on_state=lambda st: saved.update(st.to_tree()))
+    run_nsga(
+        zdt1,
+        [0] * 3,
+        [1] * 3,
+        NsgaSettings(pop_size=20, generations=5, seed=9),
+        on_state=lambda st: saved.update(st.to_tree()),
+    )
     resumed = run_nsga(zdt1, [0] * 3, [1] * 3, s, state=NsgaState.from_tree(saved))
     np.testing.assert_array_equal(resumed.X, full.X)
     np.testing.assert_array_equal(resumed.F, full.F)

@@ -22,15 +22,29 @@ def dtlz2(x):
 
 
 def settings():
-    return StudySettings(doe_points=[25, 25, 35], validation_points=20,
-                         nsga=NsgaSettings(pop_size=20, generations=8, seed=4), sqp_maxiter=20,
-                         kriging_starts=2, seed=2)
+    return StudySettings(
+        doe_points=[25, 25, 35],
+        validation_points=20,
+        nsga=NsgaSettings(pop_size=20, generations=8, seed=4),
+        sqp_maxiter=20,
+        kriging_starts=2,
+        seed=2,
+    )
 
 
 def run(runner, ckpt=None):
-    return optimise_layout("dtlz", dtlz2, lambda x: x, n_values=4, targets=[0, 1, 2],
-                           design=(LO + 0.05, HI - 0.05), doe=(LO, HI), settings=settings(),
-                           runner=runner, ckpt=ckpt)
+    return optimise_layout(
+        "dtlz",
+        dtlz2,
+        lambda x: x,
+        n_values=4,
+        targets=[0, 1, 2],
+        design=(LO + 0.05, HI - 0.05),
+        doe=(LO, HI),
+        settings=settings(),
+        runner=runner,
+        ckpt=ckpt,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +62,7 @@ def test_front_on_true_model(reference):
     # (measured max 0.14 with 8 generations of 20), hence percentile plus a loose max.
     gap = np.abs(np.linalg.norm(F - 1.0, axis=1) - 1.0)
     assert np.percentile(gap, 75) < 0.01 and gap.max() < 0.25
-    for acc in res["accuracy"]:   # smooth trigonometric objectives, 25-35 LHS points in 3-D
+    for acc in res["accuracy"]:  # smooth trigonometric objectives, 25-35 LHS points in 3-D
         assert acc["mean"] < 0.03
     # surrogate vs true on the final set: measured mean <= 1 %, max 7 % (the corner point)
     assert all(e["mean"] < 0.02 and e["max"] < 0.15 for e in res["pareto_error"])
@@ -68,7 +82,7 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
     def dying_record(self, batch, o):
         orig_record(self, batch, o)
         count["n"] += 1
-        if count["n"] == 17:          # killed in the middle of the DoE
+        if count["n"] == 17:  # killed in the middle of the DoE
             raise Killed()
 
     monkeypatch.setattr(Checkpoint, "record", dying_record)
@@ -78,7 +92,7 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
 
     def dying_save(self, name, tree):
         orig_save(self, name, tree)
-        if name.endswith("nsga") and tree["generation"] == 3:   # killed inside NSGA-II
+        if name.endswith("nsga") and tree["generation"] == 3:  # killed inside NSGA-II
             raise Killed()
 
     monkeypatch.setattr(Checkpoint, "save_state", dying_save)
@@ -89,10 +103,19 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
         return dtlz2(x)
 
     with pytest.raises(Killed), EvaluationRunner("serial") as r:
-        optimise_layout("dtlz", counted, lambda x: x, n_values=4, targets=[0, 1, 2],
-                        design=(LO + 0.05, HI - 0.05), doe=(LO, HI), settings=settings(),
-                        runner=r, ckpt=Checkpoint(path, "fp", resume=True))
-    assert calls["n"] == 25 + 35 - 17 + 20     # the rest of the DoE + the validation, nothing redone
+        optimise_layout(
+            "dtlz",
+            counted,
+            lambda x: x,
+            n_values=4,
+            targets=[0, 1, 2],
+            design=(LO + 0.05, HI - 0.05),
+            doe=(LO, HI),
+            settings=settings(),
+            runner=r,
+            ckpt=Checkpoint(path, "fp", resume=True),
+        )
+    assert calls["n"] == 25 + 35 - 17 + 20  # the rest of the DoE + the validation, nothing redone
     monkeypatch.setattr(Checkpoint, "save_state", orig_save)
     with EvaluationRunner("serial") as r:
         res = run(r, Checkpoint(path, "fp", resume=True))

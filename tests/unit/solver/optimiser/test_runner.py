@@ -45,8 +45,9 @@ def test_skip_does_not_rerun():
     assert [o.value for o in outs] == [1.0, 99.0, 9.0]
 
 
-@pytest.mark.parametrize("backend,kw", [("processes", {"workers": 2}),
-                                        ("dask", {"workers": 2, "processes": False})])
+@pytest.mark.parametrize(
+    "backend,kw", [("processes", {"workers": 2}), ("dask", {"workers": 2, "processes": False})]
+)
 def test_backends_agree_with_serial(backend, kw):
     payloads = [0.5 * k for k in range(12)] + [-1.0]
     with EvaluationRunner("serial") as r:

@@ -7,7 +7,7 @@ from inerter.solver.optimiser.sqp import refine_front
 
 def schaffer2d(X):
     """f1 = |x|^2, f2 = |x - (2, 0)|^2: the Pareto set is the segment y=0, 0<=x<=2."""
-    return np.column_stack([(X ** 2).sum(1), ((X - [2.0, 0.0]) ** 2).sum(1)])
+    return np.column_stack([(X**2).sum(1), ((X - [2.0, 0.0]) ** 2).sum(1)])
 
 
 def test_points_reach_pareto_set():

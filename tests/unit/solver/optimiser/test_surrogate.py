@@ -11,7 +11,7 @@ LO, HI = np.array([750.0, 0.0]), np.array([4000.0, 45.0])
 def smooth(X):
     """A damping/inertance-like response surface (RMS-like, positive, smooth)."""
     c, b = X[:, 0] / 1000.0, X[:, 1] / 45.0
-    return np.sqrt(1.0 + (c - 2.2) ** 2) * (1.0 + 0.3 * b ** 2 - 0.2 * b)
+    return np.sqrt(1.0 + (c - 2.2) ** 2) * (1.0 + 0.3 * b**2 - 0.2 * b)
 
 
 def test_fit_accuracy_and_round_trip():
