@@ -162,7 +162,7 @@ def load_raceline(path: str | Path, track: Track | None = None, *,
     if track is None:
         wl = wr = np.zeros_like(x)
     else:
-        s, n = track.project(x, y)
+        s, n = track.project(x, y, ordered=True)
         tl, tr = track.widths(s)
         wl, wr = tl - n, tr + n
         if np.any(wl < 0) or np.any(wr < 0):

@@ -194,13 +194,18 @@ class Track:
         return Track(s, x, y, self.heading(s), self.curvature(s), wl, wr, self.length, self.closed,
                      self.name)
 
-    def project(self, x, y):
+    def project(self, x, y, *, ordered: bool = False):
         """Curvilinear coordinates ``(s, n)`` of points: nearest centreline point and offset.
 
         Parameters
         ----------
         x, y : array_like
             Points [m], within about a sample spacing of the width of the track.
+        ordered : bool
+            The points are a line in driving order (e.g. a racing line).  Where
+            the nearest centreline point lies on another branch of the circuit
+            (the crossover of a figure-eight such as Suzuka), the foot point
+            is restarted between those of the neighbouring points.
 
         Returns
         -------
@@ -213,6 +218,8 @@ class Track:
         _, idx = cKDTree(np.column_stack([self.x, self.y])).query(np.column_stack([px.ravel(), py.ravel()]))
         s = self.s[idx]
         qx, qy = px.ravel(), py.ravel()
+        if ordered and s.size > 2:
+            s = self._continue_branch(s, qx, qy)
         for _ in range(4):  # Newton on the tangential error, curvature included
             cx, cy = self.position(s)
             psi = self.heading(s)
@@ -225,6 +232,23 @@ class Track:
         nx, ny = self.normal(s)
         n = (qx - cx) * nx + (qy - cy) * ny
         return s.reshape(px.shape), n.reshape(px.shape)
+
+    def _continue_branch(self, s, qx, qy):
+        """Replace foot points that jump to another branch (see :meth:`project`)."""
+        chord = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(qx), np.diff(qy)))])
+        total = chord[-1] + (np.hypot(qx[0] - qx[-1], qy[0] - qy[-1]) if self.closed else 0.0)
+        guess = s[0] + chord * (self.length / total)
+        half = 0.5 * self.length
+        dev = np.mod(s - guess + half, self.length) - half if self.closed else s - guess
+        # the line's own progress tracks the centreline's to a few percent; a branch jump is far off
+        good = np.abs(dev) < 0.1 * self.length
+        if good.all() or good.sum() < 2:
+            return s
+        idx = np.arange(s.size)
+        if self.closed:
+            s_good = np.unwrap(s[good], period=self.length)
+            return self.wrap(np.interp(idx, idx[good], s_good))
+        return np.where(good, s, np.interp(idx, idx[good], s[good]))
 
     def follow(self, n, *, smoothing_length: float = 0.0, name: str | None = None) -> Track:
         """The track whose centreline is the line at offsets ``n`` [m] on this track's grid.

@@ -109,3 +109,20 @@ def test_every_raceline_lies_within_its_track():
         assert min(line.w_left.min(), line.w_right.min()) > 0.2, path.name
         turns = line.turning / (2 * np.pi)         # whole turns: +-1, 0 for figure-eight Suzuka
         assert abs(turns - round(turns)) < 1e-9 and round(abs(turns)) == (0 if path.stem == "Suzuka" else 1)
+
+
+@needs_db
+def test_ordered_projection_stays_on_its_branch_at_suzukas_crossover():
+    tr = load_track(DB / "tracks" / "Suzuka.csv")
+    cols = read_columns(DB / "racelines" / "Suzuka.csv", ("x_m", "y_m"))
+    steps = {}
+    for ordered in (False, True):
+        s, n = tr.project(cols["x_m"], cols["y_m"], ordered=ordered)
+        d = np.diff(s)
+        steps[ordered] = (d + tr.length / 2) % tr.length - tr.length / 2
+        x, y = tr.offset_point(s, n)
+        assert np.max(np.hypot(x - cols["x_m"], y - cols["y_m"])) < 1e-4  # (s, n) reproduce the points
+    # plain nearest-point projection jumps to the bridge's other branch (~2.4 km away) ...
+    assert np.max(np.abs(steps[False])) > 1000.0
+    # ... the ordered one progresses by about the 5 m point spacing
+    assert 0.0 < steps[True].min() and steps[True].max() < 10.0
