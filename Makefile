@@ -41,6 +41,14 @@ $(RESULTS)/rig_import.h5: .venv/.stamp $(RIG_CSV)/rig_import.yaml $(RIG_CSV)/hea
 
 DEMO_TARGETS += $(RESULTS)/rig_import.h5
 
+# ---- lap time (chapter 6): QSS of the generic car on the shipped Bahrain-like circuit ----
+LTS_CONFIG ?= configs/lts/demo_bahrain_qss.yaml
+$(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.yaml tracks/bahrain.yaml
+	@mkdir -p $(RESULTS)
+	$(INERTER) lts $(LTS_CONFIG) --plots $(PLOTS)/lts -o $@ --force
+
+DEMO_TARGETS += $(RESULTS)/lap_qss.h5
+
 # ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
 OPT_PARAMS    ?= $(RESULTS)/params.h5
 OPT_CONFIG    ?= configs/optimise/demo.yaml

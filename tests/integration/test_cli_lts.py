@@ -135,3 +135,48 @@ def test_params_of_the_wrong_schema_exit_2(cfg, tmp_path):
     assert CliRunner().invoke(app, ["lts", str(cfg), "-o", str(lap)]).exit_code == 0
     res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(tmp_path / "b.h5"), "--params", str(lap)])
     assert res.exit_code == 2 and "inerter-params/1" in res.stderr
+
+
+def test_shipped_demo_config_runs(tmp_path):
+    rep = run_lts(
+        ROOT / "configs" / "lts" / "demo_bahrain_qss.yaml", output=tmp_path / "d.h5", progress=False
+    )
+    assert rep["converged"] and 5400 < rep["line_length_m"] < 5425  # tracks/bahrain.yaml: 5412 m
+    # a ~150 km/h small formula car on a 5.4 km circuit: between 100 and 200 s
+    assert 100.0 < rep["lap_time_s"] < 200.0
+
+
+def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatch):
+    """--method mloa hands car, track, settings, ride and the QSS speed profile to solve_mloa."""
+    import inerter.solver.ocp.mloa as mloa
+
+    seen = {}
+
+    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None):
+        seen.update(car=car, track=track, settings=settings, ride=ride, v_ref=v_ref)
+        s = np.linspace(0.0, track.length, 50)
+        return {
+            "method": "mloa",
+            "lap_time_s": 99.0,
+            "converged": True,
+            "solve_time_s": 1.5,
+            "s": s,
+            "histories": {"speed": np.full(50, 40.0)},
+            "iterations": 7,
+        }
+
+    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    _line_csv(tmp_path / "track.csv")
+    txt = (tmp_path / "track.csv").read_text().replace("# x_m,y_m", "# x_m,y_m,w_tr_right_m,w_tr_left_m")
+    lines = [ln + ",6.0,6.0" if not ln.startswith("#") and ln else ln for ln in txt.splitlines()]
+    (tmp_path / "track.csv").write_text("\n".join(lines) + "\n")
+    cfg.write_text(cfg.read_text() + "track: track.csv\n")
+    res = CliRunner().invoke(
+        app, ["lts", str(cfg), "-o", str(tmp_path / "m.h5"), "--method", "mloa", "--json"]
+    )
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    assert rep["method"] == "mloa" and rep["lap_time_s"] == 99.0 and rep["iterations"] == 7
+    assert seen["v_ref"][1].min() > 0 and rep["qss_lap_time_s"] > 0  # QSS profile as the reference
+    assert seen["car"].name.startswith("F1")
+    assert read_lap(tmp_path / "m.h5").histories["v"][0] == 40.0

@@ -306,7 +306,8 @@ def run_lts(
     cfg_path = Path(config)
     root, text = load_yaml(cfg_path)
     base = cfg_path.resolve().parent
-    meth = method or root.string("method", "qss", choices=list(METHODS))
+    cfg_method = root.string("method", "qss", choices=list(METHODS))
+    meth = method or cfg_method
     if meth not in METHODS:
         raise InputError(
             f"unknown method {meth!r}", field="--method", expected="one of " + ", ".join(METHODS)
