@@ -262,7 +262,10 @@ class Track:
         if n.shape != self.s.shape:
             raise ValueError(f"offsets have shape {n.shape}, expected {self.s.shape}")
         x, y = self.offset_point(self.s, n)
-        return from_centreline(x, y, self.w_left - n, self.w_right + n, closed=self.closed,
+        # a line on a limit has width 0 there (clip the rounding, not real excursions)
+        wl = np.where(np.abs(self.w_left - n) < 1e-9, 0.0, self.w_left - n)
+        wr = np.where(np.abs(self.w_right + n) < 1e-9, 0.0, self.w_right + n)
+        return from_centreline(x, y, wl, wr, closed=self.closed,
                                smoothing_length=smoothing_length, ds=self.ds,
                                name=name if name is not None else f"{self.name} line")
 
