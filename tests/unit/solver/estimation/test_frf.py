@@ -87,6 +87,8 @@ def test_exact_on_noise_free_quarter_car(quarter_car_record, tail):
     # so 1 % and 1 deg for that case.
     assert np.abs(np.abs(ratio) - 1).max() < (5e-3 if tail else 1e-2)
     assert np.degrees(np.abs(np.angle(ratio))).max() < (0.5 if tail else 1.0)
+    if tail:   # rig at rest at both ends: Y = H X holds bin by bin, measured ~1e-7 (rounding)
+        assert np.abs(ratio - 1).max() < 1e-5
     assert frf.coherence.min() > 0.999          # noise-free and linear: coherence ~ 1
 
 
@@ -100,7 +102,7 @@ def test_exact_against_sdof_closed_form():
     x = np.concatenate([sw.displacement, np.zeros(2 * int(FS) * up)])
     y = signal.lsim(([c, k], [m, c, k]), x, np.arange(x.size) / (FS * up))[1]
     frf = frf_whole_record(x[::up], y[::up], FS, swept_band(F0, F1))
-    s = 2j * np.pi * frf.freq
+    s = 2j * np.pi * frf.freq            # measured: 0.1 % and 0.06 deg (simulation, not estimator)
     ratio = frf.H / ((c * s + k) / (m * s * s + c * s + k))
     assert np.abs(np.abs(ratio) - 1).max() < 5e-3
     assert np.degrees(np.abs(np.angle(ratio))).max() < 0.5
