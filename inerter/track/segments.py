@@ -246,6 +246,10 @@ class SegmentLayout:
         node.done()
         if self.adjust and not self.closed:
             raise node.error("closure", "only a closed circuit can be closed", expected="closed: true")
+        first, last = self.segments[0].kind, self.segments[-1].kind
+        if self.closed and len(self.segments) > 1 and first == last == "clothoid":
+            raise node.error("segments[0]", "two clothoids in a row across the start line",
+                             expected="a straight or an arc between clothoids")
 
     def _parse_adjust(self, closure: ConfigNode) -> list[tuple[int, str]]:
         raw = closure.raw("adjust", default=[])

@@ -122,6 +122,8 @@ segments:
     ("width: 10\nsegments:\n  - {type: arc, radius: -5, angle: 1, turn: left}\n", "segments[0].radius"),
     ("width: 10\nsegments:\n  - {type: arc, radius: 5, turn: left}\n", "segments[0].angle"),
     ("segments:\n  - {type: straight, length: 10}\n", "width"),
+    ("width: 10\nsegments:\n  - {type: clothoid, length: 10}\n"
+     "  - {type: arc, radius: 9, angle: 1, turn: left}\n  - {type: clothoid, length: 10}\n", "segments[0]"),
     ("width: 10\nsegments:\n  - {type: straight, length: 10}\nclosure: {adjust: [x.length]}\n",
      "closure.adjust"),
     ("width: 10\nsegments:\n  - {name: a, type: straight, length: 100}\n  - {type: arc, radius: 20, "
