@@ -568,6 +568,7 @@ def session_summary(session: RigSession) -> dict:
         "vehicle": session.vehicle,
         "sample_rate_hz": session.sample_rate_hz,
         "corner_weight_kg": np.asarray(session.static.corner_weight_kg).tolist(),
+        "n_runs": len(session.runs),
         "setups": {k: {"inerter_fitted": v.inerter_fitted} for k, v in session.setups.items()},
         "runs": {k: {"mode": r.mode, "setup": r.setup, "amplitude_mm": r.amplitude_m * 1e3,
                      "f_start_hz": r.f_start_hz, "f_end_hz": r.f_end_hz, "duration_s": r.duration_s,

@@ -39,6 +39,7 @@ from inerter.rig.format import (
     RigStatic,
     channel_name,
     check_session,
+    session_summary,
     write_rig,
 )
 
@@ -392,16 +393,11 @@ def import_rig(config_path: str | Path, output: str | Path, *, force: bool = Fal
         measured peak post displacement [mm] beside the declared amplitude.
     """
     session, text, inputs = import_session(config_path)
-    report = {"ok": True, "output": str(output), "schema": SCHEMA, "vehicle": session.vehicle,
-              "sample_rate_hz": session.sample_rate_hz, "n_runs": len(session.runs),
-              "setups": {k: {"inerter_fitted": v.inerter_fitted} for k, v in session.setups.items()},
-              "runs": {}}
-    for rid, run in session.runs.items():
-        report["runs"][rid] = {
-            "file": str(inputs[1 + list(session.runs).index(rid)]), "mode": run.mode, "setup": run.setup,
-            "amplitude_mm": run.amplitude_m * 1e3, "f_start_hz": run.f_start_hz, "f_end_hz": run.f_end_hz,
-            "duration_s": run.duration_s, "n_samples": run.n_samples,
-            "actuator_peak_mm": (np.abs(run.signals["actuator_disp"]).max(axis=1) * 1e3).round(4).tolist()}
+    report = {"ok": True, "output": str(output), "schema": SCHEMA, **session_summary(session)}
+    for (rid, run), path in zip(session.runs.items(), inputs[1:], strict=True):
+        report["runs"][rid]["file"] = str(path)
+        report["runs"][rid]["actuator_peak_mm"] = \
+            (np.abs(run.signals["actuator_disp"]).max(axis=1) * 1e3).round(4).tolist()
     write_rig(output, session, force=force, config_text=text, config_path=config_path, inputs=inputs,
               summary=json.dumps(report), check=False)
     if plots is not None:
