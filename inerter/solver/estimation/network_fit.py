@@ -21,6 +21,8 @@ from inerter.errors import AnalysisError
 
 #: relative standard error above which a parameter is flagged "poorly_determined"
 REL_SE_FLAG = 0.05
+#: multi-start stops once this many starts reached the same best cost
+AGREE_STOP = 3
 #: |correlation| above which a pair is flagged "highly_correlated"
 CORR_FLAG = 0.98
 
@@ -124,6 +126,8 @@ def _clean(d: FitData):
     w = np.sqrt(np.clip(np.asarray(d.weight, float), 0.0, None))
     good = np.isfinite(k) & np.isfinite(w) & (np.abs(k) > 0) & (w > 0)
     n_ind = good.sum() if d.n_independent is None else d.n_independent * good.sum() / max(om.size, 1)
+    if good.all():                     # keep the caller's omega object (models may cache on it)
+        return d.omega, k, w, float(n_ind)
     return om[good], k[good], w[good], float(n_ind)
 
 
@@ -162,7 +166,8 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
     fixed : dict
         name -> value held constant.
     n_starts : int
-        Number of starts: the initial guess plus ``n_starts - 1`` log-uniform seeded draws.
+        At most this many starts: the initial guess plus log-uniform seeded draws; the search
+        stops early once :data:`AGREE_STOP` starts reached the same best cost.
     seed : int
         Seed of the start draws.
     rel_se_flag : float
@@ -195,15 +200,20 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
 
     rng = np.random.default_rng(seed)
     starts = [p0] + [lo + rng.random(len(names)) * (hi - lo) for _ in range(max(n_starts, 1) - 1)]
-    best = None
+    best, agree, used = None, 0, 0
     for s in starts:
+        used += 1
         try:
             r = least_squares(resid, s, bounds=(lo, hi), method="trf", xtol=1e-10, ftol=1e-10,
                               max_nfev=200 * len(names))
         except (ValueError, np.linalg.LinAlgError):
             continue
-        if best is None or r.cost < best.cost:
-            best = r
+        if best is not None and abs(r.cost - best.cost) <= 1e-6 * max(best.cost, 1e-300):
+            agree += 1
+        elif best is None or r.cost < best.cost:
+            best, agree = r, 1
+        if agree >= AGREE_STOP:          # the best minimum was found again from independent starts
+            break
     if best is None or not np.isfinite(best.cost):
         raise AnalysisError("network fit failed from every start")
     p, res = best.x, best.fun
@@ -237,4 +247,4 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
     rms = float(np.sqrt(np.mean((res / np.maximum(wall, 1e-12)) ** 2) * 2))
     return FitResult(names=names, values=vals, stderr=se, corr=corr, flags=flags, fixed=dict(fixed),
                      cost=float(best.cost), rms_rel_residual=rms, n_points=m, n_independent=n_ind,
-                     starts=len(starts), success=bool(best.success), residual=res)
+                     starts=used, success=bool(best.success), residual=res)

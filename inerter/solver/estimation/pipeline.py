@@ -210,7 +210,7 @@ def estimate(paths: list, settings) -> EstimateResult:
                                "values": stages["values"][sid], "car": cars[sid] is not None}
                          for sid, f in setups.items()},
               "parameters": static_params + stages["parameters"] + tyre_params + inert_params,
-              "fits": [{k: v for k, v in f.items() if k != "corr"} for f in stages["fits"]],
+              "fits": [{k: v for k, v in f.items() if k != "residual"} for f in stages["fits"]],
               "flagged": sorted({f"{p['axle']}/{p['setup']}/{p['name']}" for p in stages["parameters"] + tyre_params
                                  + inert_params if p["flags"]})}
     return EstimateResult(report=report, cars=cars, frfs=usable, fits=stages["fits"], tyre_data=tyre_data)

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from inerter.errors import InputError
 from inerter.rig.format import CHANNELS, CORNERS, RigRun
 from inerter.solver.estimation import derived as dv
 from inerter.solver.estimation.frf import frf_whole_record
@@ -63,9 +64,14 @@ def run_frfs(run_id: str, run: RigRun, fs: float, unsprung_mass: np.ndarray, ins
     -------
     RunFRF
     """
-    lo = max(band[0], run.f_start_hz * 1.2)
-    hi = min(band[1], run.f_end_hz * 0.9)
     sig = run.signals
+    df = fs / run.n_samples
+    lo = max(band[0], run.f_start_hz * 1.2, 5.0 * df)        # the estimator needs bins either side
+    hi = min(band[1], run.f_end_hz * 0.9, fs / 2 - 5.0 * df)
+    if not lo < hi / 1.5:
+        raise InputError(f"run {run_id!r}: the FRF band {lo:.3g}-{hi:.3g} Hz is too narrow for a "
+                         f"{run.n_samples / fs:g} s record", field=f"/runs/{run_id}",
+                         expected="a longer record or a wider bands.frf")
     ref = np.asarray(sig["actuator_disp"][0], float)
     mu = np.asarray(unsprung_mass, float)[:, None]
     force_t = sig["pad_load"] - mu * sig["hub_acc"]                      # eq. (4.14) in time

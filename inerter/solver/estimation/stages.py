@@ -34,13 +34,23 @@ def _datasets(net, frfs: list, axle: str, band: tuple, k_inst: str | None) -> li
             wu.append(fr.weights["k_unit"][i][sel])
             ni.append(fr.n_independent[sel])
     om, kw, ww, ku, wu, ni = (np.concatenate(v) for v in (om, kw, ww, ku, wu, ni))
+    good = np.isfinite(kw) & np.isfinite(ku) & (np.abs(kw) > 0) & (np.abs(ku) > 0) & (ww > 0) & (wu > 0)
+    om, kw, ww, ku, wu, ni = (v[good] for v in (om, kw, ww, ku, wu, ni))
     n_ind = float(np.sum(ni))
-    wheel = FitData(net.dynamic_stiffness, om, kw, ww, n_ind)
+    cache = {}
+
+    def wheel_model(omega, vals):           # both data sets share omega: evaluate K once per call
+        key = (id(omega), tuple(sorted(vals.items())))
+        if cache.get("key") != key:
+            cache["key"], cache["K"] = key, net.dynamic_stiffness(omega, vals)
+        return cache["K"]
+
+    wheel = FitData(wheel_model, om, kw, ww, n_ind)
     if k_inst is None:       # no series installation spring: the strut measures the same stiffness
-        return [wheel, FitData(net.dynamic_stiffness, om, ku, wu, n_ind)]
+        return [wheel, FitData(wheel_model, om, ku, wu, n_ind)]
 
     def unit_model(omega, vals):
-        return 1.0 / (1.0 / net.dynamic_stiffness(omega, vals) - 1.0 / vals[k_inst])
+        return 1.0 / (1.0 / wheel_model(omega, vals) - 1.0 / vals[k_inst])
 
     return [wheel, FitData(unit_model, om, ku, wu, n_ind)]
 
@@ -96,7 +106,7 @@ def staged_fit(frfs: list, setups: dict, settings, *, task=None) -> dict:
         ids = [r.run_id for r in runs]
         params.extend(_entries(fit, axle, setup, stage, ids, kinds))
         fits.append({"axle": axle, "setup": setup, "stage": str(stage), "network": net.expression, "runs": ids,
-                     **fit.report()})
+                     **fit.report(), "residual": fit.residual})
         if task is not None:
             task.advance()
         return {**fixed, **fit.values}
