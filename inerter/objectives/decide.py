@@ -302,6 +302,7 @@ def run_decide(
         "method": cfg["method"],
         "cluster": cfg["cluster"],
         "layouts": layouts,
+        "table_7_11": _table(layouts),
         "inerter_gain_s": gain,
         "thesis_inerter_gain_s": 0.7,
         "telling_corner_m": None if window is None else list(window),
@@ -341,6 +342,19 @@ def run_decide(
 
         report["plots"] = decision_plots(plot_data, plots)
     return report
+
+
+def _table(layouts: dict) -> dict:
+    """Table 7-11: solution point -> lap time per layout [s] (None: failed)."""
+    n = max((len(lay["candidates"]) for lay in layouts.values()), default=0)
+    rows = []
+    for i in range(n):
+        row = {"point": i + 1}
+        for name, lay in layouts.items():
+            c = lay["candidates"]
+            row[name] = c[i]["lap_time_s"] if i < len(c) else None
+        rows.append(row)
+    return {"columns": ["point", *layouts], "rows": rows}
 
 
 def _single(batch_car):

@@ -183,3 +183,21 @@ def test_unknown_layout(pareto, sim, tmp_path):
         ],
     )
     assert res.exit_code == 2 and "sport" in res.stderr and "conventional" in res.stderr
+
+
+def always_fails(payload):
+    raise RuntimeError("no convergence")
+
+
+def test_all_laps_failed_exit_1(pareto, monkeypatch, tmp_path):
+    d, par = pareto
+    monkeypatch.setitem(dec.LAP_SIMULATORS, "broken", always_fails)
+    cfg = _cfg(tmp_path, "simulator: broken\ncandidates: 2\nretries: 0\n")
+    res = CliRunner().invoke(app, ["decide", str(cfg), str(par), "-o", str(tmp_path / "o.h5"), "--json"])
+    assert res.exit_code == 1                     # the analysis failed; the artefact still records it
+    rep = json.loads(res.stdout)
+    assert rep["ok"] is False and rep["inerter_gain_s"] is None
+    for L in rep["layouts"].values():
+        assert L["chosen"] is None and L["failed_laps"] == len(L["candidates"])
+        assert "no convergence" in L["errors"][0]
+    assert all(r["conventional"] is None for r in rep["table_7_11"]["rows"])

@@ -162,3 +162,18 @@ def test_bad_params_and_existing_output(files, tmp_path):
     exists.write_text("x")
     res = CliRunner().invoke(app, ["optimise", str(cfg), "--params", str(params), "-o", str(exists)])
     assert res.exit_code == 2 and "--force" in res.stderr
+
+
+def test_spectrum_target(files, tmp_path):
+    d, params, cfg = files
+    p = tmp_path / "spec.yaml"
+    p.write_text(
+        TINY.replace("objectives: {", "objectives: {target: spectrum, ")
+        .replace("  conventional: {inerter: false}\n", "")
+    )
+    rep = run_optimise(p, params, tmp_path / "s.h5")
+    assert rep["objectives"] == ["S1", "S2", "S3"] and list(rep["layouts"]) == ["inerter"]
+    with read_artefact(tmp_path / "s.h5", "inerter-pareto/1") as h5:
+        g = h5["layouts/inerter/pareto"]
+        np.testing.assert_array_equal(g["F_true"][()], g["values"][()][:, 3:])
+        assert set(h5["layouts/inerter/surrogates"]) == {"S1", "S2", "S3"}

@@ -171,6 +171,8 @@ class ProcessBackend(Backend):
 
 @register("dask")
 class DaskBackend(Backend):
+    connect_timeout = "10s"  # for --scheduler
+
     def __init__(self, *a, **kw) -> None:
         super().__init__(*a, **kw)
         self._client = None
@@ -183,7 +185,7 @@ class DaskBackend(Backend):
             pin_threads()
             if self.scheduler:
                 try:
-                    self._client = Client(self.scheduler, timeout="10s")
+                    self._client = Client(self.scheduler, timeout=self.connect_timeout)
                 except (OSError, TimeoutError) as exc:
                     raise InputError(
                         f"cannot connect: {exc}",

@@ -67,3 +67,21 @@ def test_unknown_backend_lists_valid_names():
 def test_from_options():
     assert EvaluationRunner.from_options(None, None).backend.name == "serial"
     assert EvaluationRunner.from_options(2, None).backend.name == "dask"
+
+
+def test_dask_scheduler_address():
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cl:
+        with EvaluationRunner(scheduler=cl.scheduler_address) as r:
+            assert r.backend.name == "dask"
+            outs = r.map(square_or_fail, [3.0, -1.0])
+    assert outs[0].ok and outs[0].value == 9.0 and not outs[1].ok
+
+
+def test_unreachable_scheduler_is_input_error(monkeypatch):
+    from inerter.solver.optimiser.runner import DaskBackend
+
+    monkeypatch.setattr(DaskBackend, "connect_timeout", "1s")
+    with pytest.raises(InputError, match="scheduler"), EvaluationRunner(scheduler="tcp://127.0.0.1:1") as r:
+        r.map(square_or_fail, [1.0])
