@@ -180,3 +180,29 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     assert seen["v_ref"][1].min() > 0 and rep["qss_lap_time_s"] > 0  # QSS profile as the reference
     assert seen["car"].name.startswith("F1")
     assert read_lap(tmp_path / "m.h5").histories["v"][0] == 40.0
+
+
+def test_params_set_the_quasi_static_heave_rates(cfg, tmp_path):
+    from inerter.artefact import write_artefact, write_tree
+    from inerter.model.vehicle.ride_link import heave_rates
+    from inerter.parameters.car import CarParameters
+
+    ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    params = tmp_path / "params.h5"
+    write_artefact(params, "inerter-params/1", lambda h5: write_tree(h5.create_group("car"), ride.to_tree()))
+    gen = ROOT / "configs" / "cars" / "generic_formula.yaml"
+    base = ["lts", str(cfg), "--car", str(gen), "--json"]
+    r0 = CliRunner().invoke(app, [*base, "-o", str(tmp_path / "a.h5")])
+    r1 = CliRunner().invoke(app, [*base, "-o", str(tmp_path / "b.h5"), "--params", str(params)])
+    assert r0.exit_code == 0 and r1.exit_code == 0, r1.output
+    a, b = json.loads(r0.stdout), json.loads(r1.stdout)
+    assert "heave_rates_N_per_m" not in a
+    assert b["heave_rates_N_per_m"] == pytest.approx(list(heave_rates(ride)), rel=1e-12)
+    # different springs -> different quasi-static ride heights -> a different (map-aero) lap
+    assert b["lap_time_s"] != a["lap_time_s"]
+    assert str(params) in json.loads(read_artefact_inputs(tmp_path / "b.h5"))
+
+
+def read_artefact_inputs(path):
+    with read_artefact(path, "inerter-lap/1") as h5:
+        return h5.attrs["inputs"]

@@ -336,6 +336,11 @@ def run_lts(
     ride = params if params is not None else car_obj.ride
     if params is not None:
         _check_params(params)
+    heave = None
+    if meth == "qss" and ride is not None:  # the QSS takes the suspension's quasi-static heave rates
+        from inerter.model.vehicle.ride_link import with_ride
+
+        car_obj, heave = with_ride(car_obj, ride)
     road = None
     if road_node is not None:
         from inerter.track.road import profile_from_config
@@ -352,6 +357,8 @@ def run_lts(
         seed=seed_v,
         output=str(output),
     )
+    if heave is not None:
+        report["heave_rates_N_per_m"] = [float(heave[0]), float(heave[1])]
     if meth == "qss" and road is not None:
         report["note"] = "qss is quasi-static: the road profile does not affect it"
     files = []
