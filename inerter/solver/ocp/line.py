@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
 
 import casadi as ca
 import numpy as np
@@ -147,31 +148,39 @@ def offset_bounds(track: Track, half_width: float):
 
 
 # -- the two NLPs ------------------------------------------------------------------------------
-def _solve(track: Track, objective, lo, hi, x0, name: str, options: dict | None):
-    nvar = track.n_points
-    v = ca.SX.sym("n", nvar)
-    opts = dict(_IPOPT)
-    opts.update(options or {})
-    solver = ca.nlpsol(name, "ipopt", {"x": v, "f": objective(v)}, opts)
-    start = time.perf_counter()
-    sol = solver(x0=np.clip(x0, lo, hi), lbx=lo, ubx=hi)
-    stats = solver.stats()
-    if not stats.get("success", False):
-        raise AnalysisError(f"{name} NLP did not converge on track {track.name!r}: "
-                            f"{stats.get('return_status')}", field=name)
-    n = np.clip(np.asarray(sol["x"], dtype=float).ravel(), lo, hi)
-    return n, {"iterations": int(stats.get("iter_count", -1)), "seconds": time.perf_counter() - start,
-               "objective": float(sol["f"])}
+#: Level-1 line objectives by name: ``builder(track) -> J(n)`` for a casadi column ``n``.
+LINE_OBJECTIVES: dict[str, Callable[[Track], Callable]] = {}
 
 
-def shortest_path(track: Track, *, half_width: float = DEFAULT_HALF_WIDTH, x0=None,
-                  ipopt_options: dict | None = None):
-    """Shortest path within the limits (eq. 6.30-6.33).
+def register_objective(name: str):
+    """Decorator adding a line objective to :data:`LINE_OBJECTIVES`."""
+    def deco(builder):
+        LINE_OBJECTIVES[name] = builder
+        return builder
+    return deco
+
+
+@register_objective("shortest")
+def _length_objective(track: Track):
+    return lambda v: path_length(track, v)                      # eq. (6.32), [m]
+
+
+@register_objective("min_curvature")
+def _curvature_objective(track: Track):
+    scale = track.ds**2   # sum (k_i ds)^2: O(turning angle^2), same minimiser as eq. (6.35)
+    return lambda v: scale * ca.sumsqr(path_curvature(track, v))
+
+
+def solve_line(track: Track, objective: str, *, half_width: float = DEFAULT_HALF_WIDTH, x0=None,
+               ipopt_options: dict | None = None):
+    """Solve one level-1 NLP (eq. 6.30): minimise a named objective over the offsets.
 
     Parameters
     ----------
     track : Track
         The planning grid (one decision variable per sample).
+    objective : str
+        A name from :data:`LINE_OBJECTIVES` ("shortest", "min_curvature").
     half_width : float
         Distance kept from each boundary [m].
     x0 : ndarray, optional
@@ -184,30 +193,42 @@ def shortest_path(track: Track, *, half_width: float = DEFAULT_HALF_WIDTH, x0=No
     n : ndarray
         Offsets [m].
     stats : dict
-        ``iterations``, ``seconds``, ``objective`` (the length [m]).
+        ``iterations``, ``seconds``, ``objective`` (its value at the solution).
+
+    Raises
+    ------
+    AnalysisError
+        IPOPT did not converge.
     """
+    if objective not in LINE_OBJECTIVES:
+        raise InputError(f"unknown line objective {objective!r}", field="objective",
+                         expected="one of " + ", ".join(sorted(LINE_OBJECTIVES)))
     lo, hi = offset_bounds(track, half_width)
-    x0 = np.zeros(track.n_points) if x0 is None else x0
-    return _solve(track, lambda v: path_length(track, v), lo, hi, x0, "shortest_path", ipopt_options)
+    x0 = np.zeros(track.n_points) if x0 is None else np.asarray(x0, dtype=float)
+    v = ca.SX.sym("n", track.n_points)
+    opts = dict(_IPOPT)
+    opts.update(ipopt_options or {})
+    solver = ca.nlpsol(objective, "ipopt", {"x": v, "f": LINE_OBJECTIVES[objective](track)(v)}, opts)
+    start = time.perf_counter()
+    sol = solver(x0=np.clip(x0, lo, hi), lbx=lo, ubx=hi)
+    stats = solver.stats()
+    if not stats.get("success", False):
+        raise AnalysisError(f"{objective} line NLP did not converge on track {track.name!r}: "
+                            f"{stats.get('return_status')}", field=objective)
+    n = np.clip(np.asarray(sol["x"], dtype=float).ravel(), lo, hi)
+    return n, {"iterations": int(stats.get("iter_count", -1)), "seconds": time.perf_counter() - start,
+               "objective": float(sol["f"])}
 
 
-def minimum_curvature(track: Track, *, half_width: float = DEFAULT_HALF_WIDTH, x0=None,
-                      ipopt_options: dict | None = None):
-    """Minimum-curvature path within the limits (eq. 6.30, 6.33-6.35).
+def shortest_path(track: Track, **options):
+    """Shortest path within the limits (eq. 6.30-6.33); ``solve_line(track, "shortest", ...)``."""
+    return solve_line(track, "shortest", **options)
 
-    Parameters and returns as :func:`shortest_path`; ``stats["objective"]`` is
-    ``sum_i (k_i ds)^2`` with the grid spacing ``ds`` (a scaling that leaves
-    the minimiser of eq. 6.35 unchanged).
-    """
-    lo, hi = offset_bounds(track, half_width)
-    x0 = np.zeros(track.n_points) if x0 is None else x0
-    scale = track.ds**2
 
-    def objective(v):
-        kap = path_curvature(track, v)
-        return scale * ca.sumsqr(kap)
-
-    return _solve(track, objective, lo, hi, x0, "minimum_curvature", ipopt_options)
+def minimum_curvature(track: Track, **options):
+    """Minimum-curvature path within the limits (eq. 6.30, 6.33-6.35);
+    ``solve_line(track, "min_curvature", ...)``; ``stats["objective"]`` is ``sum_i (k_i ds)^2``."""
+    return solve_line(track, "min_curvature", **options)
 
 
 # -- the level-1 result and the racing-line blend (eq. 6.36-6.38) ------------------------------

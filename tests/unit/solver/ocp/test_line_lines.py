@@ -13,6 +13,7 @@ from inerter.solver.ocp.line import (
     path_length,
     plan,
     shortest_path,
+    solve_line,
 )
 from inerter.track import Track, from_centreline, load_raceline, load_track
 
@@ -109,6 +110,8 @@ def test_narrow_track_and_no_convergence():
         offset_bounds(tr, 1.0)
     with pytest.raises(AnalysisError, match="did not converge"):
         minimum_curvature(ellipse(), ipopt_options={"ipopt.max_iter": 1})
+    with pytest.raises(InputError, match="min_curvature, shortest"):
+        solve_line(ellipse(), "fastest")
 
 
 def test_open_s_bend_symmetric_crossing():
