@@ -59,6 +59,13 @@ from inerter.track.sections import (
 )
 from inerter.track.track import Track
 
+__all__ = [  # the section kernels are re-exported from inerter.track.sections
+    "CROSSING_TOL", "DEFAULT_DS", "DEFAULT_HALF_WIDTH", "LINE_OBJECTIVES", "LevelOne", "MIN_SECTION",
+    "TRANSITION", "blend_line", "crossing_points", "level1_lines", "line_points", "minimum_curvature",
+    "offset_bounds", "path_curvature", "path_length", "plan", "register_objective", "section_weights",
+    "sections_from_crossings", "shortest_path", "solve_line",
+]
+
 DEFAULT_DS = 5.0          # [m] planning grid spacing
 DEFAULT_HALF_WIDTH = 1.0  # [m] car half width + margin kept from each boundary
 
