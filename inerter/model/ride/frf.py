@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from inerter.errors import InputError
+from inerter.errors import AnalysisError, InputError
 from inerter.model.ride.model import RideModel
 
 #: rig input modes (thesis section 4.5.1) per model kind, as post-displacement patterns
@@ -26,6 +26,9 @@ MODES = {
     "full": {"heave": [1.0, 1.0, 1.0, 1.0], "pitch": [1.0, 1.0, -1.0, -1.0],
              "roll": [1.0, -1.0, 1.0, -1.0], "warp": [1.0, -1.0, -1.0, 1.0]},
 }
+
+#: batch rows x frequencies per chunk: keeps the working arrays in cache
+CHUNK_ENTRIES = 16384
 
 #: outputs computed from others (FRF only)
 DERIVED = ("apparent_mass",)
@@ -110,31 +113,10 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
             raise InputError("apparent mass is defined per axle", field="outputs", expected="half or full car")
         base += [n for n in ("susp_force", "body_acc") if n not in base]
     U, in_labels = input_matrix(model, inputs)
-    w = 2 * np.pi * f
-    B, nq, F, m = model.B, model.n_q, f.size, U.shape[1]
-    Z = -(w ** 2)[None, :, None, None] * model.M[:, None].astype(complex)
-    Ke = element_stiffness(model, w)
-    for el, K in zip(model.elements, Ke):
-        Z += K[..., None, None] * (el.G[:, None, :, None] * el.G[:, None, None, :])
-    R = np.zeros((B, F, nq, len(model.inputs)), complex)
-    kts = []
-    for t in model.tyres:
-        k, c = t.tyre.linearised()
-        kt = t.weight * (k + 1j * w * c)
-        kts.append(kt)
-        Z[:, :, t.u, t.u] += kt
-        R[:, :, t.u, t.road] += kt
-    q = np.linalg.solve(Z, R @ U)  # (B, F, nq, m)
-    sig = np.empty((B, F, model.n_sig, m), complex)
-    sig[:, :, :nq] = q
-    sig[:, :, nq:2 * nq] = -(w ** 2)[None, :, None, None] * q
-    for i, (el, K) in enumerate(zip(model.elements, Ke)):
-        sig[:, :, model.sig("F", i)] = K[..., None] * np.einsum("bj,bfjm->bfm", el.G, q)
-    for i, (t, kt) in enumerate(zip(model.tyres, kts)):
-        sig[:, :, model.sig("Ft", i)] = kt[None, :, None] * (U[t.road][None, None, :] - q[:, :, t.u])
-    sig[:, :, model.sig("r"):] = U[None, None]
     S, blocks = model.output_matrix(base)
-    out = np.matmul(S[:, None].astype(complex), sig)  # (B, F, channels, m)
+    step = max(1, CHUNK_ENTRIES // f.size)
+    parts = [_frf_core(model.take(slice(i, i + step)), f, U, S[i:i + step]) for i in range(0, model.B, step)]
+    out = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=0)
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
     labels = {k: lab for k, (_, lab) in blocks.items()}
     if "apparent_mass" in names:
@@ -144,6 +126,86 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
     if model.batch is None:
         data = {k: v[0] for k, v in data.items()}
     return FrequencyResponse(f, data, labels, in_labels)
+
+
+def _frf_core(model: RideModel, f: np.ndarray, U: np.ndarray, S: np.ndarray) -> np.ndarray:
+    """FRFs (B, F, channels, m) of output matrix ``S`` for one chunk of the batch."""
+    used = np.any(S != 0, axis=(0, 1))  # signals the outputs need
+    w = 2 * np.pi * f
+    B, nq, F, m = model.B, model.n_q, f.size, U.shape[1]
+    # structure-of-arrays layout: (row, col, batch, freq) so each entry is one long vector
+    Z = np.zeros((nq, nq, B, F), complex)
+    for i in range(nq):
+        for j in range(nq):
+            if np.any(model.M[:, i, j]):
+                Z[i, j] = -(w ** 2)[None, :] * model.M[:, i, j, None]
+    Ke = element_stiffness(model, w)
+    for el, K in zip(model.elements, Ke):
+        nz = [i for i in range(nq) if np.any(el.G[:, i])]
+        for i in nz:
+            for j in nz:
+                Z[i, j] += (el.G[:, i] * el.G[:, j])[:, None] * K
+    R = np.zeros((nq, m, B, F), complex)
+    kts = []
+    for t in model.tyres:
+        k, c = t.tyre.linearised()
+        kt = t.weight * (k + 1j * w * c)
+        kts.append(kt)
+        Z[t.u, t.u] += kt
+        R[t.u] += U[t.road][:, None, None] * kt
+    qT = np.moveaxis(solve_small(Z, R), 1, 3)  # (nq, B, F, m)
+    sig = np.empty((model.n_sig, B, F, m), complex)
+    sig[:nq] = qT
+    sig[nq:2 * nq] = -(w ** 2)[None, None, :, None] * qT
+    for i, (el, K) in enumerate(zip(model.elements, Ke)):
+        row = model.sig("F", i)
+        sig[row] = K[..., None] * np.einsum("bj,jbfm->bfm", el.G, qT) if used[row] else 0.0
+    for i, (t, kt) in enumerate(zip(model.tyres, kts)):
+        row = model.sig("Ft", i)
+        sig[row] = kt[None, :, None] * (U[t.road][None, None, :] - qT[t.u]) if used[row] else 0.0
+    sig[model.sig("r"):] = U[:, None, None, :]
+    sig = np.moveaxis(sig, 0, 1).reshape(B, model.n_sig, F * m)
+    return np.moveaxis((S @ sig).reshape(B, -1, F, m), 1, 2)  # (B, F, channels, m)
+
+
+PIVOT_RTOL = 1e-6  # smaller relative pivots are re-solved with LAPACK (partial pivoting)
+
+
+def solve_small(Z: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """Solve Z x = R for stacks of small systems in "structure of arrays" layout.
+
+    Z (n, n, N...), R (n, m, N...) -> x (n, m, N...).  Gaussian elimination vectorised over
+    the N systems (one array operation per entry instead of one LAPACK call per system,
+    which dominates for N ~ 1e5..1e6 systems of size 4..8).  Systems meeting a pivot
+    smaller than ``PIVOT_RTOL`` times the largest entry of its row are solved again by
+    ``numpy.linalg.solve`` (partial pivoting), so the result is as robust as LAPACK's.
+    """
+    n, m = Z.shape[0], R.shape[1]
+    A = np.concatenate([Z, R], axis=1)  # (n, n + m, ...), a copy
+    bad = np.zeros(Z.shape[2:], dtype=bool)
+    for k in range(n):
+        piv = A[k, k].copy()
+        scale = np.max(np.abs(A[k, k:n]), axis=0)
+        small = np.abs(piv) <= PIVOT_RTOL * scale
+        if np.any(small):
+            bad |= small
+            piv[small] = 1.0
+        A[k, k:] /= piv
+        for i in range(k + 1, n):
+            A[i, k:] -= A[i, k] * A[k, k:]
+    x = np.empty((n, m) + Z.shape[2:], A.dtype)
+    for k in range(n - 1, -1, -1):  # back substitution (unit diagonal)
+        x[k] = A[k, n:]
+        for j in range(k + 1, n):
+            x[k] -= A[k, j] * x[j]
+    if np.any(bad):
+        Zb = np.moveaxis(Z[:, :, bad], 2, 0)
+        Rb = np.moveaxis(R[:, :, bad], 2, 0)
+        try:
+            x[:, :, bad] = np.moveaxis(np.linalg.solve(Zb, Rb), 0, 2)
+        except np.linalg.LinAlgError:
+            raise AnalysisError("singular ride-model matrix at some frequency", field="frf") from None
+    return x
 
 
 def _apparent_mass(model: RideModel, data: dict, labels: dict):

@@ -22,6 +22,7 @@ quarter car.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -133,6 +134,20 @@ class RideModel:
 
     def available_outputs(self) -> list:
         return [k for k, f in OUTPUTS.items() if f(self) is not None]
+
+    def take(self, sl: slice) -> "RideModel":
+        """The sub-batch ``sl`` of a batched model (rows of every batched array)."""
+        if self.batch is None:
+            return self
+        cut = lambda x: x[sl] if isinstance(x, np.ndarray) and x.ndim >= 1 and x.shape[0] == self.B else x  # noqa: E731
+        els = [dataclasses.replace(e, G=cut(e.G), ir=cut(e.ir), k_inst=None if e.k_inst is None else cut(e.k_inst),
+                                   spec=NetworkSpec(e.spec.expression, {k: cut(np.asarray(v)) if np.ndim(v) else v
+                                                                         for k, v in e.spec.values.items()}))
+               for e in self.elements]
+        tys = [dataclasses.replace(t, static_load=cut(t.static_load)) for t in self.tyres]
+        sts = [dataclasses.replace(st, body=cut(st.body), unsprung_mass=cut(st.unsprung_mass)) for st in self.stations]
+        n = len(range(self.B)[sl])
+        return RideModel(self.kind, self.coords, self.M[sl], els, tys, sts, self.inputs, n, dict(self.extras))
 
     def static_axle_loads(self) -> dict:
         """Static axle loads [N] (batch,) by axle name, from the tyre links."""

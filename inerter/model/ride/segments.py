@@ -42,7 +42,7 @@ def _pad(ur: np.ndarray, n: int) -> np.ndarray:
 
 def run_sequential(step: Stepper, ur: np.ndarray, sink) -> None:
     """March all rows step by step; ``sink(k0, Xs, fs)`` receives each chunk."""
-    B, N = ur.shape[:2]
+    B, N = step.model.B, ur.shape[1]
     X = np.zeros((B, 1, step.n))
     fprev = np.zeros((B, 1, step.nt))
     y = step.y0(X[:, 0], ur[:, 0])[:, None]
@@ -59,7 +59,7 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
     """Parareal over ``P`` segments (see the module docstring).
 
     Returns the number of fine passes, 0 if it did not converge (nothing was sunk)."""
-    B, N = ur.shape[:2]
+    B, N = step.model.B, ur.shape[1]
     n, nt = step.n, step.nt
     L = -(-N // P)
     seg = _pad(ur, P * L + 1)
@@ -72,7 +72,7 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
     Xst = np.zeros((B, P, n))
     fst = np.zeros((B, P, nt))
     Xs, fs = np.empty((L, B, P, n)), np.empty((L, B, P, nt))
-    y0u = np.einsum("bij,bpj->bpi", step.Dyr, useg[:, :, 0])
+    y0u = np.einsum("bij,bpj->bpi", step.Dyr, np.broadcast_to(useg[:, :, 0], (B, P, useg.shape[-1])))
     scale = None
     for it in range(1, min(MAX_ITER, P) + 1):
         y0 = np.einsum("bij,bpj->bpi", step.sys.Cy, Xst) + y0u
@@ -100,7 +100,7 @@ def run_segmented(step: Stepper, ur: np.ndarray, segments: int | None, tol: floa
     """Run with ``segments`` (None: :func:`auto_segments`).
 
     Returns (segments used, fine passes): (1, 1) when marched step by step."""
-    B, N = ur.shape[:2]
+    B, N = step.model.B, ur.shape[1]
     P = auto_segments(B, N) if segments is None else max(1, min(int(segments), N // 2 or 1))
     if P > 1:
         it = run_parareal(step, ur, P, tol, sink)

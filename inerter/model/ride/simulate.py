@@ -91,7 +91,17 @@ def _road(model: RideModel, t, road, road_velocity):
         if rd.shape != r.shape or not np.all(np.isfinite(rd)):
             raise InputError(f"road velocity of shape {rd.shape}", field="road_velocity",
                              expected=f"finite, shape {r.shape} [m/s]")
-    return t, dt, np.broadcast_to(r, (model.B, t.size, nr)), np.broadcast_to(rd, (model.B, t.size, nr))
+    lead = (r.shape[0],) if r.ndim == 3 else (1,)  # 1: one road shared by the batch
+    return t, dt, r.reshape(lead + (t.size, nr)), rd.reshape(lead + (t.size, nr))
+
+
+def _bmm(a: np.ndarray, bt: np.ndarray) -> np.ndarray:
+    """a (B or 1, L, k) @ bt (B, k, o) -> (B, L, o); a shared ``a`` is one GEMM."""
+    B, k, o = bt.shape
+    if a.shape[0] == 1 and B > 1:
+        flat = a[0] @ np.swapaxes(bt, 0, 1).reshape(k, B * o)
+        return np.swapaxes(flat.reshape(a.shape[1], B, o), 0, 1)
+    return np.matmul(np.ascontiguousarray(a), bt)
 
 
 class Stepper:
@@ -115,13 +125,18 @@ class Stepper:
         self.bank = TyreBank(model)
 
     def inputs(self, ur: np.ndarray) -> np.ndarray:
-        """V_k = [W_k; Cy W_k + Dy u_{k+1}] for u = [r, r'] of shape (B, L+1, 2nr) -> (B, L, n+2nt)."""
-        ur = np.ascontiguousarray(ur)
-        W = ur[:, :-1] @ self.G0T + ur[:, 1:] @ self.G1T
-        Y = W @ self.CyT + ur[:, 1:] @ self.DyT
+        """V_k = [W_k; Cy W_k + Dy u_{k+1}] for u = [r, r'] of shape (B or 1, L+1, 2nr) -> (B, L, n+2nt).
+
+        A leading 1 means the road is shared by the whole batch (one matrix product)."""
+        U = np.ascontiguousarray(ur)
+        P0, P1, PD = (_bmm(U, M) for M in (self.G0T, self.G1T, self.DyT))
+        W = P0[:, :-1] + P1[:, 1:]
+        Y = _bmm(W, self.CyT) + PD[:, 1:]
         return np.concatenate([W, Y], axis=2)
 
     def y0(self, X: np.ndarray, ur0: np.ndarray) -> np.ndarray:
+        """Tyre deflections and rates [x_t, v_t] for states X (B, n) and inputs ur0 (B or 1, 2nr)."""
+        ur0 = np.broadcast_to(ur0, (X.shape[0], ur0.shape[-1]))
         return np.einsum("bij,bj->bi", self.sys.Cy, X) + np.einsum("bij,bj->bi", self.Dyr, ur0)
 
 
@@ -139,11 +154,11 @@ def march(step: Stepper, V, static, X0, fprev0, y0, Xs=None, fs=None):
     z = np.empty((B, P, n + 2 * nt))
     z[..., :n], z[..., n + nt:] = X0, fprev0
     y = y0
-    corr = step.bank.correction
+    corr = step.bank.correction_y
     MT = step.MT[0] if B == 1 else step.MT
     zz = z[0] if B == 1 else z
     for j in range(L):
-        f = corr(y[..., :nt], y[..., nt:], static)
+        f = corr(y, static)
         z[..., n:n + nt] = f
         if Xs is not None:
             Xs[j] = z[..., :n]
@@ -167,7 +182,7 @@ def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, non
         Uniform time grid [s]; the model starts at rest in static equilibrium (let the
         road start at 0).
     road : array_like (N, n_posts) or (batch, N, n_posts)
-        Post displacements [m].
+        Post displacements [m] (one road for the whole batch, or one per design).
     road_velocity : array_like, optional
         Their rates [m/s] (default: ``numpy.gradient`` of ``road``).
     outputs : sequence of str, optional
@@ -197,18 +212,20 @@ def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, non
     S, blocks = model.output_matrix(base)
     ft_rows = [model.sig("Ft", i) for i in range(len(model.tyres))]
     tr = lambda a: np.ascontiguousarray(np.swapaxes(a, 1, 2))  # noqa: E731
-    OxT, OuT = tr(S @ step.sys.Cs), tr(S @ step.sys.Ds)
-    FxT, FuT = tr(step.sys.Cs[:, ft_rows]), tr(step.sys.Ds[:, ft_rows])
+    nr2 = 2 * len(model.inputs)
+    Cs_o = np.concatenate([S @ step.sys.Cs, step.sys.Cs[:, ft_rows]], axis=1)  # outputs, then tyre forces
+    Ds_o = np.concatenate([S @ step.sys.Ds, step.sys.Ds[:, ft_rows]], axis=1)
+    OxT, OrT, OfT = tr(Cs_o), tr(Ds_o[:, :, :nr2]), tr(Ds_o[:, :, nr2:])
+    n_out = S.shape[1]
     out = np.empty((model.B, t.size, S.shape[1]))
     lifted = np.zeros((model.B, len(model.tyres)))
     static_links = np.stack([tl.static_load for tl in model.tyres], axis=-1)
 
     def sink(k0, Xs, fs):
-        u = np.concatenate([ur[:, k0:k0 + Xs.shape[1]], fs], axis=2)
-        Xs = np.ascontiguousarray(Xs)
-        out[:, k0:k0 + Xs.shape[1]] = Xs @ OxT + u @ OuT
-        Ft = Xs @ FxT + u @ FuT
-        lifted[:] += np.sum(Ft + static_links[:, None] <= 1e-9 * static_links[:, None], axis=1)
+        L = Xs.shape[1]
+        o = _bmm(Xs, OxT) + _bmm(ur[:, k0:k0 + L], OrT) + _bmm(fs, OfT)
+        out[:, k0:k0 + L] = o[:, :, :n_out]
+        lifted[:] += np.sum(o[:, :, n_out:] + static_links[:, None] <= 1e-9 * static_links[:, None], axis=1)
 
     segments_used, passes = run_segmented(step, ur, segments, tol, sink)
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}

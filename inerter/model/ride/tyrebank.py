@@ -3,7 +3,10 @@
 Tyre models (:mod:`inerter.model.tyres`) hold scalar parameters; the bank groups links
 of the same model class and, when the class broadcasts over array-valued parameters
 (checked once against link-by-link evaluation), evaluates a whole group in one call.
-Classes that do not broadcast are evaluated link by link.
+Classes that do not broadcast are evaluated link by link.  Models listed in
+:data:`FUSED` also have a fused kernel on the stacked ``[x, v]`` array (fewer array
+operations per time step); it is used only if it reproduces the model's own ``force``
+at probe points.
 """
 
 from __future__ import annotations
@@ -33,6 +36,45 @@ def _stacked(tyres: list):
     return obj
 
 
+#: model name -> builder(tyres, weight) of f([x, v]) -> w F(x, v): fused kernels (verified at use)
+FUSED: dict = {}
+
+
+def fused(name: str):
+    """Register a fused-kernel builder for the tyre model ``name``."""
+    def deco(fn):
+        FUSED[name] = fn
+        return fn
+    return deco
+
+
+@fused("exponential")
+def _fused_exponential(tyres, w):
+    """w F = w (a e^{-b|x|} + k_t0) x + w (d e^{-n|v|} + c_t0) v, eq. (5.7)-(5.8), on y = [x, v]."""
+    p = {k: np.array([getattr(t, k) for t in tyres]) for k in ("a", "b", "k_t0", "d", "n", "c_t0")}
+    rate = -np.concatenate([p["b"], p["n"]])
+    amp = np.concatenate([w * p["a"], w * p["d"]])
+    floor = np.concatenate([w * p["k_t0"], w * p["c_t0"]])
+    nt = len(tyres)
+
+    def force(y):
+        g = (np.exp(np.abs(y) * rate) * amp + floor) * y
+        return g[..., :nt] + g[..., nt:]
+    return force
+
+
+@fused("linear")
+def _fused_linear(tyres, w):
+    """w F = w (k_t x + c_t v) on y = [x, v]."""
+    coef = np.concatenate([w * np.array([t.k_t for t in tyres]), w * np.array([t.c_t for t in tyres])])
+    nt = len(tyres)
+
+    def force(y):
+        g = y * coef
+        return g[..., :nt] + g[..., nt:]
+    return force
+
+
 class TyreBank:
     """Force correction ``f = max(w F(x, v), -F_static) - w (k x + c v)`` for every link.
 
@@ -57,6 +99,32 @@ class TyreBank:
             tyres = [links[i].tyre for i in idx]
             obj = _stacked(tyres) if len(tyres) > 1 else tyres[0]
             self.groups.append((np.array(idx), obj, tyres))
+        self.linw = np.concatenate([self.kw, self.cw])
+        self._fused = self._build_fused()
+
+    def _build_fused(self):
+        """The fused kernel of the bank's single model, if registered and it checks out."""
+        if len(self.groups) != 1:
+            return None
+        tyres = self.groups[0][2]
+        builder = FUSED.get(getattr(type(tyres[0]), "name", ""))
+        if builder is None:
+            return None
+        fn = builder(tyres, self.weight)
+        rng = np.random.default_rng(1)
+        y = np.concatenate([rng.normal(scale=0.01, size=(4, self.n)), rng.normal(scale=0.2, size=(4, self.n))], 1)
+        want = self.force(y[:, :self.n], y[:, self.n:])
+        return fn if np.allclose(fn(y), want, rtol=1e-12, atol=1e-9) else None
+
+    def correction_y(self, y: np.ndarray, static: np.ndarray) -> np.ndarray:
+        """:meth:`correction` on the stacked ``y = [x, v]`` (..., 2 n_t)."""
+        nt = self.n
+        g = y * self.linw
+        lin = g[..., :nt] + g[..., nt:]
+        if self.linear:
+            return np.maximum(lin, -static) - lin
+        F = self._fused(y) if self._fused is not None else self.force(y[..., :nt], y[..., nt:])
+        return np.maximum(F, -static) - lin  # contact force cannot pull
 
     def force(self, x: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Total dynamic force of each link, ``w F(x, v)`` [N] (before lift-off)."""
