@@ -160,6 +160,8 @@ CLIP_RATIO = 0.5
 CLIP_MIN_SAMPLES = 10
 #: pad_load flat at its minimum below this fraction of its median is tyre lift-off, not clipping.
 LIFT_OFF_FRACTION = 0.05
+#: Accepted range of (peak post displacement) / amplitude_mm.
+AMPLITUDE_RATIO = (0.5, 2.0)
 
 
 def detect_clipping(x: np.ndarray) -> str | None:
@@ -208,7 +210,8 @@ def check_session(session: RigSession, path: str | Path) -> None:
     Static arrays of four finite positive values, at least one run, known setup keys, modes and
     sweep, f_end > f_start, sample rate >= 2.5 f_end, 24 channels of equal length covering the
     sweep duration, finite samples, no clipped channel (:func:`detect_clipping`; a pad load flat at
-    ~zero is tyre lift-off and allowed) and post phasing matching the mode.
+    ~zero is tyre lift-off and allowed), post phasing matching the mode and a peak post
+    displacement of 0.5-2 x the declared amplitude.
 
     Raises
     ------
@@ -292,11 +295,11 @@ def _check_signals(run: RigRun, g: str, fs: float, err) -> None:
     if n < 0.99 * run.duration_s * fs - 1:
         raise err(g, f"{n} samples ({n / fs:g} s) do not cover duration_s = {run.duration_s:g} s",
                   f">= {int(np.ceil(0.99 * run.duration_s * fs - 1))} samples")
-    _check_phasing(run, g, err)
+    _check_posts(run, g, err)
 
 
-def _check_phasing(run: RigRun, g: str, err) -> None:
-    """Actuator displacements must follow the mode's post phasing (correlation with FL)."""
+def _check_posts(run: RigRun, g: str, err) -> None:
+    """Actuator displacements: the mode's post phasing (correlation with FL) and amplitude."""
     x = np.asarray(run.signals["actuator_disp"], dtype=float)
     x = x - x.mean(axis=1, keepdims=True)
     norm = np.sqrt(np.sum(x * x, axis=1))
@@ -308,6 +311,16 @@ def _check_phasing(run: RigRun, g: str, err) -> None:
             raise err(f"{g}/{channel_name('actuator_disp', c)}",
                       f"correlation with actuator_disp_FL is {rho:+.2f} in a {run.mode} run",
                       f"post phasing {signs} (FL FR RL RR)")
+    # the CPV displacement is largest at f_start: the posts' peak must be of the declared amplitude
+    # (a fade-in or tracking error lowers it a little; a unit slip is a factor 25.4 or 1000)
+    # first peak of a k^-t sin(phi) at t ~ 1 / (4 f0), eq. (4.12): a k^(-1 / (4 f0))
+    peak = float(np.max(np.abs(x)))
+    k = (run.f_end_hz / run.f_start_hz) ** (1.0 / run.duration_s)
+    expected = run.amplitude_m * k ** (-0.25 / run.f_start_hz)
+    if not AMPLITUDE_RATIO[0] <= peak / expected <= AMPLITUDE_RATIO[1]:
+        raise err(f"{g}/@amplitude_mm", f"{run.amplitude_m * 1e3:g} mm, but the posts move at most "
+                  f"{peak * 1e3:.4g} mm", f"a peak post displacement within {AMPLITUDE_RATIO[0]:g}-"
+                  f"{AMPLITUDE_RATIO[1]:g} x the sweep's first peak {expected * 1e3:.4g} mm")
 
 
 # ----------------------------------------------------------------------------- reading

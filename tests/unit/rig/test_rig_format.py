@@ -230,6 +230,7 @@ BAD_CASES = {
                     "constant"),
     "wrong_phasing": (_replace(f"{R}/actuator_disp_RR", lambda a: -a), f"/{R}/actuator_disp_RR", "++++"),
     "short_record": (_set(R, "duration_s", 20.0), f"/{R}", "do not cover duration_s"),
+    "amplitude_in_m": (_set(R, "amplitude_mm", 0.02), f"/{R}/@amplitude_mm", "posts move at most 15.6"),
     "no_runs": (lambda h5: [h5["runs"].__delitem__(k) for k in list(h5["runs"])], "/runs", "no runs"),
 }
 
