@@ -1,6 +1,7 @@
 # inerter optimise: the full thesis settings (chapter 7).
 #   inerter optimise configs/optimise/thesis.yaml --params results/params.h5 -o results/pareto.h5
 seed: 1
+# setup: "1"              # optional: a setup id of the params file (default: its /car)
 
 # Design variables <axle>.<network parameter> (any parameter of the params file's network may be
 # added).  design: optimisation box, Table 7-6; doe: the larger DoE box, Table 7-7.  Springs are

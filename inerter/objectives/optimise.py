@@ -37,19 +37,25 @@ from inerter.solver.optimiser.runner import EvaluationRunner
 PARAMS_SCHEMAS = ("inerter-params/1", "inerter-refined/1")
 
 
-def load_car(params_path: str | Path):
-    """The car parameter set stored under ``/car`` of an inerter-params/1 (or refined) file."""
+def load_car(params_path: str | Path, setup: str | None = None):
+    """The car parameter set of an inerter-params/1 (or refined) file.
+
+    ``/car`` (the default setup) or, with ``setup``, ``/setups/<setup>/car``.
+    """
     from inerter.parameters.car import CarParameters
 
+    key = "car" if setup is None else f"setups/{setup}/car"
     with read_artefact(params_path, PARAMS_SCHEMAS) as h5:
-        if "car" not in h5:
+        if key not in h5:
+            have = ", ".join(h5["setups"]) if "setups" in h5 else "none"
             raise InputError(
-                "no /car group",
+                f"no /{key} group",
                 file=params_path,
-                field="car",
-                expected="a car parameter set (CarParameters.to_tree)",
+                field=key,
+                expected="a car parameter set (CarParameters.to_tree)"
+                + ("" if setup is None else f"; setups: {have}"),
             )
-        tree = read_tree(h5["car"])
+        tree = read_tree(h5[key])
     car = CarParameters.from_tree(tree, file=params_path)
     if car.batch_size is not None:
         raise InputError(
@@ -177,7 +183,7 @@ def run_optimise(
     out = Path(out)
     if out.exists() and not force:
         raise InputError("output exists; pass --force to overwrite", file=out)
-    car = load_car(params)
+    car = load_car(params, cfg.setup)
     targets = TARGET_INDEX[cfg.objectives.target]
     fp = hashlib.sha256((text + file_sha256(params)).encode()).hexdigest()
     ckpt = Checkpoint(partial_path(out), fp, resume=resume)

@@ -58,6 +58,7 @@ class OptimiseConfig:
     objectives: ObjectiveSettings
     study: StudySettings
     retries: int = 1
+    setup: str | None = None  # params file setup (default: its /car)
 
 
 def _variable(name: str, node: ConfigNode) -> Variable:
@@ -96,6 +97,7 @@ def _variable(name: str, node: ConfigNode) -> Variable:
 def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
     """Validate an optimise config (see configs/optimise/thesis.yaml for every key)."""
     seed = node.integer("seed", 1, min=0)
+    setup = node.string("setup", None)
     dv = node.sub("design")
     variables = [_variable(k, dv) for k in dv.keys()]
     dv.done()
@@ -172,4 +174,4 @@ def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
     retries = rn.integer("retries", 1, min=0, max=10)
     rn.done()
     node.done()
-    return OptimiseConfig(variables, layouts, obj, study, retries)
+    return OptimiseConfig(variables, layouts, obj, study, retries, setup)

@@ -53,9 +53,14 @@ def _strip(rep):
 def test_json_equals_library_and_artefact(files):
     d, params, cfg = files
     out = d / "pareto_cli.h5"
-    res = CliRunner().invoke(app, ["optimise", str(cfg), "--params", str(params), "-o", str(out), "--json"])
+    res = CliRunner().invoke(
+        app,
+        ["optimise", str(cfg), "--params", str(params), "-o", str(out), "--json", "--plots", str(d / "pl")],
+    )
     assert res.exit_code == 0, res.output
     cli_rep = json.loads(res.stdout)
+    assert {p.name for p in (d / "pl").iterdir()} == {"pareto_3d.png", "pareto_2d.png"}
+    assert cli_rep.pop("plots") == [str(d / "pl" / "pareto_3d.png"), str(d / "pl" / "pareto_2d.png")]
     lib_rep = run_optimise(cfg, params, d / "pareto_lib.h5")
     assert json.dumps(_strip(cli_rep), sort_keys=True) == json.dumps(
         _strip(json.loads(json.dumps(lib_rep))), sort_keys=True
@@ -68,26 +73,14 @@ def test_json_equals_library_and_artefact(files):
         X, V = g["X"][()], g["values"][()]
         assert V.shape == (len(X), 6) and np.all(np.isfinite(V))
         assert h5["layouts/inerter/surrogates/J3/X"].shape[0] == 14
+        # the stored surrogate (training data + theta, no pickle) rebuilds to the same predictions
+        from inerter.artefact import read_tree
+        from inerter.solver.optimiser.surrogate import KrigingSurrogate
+
+        sur = KrigingSurrogate.from_tree(read_tree(h5["layouts/inerter/surrogates/J2"]))
+        val = h5["layouts/inerter/validation"]
+        np.testing.assert_array_equal(sur.predict(val["X"][()]), val["predicted"][()][:, 1])
     assert not Path(str(out) + ".partial").exists()
-
-
-def test_plots(files, tmp_path):
-    d, params, cfg = files
-    res = CliRunner().invoke(
-        app,
-        [
-            "optimise",
-            str(cfg),
-            "--params",
-            str(params),
-            "-o",
-            str(tmp_path / "p.h5"),
-            "--plots",
-            str(tmp_path / "pl"),
-        ],
-    )
-    assert res.exit_code == 0, res.output
-    assert {p.name for p in (tmp_path / "pl").iterdir()} == {"pareto_3d.png", "pareto_2d.png"}
 
 
 def test_resume_after_kill_gives_same_file(files, tmp_path, monkeypatch):
@@ -168,8 +161,9 @@ def test_spectrum_target(files, tmp_path):
     d, params, cfg = files
     p = tmp_path / "spec.yaml"
     p.write_text(
-        TINY.replace("objectives: {", "objectives: {target: spectrum, ")
-        .replace("  conventional: {inerter: false}\n", "")
+        TINY.replace("objectives: {", "objectives: {target: spectrum, ").replace(
+            "  conventional: {inerter: false}\n", ""
+        )
     )
     rep = run_optimise(p, params, tmp_path / "s.h5")
     assert rep["objectives"] == ["S1", "S2", "S3"] and list(rep["layouts"]) == ["inerter"]
@@ -177,3 +171,17 @@ def test_spectrum_target(files, tmp_path):
         g = h5["layouts/inerter/pareto"]
         np.testing.assert_array_equal(g["F_true"][()], g["values"][()][:, 3:])
         assert set(h5["layouts/inerter/surrogates"]) == {"S1", "S2", "S3"}
+
+
+def test_params_without_car_or_setup(files, tmp_path):
+    d, params, cfg = files
+    empty = tmp_path / "empty.h5"
+    write_artefact(empty, "inerter-params/1", lambda h5: None)
+    res = CliRunner().invoke(
+        app, ["optimise", str(cfg), "--params", str(empty), "-o", str(tmp_path / "o.h5")]
+    )
+    assert res.exit_code == 2 and "no /car group" in res.stderr and str(empty) in res.stderr
+    p = tmp_path / "setup.yaml"
+    p.write_text(TINY.replace("seed: 3", "seed: 3\nsetup: B"))
+    res = CliRunner().invoke(app, ["optimise", str(p), "--params", str(params), "-o", str(tmp_path / "o.h5")])
+    assert res.exit_code == 2 and "setups/B/car" in res.stderr
