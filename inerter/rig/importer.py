@@ -243,6 +243,7 @@ def import_session(config_path: str | Path) -> tuple[RigSession, str, list[Path]
     runs, sources, fs_seen = {}, {}, None
     inputs = [cfg_path]
     run_nodes = root.items("runs")
+    root.done()                                  # config typos fail before any CSV is read
     with progress("importing runs", total=len(run_nodes)) as task:
         for rn in run_nodes:
             rid, run, fs_run, src, csv_path = _run(rn, cfg_path.parent, layout, maps, setups, fs_cfg)
@@ -257,7 +258,6 @@ def import_session(config_path: str | Path) -> tuple[RigSession, str, list[Path]
             inputs.append(csv_path)
     if not runs:
         raise root.error("runs", "no runs", "at least one run")
-    root.done()
     session = RigSession(sample_rate_hz=float(fs_seen), vehicle=vehicle, static=static, setups=setups,
                          runs=runs, created=created)
     try:
