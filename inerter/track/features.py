@@ -113,7 +113,24 @@ def find_corners(track: Track, *, kappa_min: float = KAPPA_MIN, merge_gap: float
 
 def find_straights(track: Track, corners: list[Corner] | None = None, *,
                    min_length: float = MIN_STRAIGHT, **corner_options) -> list[tuple[float, float]]:
-    """Straights as ``(start, end)`` distances [m]: gaps between corners of at least ``min_length``."""
+    """Straights: gaps between corners of at least ``min_length``.
+
+    Parameters
+    ----------
+    track : Track
+        A uniformly sampled track.
+    corners : list of Corner, optional
+        Its corners (default :func:`find_corners` with ``corner_options``).
+    min_length : float
+        Shortest straight [m].
+    **corner_options
+        Passed to :func:`find_corners`.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(start, end)`` distances [m] (``end`` may exceed the lap length).
+    """
     if corners is None:
         corners = find_corners(track, **corner_options)
     if not corners:
@@ -128,6 +145,15 @@ def find_straights(track: Track, corners: list[Corner] | None = None, *,
 
 def characteristics(track: Track, *, min_length: float = MIN_STRAIGHT, **corner_options) -> dict:
     """The Table 6-2 summary of a track.
+
+    Parameters
+    ----------
+    track : Track
+        A uniformly sampled track.
+    min_length : float
+        Shortest straight [m] (see :func:`find_straights`).
+    **corner_options
+        Passed to :func:`find_corners`.
 
     Returns
     -------

@@ -86,7 +86,7 @@ def psd_temporal(f, g0, waviness, speed, omega_ref=1.0):
 
 
 def iso8608(road_class: str) -> tuple[float, float, float]:
-    """``(g0 [m^3], waviness, omega_ref [cycle/m])`` of an ISO 8608 class "A".."H"."""
+    """``(g0 [m^3], waviness, omega_ref [cycle/m])`` of the ISO 8608 ``road_class`` "A".."H"."""
     key = str(road_class).upper()
     if key not in ISO_8608_CLASSES:
         raise InputError(f"unknown ISO 8608 class {road_class!r}", field="iso_class",
@@ -191,7 +191,9 @@ class RoadProfile:
     def wheel_inputs(self, s, wheelbase: float) -> dict:
         """Inputs of the four wheels: keys ``front_left, front_right, rear_left, rear_right`` [m].
 
-        With a single "centre" line all four wheels share it.
+        ``s`` is the front axle's distance [m]; the rear wheels run ``wheelbase``
+        [m] behind on the same lines.  With a single "centre" line all four
+        wheels share it.
         """
         left = "left" if "left" in self.z else next(iter(self.z))
         right = "right" if "right" in self.z else left
@@ -229,7 +231,8 @@ def generate(length, *, g0, waviness, seed, omega_ref=1.0, ds=0.05, band=(0.01, 
 
 
 def load_profile(path: str | Path, *, periodic: bool = True) -> RoadProfile:
-    """A measured profile from CSV: ``# s_m,z_m`` (one line, "centre") or ``# s_m,z_left_m,z_right_m``.
+    """A measured profile from the CSV file ``path``: ``# s_m,z_m`` (one line, "centre") or
+    ``# s_m,z_left_m,z_right_m``.
 
     ``s_m`` must increase; the samples are interpolated onto a uniform grid of
     their median spacing; the length is the last distance plus that spacing
@@ -260,11 +263,12 @@ def load_profile(path: str | Path, *, periodic: bool = True) -> RoadProfile:
 
 def profile_from_config(node: ConfigNode, length: float, *, seed: int | None = None,
                         base_dir: Path | None = None) -> RoadProfile:
-    """Build a profile from a config mapping.
+    """Build a profile from the config mapping ``node`` for a lap of ``length`` [m].
 
-    Keys: exactly one of ``iso_class`` ("A".."H"), ``psd`` (mapping ``G0`` [m^3],
-    ``waviness``, ``reference`` [cycle/m, default 1]) or ``file`` (CSV, see
-    :func:`load_profile`); for synthesis also ``seed`` (overridden by
+    Keys: exactly one of ``iso_class`` ("A".."H"), ``psd`` (mapping ``G0``
+    [m^3], ``waviness``, ``reference`` [cycle/m, default 1]) or ``file``
+    (CSV, see :func:`load_profile`; a relative path is read from ``base_dir``,
+    the config's folder); for synthesis also ``seed`` (overridden by
     ``seed=``), ``ds`` [m, default 0.05], ``band`` [cycle/m, default
     [0.01, Nyquist]] and ``lines`` (default [left, right]).
     """

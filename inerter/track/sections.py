@@ -83,6 +83,8 @@ def sections_from_crossings(crossings, length: float, closed: bool, *,
                             split_at_start: bool = False) -> np.ndarray:
     """Sections ``(start, end)`` [m] between crossing points, in driving order.
 
+    ``crossings`` [m] lie in ``[0, length)`` of a ``closed`` circuit or an open track.
+
     With ``split_at_start`` (the thesis's choice, m = k + 1) the start line
     also bounds a section; otherwise the section spanning the start line has
     ``start < 0``.  Without crossings the lap is one section.
@@ -104,6 +106,9 @@ def _smoothstep(u):
 
 def section_weights(sections, s, length: float, closed: bool, transition: float) -> np.ndarray:
     """Weights ``W[i, j]`` of section ``j`` at distance ``s[i]``: a smooth partition of unity.
+
+    ``sections`` are ``(start, end)`` rows [m] from :func:`sections_from_crossings` on a track
+    of ``length`` [m], ``closed`` or open.
 
     Inside a section its weight is 1; across each boundary the weight passes
     from one section to the next by a smoothstep ``3u^2 - 2u^3`` over

@@ -278,7 +278,8 @@ class SegmentLayout:
         return s[-1], psi[-1], x[-1], y[-1]
 
     def closure_residuals(self, factors) -> np.ndarray:
-        """End-to-start gaps: ``[dx, dy, L_ref * dpsi, (length - target)]`` [m]."""
+        """End-to-start gaps ``[dx, dy, L_ref * dpsi, (length - target)]`` [m] with the adjusted
+        parameters multiplied by ``factors``; ``L_ref`` is the lap length over 2 pi."""
         length, psi, x, y = self._end_state(factors)
         turns = round((psi - self.psi0) / (2.0 * math.pi))
         scale = max(length, 1.0) / (2.0 * math.pi)  # heading error as metres at the lap's radius
@@ -336,5 +337,5 @@ class SegmentLayout:
 
 
 def track_from_segments(node: ConfigNode) -> Track:
-    """Build a :class:`Track` from a segment description (see module docstring)."""
+    """Build a :class:`Track` from the segment description ``node`` (see module docstring)."""
     return SegmentLayout(node).track()

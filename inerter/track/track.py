@@ -256,7 +256,8 @@ class Track:
         Widths become the distances from the line to this track's boundaries,
         ``w_left - n`` and ``w_right + n``, measured along this track's normals.
         This is how a racing line is handed to a lap-time solver that drives
-        along a Track's centreline.
+        along a Track's centreline.  The line's points are interpolated with
+        ``smoothing_length`` [m] (0: exactly); ``name`` labels the result.
         """
         n = np.asarray(n, dtype=float)
         if n.shape != self.s.shape:

@@ -102,7 +102,10 @@ def _chords(track: Track, n):
 
 
 def path_length(track: Track, n):
-    """Length of the line [m], eq. (6.31)-(6.32); includes the closing chord of a circuit."""
+    """Length of the line at offsets ``n`` on the grid of ``track`` [m], eq. (6.31)-(6.32).
+
+    Includes the closing chord of a circuit; ``n`` may be a numpy array or a casadi column.
+    """
     dx, dy = _chords(track, n)
     if _is_casadi(n):
         seg = ca.sqrt(dx**2 + dy**2)
@@ -160,7 +163,8 @@ LINE_OBJECTIVES: dict[str, Callable[[Track], Callable]] = {}
 
 
 def register_objective(name: str):
-    """Decorator adding a line objective to :data:`LINE_OBJECTIVES`."""
+    """Decorator adding a line objective ``builder(track) -> J(n)`` to :data:`LINE_OBJECTIVES`
+    under ``name``."""
     def deco(builder):
         LINE_OBJECTIVES[name] = builder
         return builder
@@ -333,7 +337,10 @@ class LevelOne:
         return ca.Function("racing_line", [eps], [self.blend_line(eps, s)], ["eps"], ["n"])
 
     def line_track(self, eps, *, name: str | None = None) -> Track:
-        """The blended line as a :class:`Track` (distance and curvature along the line)."""
+        """The line for weights ``eps`` (see :meth:`blend_line`) as a :class:`Track` named ``name``.
+
+        Its ``s`` and ``kappa`` are the distance and curvature along the line.
+        """
         return self.track.follow(self.blend_line(eps), name=name or f"{self.track.name} racing line")
 
     def summary(self) -> dict:
@@ -403,13 +410,14 @@ def plan(track: Track, *, ds: float = DEFAULT_DS, half_width: float = DEFAULT_HA
 
 
 def blend_line(level_one: LevelOne, eps, s=None):
-    """Module-level form of :meth:`LevelOne.blend_line`."""
+    """Module-level form of :meth:`LevelOne.blend_line`: the line of ``level_one`` for weights ``eps`` at
+    distances ``s`` (default its planning grid)."""
     return level_one.blend_line(eps, s)
 
 
 def level1_lines(track: Track, **options) -> dict:
-    """The level-1 lines as plain arrays: ``s`` [m] and offsets ``shortest``, ``min_curvature`` [m],
-    plus ``crossings`` and ``sections`` (see :func:`plan` for ``options``)."""
+    """The level-1 lines of ``track`` as plain arrays: ``s`` [m] and offsets ``shortest``,
+    ``min_curvature`` [m], plus ``crossings`` and ``sections`` (see :func:`plan` for ``options``)."""
     res = plan(track, **options)
     return {"s": res.track.s, "shortest": res.n_shortest, "min_curvature": res.n_min_curvature,
             "crossings": res.crossings, "sections": res.sections}
