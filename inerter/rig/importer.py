@@ -110,8 +110,8 @@ def _channel_map(node: ConfigNode, quantity: str) -> ChannelMap:
             return f"{key}[{i}]" if isinstance(node.data.get(key), list) else key
 
         s = _quantity(sens[i], node, where("sensitivity"), acc)
-        if s.magnitude == 0:
-            raise node.error(where("sensitivity"), "is zero", "a non-zero calibration")
+        if s.magnitude == 0 or not np.isfinite(s.magnitude):
+            raise node.error(where("sensitivity"), f"got {sens[i]!r}", "a finite non-zero calibration")
         sc = scale[i]
         if isinstance(sc, bool) or not isinstance(sc, (int, float)) or not np.isfinite(sc) or sc == 0:
             raise node.error(where("scale"), f"got {sc!r}", "a non-zero number")

@@ -104,6 +104,8 @@ BAD = {
     "wrong_dimension_unit": (_set(["channels", "actuator_disp", "unit"], "N"), "is not a m quantity"),
     "bad_offset_unit": (_set(["channels", "body_acc", "offset"], "2.5 mm"), "channels.body_acc.offset"),
     "zero_scale": (_set(["channels", "strut_disp", "scale"], 0), "channels.strut_disp.scale"),
+    "zero_sensitivity": (_set(["channels", "hub_acc", "sensitivity"], "0 mV/g"),
+                         "channels.hub_acc.sensitivity: got '0 mV/g'"),
     "text_amplitude": (_set(["runs", 0, "amplitude"], "twenty"), "runs[0].amplitude: cannot parse"),
     "negative_f_start": (_set(["runs", 0, "f_start"], "-0.5 Hz"),
                          "runs[0].f_start: value -0.5 Hz out of range"),
