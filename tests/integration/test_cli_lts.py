@@ -141,7 +141,8 @@ def test_shipped_demo_config_runs(tmp_path):
     rep = run_lts(
         ROOT / "configs" / "lts" / "demo_bahrain_qss.yaml", output=tmp_path / "d.h5", progress=False
     )
-    assert rep["converged"] and 5400 < rep["line_length_m"] < 5425  # tracks/bahrain.yaml: 5412 m
+    # tracks/bahrain.yaml: 5412 m centreline; the minimum-curvature line within it is a little longer
+    assert rep["converged"] and rep["line"] == "min_curvature" and 5300 < rep["line_length_m"] < 5500
     # a ~150 km/h small formula car on a 5.4 km circuit: between 100 and 200 s
     assert 100.0 < rep["lap_time_s"] < 200.0
 

@@ -314,7 +314,12 @@ def run_lts(
         )
     car_path = _path(root, "car", base, car)
     track_path = _path(root, "track", base, track, required=False)
-    line_path = _path(root, "line", base, line, required=False)
+    planned = None
+    if line is None and root.raw("line", None) in PLANNED_LINES:
+        planned = root.string("line")  # a level-1 line planned on the track
+        line_path = None
+    else:
+        line_path = _path(root, "line", base, line, required=False)
     step = root.quantity("step", "m", 5.0, min=0.1, max=50.0)
     smooth = root.quantity("smoothing_length", "m", None, min=0.0)
     sectors = root.quantities("sectors", "m", None, min=0.0)
@@ -332,7 +337,12 @@ def run_lts(
 
     car_obj, _ = load_car(car_path)
     trk = load_track(track_path, smoothing_length=smooth, ds=step) if track_path is not None else None
-    ln = load_raceline(line_path, trk, smoothing_length=smooth, ds=step) if line_path is not None else trk
+    if planned is not None:
+        if trk is None:
+            raise root.error("line", f"{planned!r} is planned on a track", expected="a track: file as well")
+        ln = planned_line(trk, planned, step)
+    else:
+        ln = load_raceline(line_path, trk, smoothing_length=smooth, ds=step) if line_path is not None else trk
     ride = params if params is not None else car_obj.ride
     if params is not None:
         _check_params(params)
@@ -351,7 +361,7 @@ def run_lts(
     report = res.report()
     report.update(
         car=car_obj.name,
-        line=str(line_path or track_path),
+        line=str(line_path or planned or track_path),
         line_length_m=float(ln.length),
         n_points=int(len(ln.s)),
         seed=seed_v,
@@ -377,6 +387,19 @@ def run_lts(
         force=force,
     )
     return report
+
+
+#: level-1 lines (MLOA level 1, :mod:`inerter.solver.ocp.line`) that ``line:`` may name instead of a file
+PLANNED_LINES = ("min_curvature", "shortest")
+
+
+def planned_line(track, kind: str, step: float):
+    """The minimum-curvature or shortest path within ``track``'s limits as a Track (eq. 6.30-6.35)."""
+    from inerter.solver.ocp.line import plan
+
+    lv = plan(track, ds=step)
+    eps = np.zeros(lv.n_sections) if kind == "min_curvature" else np.ones(lv.n_sections)
+    return lv.line_track(eps)
 
 
 def _check_params(path) -> None:
