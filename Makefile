@@ -41,6 +41,23 @@ $(RESULTS)/rig_import.h5: .venv/.stamp $(RIG_CSV)/rig_import.yaml $(RIG_CSV)/hea
 
 DEMO_TARGETS += $(RESULTS)/rig_import.h5
 
+# ---- virtual rig + estimate (chapters 4-5): shipped session -> parameter sets per setup ----
+RIG_SESSION ?= rig_data/thesis_session.h5
+$(RESULTS)/params.h5: .venv/.stamp configs/estimate/thesis.yaml $(RIG_SESSION)
+	@mkdir -p $(RESULTS)
+	$(INERTER) estimate configs/estimate/thesis.yaml $(RIG_SESSION) --plots $(PLOTS)/estimate -o $@ --force
+
+DEMO_TARGETS += $(RESULTS)/params.h5
+
+# the virtual rig itself (~1 min); `make rig-data` regenerates the shipped session
+$(RESULTS)/rig_sim.h5: .venv/.stamp configs/rig/thesis_session.yaml
+	@mkdir -p $(RESULTS)
+	$(INERTER) rig simulate configs/rig/thesis_session.yaml -o $@ --force
+
+.PHONY: rig-data
+rig-data: .venv/.stamp
+	$(INERTER) rig simulate configs/rig/thesis_session.yaml -o $(RIG_SESSION) --force
+
 # ---- lap time (chapter 6): QSS of the generic car on the shipped Bahrain-like circuit ----
 LTS_CONFIG ?= configs/lts/demo_bahrain_qss.yaml
 $(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.yaml tracks/bahrain.yaml
