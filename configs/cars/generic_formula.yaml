@@ -61,13 +61,13 @@ tyres:
     pDx1: 1.60                      # [MM] ch. 2: racing slicks mu 1.5-1.8
     pDx2: -0.10                     # [MM] ch. 2: load sensitivity, ~10 % mu loss per Fz0
     pKx1: 20.0                      # estimate: slip stiffness 20 Fz (peak near 8 % slip), [P] ch. 4
-    pEx1: 0.0
+    pEx1: 0.0                       # E = 0: the plain sine-arctangent shape, [P] eq. 4.49
     pCy1: 1.30                      # [BNP] C for Fy
     pDy1: 1.60                      # [MM] ch. 2
     pDy2: -0.10                     # [MM] ch. 2
     pKy1: 25.0                      # estimate: cornering stiffness 25 Fz0/rad, racing slick, [MM] ch. 2
     pKy2: 2.0                       # [P] typical: stiffness peaks near 2 Fz0
-    pEy1: 0.0
+    pEy1: 0.0                       # E = 0, as pEx1
     rBx1: 12.35                     # [P] appendix 3 sample tyre
     rBx2: 10.77                     # [P] appendix 3 (|value|; the sign does not matter in cos(atan()))
     rCx1: 1.092                     # [P] appendix 3
@@ -79,7 +79,7 @@ tyres:
     pTx3: 0.56626                   # [P] appendix 3
     pTy1: 2.1439                    # [P] appendix 3
     pTy2: 1.9829                    # [P] appendix 3
-  rear:
+  rear:                             # the same tyre as the front: every number and source as above
     model: pacejka
     fz0: 1000 N
     radius: 0.26 m
@@ -93,7 +93,7 @@ tyres:
     pDy2: -0.10
     pKy1: 25.0
     pKy2: 2.0
-    pEy1: 0.0
+    pEy1: 0.0                       # E = 0, as pEx1
     rBx1: 12.35
     rBx2: 10.77
     rCx1: 1.092

@@ -42,6 +42,7 @@ class LapResult:
     line_xy: tuple[np.ndarray, np.ndarray] | None = None
     ggv: dict | None = None
     info: dict = dataclasses.field(default_factory=dict)
+    car: dict | None = None  # the car's summary (LapCar.summary())
 
     def report(self) -> dict:
         """The JSON-serialisable summary (the ``--json`` output)."""
@@ -107,6 +108,8 @@ def write_lap(
             )
         if result.ggv is not None:
             write_tree(h5.create_group("ggv"), {k: np.asarray(v, float) for k, v in result.ggv.items()})
+        if result.car is not None:
+            write_tree(h5.create_group("car"), {k: ("" if v is None else v) for k, v in result.car.items()})
 
     return write_artefact(
         path,
@@ -128,6 +131,7 @@ def read_lap(path) -> LapResult:
         hist = read_tree(h5["histories"])
         line = read_tree(h5["line"]) if "line" in h5 else None
         ggv = read_tree(h5["ggv"]) if "ggv" in h5 else None
+        car = read_tree(h5["car"]) if "car" in h5 else None
         info = json.loads(a["info"]) if "info" in a else {}
         return LapResult(
             method=str(a["method"]),
@@ -140,6 +144,7 @@ def read_lap(path) -> LapResult:
             line_xy=None if line is None else (line["x"], line["y"]),
             ggv=ggv,
             info=info,
+            car=car,
         )
 
 
@@ -244,6 +249,8 @@ def solve_lap(method: str, problem: LapProblem, sectors=None) -> LapResult:
     res.sector_times_s = sector_times(
         np.asarray(h["s"], float), np.asarray(h["t"], float), res.sector_bounds_m
     )
+    if res.car is None and hasattr(problem.car, "summary"):
+        res.car = problem.car.summary()
     if res.line_xy is None and hasattr(problem.line, "x"):
         res.line_xy = (np.asarray(problem.line.x), np.asarray(problem.line.y))
     return res
