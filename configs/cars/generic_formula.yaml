@@ -61,7 +61,7 @@ tyres:
     pDx1: 1.60                      # [MM] ch. 2: racing slicks mu 1.5-1.8
     pDx2: -0.10                     # [MM] ch. 2: load sensitivity, ~10 % mu loss per Fz0
     pKx1: 20.0                      # estimate: slip stiffness 20 Fz (peak near 8 % slip), [P] ch. 4
-    pEx1: 0.0                       # E = 0: the plain sine-arctangent shape, [P] eq. 4.49
+    pEx1: 0.0                       # E = 0: the plain sine-arctangent shape, [P] ch. 4
     pCy1: 1.30                      # [BNP] C for Fy
     pDy1: 1.60                      # [MM] ch. 2
     pDy2: -0.10                     # [MM] ch. 2
