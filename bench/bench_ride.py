@@ -30,8 +30,8 @@ def swept_sine(fs: float = 1000.0, T: float = 60.0, f0: float = 0.5, f1: float =
     """CPV exponential sweep (eq. 4.12): f = f0 k^t, displacement amplitude amp0 f0 / f."""
     t = np.arange(int(round(T * fs))) / fs
     k = (f1 / f0) ** (1 / T)
-    phase = 2 * np.pi * f0 * (k ** t - 1) / np.log(k)
-    return t, amp0 * f0 / (f0 * k ** t) * np.sin(phase) * np.clip(t / 0.5, 0, 1)
+    phase = 2 * np.pi * f0 * (k**t - 1) / np.log(k)
+    return t, amp0 * f0 / (f0 * k**t) * np.sin(phase) * np.clip(t / 0.5, 0, 1)
 
 
 def timed(fn, repeat: int = 3):
@@ -45,12 +45,22 @@ def timed(fn, repeat: int = 3):
     return best[0], float(np.median([t[0] for t in times])), best[1], out
 
 
-def report(name: str, best: float, median: float, cpu: float, target: float, thesis: float | None = None,
-           per: int = 1):
-    line = (f"{name}: best {best:.3f} s (cpu {cpu:.3f} s), median {median:.3f} s; target {target:g} s -> "
-            f"ratio {best / target:.2f} (cpu {cpu / target:.2f})")
+def report(
+    name: str,
+    best: float,
+    median: float,
+    cpu: float,
+    target: float,
+    thesis: float | None = None,
+    per: int = 1,
+):
+    line = (
+        f"{name}: best {best:.3f} s (cpu {cpu:.3f} s), median {median:.3f} s; target {target:g} s -> "
+        f"ratio {best / target:.2f} (cpu {cpu / target:.2f})"
+    )
     if thesis is not None:
-        line += f"; per run {best / per:.4f} s vs Table 5-3 {thesis:g} s (200 Hz) -> ratio {best / per / thesis:.3f}"
+        run = best / per
+        line += f"; per run {run:.4f} s vs Table 5-3 {thesis:g} s (200 Hz) -> ratio {run / thesis:.3f}"
     print(line, flush=True)
 
 
@@ -82,7 +92,9 @@ def main() -> None:
     freqs = np.geomspace(0.5, 40, 500)
     designs1000 = car.with_network_values(c_s=rng.uniform(700, 3500, 1000), b_s=rng.uniform(0, 60, 1000))
     model = half_car(designs1000)
-    best, med, cpu, frf = timed(lambda: frequency_response(model, freqs, outputs=["cpl", "ride_height"], inputs="heave"))
+    best, med, cpu, frf = timed(
+        lambda: frequency_response(model, freqs, outputs=["cpl", "ride_height"], inputs="heave")
+    )
     report("FRF, 1000 half-car designs x 500 frequencies (cpl, ride height)", best, med, cpu, 1.0)
     best, med, cpu, frf = timed(lambda: frequency_response(model, freqs, inputs=["heave", "pitch"]))
     report("FRF, 1000 half-car designs x 500 frequencies (all outputs, heave + pitch)", best, med, cpu, 1.0)

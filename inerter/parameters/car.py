@@ -96,8 +96,11 @@ def _batch(values) -> int | None:
     for v in values:
         if isinstance(v, np.ndarray):
             if n is not None and n != v.shape[0]:
-                raise InputError(f"batch sizes {n} and {v.shape[0]} differ", field="batch",
-                                 expected="one batch size for all batched parameters")
+                raise InputError(
+                    f"batch sizes {n} and {v.shape[0]} differ",
+                    field="batch",
+                    expected="one batch size for all batched parameters",
+                )
             n = v.shape[0]
     return n
 
@@ -131,8 +134,9 @@ class NetworkSpec:
         if "layout" in node and "expression" in node:
             raise node.error("expression", "give either layout or expression, not both")
         if "layout" in node:
-            expr = layout_expression(node.string("layout"), node.boolean("inerter", True),
-                                     file=node.file, field=node.key("layout"))
+            expr = layout_expression(
+                node.string("layout"), node.boolean("inerter", True), file=node.file, field=node.key("layout")
+            )
         else:
             expr = node.string("expression")
         net = parse_network(expr, file=node.file, field=node.key("expression"))
@@ -184,17 +188,26 @@ class Corner:
     static_load: float | np.ndarray | None = None
 
     def to_tree(self) -> dict:
-        return {"unsprung_mass": self.unsprung_mass, "installation_ratio": self.installation_ratio,
-                "installation_stiffness": self.installation_stiffness, "static_load": self.static_load,
-                "network": self.network.to_tree(), "tyre": self.tyre.to_tree()}
+        return {
+            "unsprung_mass": self.unsprung_mass,
+            "installation_ratio": self.installation_ratio,
+            "installation_stiffness": self.installation_stiffness,
+            "static_load": self.static_load,
+            "network": self.network.to_tree(),
+            "tyre": self.tyre.to_tree(),
+        }
 
     @classmethod
     def from_tree(cls, t: Mapping) -> Corner:
         opt = lambda k: None if t.get(k) is None else _value(t[k], k)  # noqa: E731
-        return cls(_value(t["unsprung_mass"], "unsprung_mass"),
-                   _value(t["installation_ratio"], "installation_ratio"),
-                   NetworkSpec.from_tree(t["network"]), TyreSpec.from_tree(t["tyre"]),
-                   opt("installation_stiffness"), opt("static_load"))
+        return cls(
+            _value(t["unsprung_mass"], "unsprung_mass"),
+            _value(t["installation_ratio"], "installation_ratio"),
+            NetworkSpec.from_tree(t["network"]),
+            TyreSpec.from_tree(t["tyre"]),
+            opt("installation_stiffness"),
+            opt("static_load"),
+        )
 
 
 @dataclass(frozen=True)
@@ -206,8 +219,10 @@ class Axle:
     anti_roll_stiffness: float | np.ndarray = 0.0
 
     def to_tree(self) -> dict:
-        out = {"heave_installation_ratio": self.heave_installation_ratio,
-               "anti_roll_stiffness": self.anti_roll_stiffness}
+        out = {
+            "heave_installation_ratio": self.heave_installation_ratio,
+            "anti_roll_stiffness": self.anti_roll_stiffness,
+        }
         if self.heave is not None:
             out["heave"] = self.heave.to_tree()
         return out
@@ -215,8 +230,11 @@ class Axle:
     @classmethod
     def from_tree(cls, t: Mapping) -> Axle:
         heave = NetworkSpec.from_tree(t["heave"]) if "heave" in t else None
-        return cls(heave, _value(t["heave_installation_ratio"], "heave_installation_ratio"),
-                   _value(t["anti_roll_stiffness"], "anti_roll_stiffness"))
+        return cls(
+            heave,
+            _value(t["heave_installation_ratio"], "heave_installation_ratio"),
+            _value(t["anti_roll_stiffness"], "anti_roll_stiffness"),
+        )
 
 
 _SCALARS = ("sprung_mass", "pitch_inertia", "roll_inertia", "a", "b", "track_front", "track_rear")
@@ -245,8 +263,9 @@ class CarParameters:
         if set(self.axles) != set(AXLES):
             raise InputError(f"axles {sorted(self.axles)}", field="axles", expected="front, rear")
         if self.network_frame not in ("wheel", "strut"):
-            raise InputError(f"unknown frame {self.network_frame!r}", field="network_frame",
-                             expected="wheel or strut")
+            raise InputError(
+                f"unknown frame {self.network_frame!r}", field="network_frame", expected="wheel or strut"
+            )
         self.batch_size  # noqa: B018  (validates batch consistency)
 
     # -- derived quantities ------------------------------------------------
@@ -260,8 +279,13 @@ class CarParameters:
         """Number of cars in the batch, or ``None`` for a single car."""
         vals = [getattr(self, k) for k in _SCALARS]
         for c in self.corners.values():
-            vals += [c.unsprung_mass, c.installation_ratio, c.installation_stiffness, c.static_load,
-                     *c.network.values.values()]
+            vals += [
+                c.unsprung_mass,
+                c.installation_ratio,
+                c.installation_stiffness,
+                c.static_load,
+                *c.network.values.values(),
+            ]
         for ax in self.axles.values():
             vals += [ax.heave_installation_ratio, ax.anti_roll_stiffness]
             if ax.heave is not None:
@@ -314,8 +338,11 @@ class CarParameters:
             c = new[name]
             unknown = set(values) - set(c.network.values)
             if unknown:
-                raise InputError(f"{sorted(unknown)} not in {c.network.expression!r}", field="values",
-                                 expected="parameters of the corner network")
+                raise InputError(
+                    f"{sorted(unknown)} not in {c.network.expression!r}",
+                    field="values",
+                    expected="parameters of the corner network",
+                )
             vals = {**c.network.values, **{k: _value(v, k) for k, v in values.items()}}
             new[name] = dataclasses.replace(c, network=NetworkSpec(c.network.expression, vals))
         return dataclasses.replace(self, corners=new)
@@ -328,25 +355,38 @@ class CarParameters:
     def to_tree(self) -> dict:
         """Nested dict for :func:`inerter.artefact.write_tree` (``None`` stored as "null")."""
         out = {k: getattr(self, k) for k in _SCALARS}
-        out.update(name=self.name, source=self.source, network_frame=self.network_frame,
-                   corners={k: c.to_tree() for k, c in self.corners.items()},
-                   axles={k: a.to_tree() for k, a in self.axles.items()})
+        out.update(
+            name=self.name,
+            source=self.source,
+            network_frame=self.network_frame,
+            corners={k: c.to_tree() for k, c in self.corners.items()},
+            axles={k: a.to_tree() for k, a in self.axles.items()},
+        )
         return out
 
     @classmethod
     def from_tree(cls, tree: Mapping, *, file=None) -> CarParameters:
         """Inverse of :meth:`to_tree`; a missing key is an :class:`InputError` naming it."""
         try:
-            return cls(**{k: _value(tree[k], k) for k in _SCALARS},
-                       corners={k: Corner.from_tree(tree["corners"][k]) for k in CORNERS},
-                       axles={k: Axle.from_tree(tree["axles"][k]) for k in AXLES},
-                       network_frame=str(tree.get("network_frame", "wheel")),
-                       name=str(tree.get("name", "")), source=str(tree.get("source", "")))
+            return cls(
+                **{k: _value(tree[k], k) for k in _SCALARS},
+                corners={k: Corner.from_tree(tree["corners"][k]) for k in CORNERS},
+                axles={k: Axle.from_tree(tree["axles"][k]) for k in AXLES},
+                network_frame=str(tree.get("network_frame", "wheel")),
+                name=str(tree.get("name", "")),
+                source=str(tree.get("source", "")),
+            )
         except KeyError as exc:
-            raise InputError(f"missing {exc.args[0]!r}", file=file, field="car",
-                             expected="a car parameter tree (CarParameters.to_tree)") from None
+            raise InputError(
+                f"missing {exc.args[0]!r}",
+                file=file,
+                field="car",
+                expected="a car parameter tree (CarParameters.to_tree)",
+            ) from None
         except InputError as err:
-            raise InputError(err.message, file=file, field=f"car.{err.field}", expected=err.expected) from None
+            raise InputError(
+                err.message, file=file, field=f"car.{err.field}", expected=err.expected
+            ) from None
 
     # -- YAML ----------------------------------------------------------------
     @classmethod
@@ -361,5 +401,3 @@ class CarParameters:
         from inerter.parameters.car_config import car_from_config
 
         return car_from_config(cls, node)
-
-

@@ -10,8 +10,14 @@ from __future__ import annotations
 from inerter.config import ConfigNode
 from inerter.parameters.car import AXLES, CORNERS, Axle, Corner, NetworkSpec, TyreSpec
 
-_CORNER_KEYS = ("unsprung_mass", "installation_ratio", "installation_stiffness", "network", "tyre",
-                "static_corner_load")
+_CORNER_KEYS = (
+    "unsprung_mass",
+    "installation_ratio",
+    "installation_stiffness",
+    "network",
+    "tyre",
+    "static_corner_load",
+)
 
 
 def _pick(name: str, corner: ConfigNode | None, axle: ConfigNode, read, required: bool = True):
@@ -27,14 +33,15 @@ def _pick(name: str, corner: ConfigNode | None, axle: ConfigNode, read, required
 
 
 def _corner(axle: ConfigNode, corner: ConfigNode | None) -> Corner:
-    q = lambda unit, **kw: (lambda n, k: n.quantity(k, unit, **kw))  # noqa: E731
+    q = lambda unit, **kw: lambda n, k: n.quantity(k, unit, **kw)  # noqa: E731
     return Corner(
         unsprung_mass=_pick("unsprung_mass", corner, axle, q("kg", min=0, strict_min=True)),
         installation_ratio=_pick("installation_ratio", corner, axle, q("1", min=0, strict_min=True)),
         network=_pick("network", corner, axle, lambda n, k: NetworkSpec.from_config(n.sub(k))),
         tyre=_pick("tyre", corner, axle, lambda n, k: TyreSpec.from_config(n.sub(k))),
-        installation_stiffness=_pick("installation_stiffness", corner, axle,
-                                     q("N/m", min=0, strict_min=True), required=False),
+        installation_stiffness=_pick(
+            "installation_stiffness", corner, axle, q("N/m", min=0, strict_min=True), required=False
+        ),
         static_load=_pick("static_corner_load", corner, axle, q("N", min=0), required=False),
     )
 
@@ -43,8 +50,9 @@ def car_from_config(cls, node: ConfigNode):
     """Build a ``cls`` (CarParameters) from the root node of a car YAML file."""
     wb = node.quantity("wheelbase", "m", min=0, strict_min=True)
     if "cog_to_front_axle" in node and "front_weight_distribution" in node:
-        raise node.error("front_weight_distribution", "give cog_to_front_axle or "
-                         "front_weight_distribution, not both")
+        raise node.error(
+            "front_weight_distribution", "give cog_to_front_axle or front_weight_distribution, not both"
+        )
     if "cog_to_front_axle" in node:
         a = node.quantity("cog_to_front_axle", "m", min=0, max=wb)
         b = wb - a
@@ -70,10 +78,13 @@ def car_from_config(cls, node: ConfigNode):
     axles = {}
     for k, ax in axle_nodes.items():
         heave = ax.sub("heave", None)
-        axles[k] = Axle(heave=None if heave is None else NetworkSpec.from_config(heave),
-                        heave_installation_ratio=ax.quantity("heave_installation_ratio", "1", 1.0,
-                                                             min=0, strict_min=True),
-                        anti_roll_stiffness=ax.quantity("anti_roll_stiffness", "N/m", 0.0, min=0))
+        axles[k] = Axle(
+            heave=None if heave is None else NetworkSpec.from_config(heave),
+            heave_installation_ratio=ax.quantity(
+                "heave_installation_ratio", "1", 1.0, min=0, strict_min=True
+            ),
+            anti_roll_stiffness=ax.quantity("anti_roll_stiffness", "N/m", 0.0, min=0),
+        )
         for key in _CORNER_KEYS:
             ax.raw(key, None)
         ax.done()
@@ -81,12 +92,15 @@ def car_from_config(cls, node: ConfigNode):
         sprung_mass=node.quantity("sprung_mass", "kg", min=0, strict_min=True),
         pitch_inertia=node.quantity("pitch_inertia", "kg*m^2", min=0, strict_min=True),
         roll_inertia=node.quantity("roll_inertia", "kg*m^2", min=0, strict_min=True),
-        a=a, b=b,
+        a=a,
+        b=b,
         track_front=node.quantity("track_front", "m", min=0, strict_min=True),
         track_rear=node.quantity("track_rear", "m", min=0, strict_min=True),
-        corners=corners, axles=axles,
+        corners=corners,
+        axles=axles,
         network_frame=node.string("network_frame", "wheel", choices=["wheel", "strut"]),
-        name=node.string("name", ""), source=node.string("source", ""),
+        name=node.string("name", ""),
+        source=node.string("source", ""),
     )
     node.done()
     return car

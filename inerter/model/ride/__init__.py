@@ -25,5 +25,17 @@ from inerter.model.ride.frf import MODES, FrequencyResponse, frequency_response,
 from inerter.model.ride.model import OUTPUTS, RideModel
 from inerter.model.ride.simulate import SimulationResult, simulate
 
-__all__ = ["MODES", "OUTPUTS", "FrequencyResponse", "RideModel", "SimulationResult", "frequency_response",
-           "full_car", "half_car", "input_matrix", "quarter_car", "quarter_car_model", "simulate"]
+__all__ = [
+    "MODES",
+    "OUTPUTS",
+    "FrequencyResponse",
+    "RideModel",
+    "SimulationResult",
+    "frequency_response",
+    "full_car",
+    "half_car",
+    "input_matrix",
+    "quarter_car",
+    "quarter_car_model",
+    "simulate",
+]

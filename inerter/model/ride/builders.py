@@ -39,10 +39,14 @@ def _element(name: str, c: Corner, frame: str, G_row, B: int, weight: float = 1.
     k_inst = None
     if c.installation_stiffness is not None:
         if _INST in spec.values:
-            raise InputError(f"parameter name {_INST!r} is reserved", field=f"corners.{name}.network",
-                             expected="another name (the installation spring is added by the model)")
-        spec = NetworkSpec(f"series({_INST}, {spec.expression})",
-                           {_INST: c.installation_stiffness, **spec.values})
+            raise InputError(
+                f"parameter name {_INST!r} is reserved",
+                field=f"corners.{name}.network",
+                expected="another name (the installation spring is added by the model)",
+            )
+        spec = NetworkSpec(
+            f"series({_INST}, {spec.expression})", {_INST: c.installation_stiffness, **spec.values}
+        )
         k_inst = _b(c.installation_stiffness, B) * weight
     if weight != 1.0:
         spec = spec.scaled(weight)
@@ -52,7 +56,10 @@ def _element(name: str, c: Corner, frame: str, G_row, B: int, weight: float = 1.
 def _same(c1: Corner, c2: Corner) -> bool:
     if c1.network.expression != c2.network.expression or c1.tyre != c2.tyre:
         return False
-    pairs = [(c1.installation_ratio, c2.installation_ratio), (c1.installation_stiffness, c2.installation_stiffness)]
+    pairs = [
+        (c1.installation_ratio, c2.installation_ratio),
+        (c1.installation_stiffness, c2.installation_stiffness),
+    ]
     pairs += [(c1.network.values[k], c2.network.values[k]) for k in c1.network.values]
     for x, y in pairs:
         if (x is None) != (y is None):
@@ -104,8 +111,9 @@ def full_car(car: CarParameters) -> RideModel:
         body[name], Gs[name] = row, Grow
         elements.append(corner_element(car, name, Grow))
         tyres.append(_tyre(name, c, u, i, 1.0, loads[:, i], B))
-        stations.append(Station(name, u, row, [i], [i], _b(c.unsprung_mass, B), i,
-                                "front" if name[0] == "F" else "rear"))
+        stations.append(
+            Station(name, u, row, [i], [i], _b(c.unsprung_mass, B), i, "front" if name[0] == "F" else "rear")
+        )
     for axle, (L, R) in (("front", ("FL", "FR")), ("rear", ("RL", "RR"))):
         elements += _heave_and_arb(car, axle, 0.5 * (Gs[L] + Gs[R]), 0.5 * (Gs[L] - Gs[R]), B, axle)
     return RideModel("full", coords, M, elements, tyres, stations, CORNERS, car.batch_size)
@@ -120,7 +128,9 @@ def half_car(car: CarParameters) -> RideModel:
     M[:, 1, 1] = _b(car.pitch_inertia, B)
     loads = np.broadcast_to(car.static_loads(), (B, 4))
     elements, tyres, stations = [], [], []
-    for k, (axle, pair, x) in enumerate((("front", ("FL", "FR"), car.a), ("rear", ("RL", "RR"), -np.asarray(car.b)))):
+    for k, (axle, pair, x) in enumerate(
+        (("front", ("FL", "FR"), car.a), ("rear", ("RL", "RR"), -np.asarray(car.b)))
+    ):
         u = 2 + k
         c1, c2 = (car.corners[p] for p in pair)
         m_u = _b(c1.unsprung_mass, B) + _b(c2.unsprung_mass, B)
@@ -135,11 +145,12 @@ def half_car(car: CarParameters) -> RideModel:
             elements.append(_element(axle, c1, car.network_frame, Grow, B, weight=2.0))
             tyres.append(_tyre(axle, c1, u, k, 2.0, load, B))
         else:
-            for p, c in zip(pair, (c1, c2)):
+            for p, c in zip(pair, (c1, c2), strict=True):
                 elements.append(_element(p, c, car.network_frame, Grow, B))
                 tyres.append(_tyre(p, c, u, k, 1.0, loads[:, CORNERS.index(p)], B))
-        stations.append(Station(axle, u, row, list(range(i0, len(elements))), list(range(t0, len(tyres))),
-                                m_u, k, axle))
+        stations.append(
+            Station(axle, u, row, list(range(i0, len(elements))), list(range(t0, len(tyres))), m_u, k, axle)
+        )
         elements += _heave_and_arb(car, axle, Grow, None, B, axle)
     return RideModel("half", coords, M, elements, tyres, stations, ("front", "rear"), car.batch_size)
 
@@ -151,20 +162,36 @@ def quarter_car(car: CarParameters, corner: str = "FL") -> RideModel:
     the lever-rule share ``M b / (2 l)`` for a front corner).
     """
     if corner not in CORNERS:
-        raise InputError(f"unknown corner {corner!r}", field="corner", expected="one of " + ", ".join(CORNERS))
+        raise InputError(
+            f"unknown corner {corner!r}", field="corner", expected="one of " + ", ".join(CORNERS)
+        )
     c = car.corners[corner]
     load = car.static_loads()[..., CORNERS.index(corner)]
     m_s = load / G - np.asarray(c.unsprung_mass, dtype=float)
     return _quarter(m_s, c, car.network_frame, load, car.batch_size, corner)
 
 
-def quarter_car_model(sprung_mass, unsprung_mass, network: NetworkSpec, tyre: TyreSpec, *,
-                      installation_ratio=1.0, installation_stiffness=None, static_load=None,
-                      network_frame: str = "wheel") -> RideModel:
+def quarter_car_model(
+    sprung_mass,
+    unsprung_mass,
+    network: NetworkSpec,
+    tyre: TyreSpec,
+    *,
+    installation_ratio=1.0,
+    installation_stiffness=None,
+    static_load=None,
+    network_frame: str = "wheel",
+) -> RideModel:
     """A quarter car from explicit values (SI); ``static_load`` defaults to (m_s + m_u) g."""
     c = Corner(unsprung_mass, installation_ratio, network, tyre, installation_stiffness)
-    vals = [sprung_mass, unsprung_mass, installation_ratio, installation_stiffness, static_load,
-            *network.values.values()]
+    vals = [
+        sprung_mass,
+        unsprung_mass,
+        installation_ratio,
+        installation_stiffness,
+        static_load,
+        *network.values.values(),
+    ]
     sizes = {np.asarray(v).shape[0] for v in vals if v is not None and np.ndim(v) == 1}
     if len(sizes) > 1:
         raise InputError(f"batch sizes {sorted(sizes)} differ", field="batch", expected="one batch size")

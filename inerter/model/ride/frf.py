@@ -23,8 +23,12 @@ from inerter.model.ride.model import RideModel
 MODES = {
     "quarter": {"heave": [1.0]},
     "half": {"heave": [1.0, 1.0], "pitch": [1.0, -1.0]},
-    "full": {"heave": [1.0, 1.0, 1.0, 1.0], "pitch": [1.0, 1.0, -1.0, -1.0],
-             "roll": [1.0, -1.0, 1.0, -1.0], "warp": [1.0, -1.0, -1.0, 1.0]},
+    "full": {
+        "heave": [1.0, 1.0, 1.0, 1.0],
+        "pitch": [1.0, 1.0, -1.0, -1.0],
+        "roll": [1.0, -1.0, 1.0, -1.0],
+        "warp": [1.0, -1.0, -1.0, 1.0],
+    },
 }
 
 #: batch rows x frequencies per chunk: keeps the working arrays in cache
@@ -63,15 +67,21 @@ def input_matrix(model: RideModel, inputs) -> tuple:
     if isinstance(inputs, (list, tuple)) and all(isinstance(x, str) for x in inputs):
         for x in inputs:
             if x not in modes:
-                raise InputError(f"unknown input mode {x!r} for the {model.kind} car", field="inputs",
-                                 expected="one of " + ", ".join(modes))
+                raise InputError(
+                    f"unknown input mode {x!r} for the {model.kind} car",
+                    field="inputs",
+                    expected="one of " + ", ".join(modes),
+                )
         return np.array([modes[x] for x in inputs]).T, tuple(inputs)
     U = np.asarray(inputs, dtype=float)
     if U.ndim == 1:
         U = U[:, None]
     if U.shape[0] != n or not np.all(np.isfinite(U)):
-        raise InputError(f"input pattern of shape {U.shape}", field="inputs",
-                         expected=f"finite array with {n} rows (posts {', '.join(model.inputs)})")
+        raise InputError(
+            f"input pattern of shape {U.shape}",
+            field="inputs",
+            expected=f"finite array with {n} rows (posts {', '.join(model.inputs)})",
+        )
     return U, tuple(f"input{i}" for i in range(U.shape[1]))
 
 
@@ -105,17 +115,24 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
     f = np.asarray(freqs, dtype=float).ravel()
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise InputError("frequencies must be finite and > 0", field="freqs", expected="positive Hz")
-    names = list(outputs) if outputs is not None else model.available_outputs() + (
-        ["apparent_mass"] if model.kind != "quarter" else [])
+    names = (
+        list(outputs)
+        if outputs is not None
+        else model.available_outputs() + (["apparent_mass"] if model.kind != "quarter" else [])
+    )
     base = [n for n in names if n not in DERIVED]
     if "apparent_mass" in names:
         if model.kind == "quarter":
-            raise InputError("apparent mass is defined per axle", field="outputs", expected="half or full car")
+            raise InputError(
+                "apparent mass is defined per axle", field="outputs", expected="half or full car"
+            )
         base += [n for n in ("susp_force", "body_acc") if n not in base]
     U, in_labels = input_matrix(model, inputs)
     S, blocks = model.output_matrix(base)
     step = max(1, CHUNK_ENTRIES // f.size)
-    parts = [_frf_core(model.take(slice(i, i + step)), f, U, S[i:i + step]) for i in range(0, model.B, step)]
+    parts = [
+        _frf_core(model.take(slice(i, i + step)), f, U, S[i : i + step]) for i in range(0, model.B, step)
+    ]
     out = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=0)
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
     labels = {k: lab for k, (_, lab) in blocks.items()}
@@ -138,9 +155,9 @@ def _frf_core(model: RideModel, f: np.ndarray, U: np.ndarray, S: np.ndarray) -> 
     for i in range(nq):
         for j in range(nq):
             if np.any(model.M[:, i, j]):
-                Z[i, j] = -(w ** 2)[None, :] * model.M[:, i, j, None]
+                Z[i, j] = -(w**2)[None, :] * model.M[:, i, j, None]
     Ke = element_stiffness(model, w)
-    for el, K in zip(model.elements, Ke):
+    for el, K in zip(model.elements, Ke, strict=True):
         nz = [i for i in range(nq) if np.any(el.G[:, i])]
         for i in nz:
             for j in nz:
@@ -156,14 +173,14 @@ def _frf_core(model: RideModel, f: np.ndarray, U: np.ndarray, S: np.ndarray) -> 
     qT = np.moveaxis(solve_small(Z, R), 1, 3)  # (nq, B, F, m)
     sig = np.empty((model.n_sig, B, F, m), complex)
     sig[:nq] = qT
-    sig[nq:2 * nq] = -(w ** 2)[None, None, :, None] * qT
-    for i, (el, K) in enumerate(zip(model.elements, Ke)):
+    sig[nq : 2 * nq] = -(w**2)[None, None, :, None] * qT
+    for i, (el, K) in enumerate(zip(model.elements, Ke, strict=True)):
         row = model.sig("F", i)
         sig[row] = K[..., None] * np.einsum("bj,jbfm->bfm", el.G, qT) if used[row] else 0.0
-    for i, (t, kt) in enumerate(zip(model.tyres, kts)):
+    for i, (t, kt) in enumerate(zip(model.tyres, kts, strict=True)):
         row = model.sig("Ft", i)
         sig[row] = kt[None, :, None] * (U[t.road][None, None, :] - qT[t.u]) if used[row] else 0.0
-    sig[model.sig("r"):] = U[:, None, None, :]
+    sig[model.sig("r") :] = U[:, None, None, :]
     sig = np.moveaxis(sig, 0, 1).reshape(B, model.n_sig, F * m)
     return np.moveaxis((S @ sig).reshape(B, -1, F, m), 1, 2)  # (B, F, channels, m)
 

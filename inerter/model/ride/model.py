@@ -66,12 +66,12 @@ class Station:
 
     name: str
     u: int
-    body: np.ndarray        # (batch, n_q): body displacement above the wheel = body @ q
-    elements: list          # indices of the corner elements of this station
-    tyres: list             # indices of its tyre links
+    body: np.ndarray  # (batch, n_q): body displacement above the wheel = body @ q
+    elements: list  # indices of the corner elements of this station
+    tyres: list  # indices of its tyre links
     unsprung_mass: np.ndarray  # (batch,) [kg], all wheels of the station
     road: int
-    axle: str               # "front" / "rear" ("" for the quarter car)
+    axle: str  # "front" / "rear" ("" for the quarter car)
 
 
 @dataclass
@@ -80,12 +80,12 @@ class RideModel:
 
     kind: str
     coords: tuple
-    M: np.ndarray           # (batch, n_q, n_q) [kg, kg m^2]
+    M: np.ndarray  # (batch, n_q, n_q) [kg, kg m^2]
     elements: list
     tyres: list
     stations: list
-    inputs: tuple           # road input labels
-    batch: int | None       # None: a single car (results carry no batch axis)
+    inputs: tuple  # road input labels
+    batch: int | None  # None: a single car (results carry no batch axis)
     extras: dict = field(default_factory=dict)
 
     @property
@@ -102,8 +102,13 @@ class RideModel:
 
     def sig(self, part: str, i: int = 0) -> int:
         """Column of signal ``part`` ("q", "qdd", "F", "Ft", "r") number ``i``."""
-        off = {"q": 0, "qdd": self.n_q, "F": 2 * self.n_q, "Ft": 2 * self.n_q + len(self.elements),
-               "r": 2 * self.n_q + len(self.elements) + len(self.tyres)}
+        off = {
+            "q": 0,
+            "qdd": self.n_q,
+            "F": 2 * self.n_q,
+            "Ft": 2 * self.n_q + len(self.elements),
+            "r": 2 * self.n_q + len(self.elements) + len(self.tyres),
+        }
         return off[part] + i
 
     def coord(self, name: str) -> int:
@@ -120,12 +125,16 @@ class RideModel:
         mats, blocks, i = [], {}, 0
         for name in names:
             if name not in OUTPUTS:
-                raise InputError(f"unknown ride output {name!r}", field="outputs",
-                                 expected="one of " + ", ".join(OUTPUTS))
+                raise InputError(
+                    f"unknown ride output {name!r}", field="outputs", expected="one of " + ", ".join(OUTPUTS)
+                )
             built = OUTPUTS[name](self)
             if built is None:
-                raise InputError(f"output {name!r} is not defined for the {self.kind} car",
-                                 field="outputs", expected="one of " + ", ".join(self.available_outputs()))
+                raise InputError(
+                    f"output {name!r} is not defined for the {self.kind} car",
+                    field="outputs",
+                    expected="one of " + ", ".join(self.available_outputs()),
+                )
             labels, S = built
             mats.append(S)
             blocks[name] = (slice(i, i + len(labels)), tuple(labels))
@@ -135,17 +144,29 @@ class RideModel:
     def available_outputs(self) -> list:
         return [k for k, f in OUTPUTS.items() if f(self) is not None]
 
-    def take(self, sl: slice) -> "RideModel":
+    def take(self, sl: slice) -> RideModel:
         """The sub-batch ``sl`` of a batched model (rows of every batched array)."""
         if self.batch is None:
             return self
         cut = lambda x: x[sl] if isinstance(x, np.ndarray) and x.ndim >= 1 and x.shape[0] == self.B else x  # noqa: E731
-        els = [dataclasses.replace(e, G=cut(e.G), ir=cut(e.ir), k_inst=None if e.k_inst is None else cut(e.k_inst),
-                                   spec=NetworkSpec(e.spec.expression, {k: cut(np.asarray(v)) if np.ndim(v) else v
-                                                                         for k, v in e.spec.values.items()}))
-               for e in self.elements]
+        els = [
+            dataclasses.replace(
+                e,
+                G=cut(e.G),
+                ir=cut(e.ir),
+                k_inst=None if e.k_inst is None else cut(e.k_inst),
+                spec=NetworkSpec(
+                    e.spec.expression,
+                    {k: cut(np.asarray(v)) if np.ndim(v) else v for k, v in e.spec.values.items()},
+                ),
+            )
+            for e in self.elements
+        ]
         tys = [dataclasses.replace(t, static_load=cut(t.static_load)) for t in self.tyres]
-        sts = [dataclasses.replace(st, body=cut(st.body), unsprung_mass=cut(st.unsprung_mass)) for st in self.stations]
+        sts = [
+            dataclasses.replace(st, body=cut(st.body), unsprung_mass=cut(st.unsprung_mass))
+            for st in self.stations
+        ]
         n = len(range(self.B)[sl])
         return RideModel(self.kind, self.coords, self.M[sl], els, tys, sts, self.inputs, n, dict(self.extras))
 
@@ -164,9 +185,11 @@ OUTPUTS: dict = {}
 
 def output(name: str):
     """Register an output builder ``f(model) -> (labels, S) or None``."""
+
     def deco(fn):
         OUTPUTS[name] = fn
         return fn
+
     return deco
 
 
@@ -179,7 +202,7 @@ def _body_acc(m):
     """Body acceleration above each wheel station [m/s^2]."""
     S = _zeros(m, len(m.stations))
     for i, st in enumerate(m.stations):
-        S[:, i, m.n_q:2 * m.n_q] = st.body
+        S[:, i, m.n_q : 2 * m.n_q] = st.body
     return [st.name for st in m.stations], S
 
 
@@ -218,7 +241,7 @@ def _wheel_travel(m):
     S = _zeros(m, len(m.stations))
     for i, st in enumerate(m.stations):
         S[:, i, m.sig("q", st.u)] += 1.0
-        S[:, i, :m.n_q] -= st.body
+        S[:, i, : m.n_q] -= st.body
     return [st.name for st in m.stations], S
 
 
@@ -230,7 +253,7 @@ def _strut(m):
         w = 1.0 / len(st.elements)
         for e in st.elements:
             el = m.elements[e]
-            S[:, i, :m.n_q] += w * el.G / el.ir[:, None]
+            S[:, i, : m.n_q] += w * el.G / el.ir[:, None]
             if el.k_inst is not None:
                 S[:, i, m.sig("F", e)] -= w / (el.k_inst * el.ir)
     return [st.name for st in m.stations], S
@@ -265,7 +288,7 @@ def _ride_height(m):
     S = _zeros(m, len(rows))
     for i, sts in enumerate(rows.values()):
         for st in sts:
-            S[:, i, :m.n_q] += st.body / len(sts)
+            S[:, i, : m.n_q] += st.body / len(sts)
             S[:, i, m.sig("r", st.road)] -= 1.0 / len(sts)
     return list(rows), S
 
@@ -303,7 +326,7 @@ def _wdist(m):
     W = m.static_axle_loads()
     tot = W["front"] + W["rear"]
     S = _zeros(m, 1)
-    for axle, coef in (("front", 100 * W["rear"] / tot ** 2), ("rear", -100 * W["front"] / tot ** 2)):
+    for axle, coef in (("front", 100 * W["rear"] / tot**2), ("rear", -100 * W["front"] / tot**2)):
         for st in rows[axle]:
             for t in st.tyres:
                 S[:, 0, m.sig("Ft", t)] += coef

@@ -41,7 +41,7 @@ def _pad(ur: np.ndarray, n: int) -> np.ndarray:
 
 
 def run_sequential(step: Stepper, ur: np.ndarray, sink) -> None:
-    """March all rows step by step; ``sink(k0, Xs, fs)`` receives each chunk."""
+    """March all rows step by step; ``sink(k0, Xs, fs)`` receives each chunk (time-major)."""
     B, N = step.model.B, ur.shape[1]
     X = np.zeros((B, 1, step.n))
     fprev = np.zeros((B, 1, step.nt))
@@ -49,10 +49,10 @@ def run_sequential(step: Stepper, ur: np.ndarray, sink) -> None:
     static = step.bank.static[:, None]
     for k0 in range(0, N, CHUNK):
         L = min(CHUNK, N - k0)
-        V = np.ascontiguousarray(np.moveaxis(step.inputs(_pad(ur[:, k0:], L + 1)), 1, 0)[:, :, None])
+        V = step.inputs(_pad(ur[:, k0:], L + 1))[:, :, None]  # (L, B, 1, m)
         Xs, fs = np.empty((L, B, 1, step.n)), np.empty((L, B, 1, step.nt))
         X, fprev, y = march(step, V, static, X, fprev, y, Xs, fs)
-        sink(k0, np.moveaxis(Xs[:, :, 0], 0, 1), np.moveaxis(fs[:, :, 0], 0, 1))
+        sink(k0, Xs[:, :, 0], fs[:, :, 0])
 
 
 def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int:
@@ -64,9 +64,8 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
     L = -(-N // P)
     seg = _pad(ur, P * L + 1)
     idx = np.arange(P)[:, None] * L + np.arange(L + 1)[None, :]
-    useg = seg[:, idx]  # (B, P, L+1, 2nr)
-    V = np.stack([step.inputs(useg[:, j]) for j in range(P)], axis=2)  # (B, L, P, m)
-    V = np.ascontiguousarray(np.moveaxis(V, 1, 0))  # (L, B, P, m)
+    useg = seg[:, idx]  # (B or 1, P, L+1, 2nr)
+    V = np.stack([step.inputs(useg[:, j]) for j in range(P)], axis=2)  # (L, B, P, m)
     static = step.bank.static[:, None]
     PhiL = np.linalg.matrix_power(step.Phi, L)
     Xst = np.zeros((B, P, n))
@@ -88,10 +87,10 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
         change = np.max(np.abs(new - Xst) / scale) if P > 1 else 0.0
         Xst, fst = new, fnew
         if change <= tol:
-            Xs_b = np.moveaxis(Xs, 0, 2).reshape(B, P * L, n)[:, :N]
-            fs_b = np.moveaxis(fs, 0, 2).reshape(B, P * L, nt)[:, :N]
+            Xs_t = np.moveaxis(Xs, 2, 0).reshape(P * L, B, n)[:N]  # segments back in time order
+            fs_t = np.moveaxis(fs, 2, 0).reshape(P * L, B, nt)[:N]
             for k0 in range(0, N, CHUNK):
-                sink(k0, Xs_b[:, k0:k0 + CHUNK], fs_b[:, k0:k0 + CHUNK])
+                sink(k0, Xs_t[k0 : k0 + CHUNK], fs_t[k0 : k0 + CHUNK])
             return it
     return 0
 

@@ -59,17 +59,19 @@ def discretise(sys: LinearSystem, dt: float):
     B, n, nu = sys.Bu.shape
     Maug = np.zeros((B, n + 2 * nu, n + 2 * nu))
     Maug[:, :n, :n] = sys.A * dt
-    Maug[:, :n, n:n + nu] = sys.Bu * dt
-    Maug[:, n:n + nu, n + nu:] = np.eye(nu)
+    Maug[:, :n, n : n + nu] = sys.Bu * dt
+    Maug[:, n : n + nu, n + nu :] = np.eye(nu)
     E = scipy.linalg.expm(Maug)
-    Phi, E12, E13 = E[:, :n, :n], E[:, :n, n:n + nu], E[:, :n, n + nu:]
+    Phi, E12, E13 = E[:, :n, :n], E[:, :n, n : n + nu], E[:, :n, n + nu :]
     return Phi, E12 - E13, E13
 
 
 def _road(model: RideModel, t, road, road_velocity):
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
-        raise InputError("time vector must be 1-D, finite, >= 2 samples", field="t", expected="uniform samples")
+        raise InputError(
+            "time vector must be 1-D, finite, >= 2 samples", field="t", expected="uniform samples"
+        )
     dt = (t[-1] - t[0]) / (t.size - 1)
     if dt <= 0 or np.max(np.abs(np.diff(t) - dt)) > 1e-6 * dt:
         raise InputError("time vector is not uniformly increasing", field="t", expected="a uniform grid")
@@ -78,8 +80,11 @@ def _road(model: RideModel, t, road, road_velocity):
     if r.ndim == 1 and nr == 1:
         r = r[:, None]
     if r.shape[-2:] != (t.size, nr) or r.ndim not in (2, 3) or (r.ndim == 3 and r.shape[0] != model.B):
-        raise InputError(f"road of shape {r.shape}", field="road",
-                         expected=f"(N={t.size}, {nr}) or (batch={model.B}, N, {nr}) [m]")
+        raise InputError(
+            f"road of shape {r.shape}",
+            field="road",
+            expected=f"(N={t.size}, {nr}) or (batch={model.B}, N, {nr}) [m]",
+        )
     if not np.all(np.isfinite(r)):
         raise InputError("road contains NaN or inf", field="road", expected="finite displacements [m]")
     if road_velocity is None:
@@ -89,19 +94,28 @@ def _road(model: RideModel, t, road, road_velocity):
         if rd.ndim == 1 and nr == 1:
             rd = rd[:, None]
         if rd.shape != r.shape or not np.all(np.isfinite(rd)):
-            raise InputError(f"road velocity of shape {rd.shape}", field="road_velocity",
-                             expected=f"finite, shape {r.shape} [m/s]")
+            raise InputError(
+                f"road velocity of shape {rd.shape}",
+                field="road_velocity",
+                expected=f"finite, shape {r.shape} [m/s]",
+            )
     lead = (r.shape[0],) if r.ndim == 3 else (1,)  # 1: one road shared by the batch
     return t, dt, r.reshape(lead + (t.size, nr)), rd.reshape(lead + (t.size, nr))
 
 
-def _bmm(a: np.ndarray, bt: np.ndarray) -> np.ndarray:
-    """a (B or 1, L, k) @ bt (B, k, o) -> (B, L, o); a shared ``a`` is one GEMM."""
-    B, k, o = bt.shape
-    if a.shape[0] == 1 and B > 1:
-        flat = a[0] @ np.swapaxes(bt, 0, 1).reshape(k, B * o)
-        return np.swapaxes(flat.reshape(a.shape[1], B, o), 0, 1)
-    return np.matmul(np.ascontiguousarray(a), bt)
+def tmm(a: np.ndarray, M: np.ndarray) -> np.ndarray:
+    """Time-major products ``out[l, b] = a[b or 0, l] @ M[b]``: a (B or 1, L, k), M (B, k, o) -> (L, B, o).
+
+    A shared ``a`` (leading 1) is one GEMM against all designs' matrices side by side;
+    otherwise one GEMM per design."""
+    B, k, o = M.shape
+    L = a.shape[1]
+    if a.shape[0] == 1:
+        return (a[0] @ np.swapaxes(M, 0, 1).reshape(k, B * o)).reshape(L, B, o)
+    out = np.empty((L, B, o))
+    for b in range(B):
+        np.matmul(a[b], M[b], out=out[:, b])
+    return out
 
 
 class Stepper:
@@ -113,26 +127,27 @@ class Stepper:
         self.Phi, G0, G1 = discretise(sys, dt)
         n, nr, nt = sys.n, sys.n_r, sys.n_t
         self.n, self.nr, self.nt = n, nr, nt
-        self.G0r, self.G1r = G0[:, :, :2 * nr], G1[:, :, :2 * nr]
-        G0f, G1f = G0[:, :, 2 * nr:], G1[:, :, 2 * nr:]
+        G0r, G1r = G0[:, :, : 2 * nr], G1[:, :, : 2 * nr]
+        G0f, G1f = G0[:, :, 2 * nr :], G1[:, :, 2 * nr :]
         top = np.concatenate([self.Phi, G0f + 2 * G1f, -G1f], axis=2)
         Cy = sys.Cy
         M = np.concatenate([top, Cy @ top], axis=1)  # (B, n + 2nt, n + 2nt)
         self.MT = np.swapaxes(M, 1, 2).copy()
-        self.Dyr = sys.Dy[:, :, :2 * nr]
-        tr = lambda a: np.ascontiguousarray(np.swapaxes(a, 1, 2))  # noqa: E731
-        self.G0T, self.G1T, self.CyT, self.DyT = tr(self.G0r), tr(self.G1r), tr(sys.Cy), tr(self.Dyr)
+        self.Dyr = sys.Dy[:, :, : 2 * nr]
+        # V_k = [G0 u_k + G1 u_{k+1}; Cy (G0 u_k + G1 u_{k+1}) + Dy u_{k+1}] = Min^T [u_k, u_{k+1}]
+        Min = np.concatenate(
+            [np.concatenate([G0r, G1r], axis=2), np.concatenate([Cy @ G0r, Cy @ G1r + self.Dyr], axis=2)],
+            axis=1,
+        )
+        self.MinT = np.ascontiguousarray(np.swapaxes(Min, 1, 2))  # (B, 4nr, n + 2nt)
         self.bank = TyreBank(model)
 
     def inputs(self, ur: np.ndarray) -> np.ndarray:
-        """V_k = [W_k; Cy W_k + Dy u_{k+1}] for u = [r, r'] of shape (B or 1, L+1, 2nr) -> (B, L, n+2nt).
+        """Step inputs V (L, B, n + 2nt) for u = [r, r'] of shape (B or 1, L+1, 2nr).
 
         A leading 1 means the road is shared by the whole batch (one matrix product)."""
-        U = np.ascontiguousarray(ur)
-        P0, P1, PD = (_bmm(U, M) for M in (self.G0T, self.G1T, self.DyT))
-        W = P0[:, :-1] + P1[:, 1:]
-        Y = _bmm(W, self.CyT) + PD[:, 1:]
-        return np.concatenate([W, Y], axis=2)
+        U = np.concatenate([ur[:, :-1], ur[:, 1:]], axis=2)
+        return tmm(U, self.MinT)
 
     def y0(self, X: np.ndarray, ur0: np.ndarray) -> np.ndarray:
         """Tyre deflections and rates [x_t, v_t] for states X (B, n) and inputs ur0 (B or 1, 2nr)."""
@@ -151,28 +166,38 @@ def march(step: Stepper, V, static, X0, fprev0, y0, Xs=None, fs=None):
     """
     n, nt = step.n, step.nt
     L, B, P = V.shape[:3]
-    z = np.empty((B, P, n + 2 * nt))
-    z[..., :n], z[..., n + nt:] = X0, fprev0
-    y = y0
+    z = np.empty((B, P, n + 2 * nt))  # [X_k, f_k, f_{k-1}]
+    z[..., :n], z[..., n + nt :] = X0, fprev0
+    out = np.empty((B, P, V.shape[3]))  # [X_{k+1}, y_{k+1}]
+    out[..., n:] = y0
+    y = out[..., n:]
     corr = step.bank.correction_y
     MT = step.MT[0] if B == 1 else step.MT
-    zz = z[0] if B == 1 else z
+    zz, oo = (z[0], out[0]) if B == 1 else (z, out)
+    fz = z[..., n : n + nt]
     for j in range(L):
-        f = corr(y, static)
-        z[..., n:n + nt] = f
+        fz[...] = corr(y, static)
         if Xs is not None:
             Xs[j] = z[..., :n]
-            fs[j] = f
-        out = np.matmul(zz, MT)
-        out = (out[None] if B == 1 else out) + V[j]
-        z[..., n + nt:] = f
+            fs[j] = fz
+        np.matmul(zz, MT, out=oo)
+        out += V[j]
+        z[..., n + nt :] = fz
         z[..., :n] = out[..., :n]
-        y = out[..., n:]
-    return z[..., :n].copy(), z[..., n + nt:].copy(), y
+    return z[..., :n].copy(), z[..., n + nt :].copy(), y.copy()
 
 
-def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, nonlinear: bool = True,
-             segments: int | None = None, tol: float = 1e-7) -> SimulationResult:
+def simulate(
+    model: RideModel,
+    t,
+    road,
+    road_velocity=None,
+    outputs=None,
+    *,
+    nonlinear: bool = True,
+    segments: int | None = None,
+    tol: float = 1e-7,
+) -> SimulationResult:
     """Simulate ``model`` driven by post displacements ``road`` on the uniform grid ``t``.
 
     Parameters
@@ -222,10 +247,13 @@ def simulate(model: RideModel, t, road, road_velocity=None, outputs=None, *, non
     static_links = np.stack([tl.static_load for tl in model.tyres], axis=-1)
 
     def sink(k0, Xs, fs):
-        L = Xs.shape[1]
-        o = _bmm(Xs, OxT) + _bmm(ur[:, k0:k0 + L], OrT) + _bmm(fs, OfT)
-        out[:, k0:k0 + L] = o[:, :, :n_out]
-        lifted[:] += np.sum(o[:, :, n_out:] + static_links[:, None] <= 1e-9 * static_links[:, None], axis=1)
+        """Outputs of steps k0.. from time-major states Xs (L, B, n) and corrections fs (L, B, nt)."""
+        L = Xs.shape[0]
+        o = tmm(ur[:, k0 : k0 + L], OrT)
+        for b in range(model.B):
+            o[:, b] += Xs[:, b] @ OxT[b] + fs[:, b] @ OfT[b]
+        out[:, k0 : k0 + L] = np.swapaxes(o[:, :, :n_out], 0, 1)
+        lifted[:] += np.sum(o[:, :, n_out:] + static_links <= 1e-9 * static_links, axis=0)
 
     segments_used, passes = run_segmented(step, ur, segments, tol, sink)
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}

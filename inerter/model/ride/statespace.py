@@ -42,13 +42,17 @@ class LinearSystem:
 def state_space(model: RideModel) -> LinearSystem:
     """Assemble the state-space form of ``model`` (see the module docstring)."""
     B, nq = model.B, model.n_q
-    nr, nt, ne = len(model.inputs), len(model.tyres), len(model.elements)
+    nr, nt = len(model.inputs), len(model.tyres)
     nu = 2 * nr + nt
     reals = []
     for el in model.elements:
         ss = realise(el.spec.network, el.spec.values)
-        reals.append(tuple(np.broadcast_to(np.asarray(x, dtype=float), (B,) + np.shape(x)[np.ndim(ss.D):])
-                           for x in (ss.A, ss.B, ss.C, ss.D, ss.b_direct)))
+        reals.append(
+            tuple(
+                np.broadcast_to(np.asarray(x, dtype=float), (B,) + np.shape(x)[np.ndim(ss.D) :])
+                for x in (ss.A, ss.B, ss.C, ss.D, ss.b_direct)
+            )
+        )
     nz = [r[0].shape[-1] for r in reals]
     n = 2 * nq + sum(nz)
     zoff = np.cumsum([2 * nq] + nz)[:-1]
@@ -56,10 +60,10 @@ def state_space(model: RideModel) -> LinearSystem:
     Kx = np.zeros((B, nq, n))  # generalised force Q = Kx X + Ku u (inerters moved to Meff)
     Ku = np.zeros((B, nq, nu))
     v = slice(nq, 2 * nq)
-    for el, (Ae, Be, Ce, De, be), o, k in zip(model.elements, reals, zoff, nz):
+    for el, (_, _, Ce, De, be), o, k in zip(model.elements, reals, zoff, nz, strict=True):
         GG = el.G[:, :, None] * el.G[:, None, :]
         Meff += be[:, None, None] * GG
-        Kx[:, :, o:o + k] -= el.G[:, :, None] * Ce[:, None, :]
+        Kx[:, :, o : o + k] -= el.G[:, :, None] * Ce[:, None, :]
         Kx[:, :, v] -= De[:, None, None] * GG
     for i, t in enumerate(model.tyres):
         k, c = t.tyre.linearised()
@@ -75,17 +79,17 @@ def state_space(model: RideModel) -> LinearSystem:
     A[:, :nq, v] = np.eye(nq)
     A[:, v] = Ax
     Bu[:, v] = Au
-    for el, (Ae, Be, Ce, De, be), o, k in zip(model.elements, reals, zoff, nz):
-        A[:, o:o + k, o:o + k] = Ae
-        A[:, o:o + k, v] = Be[:, :, None] * el.G[:, None, :]
+    for el, (Ae, Be, _, _, _), o, k in zip(model.elements, reals, zoff, nz, strict=True):
+        A[:, o : o + k, o : o + k] = Ae
+        A[:, o : o + k, v] = Be[:, :, None] * el.G[:, None, :]
     ns = model.n_sig
     Cs = np.zeros((B, ns, n))
     Ds = np.zeros((B, ns, nu))
     Cs[:, :nq, :nq] = np.eye(nq)
-    Cs[:, nq:2 * nq], Ds[:, nq:2 * nq] = Ax, Au
-    for i, (el, (Ae, Be, Ce, De, be), o, k) in enumerate(zip(model.elements, reals, zoff, nz)):
+    Cs[:, nq : 2 * nq], Ds[:, nq : 2 * nq] = Ax, Au
+    for i, (el, (_, _, Ce, De, be), o, k) in enumerate(zip(model.elements, reals, zoff, nz, strict=True)):
         row = model.sig("F", i)  # F = C z + D G q' + b G q''
-        Cs[:, row, o:o + k] = Ce
+        Cs[:, row, o : o + k] = Ce
         Cs[:, row, v] += De[:, None] * el.G
         Cs[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Ax)
         Ds[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Au)
@@ -103,7 +107,7 @@ def state_space(model: RideModel) -> LinearSystem:
         Cy[:, nt + i, nq + t.u] = -1.0
         Dy[:, i, t.road] = 1.0
         Dy[:, nt + i, nr + t.road] = 1.0
-    Ds[:, model.sig("r"):model.sig("r") + nr, :nr] = np.eye(nr)
+    Ds[:, model.sig("r") : model.sig("r") + nr, :nr] = np.eye(nr)
     return LinearSystem(A, Bu, Cs, Ds, Cy, Dy, nr, nt)
 
 
@@ -116,7 +120,7 @@ def state_space_frf(model: RideModel, freqs, outputs, U: np.ndarray) -> np.ndarr
     nr = sys.n_r
     Uu = np.zeros((w.size, sys.Bu.shape[-1], U.shape[1]), complex)
     Uu[:, :nr] = U
-    Uu[:, nr:2 * nr] = s[:, None, None] * U
+    Uu[:, nr : 2 * nr] = s[:, None, None] * U
     Msys = s[None, :, None, None] * np.eye(sys.n) - sys.A[:, None]
     X = np.linalg.solve(Msys, sys.Bu[:, None] @ Uu[None])
     S, blocks = model.output_matrix(outputs)

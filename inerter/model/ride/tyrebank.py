@@ -28,7 +28,9 @@ def _stacked(tyres: list):
     v = rng.normal(scale=0.2, size=(3, len(tyres)))
     try:
         got = np.asarray(obj.force(x, v), dtype=float)
-        want = np.stack([np.asarray(t.force(x[:, i], v[:, i]), dtype=float) for i, t in enumerate(tyres)], axis=1)
+        want = np.stack(
+            [np.asarray(t.force(x[:, i], v[:, i]), dtype=float) for i, t in enumerate(tyres)], axis=1
+        )
     except Exception:  # noqa: BLE001 -- any failure means "does not broadcast"
         return None
     if got.shape != want.shape or not np.allclose(got, want, rtol=1e-12, atol=1e-9):
@@ -42,9 +44,11 @@ FUSED: dict = {}
 
 def fused(name: str):
     """Register a fused-kernel builder for the tyre model ``name``."""
+
     def deco(fn):
         FUSED[name] = fn
         return fn
+
     return deco
 
 
@@ -60,6 +64,7 @@ def _fused_exponential(tyres, w):
     def force(y):
         g = (np.exp(np.abs(y) * rate) * amp + floor) * y
         return g[..., :nt] + g[..., nt:]
+
     return force
 
 
@@ -72,6 +77,7 @@ def _fused_linear(tyres, w):
     def force(y):
         g = y * coef
         return g[..., :nt] + g[..., nt:]
+
     return force
 
 
@@ -95,7 +101,7 @@ class TyreBank:
         for i, t in enumerate(links):
             by_cls.setdefault(type(t.tyre), []).append(i)
         self.linear = all(getattr(cls, "name", "") == "linear" for cls in by_cls)
-        for cls, idx in by_cls.items():
+        for _cls, idx in by_cls.items():
             tyres = [links[i].tyre for i in idx]
             obj = _stacked(tyres) if len(tyres) > 1 else tyres[0]
             self.groups.append((np.array(idx), obj, tyres))
@@ -112,8 +118,10 @@ class TyreBank:
             return None
         fn = builder(tyres, self.weight)
         rng = np.random.default_rng(1)
-        y = np.concatenate([rng.normal(scale=0.01, size=(4, self.n)), rng.normal(scale=0.2, size=(4, self.n))], 1)
-        want = self.force(y[:, :self.n], y[:, self.n:])
+        y = np.concatenate(
+            [rng.normal(scale=0.01, size=(4, self.n)), rng.normal(scale=0.2, size=(4, self.n))], 1
+        )
+        want = self.force(y[:, : self.n], y[:, self.n :])
         return fn if np.allclose(fn(y), want, rtol=1e-12, atol=1e-9) else None
 
     def correction_y(self, y: np.ndarray, static: np.ndarray) -> np.ndarray:
@@ -135,7 +143,7 @@ class TyreBank:
             if obj is not None:
                 out[..., idx] = obj.force(x[..., idx], v[..., idx])
             else:
-                for j, t in zip(idx, tyres):
+                for j, t in zip(idx, tyres, strict=True):
                     out[..., j] = t.force(x[..., j], v[..., j])
         return self.weight * out
 

@@ -89,26 +89,32 @@ def test_cog_to_front_axle_and_corner_override(tmp_path):
     assert car.static_loads()[0] == 1200.0
 
 
-@pytest.mark.parametrize("extra, field", [
-    ("colour: red", "colour"),
-    ("corners:\n  FL: {unsprung_mas: 3}", "corners.FL.unsprung_mas"),
-    ("corners:\n  XX: {unsprung_mass: 3}", "corners.XX"),
-])
+@pytest.mark.parametrize(
+    "extra, field",
+    [
+        ("colour: red", "colour"),
+        ("corners:\n  FL: {unsprung_mas: 3}", "corners.FL.unsprung_mas"),
+        ("corners:\n  XX: {unsprung_mass: 3}", "corners.XX"),
+    ],
+)
 def test_unknown_keys_are_errors(tmp_path, extra, field):
     with pytest.raises(InputError) as exc:
         CarParameters.load(_write(tmp_path, extra=extra))
     assert exc.value.field == field and "car.yaml" in str(exc.value)
 
 
-@pytest.mark.parametrize("old, new, field", [
-    ("unsprung_mass: 14 kg", "unsprung_mass: -1 kg", "axles.front.unsprung_mass"),
-    ("unsprung_mass: 14 kg", "unsprung_mass: 14 N", "axles.front.unsprung_mass"),
-    ("installation_ratio: 1.5", "installation_ratio: abc", "axles.front.installation_ratio"),
-    ("k_t: 250 N/mm", "k_t: .nan", "k_t"),
-    ("model: linear", "model: magic", "axles.front.tyre.model"),
-    ("c_s: 1.2 N*s/mm, ", "", "axles.front.network.values.c_s"),
-    ("b_s: 8.6 kg", "b_s: 8.6 kg, b_x: 1", "axles.front.network.values.b_x"),
-])
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        ("unsprung_mass: 14 kg", "unsprung_mass: -1 kg", "axles.front.unsprung_mass"),
+        ("unsprung_mass: 14 kg", "unsprung_mass: 14 N", "axles.front.unsprung_mass"),
+        ("installation_ratio: 1.5", "installation_ratio: abc", "axles.front.installation_ratio"),
+        ("k_t: 250 N/mm", "k_t: .nan", "k_t"),
+        ("model: linear", "model: magic", "axles.front.tyre.model"),
+        ("c_s: 1.2 N*s/mm, ", "", "axles.front.network.values.c_s"),
+        ("b_s: 8.6 kg", "b_s: 8.6 kg, b_x: 1", "axles.front.network.values.b_x"),
+    ],
+)
 def test_bad_values_name_the_field(tmp_path, old, new, field):
     p = _write(tmp_path)
     p.write_text(p.read_text().replace(old, new, 1))

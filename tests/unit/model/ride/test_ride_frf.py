@@ -46,12 +46,20 @@ def test_sdof_transmissibility_closed_form():
     m, k, c = 65.0, 38e3, 1200.0
     tyre = make_vertical_tyre("linear", {"k_t": k, "c_t": c})
     st = Station("body", 0, np.array([[1.0]]), [], [0], np.array([m]), 0, "")
-    model = RideModel("quarter", ("body",), np.array([[[m]]]), [], [TyreLink("s", 0, 0, tyre, 1.0, np.array([m * 9.81]))],
-                      [st], ("post",), None)
+    model = RideModel(
+        "quarter",
+        ("body",),
+        np.array([[[m]]]),
+        [],
+        [TyreLink("s", 0, 0, tyre, 1.0, np.array([m * 9.81]))],
+        [st],
+        ("post",),
+        None,
+    )
     r = frequency_response(model, F, outputs=["hub_acc", "cpl"])
     w = 2 * np.pi * F
-    T = (k + 1j * w * c) / (k - w ** 2 * m + 1j * w * c)
-    assert _rel(r["hub_acc"][:, 0, 0], -w ** 2 * T) < TIGHT
+    T = (k + 1j * w * c) / (k - w**2 * m + 1j * w * c)
+    assert _rel(r["hub_acc"][:, 0, 0], -(w**2) * T) < TIGHT
     assert _rel(r["cpl"][:, 0, 0], (k + 1j * w * c) * (1 - T)) < TIGHT
 
 
@@ -59,19 +67,25 @@ def test_sdof_transmissibility_closed_form():
 def test_quarter_car_closed_form(k_inst):
     ms, mu, ks, cs, kt, ct, ir = 65.0, 15.0, 38e3, 1200.0, 250e3, 100.0, 1.6
     net = NetworkSpec("parallel(k_s, c_s)", {"k_s": ks, "c_s": cs})
-    model = quarter_car_model(ms, mu, net, TyreSpec("linear", {"k_t": kt, "c_t": ct}),
-                              installation_ratio=ir, installation_stiffness=k_inst)
+    model = quarter_car_model(
+        ms,
+        mu,
+        net,
+        TyreSpec("linear", {"k_t": kt, "c_t": ct}),
+        installation_ratio=ir,
+        installation_stiffness=k_inst,
+    )
     r = frequency_response(model, F)
     w = 2 * np.pi * F
     Kn = ks + 1j * w * cs
     Ks = Kn if k_inst is None else 1 / (1 / Kn + 1 / k_inst)  # series installation spring
     Kt = kt + 1j * w * ct
     # m_s: -w^2 ms zs = Ks (zu - zs);  m_u: -w^2 mu zu = -Ks (zu - zs) + Kt (r - zu)
-    zu = Kt / (-w ** 2 * mu + Ks + Kt - Ks ** 2 / (Ks - w ** 2 * ms))
-    zs = Ks * zu / (Ks - w ** 2 * ms)
+    zu = Kt / (-(w**2) * mu + Ks + Kt - Ks**2 / (Ks - w**2 * ms))
+    zs = Ks * zu / (Ks - w**2 * ms)
     F_s = Ks * (zu - zs)
-    assert _rel(r["body_acc"][:, 0, 0], -w ** 2 * zs) < TIGHT
-    assert _rel(r["hub_acc"][:, 0, 0], -w ** 2 * zu) < TIGHT
+    assert _rel(r["body_acc"][:, 0, 0], -(w**2) * zs) < TIGHT
+    assert _rel(r["hub_acc"][:, 0, 0], -(w**2) * zu) < TIGHT
     assert _rel(r["cpl"][:, 0, 0], Kt * (1 - zu)) < TIGHT
     assert _rel(r["susp_force"][:, 0, 0], F_s) < TIGHT
     # strut: (wheel travel - installation deflection) / IR; rigid installation -> travel / IR
@@ -83,13 +97,15 @@ def test_quarter_car_closed_form(k_inst):
 def test_quarter_car_white_road_velocity_lyapunov_vs_frf_integral():
     # road velocity white with two-sided intensity W: state-space covariance (Lyapunov) against
     # (1/pi) int_0^inf |H_r(jw) / (jw)|^2 W dw.  No tyre damping, so no output feeds through w.
-    net = NetworkSpec("series(k_m, parallel(k_s, c_s, b_s))", {"k_m": 300e3, "k_s": 38e3, "c_s": 1200.0, "b_s": 8.6})
+    net = NetworkSpec(
+        "series(k_m, parallel(k_s, c_s, b_s))", {"k_m": 300e3, "k_s": 38e3, "c_s": 1200.0, "b_s": 8.6}
+    )
     model = quarter_car_model(65.0, 15.0, net, TyreSpec("linear", {"k_t": 250e3, "c_t": 0.0}))
     sys = state_space(model)
     nr, W = sys.n_r, 1e-4
     # X = X_e + T r (rigid translation of every coordinate): A T + B_r = 0, so X_e' = A X_e + (B_r' - T) w
     T = np.zeros(sys.n)
-    T[:model.n_q] = 1.0
+    T[: model.n_q] = 1.0
     A = sys.A[0]
     assert np.allclose(A @ T, -sys.Bu[0, :, 0], atol=1e-6 * np.abs(sys.Bu).max())
     Be = sys.Bu[0, :, nr] - T
@@ -129,9 +145,14 @@ def _controllable_basis(A, b, rtol=1e-10):
 def test_second_order_and_state_space_routes_agree(car):
     # asymmetric corner, heave element, anti-roll bar, strut frame: both routes exact
     fl = car.corners["FL"]
-    car2 = car.replace(corners={**car.corners, "FL": dataclasses.replace(fl, unsprung_mass=16.0)},
-                       axles={"front": Axle(NetworkSpec("parallel(k_h, c_h)", {"k_h": 1e5, "c_h": 800.0}), 1.2, 15e3),
-                              "rear": Axle(None, 1.0, 8e3)}, network_frame="strut")
+    car2 = car.replace(
+        corners={**car.corners, "FL": dataclasses.replace(fl, unsprung_mass=16.0)},
+        axles={
+            "front": Axle(NetworkSpec("parallel(k_h, c_h)", {"k_h": 1e5, "c_h": 800.0}), 1.2, 15e3),
+            "rear": Axle(None, 1.0, 8e3),
+        },
+        network_frame="strut",
+    )
     for model in (full_car(car2), half_car(car2), quarter_car(car2, "RR")):
         names = model.available_outputs()
         r = frequency_response(model, F, outputs=names)
@@ -145,7 +166,9 @@ def test_half_car_decouples_into_quarter_cars(car):
     car = car.replace(pitch_inertia=car.sprung_mass * car.a * car.b)
     half = frequency_response(half_car(car), F, outputs=["body_acc", "cpl", "strut_disp", "susp_force"])
     for k, corner in enumerate(("FL", "RL")):
-        q = frequency_response(quarter_car(car, corner), F, outputs=["body_acc", "cpl", "strut_disp", "susp_force"])
+        q = frequency_response(
+            quarter_car(car, corner), F, outputs=["body_acc", "cpl", "strut_disp", "susp_force"]
+        )
         assert _rel(half["body_acc"][:, k, k], q["body_acc"][:, 0, 0]) < TIGHT
         assert _rel(half["strut_disp"][:, k, k], q["strut_disp"][:, 0, 0]) < TIGHT
         assert _rel(half["cpl"][:, k, k], 2 * q["cpl"][:, 0, 0]) < TIGHT  # axle = two corners
@@ -154,10 +177,23 @@ def test_half_car_decouples_into_quarter_cars(car):
 
 
 def test_full_car_reduces_to_half_car_with_symmetric_inputs(car):
-    car = car.replace(axles={"front": Axle(NetworkSpec("parallel(k_h, c_h)", {"k_h": 1e5, "c_h": 800.0}), 1.0, 20e3),
-                             "rear": Axle(None, 1.0, 10e3)})  # the anti-roll bars must not matter
-    names = ["body_acc", "hub_acc", "cpl", "strut_disp", "susp_force", "ride_height", "pitch_acc", "wdist",
-             "apparent_mass"]
+    car = car.replace(
+        axles={
+            "front": Axle(NetworkSpec("parallel(k_h, c_h)", {"k_h": 1e5, "c_h": 800.0}), 1.0, 20e3),
+            "rear": Axle(None, 1.0, 10e3),
+        }
+    )  # the anti-roll bars must not matter
+    names = [
+        "body_acc",
+        "hub_acc",
+        "cpl",
+        "strut_disp",
+        "susp_force",
+        "ride_height",
+        "pitch_acc",
+        "wdist",
+        "apparent_mass",
+    ]
     for mode in ("heave", "pitch"):
         full = frequency_response(full_car(car), F, outputs=names, inputs=mode)
         half = frequency_response(half_car(car), F, outputs=names, inputs=mode)
@@ -174,7 +210,7 @@ def test_strut_frame_equals_wheel_frame_scaled(car):
     # values on the damper line times IR^2 are the wheel-frame values (admittance homogeneous)
     corners = {}
     for n, c in car.corners.items():
-        ir2 = c.installation_ratio ** 2
+        ir2 = c.installation_ratio**2
         corners[n] = dataclasses.replace(c, network=c.network.scaled(ir2))
     strut = car.replace(corners=corners, network_frame="strut")
     a = frequency_response(full_car(car), F, outputs=["cpl", "strut_disp"])
@@ -204,8 +240,12 @@ def test_batch_equals_single_designs(car):
     rb = frequency_response(half_car(batch), F, outputs=["cpl", "ride_height"], inputs="heave")
     assert rb["cpl"].shape == (3, F.size, 2, 1)
     for i in range(3):
-        ri = frequency_response(half_car(car.with_network_values(c_s=cs[i], b_s=bs[i])), F,
-                                outputs=["cpl", "ride_height"], inputs="heave")
+        ri = frequency_response(
+            half_car(car.with_network_values(c_s=cs[i], b_s=bs[i])),
+            F,
+            outputs=["cpl", "ride_height"],
+            inputs="heave",
+        )
         assert _rel(rb["cpl"][i], ri["cpl"]) < TIGHT and _rel(rb["ride_height"][i], ri["ride_height"]) < TIGHT
 
 
@@ -214,9 +254,15 @@ def test_linear_tyre_car_and_inerter_free_network(car):
     # conventional suspension (network without that branch)
     lin = _linear_tyres(car)
     zero = lin.with_network_values(b_s=0.0, c_m3=0.0)
-    no_inerter = {n: dataclasses.replace(c, network=NetworkSpec("parallel(k_s, series(c_s, k_m))",
-                                                                {k: c.network.values[k] for k in ("k_s", "c_s", "k_m")}))
-                  for n, c in lin.corners.items()}
+    no_inerter = {
+        n: dataclasses.replace(
+            c,
+            network=NetworkSpec(
+                "parallel(k_s, series(c_s, k_m))", {k: c.network.values[k] for k in ("k_s", "c_s", "k_m")}
+            ),
+        )
+        for n, c in lin.corners.items()
+    }
     a = frequency_response(half_car(zero), F, outputs=["cpl"])
     b = frequency_response(half_car(lin.replace(corners=no_inerter)), F, outputs=["cpl"])
     assert _rel(a["cpl"], b["cpl"]) < TIGHT

@@ -47,13 +47,18 @@ def _phasor(t, y, f0):
 
 @pytest.mark.parametrize("kind", ["quarter", "half", "full"])
 def test_linear_steady_state_matches_frf(car, kind):
-    model = {"quarter": lambda c: quarter_car(c, "FL"), "half": half_car, "full": full_car}[kind](_linear(car))
+    model = {"quarter": lambda c: quarter_car(c, "FL"), "half": half_car, "full": full_car}[kind](
+        _linear(car)
+    )
     fs, T, amp = 1000.0, 3.0, 5e-4  # small enough that no wheel lifts off
     t = np.arange(int(T * fs)) / fs
     n = len(model.inputs)
     pattern = np.array([1.0, -0.5, 0.7, 0.2][:n])  # all posts, different amplitudes
-    names = [o for o in ("body_acc", "hub_acc", "cpl", "strut_disp", "ride_height", "pitch_acc")
-             if o in model.available_outputs()]
+    names = [
+        o
+        for o in ("body_acc", "hub_acc", "cpl", "strut_disp", "ride_height", "pitch_acc")
+        if o in model.available_outputs()
+    ]
     for f0 in (3.0, 18.0):
         r, rd = _sine(t, f0, amp)
         res = simulate(model, t, r[:, None] * pattern, rd[:, None] * pattern, outputs=names)
@@ -91,7 +96,9 @@ def test_second_order_convergence_with_nonlinear_tyre(car):
     assert ref.lift_off.max() == 0
     errs = []
     for stride in (16, 8, 4):  # h = 2, 1, 0.5 ms
-        res = simulate(model, t_ref[::stride], r[::stride], rd[::stride], outputs=["cpl", "body_acc"], segments=1)
+        res = simulate(
+            model, t_ref[::stride], r[::stride], rd[::stride], outputs=["cpl", "body_acc"], segments=1
+        )
         errs.append(max(np.max(np.abs(res[k] - ref[k][::stride])) / np.max(np.abs(ref[k])) for k in res.data))
     order = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(order > 1.7), (errs, order)
@@ -118,8 +125,8 @@ def test_parareal_equals_step_by_step(car):
     t = np.arange(int(T * fs)) / fs
     f0, f1 = 0.5, 30.0
     k = (f1 / f0) ** (1 / T)
-    phase = 2 * np.pi * f0 * (k ** t - 1) / np.log(k)  # exponential sweep, eq. (4.12)
-    road = (0.02 * f0 / (f0 * k ** t) * np.sin(phase) * np.clip(t / 0.5, 0, 1))[:, None] * [1.0, 0.9, -0.8, 1.1]
+    phase = 2 * np.pi * f0 * (k**t - 1) / np.log(k)  # exponential sweep, eq. (4.12)
+    road = (0.02 * f0 / (f0 * k**t) * np.sin(phase) * np.clip(t / 0.5, 0, 1))[:, None] * [1.0, 0.9, -0.8, 1.1]
     names = ["cpl", "body_acc", "strut_disp", "roll_acc"]
     seq = simulate(model, t, road, outputs=names, segments=1)
     par = simulate(model, t, road, outputs=names, segments=16)
@@ -137,8 +144,13 @@ def test_batch_rows_equal_single_runs_and_deterministic(car):
     rb = simulate(half_car(batch), t, road, outputs=["cpl", "ride_height", "wdist"], segments=1)
     assert rb["cpl"].shape == (2, t.size, 2) and rb["wdist"].shape == (2, t.size, 1)
     for i in range(2):
-        ri = simulate(half_car(car.with_network_values(c_s=cs[i])), t, road, outputs=["cpl", "ride_height", "wdist"],
-                      segments=1)
+        ri = simulate(
+            half_car(car.with_network_values(c_s=cs[i])),
+            t,
+            road,
+            outputs=["cpl", "ride_height", "wdist"],
+            segments=1,
+        )
         for name in ri.data:
             np.testing.assert_allclose(rb[name][i], ri[name], rtol=1e-12, atol=1e-12 * np.abs(ri[name]).max())
     once = simulate(half_car(batch), t, road, outputs=["cpl"])  # default (parareal) path
@@ -157,11 +169,14 @@ def test_wdist_is_exact_eq_4_23_of_total_loads(car):
     np.testing.assert_allclose(res["wdist"][:, 0], expect, rtol=1e-12, atol=1e-12)
 
 
-@pytest.mark.parametrize("road, field", [
-    (np.full((100, 2), np.nan), "road"),
-    (np.zeros((99, 2)), "road"),
-    (np.zeros((100, 3)), "road"),
-])
+@pytest.mark.parametrize(
+    "road, field",
+    [
+        (np.full((100, 2), np.nan), "road"),
+        (np.zeros((99, 2)), "road"),
+        (np.zeros((100, 3)), "road"),
+    ],
+)
 def test_bad_road_is_input_error(car, road, field):
     with pytest.raises(InputError) as exc:
         simulate(half_car(car), np.arange(100) / 1000.0, road)
