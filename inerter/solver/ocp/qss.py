@@ -212,7 +212,20 @@ def lap_time_of(v: np.ndarray, ds: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(dt)])
 
 
+def xy_line(x, y, *, step: float = 5.0, closed: bool = True, smoothing_length: float = 0.0):
+    """A line from x, y points [m] (driving order): a Track of :mod:`inerter.track` resampled every
+    ``step`` [m], its curvature from the (optionally smoothed) interpolating spline."""
+    from inerter.track.track import from_centreline
+
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    zero = np.zeros_like(x)
+    return from_centreline(x, y, zero, zero, closed=closed, smoothing_length=smoothing_length, ds=step)
+
+
 def _line_arrays(line, closed: bool | None):
+    if isinstance(line, (tuple, list, np.ndarray)):  # raw (x, y) points
+        x, y = line
+        line = xy_line(x, y, closed=True if closed is None else closed)
     s = np.asarray(line.s, float)
     kappa = np.asarray(line.kappa, float)
     is_closed = bool(getattr(line, "closed", True) if closed is None else closed)
@@ -232,8 +245,9 @@ def solve_qss(car, line, options: QSSOptions | None = None, *, closed: bool | No
     Parameters
     ----------
     car : LapCar
-    line : Track or object with ``s``, ``kappa`` (and ``x``, ``y``, ``closed``, ``length``)
-        The line driven (a racing line or a centreline), sampled at the QSS step.
+    line : Track, object with ``s``, ``kappa`` (and ``closed``, ``length``), or ``(x, y)``
+        The line driven (a racing line or a centreline), sampled at the QSS step; raw points are
+        made a line by :func:`xy_line` (5 m steps, interpolating spline).
     options : QSSOptions
     closed : bool, optional
         Override ``line.closed``.

@@ -147,3 +147,14 @@ def test_curvature_filter_is_a_centred_moving_average():
     f = filter_curvature(k, 5.0, 10.0, closed=True)  # window 3
     np.testing.assert_allclose(f[9:12], 1.0)
     assert f.sum() == pytest.approx(3.0)
+
+
+def test_raw_xy_points_are_a_line():
+    # a circle given as points: curvature from the spline, the same lap as the exact circle
+    R, n = 60.0, 240
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    car = f1()
+    res = solve_qss(car, (R * np.cos(t), R * np.sin(t)))
+    v_c = compute_ggv(car).corner_speed(np.array([1 / R]))[0]
+    # spline curvature of 240 points on a circle: relative error ~1e-6; length 2 pi R to 1e-6
+    assert res["lap_time_s"] == pytest.approx(2 * math.pi * R / v_c, rel=1e-4)
