@@ -25,14 +25,21 @@ from dataclasses import dataclass, field, fields
 import casadi as ca
 import numpy as np
 
-from inerter.errors import AnalysisError, InputError
+from inerter.errors import AnalysisError, InerterError, InputError
 from inerter.model.vehicle.driver import (PEDAL_DRIVERS, SPEED_DRIVERS, STEERING_DRIVERS,
                                           curvature_speed, make_driver)
 from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, static_state
 from inerter import progress as _progress
 from inerter.solver.ocp import mloa_grid as grid
-from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs
-from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar
+from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs, default_lines, qss_reference
+from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar, jit_available
+
+
+def _jit_option(node, default):
+    raw = node.raw("jit", default)
+    if raw == "auto" or isinstance(raw, bool):
+        return raw
+    raise node.error("jit", f"got {raw!r}", expected="true, false or auto")
 
 
 @dataclass
@@ -52,7 +59,14 @@ class MloaSettings:
     spacing_min, spacing_max : float
         Control-point spacing [m] (Table 6-1: 8-80 m).
     section_min : float
-        Shortest racing-line section [m].
+        Shortest racing-line section [m] (when sections come from the lines' crossings).
+    section_transition : float
+        Length of the weight ramp between sections [m].
+    line_clearance : float
+        Level-1 lines keep ``track_margin + line_clearance`` from the boundaries [m]:
+        room for the driver's tracking error inside the track-limit constraint.
+    eps_initial : float
+        Initial racing-line weight of every section (0 = minimum curvature).
     q1 : float
         Weight of the lap time [1/s], eq. (6.41).
     q2 : float
@@ -72,11 +86,17 @@ class MloaSettings:
     residualise_above : float
         Suspension-network modes faster than this are residualised [1/s]
         (default 10 x 2 pi x 40 Hz; see ``dynamics.residualise``).
+    stability_safety : float
+        Fraction of the linearised RK4 stability step used (the car's modes stiffen
+        away from straight running: 0.5 keeps a margin).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed after a
         try that leaves the track.
-    jit : bool
-        Compile the RK4 step to C (needs a C compiler); faster for long laps.
+    jit : bool or "auto"
+        Compile the RK4 step to C (about 4x faster gradients); ``"auto"`` when a C
+        compiler is found.
+    jit_flags : str
+        C compiler flags of the jit (-O0: fast compilation of the derivative code).
     """
 
     f_max: float = 40.0
@@ -86,6 +106,9 @@ class MloaSettings:
     spacing_min: float = 8.0
     spacing_max: float = 80.0
     section_min: float = 150.0
+    section_transition: float = 30.0
+    line_clearance: float = 0.5
+    eps_initial: float = 0.2
     q1: float = 1.0
     q2: float = 0.5
     track_margin: float = 1.0
@@ -99,9 +122,11 @@ class MloaSettings:
     speed_driver: dict = field(default_factory=lambda: {"model": "pid"})
     min_relaxation: float = 0.1
     residualise_above: float = 2513.0
+    stability_safety: float = 0.5
     guess_attempts: int = 6
     guess_backoff: float = 0.93
-    jit: bool = False
+    jit: bool | str = "auto"
+    jit_flags: str = "-O0"
 
     @classmethod
     def from_mapping(cls, data: dict, file: str = "<settings>") -> "MloaSettings":
@@ -127,6 +152,9 @@ class MloaSettings:
             spacing_min=node.quantity("spacing_min", "m", d.spacing_min, min=1.0),
             spacing_max=node.quantity("spacing_max", "m", d.spacing_max, min=1.0),
             section_min=node.quantity("section_min", "m", d.section_min, min=1.0),
+            section_transition=node.quantity("section_transition", "m", d.section_transition, min=0.1),
+            line_clearance=node.quantity("line_clearance", "m", d.line_clearance, min=0.0),
+            eps_initial=node.quantity("eps_initial", "1", d.eps_initial, min=0.0, max=1.0),
             q1=node.quantity("q1", "1/s", d.q1, min=0.0),
             q2=node.quantity("q2", "1/m", d.q2, min=0.0),
             track_margin=node.quantity("track_margin", "m", d.track_margin, min=0.0),
@@ -137,9 +165,11 @@ class MloaSettings:
             v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
             min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
             residualise_above=node.quantity("residualise_above", "1/s", d.residualise_above, min=1.0),
+            stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
-            jit=node.boolean("jit", d.jit),
+            jit=_jit_option(node, d.jit),
+            jit_flags=node.string("jit_flags", d.jit_flags),
         )
         for name in ("steering", "pedal", "speed_driver"):
             kw[name] = dict(node.raw(name, getattr(d, name)))
@@ -236,37 +266,50 @@ def _initial_guess(model, inp: LapInputs, step_pid, st: MloaSettings):
 
     A reference the car cannot follow (it leaves the track or spins) is scaled
     down by ``st.guess_backoff`` up to ``st.guess_attempts`` times, so the NLP
-    starts from a lap within the track limits when one is found.
+    starts from a lap within the track limits when one is found.  The flying
+    lap (second pass) is preferred; the first pass from rest-state vertical
+    equilibrium is the fallback.
 
     Returns
     -------
     X : array (nx + 1, K)
-        States of the run (plus the PID integral), scale : float
+        States of the run (plus the PID integral) at nodes 1..K.
+    x_start : array (nx + 1,)
+        Its state at s = 0.
+    scale : float
+        Factor applied to the reference speed.
     """
     sim = step_pid.mapaccum(inp.n_steps)
     pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
     best = None
     scale = 1.0
+
+    def excess_of(X):
+        n = X[IDX["n"]]
+        return float(np.max(np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim)))
+
     for _ in range(max(st.guess_attempts, 1)):
         pn = inp.pn_scaled_reference(scale)
-        x = np.append(static_state(model, float(inp.v_ref_nodes[0]) * scale), 0.0)
-        X = np.asarray(sim(x, pn, pd, inp.h))
-        if np.all(np.isfinite(X)):
-            x = X[:, -1].copy()
-            x[IDX["t"]] = 0.0
-            x[-1] = 0.0
-            X = np.asarray(sim(x, pn, pd, inp.h))
-        if np.all(np.isfinite(X)):
-            n = X[IDX["n"]]
-            excess = float(np.max(np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim)))
-            if best is None or excess < best[0]:
-                best = (excess, X, scale)
-            if excess <= 0.0:
-                break
+        x_first = np.append(static_state(model, float(inp.v_ref_nodes[0]) * scale), 0.0)
+        X1 = np.asarray(sim(x_first, pn, pd, inp.h))
+        candidates = []
+        if np.all(np.isfinite(X1)):
+            x_fly = X1[:, -1].copy()
+            x_fly[IDX["t"]] = 0.0
+            x_fly[-1] = 0.0
+            X2 = np.asarray(sim(x_fly, pn, pd, inp.h))
+            if np.all(np.isfinite(X2)):
+                candidates.append((excess_of(X2), X2, x_fly))
+            candidates.append((excess_of(X1), X1, x_first))
+        for exc, X, x0 in candidates:
+            if best is None or exc < best[0] - 1e-9:
+                best = (exc, X, x0, scale)
+        if best is not None and best[0] <= 0.0:
+            break
         scale *= st.guess_backoff
     if best is None:
         raise AnalysisError("initial-guess simulation diverged at every reference-speed scale")
-    return best[1], best[2]
+    return best[1], best[2], best[3]
 
 
 def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool = True, *,
@@ -315,23 +358,39 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     steering, pedal, speed_driver = _drivers(st)
     loop = ClosedLoopCar(model, steering, pedal, speed_driver)
 
+    if lines is None:
+        lines = default_lines(track, st)
+    reference = "given" if v_ref is not None else "eq. 6.39"
+    if v_ref is None and not isinstance(car, SingleTrackModel):
+        try:   # the QSS profile of the same car on the minimum-curvature line
+            v_ref = qss_reference(car, track, lines)
+            reference = "qss"
+        except (ImportError, InerterError) as exc:
+            if show:
+                _progress.log(f"mloa: no QSS reference ({exc}); using eq. 6.39")
     inp: LapInputs = build_inputs(loop, track, st, lines=lines, v_ref=v_ref, road=road)
     K = inp.n_steps
     if show:
         _progress.log(f"mloa: {K} RK4 steps, {inp.n_controls} control points, {inp.n_sections} sections")
 
-    opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"]}} if st.jit else {}
-    step_pid = loop.step_function(pid=True, name="rk4_pid")
-    step = loop.step_function(pid=False)
-    if st.jit:
-        step = ca.Function("rk4_jit", step.mx_in(), step.call(step.mx_in()), opts)
+    use_jit = jit_available() if st.jit == "auto" else bool(st.jit)
+    try:
+        step_pid = loop.step_function(pid=True, name="rk4_pid", jit=use_jit, jit_flags=st.jit_flags)
+        step = loop.step_function(pid=False, jit=use_jit, jit_flags=st.jit_flags)
+    except RuntimeError as exc:          # no working compiler: the interpreted functions are exact too
+        if show:
+            _progress.log(f"mloa: jit compilation failed ({str(exc).splitlines()[0]}); interpreting")
+        step_pid, step = loop.step_function(pid=True, name="rk4_pid"), loop.step_function()
 
+    timings = {"setup": time.perf_counter() - t_start}
     # -- initial guess: PID along the reference speed, eq. (6.39) --------------
-    X_pid, scale = _initial_guess(model, inp, step_pid, st)
+    t_mark = time.perf_counter()
+    X_pid, x_start, scale = _initial_guess(model, inp, step_pid, st)
     u0 = inp.controls_from_history(loop, X_pid, speed_driver, scale)
-    x0 = X_pid[:model.n_states, -1].copy()
-    x0[IDX["t"]] = 0.0
+    x0 = x_start[:model.n_states].copy()
 
+    timings["initial_guess"] = time.perf_counter() - t_mark
+    t_mark = time.perf_counter()
     # -- the NLP, eq. (6.42) ----------------------------------------------------
     p, m = inp.n_controls, inp.n_sections
     Y = ca.MX.sym("y", p + m)
@@ -365,6 +424,8 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         solver = ca.nlpsol("mloa", "ipopt", {"x": Y, "f": cost, "g": g},
                            {"ipopt": ipopt, "print_time": False, "iteration_callback": rec,
                             "iteration_callback_ignore_errors": False})
+        timings["nlp_build"] = time.perf_counter() - t_mark
+        t_mark = time.perf_counter()
         try:
             sol = solver(x0=y0, lbx=lbx, ubx=ubx, lbg=-np.inf, ubg=0.0)
             y_sol = np.asarray(sol["x"]).ravel()
@@ -372,6 +433,7 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         except RuntimeError as exc:
             stats = {"success": False, "return_status": f"solver error: {exc}"}
             y_sol = rec.last if rec.last is not None else y0
+    timings["nlp_solve"] = time.perf_counter() - t_mark
     status = str(stats.get("return_status", ""))
     converged = bool(stats.get("success", False)) or status == "Solved_To_Acceptable_Level"
     g_sol = np.asarray(ca.Function("gfun", [Y], [g])(y_sol)).ravel()
@@ -382,7 +444,10 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     result = _result(loop, inp, x0, y_sol, step, st)
     result.update(converged=converged, message=status, iterations=rec.iterations,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
-                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]), initial_guess_speed_scale=scale)
+                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]), initial_guess_speed_scale=scale,
+                  reference_speed=reference, timings_s=timings,
+                  solver_times_s={k[len("t_wall_"):]: float(v) for k, v in stats.items()
+                                  if k.startswith("t_wall_") and isinstance(v, (int, float))})
     if show:
         _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "
             f"{rec.iterations} iterations, {result['solve_time_s']:.1f} s")

@@ -171,7 +171,7 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
     c = model.chassis
     # racing lines of level 1 (offsets from the centreline)
     if lines is None:
-        lines = _default_lines(track)
+        lines = default_lines(track, st)
     s_l = np.asarray(lines["s"], float)
     n_mcp_f = _periodic(s_l, np.asarray(lines["min_curvature"], float), L)
     n_sp_f = _periodic(s_l, np.asarray(lines["shortest"], float), L)
@@ -184,7 +184,7 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
         v_v = limited_speed(s_v, v_v, st.lateral_acc, L)
     v_f = _periodic(s_v, v_v, L)
     v_grid = np.linspace(max(float(v_v.min()), 5.0), max(float(v_v.max()), 6.0), 6)
-    ds_stab = np.interp(v_v, v_grid, stability_step(model, v_grid))
+    ds_stab = np.interp(v_v, v_grid, stability_step(model, v_grid, safety=st.stability_safety))
     nodes = grid.integration_grid(s_v, v_v, L, st.dt, st.ds_min, st.ds_max, ds_cap=ds_stab)
     h = np.diff(nodes)
     K = len(h)
@@ -194,9 +194,9 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
     s_fine = np.linspace(0.0, L, max(int(L), 2), endpoint=False)
     ctrl = grid.control_grid(s_fine, v_f(s_fine), track.curvature(s_fine), L,
                              st.spacing_min, st.spacing_max)
-    bounds = grid.crossing_sections(n_sp_f(s_fine), n_mcp_f(s_fine), s_fine, L, st.section_min)
-    p, m = len(ctrl), len(bounds) - 1
-    ramp = min(20.0, 0.25 * st.section_min)
+    weights, bounds = _section_weights(lines, n_sp_f, n_mcp_f, s_fine, L, st)
+    p = len(ctrl)
+    m = weights(np.zeros(1)).shape[1]
 
     steering = loop.steering
     P = len(steering.preview_times)
@@ -229,30 +229,67 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
         Phi = grid.interpolation_matrix(ctrl, s, L)
         zu, ze = sparse.csr_matrix((K, p)), sparse.csr_matrix((K, m))
         dec_maps.append(sparse.hstack([Phi, ze], format="csr"))
-        dec_maps.append(sparse.hstack([zu, sparse.csr_matrix(grid.section_weights(bounds, s, L, ramp))],
+        dec_maps.append(sparse.hstack([zu, sparse.csr_matrix(weights(s))],
                                       format="csr"))
         for i in range(P):
-            Wi = sparse.csr_matrix(grid.section_weights(bounds, s + lev[:, i], L, ramp))
+            Wi = sparse.csr_matrix(weights(s + lev[:, i]))
             dec_maps.append(sparse.hstack([zu, Wi], format="csr"))
     pn = np.vstack(pn_blocks)
 
     wl, wr = track.widths(nodes)
-    Wn = sparse.csr_matrix(grid.section_weights(bounds, nodes[1:], L, ramp))
+    Wn = sparse.csr_matrix(weights(nodes[1:]))
     target = (n_mcp_f(nodes[1:]), n_sp_f(nodes[1:]) - n_mcp_f(nodes[1:]), Wn)
     return LapInputs(nodes=nodes, h=h, pn=pn, dec_maps=dec_maps, n_controls=p, n_sections=m,
-                     control_s=ctrl, section_bounds=bounds, eps_initial=np.zeros(m),
+                     control_s=ctrl, section_bounds=np.asarray(bounds), eps_initial=np.full(m, st.eps_initial),
                      v_ref_nodes=v_f(nodes), w_left_lim_all=wl - st.track_margin,
                      w_right_lim_all=wr - st.track_margin, target_map=target,
                      phi_nodes=grid.interpolation_matrix(ctrl, nodes, L), track=track)
 
 
-def _default_lines(track) -> dict:
-    """The level-1 lines from the track module when available, else the centreline."""
+def qss_reference(car, track, lines: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The QSS speed profile on the minimum-curvature line, over the *centreline* distance.
+
+    The QSS solver drives the line as a track of its own (its distance runs along the
+    line); the speeds are mapped back through the line points' cumulative chord length.
+
+    Returns
+    -------
+    (s, v) : arrays [m], [m/s]
+    """
+    from inerter.solver.ocp.qss import solve_qss
+    L = float(track.length)
+    n_mcp = _periodic(np.asarray(lines["s"], float), np.asarray(lines["min_curvature"], float), L)
+    s_c = np.asarray(track.s, float)
+    line = track.follow(n_mcp(s_c))
+    res = solve_qss(car, line)
+    x, y = track.offset_point(s_c, n_mcp(s_c))
+    chord = np.hypot(np.diff(np.append(x, x[0])), np.diff(np.append(y, y[0])))
+    s_line = np.concatenate([[0.0], np.cumsum(chord)])[:-1] * (float(line.length) / chord.sum())
+    v = np.interp(s_line, np.asarray(res["s"], float), np.asarray(res["v"], float))
+    return s_c, v
+
+
+def _section_weights(lines: dict, n_sp_f, n_mcp_f, s_fine, L: float, st):
+    """``weights(s) -> (len(s), m)`` and section bounds, from level 1 or from the lines' crossings."""
+    if "sections" in lines:     # level 1's own sections (may span the start line)
+        from inerter.solver.ocp.line import section_weights
+        secs = np.asarray(lines["sections"], float).reshape(-1, 2)
+        return (lambda s: section_weights(secs, s, L, True, st.section_transition)), secs[:, 0]
+    bounds = grid.crossing_sections(n_sp_f(s_fine), n_mcp_f(s_fine), s_fine, L, st.section_min)
+    ramp = min(st.section_transition, 0.25 * st.section_min)
+    return (lambda s: grid.section_weights(bounds, s, L, ramp)), bounds[:-1]
+
+
+def default_lines(track, st) -> dict:
+    """MLOA level 1 (shortest and minimum-curvature lines, :mod:`.line`), kept
+    ``track_margin + line_clearance`` from the boundaries so the closed-loop car has room
+    for its tracking error inside the track-limit constraint."""
     try:
         from inerter.solver.ocp import line as _line  # the track developer's module
-    except ImportError:
+    except ImportError:  # pragma: no cover - the module ships with the package
         _line = None
     if _line is not None and hasattr(_line, "level1_lines"):
-        return _line.level1_lines(track)
+        return _line.level1_lines(track, half_width=st.track_margin + st.line_clearance,
+                                  transition=st.section_transition)
     s = np.asarray(track.s, float)
     return {"s": s, "shortest": np.zeros_like(s), "min_curvature": np.zeros_like(s)}

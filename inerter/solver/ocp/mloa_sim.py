@@ -36,6 +36,12 @@ OUTPUT_NAMES: tuple[str, ...] = (
 )
 
 
+def jit_available() -> bool:
+    """True when a C compiler for casadi's just-in-time compilation is on the PATH."""
+    import shutil
+    return shutil.which("gcc") is not None or shutil.which("cc") is not None
+
+
 @dataclass(frozen=True)
 class Layout:
     """Sizes of the per-sub-point input vectors."""
@@ -106,8 +112,15 @@ class ClosedLoopCar:
         return dxds, out
 
     # -- casadi functions --------------------------------------------------
-    def step_function(self, pid: bool = False, name: str = "rk4") -> ca.Function:
-        """``F(x, pn3, pd3, h) -> x_next``: one RK4 step (inputs at start, middle, end)."""
+    def step_function(self, pid: bool = False, name: str = "rk4", jit: bool = False,
+                      jit_flags: str = "-O0") -> ca.Function:
+        """``F(x, pn3, pd3, h) -> x_next``: one RK4 step (inputs at start, middle, end).
+
+        ``jit`` compiles it (and, on demand, its derivatives) to C with the system
+        compiler (``jit_flags``: -O0 compiles the large derivative functions about 4x
+        faster than -O1 and runs them only ~30 % slower); :func:`jit_available`
+        tells whether a compiler is there.
+        """
         L = self.layout
         nx = self.nx + (1 if pid else 0)
         x = ca.SX.sym("x", nx)
@@ -120,7 +133,9 @@ class ClosedLoopCar:
             return self.rhs(xx, sub[0], sub[1], pid)[0]
 
         xn = rk4_step(f, x, subs, h)
-        return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"])
+        opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": jit_flags.split(), "verbose": False},
+                "jit_cleanup": True} if jit else {}
+        return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"], opts)
 
     def output_function(self, pid: bool = False) -> ca.Function:
         """``G(x, pn, pd) -> signals`` (:data:`OUTPUT_NAMES`) at one point."""
