@@ -138,6 +138,8 @@ def load_session(node: ConfigNode) -> SessionSpec:
         except InputError as err:
             raise InputError(err.message, file=node.file, field=err.field, expected=err.expected) from None
         spec.applied.append(eff.name)
+    if spec.tyre is not None:
+        tyres = dict(spec.tyre)
     net = parse_network(spec.expression, file=node.file, field="suspension.network")
     names = set(net.parameters)
     for ax in ("front", "rear"):
@@ -186,7 +188,7 @@ def load_session(node: ConfigNode) -> SessionSpec:
     st.done()
     node.done()
     if spec.unsprung_growth and net.kinds.get(spec.inertance_name) != "inerter":
-        raise InputError(f"unsprung_mass_growth: {spec.inertance_name!r} is not an inerter of the network",
-                         file=node.file, field="effects.unsprung_mass_growth.inertance")
+        raise InputError(f"unsprung_mass_from_inertance: {spec.inertance_name!r} is not an inerter of the network",
+                         file=node.file, field="effects.unsprung_mass_from_inertance.inertance")
     return SessionSpec(vehicle, seed, fs_int, fs_exp, car, tyres, spec, setups, runs, noise, static,
                        resolution=resolution)

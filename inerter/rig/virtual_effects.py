@@ -7,9 +7,10 @@ registry, whatever their order in the config, so network rewrites compose canoni
 ``type1`` plus installation_stiffness, damper_top_mount, inerter_compliance and
 inerter_friction is the thesis's type 2 (fig. 5-21).
 
-Available: installation_stiffness, damper_top_mount, inerter_compliance,
-inerter_friction, unsprung_mass_growth, sprung_submass, digressive_damper.
-The nonlinear tyre is chosen in the car's ``tyre`` section (any registered tyre).
+Available (the shared effect names of docs/interfaces.md): installation_stiffness,
+damper_top_mount, inerter_compliance, inerter_friction, tyre_nonlinear,
+unsprung_mass_from_inertance, sprung_submass, damper_digressive.  Without tyre_nonlinear the
+tyre is the car's ``tyre`` section (any registered tyre, linear included).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ class TruthSpec:
     inertance_name: str = "b_s"
     submass: dict | None = None
     digressive: dict | None = None    # axle -> (c_low, v_knee, c_high)
+    tyre: dict | None = None          # axle -> {param: value} of the exponential tyre (eq. 5.7-5.8)
     applied: list = field(default_factory=list)
 
 
@@ -122,7 +124,32 @@ class InerterFriction(_Element):
     target, template, params = "b_s", "parallel(b_s, c_m3)", (("c_m3", "N*s/m"),)
 
 
-@register("unsprung_mass_growth")
+@register("tyre_nonlinear")
+class TyreNonlinear:
+    """The exponential vertical tyre of eq. (5.7)-(5.8) instead of the car's tyre.
+
+    Config: ``front``/``rear`` mappings of a, b, k_t0, d, n, c_t0 (defaults: Table 5-8).
+    """
+
+    DEFAULTS = {"front": "thesis-table-5-8-front", "rear": "thesis-table-5-8-rear"}
+
+    def __init__(self, node: ConfigNode):
+        from inerter.model.tyres.vertical import make_vertical_tyre, tyre_preset
+        self.tyres = {}
+        for ax in ("front", "rear"):
+            if ax in node:
+                sub = node.sub(ax)
+                self.tyres[ax] = make_vertical_tyre("exponential", sub, file=node.file, field=sub.path)
+                sub.done()
+            else:
+                self.tyres[ax] = tyre_preset(self.DEFAULTS[ax])
+        node.done()
+
+    def apply(self, spec):
+        spec.tyre = dict(self.tyres)
+
+
+@register("unsprung_mass_from_inertance")
 class UnsprungMassGrowth:
     """Unsprung mass growing with the fitted inertance: m_u = m_u0 + kappa * b_s (section 5.5.3)."""
 
@@ -151,7 +178,7 @@ class SprungSubmass:
         spec.submass = dict(self.sub)
 
 
-@register("digressive_damper")
+@register("damper_digressive")
 class DigressiveDamper:
     """Bilinear damper: rate c_s up to the knee velocity, c_high above (section 5.5.3).
 

@@ -31,7 +31,7 @@ def test_unknown_and_duplicate_effects_are_input_errors():
     with pytest.raises(InputError, match="already has"):
         eff.apply(spec)
     assert set(EFFECTS) >= {"installation_stiffness", "damper_top_mount", "inerter_compliance", "inerter_friction",
-                            "unsprung_mass_growth", "sprung_submass", "digressive_damper"}
+                            "unsprung_mass_from_inertance", "sprung_submass", "damper_digressive", "tyre_nonlinear"}
 
 
 def test_bilinear_excess_is_zero_below_knee_and_linear_above():

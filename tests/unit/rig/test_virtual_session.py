@@ -63,3 +63,24 @@ def test_bad_config_names_the_field(change, field):
     with pytest.raises(InputError) as err:
         load_session(ConfigNode(short_config(**change), "bad.yaml"))
     assert field in str(err.value) and "bad.yaml" in str(err.value)
+
+
+def test_all_effects_switch_on_and_show_in_the_truth():
+    cfg = short_config(seed=2, duration="4 s", runs=[{"setup": "setup5", "mode": "heave", "amplitude": "10 mm"}],
+                       rates={"internal": "1000 Hz", "export": "125 Hz"})
+    cfg["car"]["tyre"] = {"model": "linear", "front": {"k_t": "250 N/mm", "c_t": "300 N*s/m"},
+                          "rear": {"k_t": "250 N/mm", "c_t": "300 N*s/m"}}
+    cfg["effects"] = {"tyre_nonlinear": {}, "unsprung_mass_from_inertance": {"kappa": 0.05},
+                      "sprung_submass": {"mass": "30 kg", "stiffness": "60 N/mm", "damping": "600 N*s/m",
+                                         "x": "0.2 m"},
+                      "damper_digressive": {"knee_velocity": {"front": "0.1 m/s", "rear": "0.1 m/s"},
+                                            "high_speed_rate": {"front": "600 N*s/m", "rear": "600 N*s/m"}}}
+    sess, rep = simulate_session(load_session(ConfigNode(cfg, "fx.yaml")))
+    check_session(sess, "effects")
+    t = rep["truth"]
+    assert t["effects"] == ["tyre_nonlinear", "unsprung_mass_from_inertance", "sprung_submass", "damper_digressive"]
+    assert t["tyre"]["front"]["model"] == "exponential" and t["tyre"]["rear"]["b"] == 1200.0   # Table 5-8
+    assert t["setups"]["setup5"]["unsprung_mass"]["RL"] == pytest.approx(15 + 0.05 * 56.5)
+    # the submass weighs on the pads too (250 + 30 kg sprung); the static tests are made with the
+    # first setup (conventional: no inertance, no unsprung growth)
+    assert sess.static.corner_weight_kg.sum() == pytest.approx(280 + 58, abs=1.0)
