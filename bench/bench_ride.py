@@ -78,7 +78,14 @@ def main() -> None:
 
     one_half = half_car(car)
     best, med, cpu, res = timed(lambda: simulate(one_half, t, road))
-    report("half car, 1 design, all outputs, 60 s @ 1 kHz", best, med, cpu, 6.6 / 100, 0.66)
+    report(
+        "half car, 1 design, all outputs, 60 s @ 1 kHz (no target; vs full-car 0.25 s)",
+        best,
+        med,
+        cpu,
+        0.25,
+        0.66,
+    )
     print(f"  parareal segments {res.segments}, fine passes {res.passes}", flush=True)
 
     full = full_car(car)

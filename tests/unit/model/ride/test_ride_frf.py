@@ -278,3 +278,48 @@ def test_bad_requests_raise_input_error(car):
         frequency_response(model, [0.0, 1.0])
     with pytest.raises(InputError, match="input mode"):
         frequency_response(model, F, inputs="warp")
+
+
+def test_thesis_car_ride_frequencies_and_damping(car):
+    # section 5.5.1: springs set for ride frequencies "around 4 and 3.7 Hz" (front, rear) and
+    # dampers for "a damping ratio of about 0.45"; conventional corner (no inerter), spring in
+    # series with the linearised tyre on the corner's sprung mass.  "Around"/"about": 10% and
+    # 0.3..0.5 accepted (the thesis numbers are design targets, Table 5-11 the estimates).
+    for corner, f_target in (("FL", 4.0), ("RL", 3.7)):
+        c = car.corners[corner]
+        m_s = car.static_loads()[CORNERS_INDEX[corner]] / 9.80665 - c.unsprung_mass
+        k_t = c.tyre.make().linearised()[0]
+        k_s = c.network.values["k_s"]
+        k_ride = 1 / (1 / k_s + 1 / k_t + 1 / c.installation_stiffness)
+        f_ride = np.sqrt(k_ride / m_s) / (2 * np.pi)
+        assert f_ride == pytest.approx(f_target, rel=0.1), corner
+        zeta = c.network.values["c_s"] / (2 * np.sqrt(k_s * m_s))
+        assert 0.3 < zeta < 0.5, corner
+
+
+CORNERS_INDEX = {"FL": 0, "FR": 1, "RL": 2, "RR": 3}
+
+
+def test_installation_stiffness_study_table_5_4():
+    # Table 5-4 quarter car (65 kg, 15 kg, 38 N/mm, damping ratio 0.4, tyre 250 N/mm and
+    # 0.1 N/mm/s) with k_i = 100, 200, 650 N/mm (figures 5-15..5-18): a softer installation
+    # lowers the body-mode frequency and leaves the hub mode less controlled (higher CPL peak).
+    ms, mu, ks = 65.0, 15.0, 38e3
+    cs = 0.4 * 2 * np.sqrt(ks * ms)
+    f = np.linspace(0.5, 40, 2000)
+    peaks, body_f = [], []
+    for k_i in (100e3, 200e3, 650e3):
+        model = quarter_car_model(
+            ms,
+            mu,
+            NetworkSpec("parallel(k_s, c_s)", {"k_s": ks, "c_s": cs}),
+            TyreSpec("linear", {"k_t": 250e3, "c_t": 100.0}),
+            installation_stiffness=k_i,
+        )
+        r = frequency_response(model, f, outputs=["cpl", "body_acc"])
+        hub = f > 8
+        peaks.append(np.abs(r["cpl"][hub, 0, 0]).max())
+        body = np.abs(r["body_acc"][:, 0, 0] / (-((2 * np.pi * f) ** 2)))  # body / input displacement
+        body_f.append(f[np.argmax(body)])
+    assert peaks[0] > peaks[1] > peaks[2]
+    assert body_f[0] <= body_f[1] <= body_f[2]

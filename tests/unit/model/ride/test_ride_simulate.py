@@ -188,3 +188,22 @@ def test_non_uniform_time_is_input_error(car):
     t[50] += 1e-4
     with pytest.raises(InputError, match="uniform"):
         simulate(half_car(car), t, np.zeros((100, 2)))
+
+
+def test_one_road_per_design(car):
+    # a (batch, N, posts) road: row i of the batch sees road i
+    batch = car.with_network_values(c_s=np.array([900.0, 2000.0]))
+    t = np.arange(800) / 1000.0
+    r1, _ = _sine(t, 5.0, 0.003)
+    r2, _ = _sine(t, 11.0, 0.002)
+    roads = np.stack([np.stack([r1, r1], 1), np.stack([r2, -r2], 1)])
+    rb = simulate(half_car(batch), t, roads, outputs=["cpl"], segments=1)
+    for i in range(2):
+        ri = simulate(
+            half_car(car.with_network_values(c_s=batch.corners["FL"].network.values["c_s"][i])),
+            t,
+            roads[i],
+            outputs=["cpl"],
+            segments=1,
+        )
+        np.testing.assert_allclose(rb["cpl"][i], ri["cpl"], rtol=1e-12, atol=1e-9)
