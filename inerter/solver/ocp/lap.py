@@ -168,8 +168,15 @@ def _method_qss(p: LapProblem) -> LapResult:
     opt = QSSOptions.from_node(p.settings) if p.settings is not None else QSSOptions()
     if p.settings is not None:
         p.settings.done()
-    res = solve_qss(p.car, p.line, opt)
-    hist = qss_histories(p.car, res)
+    car, info = p.car, {}
+    if p.ride is not None:  # the suspension enters the QSS through its quasi-static heave rates
+        from inerter.model.vehicle.ride_link import with_ride
+
+        car, heave = with_ride(car, p.ride)
+        if heave is not None:
+            info["heave_rates_N_per_m"] = [float(heave[0]), float(heave[1])]
+    res = solve_qss(car, p.line, opt)
+    hist = qss_histories(car, res)
     g = res["ggv"]
     return LapResult(
         "qss",
@@ -180,7 +187,7 @@ def _method_qss(p: LapProblem) -> LapResult:
         np.array([]),
         hist,
         ggv={"v": g.v, "frac": g.frac, "ay_max": g.ay_max, "ax_acc": g.ax_acc, "ax_brk": g.ax_brk},
-        info={"boost_energy_J": res["boost_energy_J"]},
+        info={"boost_energy_J": res["boost_energy_J"], **info},
     )
 
 
@@ -353,11 +360,6 @@ def run_lts(
     ride = params if params is not None else car_obj.ride
     if params is not None:
         _check_params(params)
-    heave = None
-    if meth == "qss" and ride is not None:  # the QSS takes the suspension's quasi-static heave rates
-        from inerter.model.vehicle.ride_link import with_ride
-
-        car_obj, heave = with_ride(car_obj, ride)
     road = None
     if road_node is not None:
         from inerter.track.road import profile_from_config
@@ -374,8 +376,6 @@ def run_lts(
         seed=seed_v,
         output=str(output),
     )
-    if heave is not None:
-        report["heave_rates_N_per_m"] = [float(heave[0]), float(heave[1])]
     if meth == "qss" and road is not None:
         report["note"] = "qss is quasi-static: the road profile does not affect it"
     files = []
