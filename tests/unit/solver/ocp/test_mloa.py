@@ -1,0 +1,140 @@
+"""MLOA level 2 on a small circuit with the generic car and the thesis suspension; exact
+derivatives of the closed-loop lap; settings validation; the car adapter."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from inerter.config import ConfigNode
+from inerter.errors import InputError
+from inerter.model.vehicle.dynamics import IDX, static_state
+from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
+from inerter.solver.ocp.mloa_inputs import build_inputs
+from inerter.solver.ocp.mloa_sim import ClosedLoopCar
+from inerter.solver.ocp.mloa_vehicle import model_from_car
+
+REPO = Path(__file__).resolve().parents[4]
+CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
+RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
+
+# coarse settings for a fast test: 20 Hz resolved with 4 RK4 steps per period (the step is then
+# set by the RK4 stability bound of the car), few iterations
+COARSE = {"f_max": 20.0, "steps_per_cycle": 4.0, "max_iter": 4}
+
+
+@pytest.fixture(scope="module")
+def car():
+    from inerter.model.vehicle.car import load_car
+    return load_car(CAR)[0]
+
+
+@pytest.fixture(scope="module")
+def small_track():
+    """A 490 m oval: two 150 m straights, two 180 deg corners of 30 m radius, 9 m wide."""
+    from inerter.track.segments import track_from_segments
+    node = ConfigNode({
+        "name": "small oval", "closed": True, "ds": "1 m", "width": "9 m",
+        "start": {"x": "0 m", "y": "0 m", "heading": "0 deg"},
+        "segments": [
+            {"name": "front", "type": "straight", "length": "150 m"},
+            {"name": "east", "type": "arc", "radius": "30 m", "angle": "180 deg", "turn": "left"},
+            {"name": "back", "type": "straight", "length": "150 m"},
+            {"name": "west", "type": "arc", "radius": "30 m", "angle": "180 deg", "turn": "left"},
+        ],
+        "closure": {"adjust": ["back.length", "west.angle"]},
+    }, "small_oval.yaml")
+    return track_from_segments(node)
+
+
+@pytest.fixture(scope="module")
+def lap(car, small_track):
+    return solve_mloa(car, small_track, COARSE, ride=RIDE, progress=False)
+
+
+def test_lap_improves_on_the_initial_guess_within_track_limits(lap):
+    assert lap["method"] == "mloa"
+    assert lap["within_track"] and lap["max_track_excess_m"] <= 1.0 + 1e-9   # margin 1 m
+    assert lap["lap_time_s"] < lap["initial_guess_lap_time_s"]
+    # 4 iterations are not a converged lap: reported as such, with the best lap found
+    assert lap["converged"] is False and lap["iterations"] >= 1
+    assert lap["reference_speed"] == "qss"
+
+
+def test_histories_are_consistent(lap):
+    h = lap["histories"]
+    n = lap["n_steps"] + 1
+    for key in ("u", "n", "fz_f", "fz_r", "kappa_r_ss", "alpha_f_ss", "h_f", "h_r", "cl_a", "gear",
+                "steer", "pedal", "x", "y", "t"):
+        assert np.shape(h[key]) == (n,), key
+    assert h["t"][-1] == pytest.approx(lap["lap_time_s"], rel=1e-12)
+    assert np.all(np.diff(h["t"]) > 0)
+    assert np.all(h["fz_f"] > 0) and np.all(h["fz_r"] > 0)
+    assert set(np.unique(h["gear"])) <= set(range(1, 7))
+
+
+def test_lap_time_is_near_the_qss_lap_on_the_driven_path(lap, car):
+    from inerter.solver.ocp.qss import solve_qss
+    from inerter.track.track import from_centreline
+    h = lap["histories"]
+    x, y = h["x"][:-1:5], h["y"][:-1:5]                  # the path the car drove (closed)
+    w = np.ones_like(x)
+    driven = from_centreline(x, y, w, w, closed=True, smoothing_length=5.0, ds=1.0)
+    qss = solve_qss(car, driven)["lap_time_s"]
+    # the quasi-steady car on the same path and tyres is an envelope: the transient car may only
+    # beat it by what the single-track model gains (no lateral load transfer on load-sensitive
+    # tyres, ~2 %) and by the path-smoothing; after 4 iterations it may still be 25 % slower
+    assert 0.96 * qss < lap["lap_time_s"] < 1.25 * qss
+
+
+def test_gradient_of_the_closed_loop_lap_is_exact(car, small_track):
+    # casadi's algorithmic derivative of the lap time over the first 60 m against central
+    # differences of the same function (step 1e-4 in the pedal: truncation ~1e-8 relative)
+    st = MloaSettings.from_mapping(COARSE)
+    model = model_from_car(car, RIDE)
+    loop = ClosedLoopCar(model, *_drivers(st))
+    inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
+    K = int(np.searchsorted(inp.nodes, 60.0))
+    p, m = inp.n_controls, inp.n_sections
+    Y = ca.MX.sym("y", p + m)
+    pd = inp.pd_symbolic(Y[:p], Y[p:])[:, :K]
+    X = loop.step_function().mapaccum(K)(ca.DM(static_state(model, 20.0)), ca.DM(inp.pn[:, :K]), pd,
+                                         ca.DM(inp.h[:K]).T)
+    T = X[IDX["t"], -1]
+    f = ca.Function("f", [Y], [T])
+    g = ca.Function("g", [Y], [ca.gradient(T, Y)])
+    y0 = np.concatenate([np.full(p, 0.4), np.full(m, 0.3)])
+    grad = np.asarray(g(y0)).ravel()
+    for j in (0, 1):
+        e = np.zeros(p + m)
+        e[j] = 1e-4
+        fd = (float(f(y0 + e)) - float(f(y0 - e))) / 2e-4
+        assert grad[j] == pytest.approx(fd, rel=1e-4, abs=1e-9)
+    assert grad[0] < 0   # more throttle at the start is faster
+
+
+def test_settings_validate_keys_units_and_ranges():
+    st = MloaSettings.from_config(ConfigNode({"f_max": "30 Hz", "track_margin": "80 cm"}, "lts.yaml", "mloa"))
+    assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
+    with pytest.raises(InputError, match="mloa.f_maxx"):
+        MloaSettings.from_config(ConfigNode({"f_maxx": 3}, "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match="ds_min"):
+        MloaSettings.from_config(ConfigNode({"ds_min": "1 m", "ds_max": "0.5 m"}, "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match="unknown key"):
+        MloaSettings.from_mapping({"steps": 3})
+    with pytest.raises(InputError, match="preview"):
+        _drivers(MloaSettings(steering={"model": "nonexistent"}))
+
+
+def test_car_adapter_needs_a_suspension_and_residualises_fast_modes(car):
+    with pytest.raises(InputError, match="suspension"):
+        model_from_car(car.replace(ride=None), None)
+    model = model_from_car(car, RIDE)
+    # the thesis network's installation springs in series with dampers relax at ~4400 1/s:
+    # residualised, every kept network mode is below the 10 x 2 pi 40 Hz cut
+    for axle in (model.front, model.rear):
+        assert np.all(np.abs(np.linalg.eigvals(axle.A)) <= 2513.0)
+    assert model.chassis.m_s == pytest.approx(car.mass - 58.0)   # unsprung 2 x 14 + 2 x 15 kg
