@@ -178,6 +178,11 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
     # reference speed: QSS profile, else curvature-limited, eq. (6.39)
     if v_ref is not None:
         s_v, v_v = (np.asarray(a, float) for a in v_ref)
+        span = float(s_v[-1])
+        if span > 0 and abs(span - L) > 1e-3 * L:
+            # a profile over another path's distance (e.g. a QSS along the racing line):
+            # mapped proportionally onto the centreline distance
+            s_v = s_v * (L / span)
     else:
         s_v, kap = line_curvature(track, n_mcp_f)
         v_v = curvature_speed(kap, st.lateral_acc, st.v_max)

@@ -134,13 +134,9 @@ def load_ride(ride):
     if ride is None or isinstance(ride, CarParameters):
         return ride
     path = Path(ride)
-    if path.suffix in (".h5", ".hdf5"):
-        from inerter.artefact import read_artefact, read_tree
-        with read_artefact(path, "inerter-params/1") as h5:
-            if "car" not in h5:
-                raise InputError("no /car group", file=path, field="car",
-                                 expected="an inerter-params/1 file with the car parameter set")
-            return CarParameters.from_tree(read_tree(h5["car"]), file=path)
+    if path.suffix in (".h5", ".hdf5"):   # an estimated/refined set: its default setup
+        from inerter.parameters.params_file import load_car as load_params_car
+        return load_params_car(path)
     return CarParameters.load(path)
 
 
