@@ -33,12 +33,19 @@ TARGET_S = 60.0
 
 def session_config() -> dict:
     cfg = yaml.safe_load((REPO / "configs" / "rig" / "thesis_session.yaml").read_text())
-    runs = [{"setup": "conventional", "mode": m, "amplitude": f"{a} mm"}
-            for m, amps in (("heave", (20, 25, 30, 35)), ("pitch", (20, 25, 30)), ("roll", (20, 25)),
-                            ("warp", (4, 8))) for a in amps]
+    runs = [
+        {"setup": "conventional", "mode": m, "amplitude": f"{a} mm"}
+        for m, amps in (
+            ("heave", (20, 25, 30, 35)),
+            ("pitch", (20, 25, 30)),
+            ("roll", (20, 25)),
+            ("warp", (4, 8)),
+        )
+        for a in amps
+    ]
     runs += [{"setup": f"setup{i}", "mode": "heave", "amplitude": "25 mm"} for i in range(1, 6)]
     runs += [{"setup": f"setup{i}", "mode": "heave", "amplitude": "20 mm"} for i in (1, 3, 5)]
-    runs += [{"setup": "setup5", "mode": "heave", "amplitude": "35 mm"}]      # lifts off
+    runs += [{"setup": "setup5", "mode": "heave", "amplitude": "35 mm"}]  # lifts off
     cfg["runs"] = runs
     assert len(runs) == 20
     return cfg
@@ -50,7 +57,9 @@ def main() -> int:
         sess, rep = simulate_session(load_session(ConfigNode(copy.deepcopy(session_config()), "bench")))
         path = write_rig(Path(d) / "bench_rig.h5", sess, dtype="float32")
         t_sim = time.perf_counter() - t0
-        node = ConfigNode(yaml.safe_load((REPO / "configs" / "estimate" / "thesis.yaml").read_text()), "thesis.yaml")
+        node = ConfigNode(
+            yaml.safe_load((REPO / "configs" / "estimate" / "thesis.yaml").read_text()), "thesis.yaml"
+        )
         t0 = time.perf_counter()
         res = estimate([path], load_settings(node))
         t_est = time.perf_counter() - t0
@@ -63,9 +72,11 @@ def main() -> int:
             if err > worst.get(p["name"], (0, ""))[0]:
                 worst[p["name"]] = (err, f"{p['axle']}/{p['setup']}")
     print(f"virtual rig: {len(sess.runs)} runs x 60 s simulated in {t_sim:.1f} s")
-    print(f"estimate: {len(sess.runs)} runs ({res.report['n_used']} used, "
-          f"{len(res.report['lifted_off'])} lifted off) in {t_est:.2f} s; target {TARGET_S:.0f} s; "
-          f"ratio {t_est / TARGET_S:.3f}")
+    print(
+        f"estimate: {len(sess.runs)} runs ({res.report['n_used']} used, "
+        f"{len(res.report['lifted_off'])} lifted off) in {t_est:.2f} s; target {TARGET_S:.0f} s; "
+        f"ratio {t_est / TARGET_S:.3f}"
+    )
     for name, (err, where) in sorted(worst.items()):
         print(f"  worst |error| {name:5s} {100 * err:6.2f} %  ({where})")
     return 0 if t_est < TARGET_S else 1

@@ -10,8 +10,13 @@ import typer
 from cli.common import FORCE, JSON, OUTPUT, SEED, check_output, run
 
 
-def simulate(config: Path = typer.Argument(..., help="Virtual rig session YAML (configs/rig/*.yaml)."),
-             output: Path = OUTPUT, seed: Optional[int] = SEED, json_: bool = JSON, force: bool = FORCE) -> None:
+def simulate(
+    config: Path = typer.Argument(..., help="Virtual rig session YAML (configs/rig/*.yaml)."),
+    output: Path = OUTPUT,
+    seed: Optional[int] = SEED,
+    json_: bool = JSON,
+    force: bool = FORCE,
+) -> None:
     """Simulate a rig session (static tests and swept-sine runs) and write inerter-rig/1."""
     from inerter.rig.virtual_command import run_simulate
 

@@ -40,9 +40,9 @@ _NUM_COLS = ("value", "stderr", "rel_stderr")
 class ParamsFile:
     """Contents of an inerter-params/1 file."""
 
-    cars: dict                       # setup -> CarParameters
+    cars: dict  # setup -> CarParameters
     default_setup: str
-    parameters: list                 # entries as in the estimate report
+    parameters: list  # entries as in the estimate report
     summary: dict = field(default_factory=dict)
     frf: dict = field(default_factory=dict)
 
@@ -83,8 +83,18 @@ def _untable(t: dict) -> list:
     return rows
 
 
-def write_params(path, result, *, summary_json: str, default_setup: str | None = None, config_text=None,
-                 config_path=None, inputs=(), seeds=None, force: bool = False) -> Path:
+def write_params(
+    path,
+    result,
+    *,
+    summary_json: str,
+    default_setup: str | None = None,
+    config_text=None,
+    config_path=None,
+    inputs=(),
+    seeds=None,
+    force: bool = False,
+) -> Path:
     """Write an estimate result as inerter-params/1.
 
     Parameters
@@ -101,13 +111,19 @@ def write_params(path, result, *, summary_json: str, default_setup: str | None =
     cars = {k: v for k, v in result.cars.items() if v is not None}
     if not cars:
         from inerter.errors import AnalysisError
-        raise AnalysisError("no setup has a complete car parameter set (missing pitch/roll runs or usable runs)")
+
+        raise AnalysisError(
+            "no setup has a complete car parameter set (missing pitch/roll runs or usable runs)"
+        )
     if default_setup is None:
         fitted = [s for s in cars if result.report["setups"][s]["inerter_fitted"]]
         default_setup = (fitted or list(cars))[0]
     elif default_setup not in cars:
-        raise InputError(f"unknown or incomplete setup {default_setup!r}", field="default_setup",
-                         expected="one of " + ", ".join(cars))
+        raise InputError(
+            f"unknown or incomplete setup {default_setup!r}",
+            field="default_setup",
+            expected="one of " + ", ".join(cars),
+        )
 
     def fill(h5):
         h5.attrs["summary"] = summary_json
@@ -127,7 +143,9 @@ def write_params(path, result, *, summary_json: str, default_setup: str | None =
                 g.attrs[k] = str(f[k])
             g.attrs["stage"] = str(f["stage"])
             g.attrs["runs"] = json.dumps(f["runs"])
-            g.create_dataset("free", data=np.array(f["free"], dtype=object), dtype=__import__("h5py").string_dtype())
+            g.create_dataset(
+                "free", data=np.array(f["free"], dtype=object), dtype=__import__("h5py").string_dtype()
+            )
             g.create_dataset("value", data=np.array([f["values"][n] for n in f["free"]]))
             g.create_dataset("stderr", data=np.array([f["stderr"][n] for n in f["free"]]))
             g.create_dataset("corr", data=np.asarray(f["corr"], float))
@@ -135,15 +153,31 @@ def write_params(path, result, *, summary_json: str, default_setup: str | None =
                 g.create_dataset("residual", data=np.asarray(f["residual"], float), compression="gzip")
         rg = h5.create_group("frf")
         for fr in result.frfs:
-            write_tree(rg.create_group(fr.run_id), {
-                "freq": fr.freq, "channels": fr.channels, "coherence": fr.coherence,
-                "derived": {k: v for k, v in fr.derived.items()}, "weights": fr.weights,
-                "n_independent": fr.n_independent}, compression="gzip")
+            write_tree(
+                rg.create_group(fr.run_id),
+                {
+                    "freq": fr.freq,
+                    "channels": fr.channels,
+                    "coherence": fr.coherence,
+                    "derived": {k: v for k, v in fr.derived.items()},
+                    "weights": fr.weights,
+                    "n_independent": fr.n_independent,
+                },
+                compression="gzip",
+            )
             rg[fr.run_id].attrs.update({"setup": fr.setup, "mode": fr.mode, "amplitude_m": fr.amplitude})
         write_tree(h5.create_group("tyre"), result.tyre_data)
 
-    return write_artefact(path, SCHEMA, fill, config_text=config_text, config_path=config_path, inputs=inputs,
-                          seeds=seeds, force=force)
+    return write_artefact(
+        path,
+        SCHEMA,
+        fill,
+        config_text=config_text,
+        config_path=config_path,
+        inputs=inputs,
+        seeds=seeds,
+        force=force,
+    )
 
 
 def read_params(path, *, frf: bool = False) -> ParamsFile:
@@ -177,5 +211,7 @@ def load_car(path, setup: str | None = None) -> CarParameters:
     pf = read_params(path)
     sid = setup or pf.default_setup
     if sid not in pf.cars:
-        raise InputError(f"no setup {sid!r}", file=path, field="/setups", expected="one of " + ", ".join(pf.cars))
+        raise InputError(
+            f"no setup {sid!r}", file=path, field="/setups", expected="one of " + ", ".join(pf.cars)
+        )
     return pf.cars[sid]

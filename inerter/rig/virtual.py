@@ -39,8 +39,17 @@ def truth_car(s: SessionSpec) -> TruthCar:
     sprung_front = c["front_weight_distribution"] * total - 2 * mu["front"]
     b = c["wheelbase"] * sprung_front / c["sprung_mass"]
     tyres = [s.tyres[ax] for ax in AXLE]
-    return TruthCar(c["sprung_mass"], c["pitch_inertia"], c["roll_inertia"], c["wheelbase"] - b, b,
-                    c["track_front"], c["track_rear"], tyres, s.spec.submass)
+    return TruthCar(
+        c["sprung_mass"],
+        c["pitch_inertia"],
+        c["roll_inertia"],
+        c["wheelbase"] - b,
+        b,
+        c["track_front"],
+        c["track_rear"],
+        tyres,
+        s.spec.submass,
+    )
 
 
 def setup_network(s: SessionSpec, setup_id: str):
@@ -56,8 +65,12 @@ def setup_network(s: SessionSpec, setup_id: str):
         missing = [p for p in net.parameters if p not in v]
         if missing:
             from inerter.errors import InputError
-            raise InputError(f"setup {setup_id!r}: no value for {missing[0]!r} on the {ax} axle",
-                             field=f"setups.{setup_id}.values.{ax}", expected="a value for every network parameter")
+
+            raise InputError(
+                f"setup {setup_id!r}: no value for {missing[0]!r} on the {ax} axle",
+                field=f"setups.{setup_id}.values.{ax}",
+                expected="a value for every network parameter",
+            )
         vals[ax] = {p: v[p] for p in net.parameters}
     return net, vals
 
@@ -86,32 +99,41 @@ def _simulate_group(s: SessionSpec, car: TruthCar, runs: list, task) -> dict:
     values = [{p: np.array([pr[AXLE[i]][p] for pr in per_run]) for p in net.parameters} for i in range(4)]
     m_u = np.array([unsprung_masses(s, r.setup) for r in runs])
     fs = s.fs_internal
-    sw = cpv_sweep(r0.f_start, r0.f_end, r0.duration, 1.0, 2 * fs)   # eq. (4.12), half-step grid
+    sw = cpv_sweep(r0.f_start, r0.f_end, r0.duration, 1.0, 2 * fs)  # eq. (4.12), half-step grid
     amp = np.array([r.amplitude for r in runs])
-    sign = np.array([MODES[r.mode] for r in runs], float)               # (B, 4)
+    sign = np.array([MODES[r.mode] for r in runs], float)  # (B, 4)
     n2 = sw.t.size
 
     def road(t):
         idx = np.clip(np.rint(np.asarray(t) * 2 * fs).astype(int), 0, n2 - 1)
         scale = (amp[:, None] * sign)[:, None, :]
-        return (scale * sw.displacement[idx][None, :, None], scale * sw.velocity[idx][None, :, None],
-                scale * sw.acceleration[idx][None, :, None])
+        return (
+            scale * sw.displacement[idx][None, :, None],
+            scale * sw.velocity[idx][None, :, None],
+            scale * sw.acceleration[idx][None, :, None],
+        )
 
     dur = (n2 // 2) / fs - 1.0 / fs
-    out = simulate(car, [net] * 4, values, m_u, road, dur, fs, corner_forces=_corner_forces(s, len(runs)),
-                   progress=task)
+    out = simulate(
+        car, [net] * 4, values, m_u, road, dur, fs, corner_forces=_corner_forces(s, len(runs)), progress=task
+    )
     q = int(round(s.fs_internal / s.fs_export))
     ir = np.array([s.car["installation_ratio"][ax] for ax in AXLE])
     k_name = s.spec.installation_spring if s.spec.installation_spring in net.parameters else None
     res = {}
     for b, r in enumerate(runs):
         unit_travel = out["wheel_travel"][b].astype(float)
-        if k_name is not None:       # the potentiometer spans the unit, not the linkage compliance
+        if k_name is not None:  # the potentiometer spans the unit, not the linkage compliance
             k_i = np.array([values[i][k_name][b] for i in range(4)])
             unit_travel = unit_travel - out["net_force"][b] / k_i
-        ch = {"actuator_disp": out["post_disp"][b], "pad_acc": out["post_acc"][b],
-              "pad_load": out["pad_load"][b], "body_acc": out["body_acc"][b], "hub_acc": out["hub_acc"][b],
-              "strut_disp": unit_travel / ir}
+        ch = {
+            "actuator_disp": out["post_disp"][b],
+            "pad_acc": out["post_acc"][b],
+            "pad_load": out["pad_load"][b],
+            "body_acc": out["body_acc"][b],
+            "hub_acc": out["hub_acc"][b],
+            "strut_disp": unit_travel / ir,
+        }
         dec = {k: resample_poly(np.asarray(v, float), 1, q, axis=0).T for k, v in ch.items()}  # (4, n)
         n = int(round(r.duration * s.fs_export))
         res[r.id] = {k: v[:, :n] for k, v in dec.items()}
@@ -130,25 +152,37 @@ def _static_tests(s: SessionSpec, car: TruthCar, rng: np.random.Generator) -> tu
     ir_est, ir_se, mu_est, mu_se = [], [], [], []
     w = 2 * np.pi * s.static_tests["frequency"]
     for i in range(4):
-        act = s.static_tests["ir_amplitude"] * np.sin(2 * np.pi * 0.5 * t)        # slow wave, springs off
+        act = s.static_tests["ir_amplitude"] * np.sin(2 * np.pi * 0.5 * t)  # slow wave, springs off
         strut = act / ir_true[i] + rng.normal(0, s.noise["strut_disp"], t.size)
         v, e = installation_ratio_from_test(act + rng.normal(0, s.noise["actuator_disp"], t.size), strut)
         ir_est.append(v)
         ir_se.append(e)
         k, c = car.tyres[i].linearised(s.static_tests["amplitude"], w * s.static_tests["amplitude"])
         zt = k + 1j * w * c
-        xu = s.static_tests["amplitude"] * zt / (zt - mu[i] * w**2)                # corner on its tyre only
+        xu = s.static_tests["amplitude"] * zt / (zt - mu[i] * w**2)  # corner on its tyre only
         hub = np.imag(-(w**2) * xu * np.exp(1j * w * t))
-        pad = mu[i] * G + mu[i] * hub                                                # eq. (4.7)
-        v, e = unsprung_mass_from_test(pad + rng.normal(0, s.noise["pad_load"], t.size),
-                                       hub + rng.normal(0, s.noise["hub_acc"], t.size))
+        pad = mu[i] * G + mu[i] * hub  # eq. (4.7)
+        v, e = unsprung_mass_from_test(
+            pad + rng.normal(0, s.noise["pad_load"], t.size), hub + rng.normal(0, s.noise["hub_acc"], t.size)
+        )
         mu_est.append(v)
         mu_se.append(e)
-    static = RigStatic(corner_weight_kg=weights, installation_ratio=np.array(ir_est),
-                       wheelbase_m=car.wheelbase, track_front_m=car.track_front, track_rear_m=car.track_rear,
-                       unsprung_mass_kg=np.array(mu_est))
-    rep = {"corner_weight_kg": weights, "installation_ratio": ir_est, "installation_ratio_stderr": ir_se,
-           "unsprung_mass_kg": mu_est, "unsprung_mass_stderr_kg": mu_se, "unsprung_test_setup": first}
+    static = RigStatic(
+        corner_weight_kg=weights,
+        installation_ratio=np.array(ir_est),
+        wheelbase_m=car.wheelbase,
+        track_front_m=car.track_front,
+        track_rear_m=car.track_rear,
+        unsprung_mass_kg=np.array(mu_est),
+    )
+    rep = {
+        "corner_weight_kg": weights,
+        "installation_ratio": ir_est,
+        "installation_ratio_stderr": ir_se,
+        "unsprung_mass_kg": mu_est,
+        "unsprung_mass_stderr_kg": mu_se,
+        "unsprung_test_setup": first,
+    }
     return static, rep
 
 
@@ -180,7 +214,7 @@ def simulate_session(s: SessionSpec) -> tuple[RigSession, dict]:
         for runs in groups.values():
             chans.update(_simulate_group(s, car, runs, task))
     run_objs, liftoff = {}, {}
-    for r in s.runs:                                   # noise in config order: reproducible
+    for r in s.runs:  # noise in config order: reproducible
         ch = chans[r.id]
         liftoff[r.id] = {"min_pad_ratio": np.round(ch.pop("_min_pad_ratio"), 4).tolist()}
         sig = {}
@@ -188,24 +222,55 @@ def simulate_session(s: SessionSpec) -> tuple[RigSession, dict]:
             x = ch[q] + rng.normal(0.0, s.noise[q], ch[q].shape)
             step = s.resolution.get(q, 0.0)
             if step > 0:
-                x = np.round(x / step) * step                 # ADC quantisation
+                x = np.round(x / step) * step  # ADC quantisation
             sig[q] = x.astype(np.float32).astype(float)
-        run_objs[r.id] = RigRun(mode=r.mode, amplitude_m=r.amplitude, f_start_hz=r.f_start, f_end_hz=r.f_end,
-                                duration_s=r.duration, setup=r.setup, signals=sig)
-    setups = {sid: RigSetup(description=yaml.safe_dump({"description": st.description,
-                                                        "inerter_fitted": st.inerter}, sort_keys=False),
-                            inerter_fitted=st.inerter) for sid, st in s.setups.items()}
-    session = RigSession(sample_rate_hz=s.fs_export, vehicle=s.vehicle, static=static, setups=setups,
-                         runs=run_objs)
-    truth = {"network": s.spec.expression, "effects": list(s.spec.applied), "sprung_mass": car.sprung_mass,
-             "pitch_inertia": car.pitch_inertia, "roll_inertia": car.roll_inertia, "a": car.a, "b": car.b,
-             "tyre": {ax: {"model": s.tyres[ax].name, **s.tyres[ax].as_dict()} for ax in ("front", "rear")},
-             "setups": {}}
+        run_objs[r.id] = RigRun(
+            mode=r.mode,
+            amplitude_m=r.amplitude,
+            f_start_hz=r.f_start,
+            f_end_hz=r.f_end,
+            duration_s=r.duration,
+            setup=r.setup,
+            signals=sig,
+        )
+    setups = {
+        sid: RigSetup(
+            description=yaml.safe_dump(
+                {"description": st.description, "inerter_fitted": st.inerter}, sort_keys=False
+            ),
+            inerter_fitted=st.inerter,
+        )
+        for sid, st in s.setups.items()
+    }
+    session = RigSession(
+        sample_rate_hz=s.fs_export, vehicle=s.vehicle, static=static, setups=setups, runs=run_objs
+    )
+    truth = {
+        "network": s.spec.expression,
+        "effects": list(s.spec.applied),
+        "sprung_mass": car.sprung_mass,
+        "pitch_inertia": car.pitch_inertia,
+        "roll_inertia": car.roll_inertia,
+        "a": car.a,
+        "b": car.b,
+        "tyre": {ax: {"model": s.tyres[ax].name, **s.tyres[ax].as_dict()} for ax in ("front", "rear")},
+        "setups": {},
+    }
     for sid in s.setups:
         net, vals = setup_network(s, sid)
-        truth["setups"][sid] = {"network": net.expression, "values": vals,
-                                "unsprung_mass": dict(zip(CORNERS, unsprung_masses(s, sid).tolist()))}
-    report = {"vehicle": s.vehicle, "seed": s.seed, "sample_rate_hz": s.fs_export,
-              "internal_rate_hz": s.fs_internal, "n_runs": len(s.runs), "static": static_rep,
-              "liftoff": liftoff, "truth": truth}
+        truth["setups"][sid] = {
+            "network": net.expression,
+            "values": vals,
+            "unsprung_mass": dict(zip(CORNERS, unsprung_masses(s, sid).tolist(), strict=True)),
+        }
+    report = {
+        "vehicle": s.vehicle,
+        "seed": s.seed,
+        "sample_rate_hz": s.fs_export,
+        "internal_rate_hz": s.fs_internal,
+        "n_runs": len(s.runs),
+        "static": static_rep,
+        "liftoff": liftoff,
+        "truth": truth,
+    }
     return session, report

@@ -27,6 +27,14 @@ def run_simulate(config: Path, output: Path, *, seed: int | None = None, force: 
         spec.seed = int(seed)
     session, report = simulate_session(spec)
     report["output"] = str(output)
-    write_rig(output, session, force=force, dtype="float32", config_text=text, config_path=config,
-              seeds={"noise": spec.seed}, summary=to_json(report))
+    write_rig(
+        output,
+        session,
+        force=force,
+        dtype="float32",
+        config_text=text,
+        config_path=config,
+        seeds={"noise": spec.seed},
+        summary=to_json(report),
+    )
     return report

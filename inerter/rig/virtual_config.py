@@ -3,7 +3,8 @@
 Top-level keys: ``vehicle``, ``seed``, ``rates`` (internal, export), ``sweep`` (f_start,
 f_end, duration), ``car``, ``suspension`` (network + front/rear values), ``effects``
 (see :mod:`inerter.rig.virtual_effects`), ``setups``, ``runs``, ``noise`` (sensor noise
-standard deviations), ``resolution`` (ADC steps), ``static_tests``.  All quantities accept unit strings; unknown keys are errors.
+standard deviations), ``resolution`` (ADC steps), ``static_tests``.  All quantities accept
+unit strings; unknown keys are errors.
 """
 
 from __future__ import annotations
@@ -18,13 +19,31 @@ from inerter.rig.virtual_effects import TruthSpec, load_effects
 
 MODES = ("heave", "pitch", "roll", "warp")
 #: default sensor noise (standard deviation per sample at the export rate, SI)
-NOISE_DEFAULTS = {"actuator_disp": "5 um", "pad_acc": "0.02 m/s^2", "pad_load": "3 N",
-                  "body_acc": "0.02 m/s^2", "hub_acc": "0.05 m/s^2", "strut_disp": "10 um"}
+NOISE_DEFAULTS = {
+    "actuator_disp": "5 um",
+    "pad_acc": "0.02 m/s^2",
+    "pad_load": "3 N",
+    "body_acc": "0.02 m/s^2",
+    "hub_acc": "0.05 m/s^2",
+    "strut_disp": "10 um",
+}
 #: default ADC resolution per channel type (powers of two in SI, well below the noise), 0 = none
-RESOLUTION_DEFAULTS = {"actuator_disp": 2.0**-20, "pad_acc": 2.0**-8, "pad_load": 2.0**-2,
-                       "body_acc": 2.0**-8, "hub_acc": 2.0**-7, "strut_disp": 2.0**-20}
-NOISE_UNITS = {"actuator_disp": "m", "pad_acc": "m/s^2", "pad_load": "N", "body_acc": "m/s^2",
-               "hub_acc": "m/s^2", "strut_disp": "m"}
+RESOLUTION_DEFAULTS = {
+    "actuator_disp": 2.0**-20,
+    "pad_acc": 2.0**-8,
+    "pad_load": 2.0**-2,
+    "body_acc": 2.0**-8,
+    "hub_acc": 2.0**-7,
+    "strut_disp": 2.0**-20,
+}
+NOISE_UNITS = {
+    "actuator_disp": "m",
+    "pad_acc": "m/s^2",
+    "pad_load": "N",
+    "body_acc": "m/s^2",
+    "hub_acc": "m/s^2",
+    "strut_disp": "m",
+}
 
 
 @dataclass
@@ -34,7 +53,7 @@ class RunSpec:
     id: str
     setup: str
     mode: str
-    amplitude: float      # [m] at f_start
+    amplitude: float  # [m] at f_start
     f_start: float
     f_end: float
     duration: float
@@ -46,7 +65,7 @@ class SetupSpec:
 
     id: str
     inerter: bool
-    values: dict           # axle -> {name: value}
+    values: dict  # axle -> {name: value}
     description: str
 
 
@@ -59,7 +78,7 @@ class SessionSpec:
     fs_internal: float
     fs_export: float
     car: dict
-    tyres: dict            # axle -> tyre object
+    tyres: dict  # axle -> tyre object
     spec: TruthSpec
     setups: dict
     runs: list
@@ -76,8 +95,9 @@ def _axle_values(node: ConfigNode, names, file_field: str) -> dict:
         for key in sub.keys():
             unit = {"k": "N/m", "c": "N*s/m", "b": "kg"}.get(key[:1])
             if unit is None or (names is not None and key not in names):
-                raise sub.error(key, f"unknown network parameter {key!r}",
-                                expected="one of " + ", ".join(names or ()))
+                raise sub.error(
+                    key, f"unknown network parameter {key!r}", expected="one of " + ", ".join(names or ())
+                )
             out[ax][key] = sub.quantity(key, unit, min=0.0)
         sub.done()
     return out
@@ -92,8 +112,11 @@ def load_session(node: ConfigNode) -> SessionSpec:
     fs_exp = rates.quantity("export", "Hz", 200.0, min=10.0)
     rates.done()
     if fs_int < fs_exp or abs(fs_int / fs_exp - round(fs_int / fs_exp)) > 1e-9:
-        raise node.error("rates.internal", f"{fs_int:g} Hz is not a multiple of the export rate {fs_exp:g} Hz",
-                         expected="an integer multiple")
+        raise node.error(
+            "rates.internal",
+            f"{fs_int:g} Hz is not a multiple of the export rate {fs_exp:g} Hz",
+            expected="an integer multiple",
+        )
     sw = node.sub("sweep", {})
     f0 = sw.quantity("f_start", "Hz", 0.5, min=0.01)
     f1 = sw.quantity("f_end", "Hz", 40.0, min=0.02)
@@ -102,15 +125,19 @@ def load_session(node: ConfigNode) -> SessionSpec:
     if f1 <= f0:
         raise node.error("sweep.f_end", f"{f1:g} Hz is not above f_start", expected="f_end > f_start")
     if fs_exp < 2.5 * f1:
-        raise node.error("rates.export", f"{fs_exp:g} Hz is below 2.5 x f_end", expected=f">= {2.5 * f1:g} Hz")
+        raise node.error(
+            "rates.export", f"{fs_exp:g} Hz is below 2.5 x f_end", expected=f">= {2.5 * f1:g} Hz"
+        )
     c = node.sub("car")
-    car = {"sprung_mass": c.quantity("sprung_mass", "kg", min=0, strict_min=True),
-           "pitch_inertia": c.quantity("pitch_inertia", "kg*m^2", min=0, strict_min=True),
-           "roll_inertia": c.quantity("roll_inertia", "kg*m^2", min=0, strict_min=True),
-           "wheelbase": c.quantity("wheelbase", "m", min=0, strict_min=True),
-           "front_weight_distribution": c.quantity("front_weight_distribution", "1", min=0.05, max=0.95),
-           "track_front": c.quantity("track_front", "m", min=0, strict_min=True),
-           "track_rear": c.quantity("track_rear", "m", min=0, strict_min=True)}
+    car = {
+        "sprung_mass": c.quantity("sprung_mass", "kg", min=0, strict_min=True),
+        "pitch_inertia": c.quantity("pitch_inertia", "kg*m^2", min=0, strict_min=True),
+        "roll_inertia": c.quantity("roll_inertia", "kg*m^2", min=0, strict_min=True),
+        "wheelbase": c.quantity("wheelbase", "m", min=0, strict_min=True),
+        "front_weight_distribution": c.quantity("front_weight_distribution", "1", min=0.05, max=0.95),
+        "track_front": c.quantity("track_front", "m", min=0, strict_min=True),
+        "track_rear": c.quantity("track_rear", "m", min=0, strict_min=True),
+    }
     for key, unit in (("unsprung_mass", "kg"), ("installation_ratio", "1")):
         sub = c.sub(key)
         car[key] = {ax: sub.quantity(ax, unit, min=0, strict_min=True) for ax in ("front", "rear")}
@@ -145,16 +172,24 @@ def load_session(node: ConfigNode) -> SessionSpec:
     for ax in ("front", "rear"):
         extra = set(spec.values[ax]) - names
         if extra:
-            raise node.error(f"suspension.{ax}.{sorted(extra)[0]}", "not a parameter of the network",
-                             expected="one of " + ", ".join(net.parameters))
+            raise node.error(
+                f"suspension.{ax}.{sorted(extra)[0]}",
+                "not a parameter of the network",
+                expected="one of " + ", ".join(net.parameters),
+            )
     setups = {}
     for sn in node.items("setups"):
         sid = sn.string("id")
         inert = sn.boolean("inerter", True)
-        vals = _axle_values(sn.sub("values"), names, "values") if "values" in sn else {"front": {}, "rear": {}}
+        vals = (
+            _axle_values(sn.sub("values"), names, "values") if "values" in sn else {"front": {}, "rear": {}}
+        )
         if not inert and any(net.kinds.get(k) == "inerter" for ax in vals for k in vals[ax]):
-            raise sn.error("values", "inertance given for a setup without inerters",
-                           expected="no b_* values when inerter is false")
+            raise sn.error(
+                "values",
+                "inertance given for a setup without inerters",
+                expected="no b_* values when inerter is false",
+            )
         desc = sn.string("description", "")
         sn.done()
         if sid in setups:
@@ -166,8 +201,17 @@ def load_session(node: ConfigNode) -> SessionSpec:
         mode = rn.string("mode", choices=MODES)
         amp = rn.quantity("amplitude", "m", min=0, strict_min=True, max=0.1)
         rid = rn.string("id", f"r{i + 1:02d}_{sid}_{mode}_{amp * 1e3:g}mm".replace(".", "p"))
-        runs.append(RunSpec(rid, sid, mode, amp, rn.quantity("f_start", "Hz", f0, min=0.01),
-                            rn.quantity("f_end", "Hz", f1, min=0.02), rn.quantity("duration", "s", dur, min=1.0)))
+        runs.append(
+            RunSpec(
+                rid,
+                sid,
+                mode,
+                amp,
+                rn.quantity("f_start", "Hz", f0, min=0.01),
+                rn.quantity("f_end", "Hz", f1, min=0.02),
+                rn.quantity("duration", "s", dur, min=1.0),
+            )
+        )
         rn.done()
     if not runs:
         raise node.error("runs", "no runs", expected="at least one run")
@@ -181,14 +225,20 @@ def load_session(node: ConfigNode) -> SessionSpec:
     resolution = {k: rn_.quantity(k, NOISE_UNITS[k], RESOLUTION_DEFAULTS[k], min=0.0) for k in NOISE_UNITS}
     rn_.done()
     st = node.sub("static_tests", {})
-    static = {"frequency": st.quantity("unsprung_frequency", "Hz", 6.0, min=0.1),
-              "amplitude": st.quantity("unsprung_amplitude", "m", "2 mm", min=0, strict_min=True),
-              "ir_amplitude": st.quantity("ir_amplitude", "m", "20 mm", min=0, strict_min=True),
-              "duration": st.quantity("duration", "s", 5.0, min=0.5)}
+    static = {
+        "frequency": st.quantity("unsprung_frequency", "Hz", 6.0, min=0.1),
+        "amplitude": st.quantity("unsprung_amplitude", "m", "2 mm", min=0, strict_min=True),
+        "ir_amplitude": st.quantity("ir_amplitude", "m", "20 mm", min=0, strict_min=True),
+        "duration": st.quantity("duration", "s", 5.0, min=0.5),
+    }
     st.done()
     node.done()
     if spec.unsprung_growth and net.kinds.get(spec.inertance_name) != "inerter":
-        raise InputError(f"unsprung_mass_from_inertance: {spec.inertance_name!r} is not an inerter of the network",
-                         file=node.file, field="effects.unsprung_mass_from_inertance.inertance")
-    return SessionSpec(vehicle, seed, fs_int, fs_exp, car, tyres, spec, setups, runs, noise, static,
-                       resolution=resolution)
+        raise InputError(
+            f"unsprung_mass_from_inertance: {spec.inertance_name!r} is not an inerter of the network",
+            file=node.file,
+            field="effects.unsprung_mass_from_inertance.inertance",
+        )
+    return SessionSpec(
+        vehicle, seed, fs_int, fs_exp, car, tyres, spec, setups, runs, noise, static, resolution=resolution
+    )

@@ -28,10 +28,12 @@ EFFECTS: dict[str, type] = {}
 
 def register(name: str):
     """Class decorator adding an effect to :data:`EFFECTS`."""
+
     def deco(cls):
         cls.name = name
         EFFECTS[name] = cls
         return cls
+
     return deco
 
 
@@ -40,13 +42,13 @@ class TruthSpec:
     """What the effects act on (SI)."""
 
     expression: str
-    values: dict                      # axle ("front"/"rear") -> {name: value}
+    values: dict  # axle ("front"/"rear") -> {name: value}
     installation_spring: str | None = None
-    unsprung_growth: float = 0.0      # kg of unsprung mass per kg of inertance
+    unsprung_growth: float = 0.0  # kg of unsprung mass per kg of inertance
     inertance_name: str = "b_s"
     submass: dict | None = None
-    digressive: dict | None = None    # axle -> (c_low, v_knee, c_high)
-    tyre: dict | None = None          # axle -> {param: value} of the exponential tyre (eq. 5.7-5.8)
+    digressive: dict | None = None  # axle -> (c_low, v_knee, c_high)
+    tyre: dict | None = None  # axle -> {param: value} of the exponential tyre (eq. 5.7-5.8)
     applied: list = field(default_factory=list)
 
 
@@ -60,8 +62,9 @@ def _axles(node: ConfigNode, name: str, unit: str, *, min=0.0) -> dict:
 def _substitute(expr: str, name: str, replacement: str, effect: str) -> str:
     pat = rf"\b{re.escape(name)}\b"
     if not re.search(pat, expr):
-        raise InputError(f"effect {effect!r} needs element {name!r} in the network {expr!r}",
-                         field=f"effects.{effect}")
+        raise InputError(
+            f"effect {effect!r} needs element {name!r} in the network {expr!r}", field=f"effects.{effect}"
+        )
     return re.sub(pat, replacement, expr)
 
 
@@ -79,8 +82,11 @@ class _Element:
     def apply(self, spec: TruthSpec) -> None:
         for p, _ in self.params:
             if re.search(rf"\b{p}\b", spec.expression):
-                raise InputError(f"the network already has {p!r}", field=f"effects.{self.name}",
-                                 expected="a network without this effect's element")
+                raise InputError(
+                    f"the network already has {p!r}",
+                    field=f"effects.{self.name}",
+                    expected="a network without this effect's element",
+                )
         spec.expression = _substitute(spec.expression, self.target, self.template, self.name)
         for p, _ in self.params:
             for ax in ("front", "rear"):
@@ -135,6 +141,7 @@ class TyreNonlinear:
 
     def __init__(self, node: ConfigNode):
         from inerter.model.tyres.vertical import make_vertical_tyre, tyre_preset
+
         self.tyres = {}
         for ax in ("front", "rear"):
             if ax in node:
@@ -168,10 +175,13 @@ class SprungSubmass:
     """A secondary mass on a spring and damper inside the sprung mass (driver, engine; fig. 5-4)."""
 
     def __init__(self, node: ConfigNode):
-        self.sub = {"mass": node.quantity("mass", "kg", min=0.0, strict_min=True),
-                    "stiffness": node.quantity("stiffness", "N/m", min=0.0, strict_min=True),
-                    "damping": node.quantity("damping", "N*s/m", min=0.0),
-                    "x": node.quantity("x", "m", 0.0), "y": node.quantity("y", "m", 0.0)}
+        self.sub = {
+            "mass": node.quantity("mass", "kg", min=0.0, strict_min=True),
+            "stiffness": node.quantity("stiffness", "N/m", min=0.0, strict_min=True),
+            "damping": node.quantity("damping", "N*s/m", min=0.0),
+            "x": node.quantity("x", "m", 0.0),
+            "y": node.quantity("y", "m", 0.0),
+        }
         node.done()
 
     def apply(self, spec):
@@ -193,8 +203,9 @@ class DigressiveDamper:
         node.done()
 
     def apply(self, spec):
-        spec.digressive = {ax: (spec.values[ax].get("c_s", 0.0), self.knee[ax], self.high[ax])
-                           for ax in ("front", "rear")}
+        spec.digressive = {
+            ax: (spec.values[ax].get("c_s", 0.0), self.knee[ax], self.high[ax]) for ax in ("front", "rear")
+        }
 
 
 def bilinear_excess(v: np.ndarray, c_low: np.ndarray, knee: np.ndarray, c_high: np.ndarray) -> np.ndarray:

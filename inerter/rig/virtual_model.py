@@ -15,8 +15,8 @@ predictor-corrector (Heun) step.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from scipy.linalg import expm
@@ -79,14 +79,14 @@ class CornerForces:
 class Assembled:
     """Continuous-time matrices of a batch (see :func:`assemble`)."""
 
-    A: np.ndarray          # (B, N, N)
-    Bu: np.ndarray         # (B, N, 8)  inputs r (4), rdot (4)
-    Bq: np.ndarray         # (B, N, nq) generalised residual forces
+    A: np.ndarray  # (B, N, N)
+    Bu: np.ndarray  # (B, N, 8)  inputs r (4), rdot (4)
+    Bq: np.ndarray  # (B, N, nq) generalised residual forces
     nq: int
-    T: np.ndarray          # (4, nq) body points
-    E: np.ndarray          # (4, nq) relative (compression) coordinates
+    T: np.ndarray  # (4, nq) body points
+    E: np.ndarray  # (4, nq) relative (compression) coordinates
     net_slices: list = field(default_factory=list)
-    nets: list = field(default_factory=list)   # per corner StateSpace
+    nets: list = field(default_factory=list)  # per corner StateSpace
     k_lin: np.ndarray = None
     c_lin: np.ndarray = None
 
@@ -118,8 +118,10 @@ def assemble(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray)
     E = -T.copy()
     for i in range(4):
         E[i, 3 + i] += 1.0
-    ss = [realise(n, {k: np.broadcast_to(np.asarray(v, float), (B,)) for k, v in vals.items()})
-          for n, vals in zip(nets, values)]
+    ss = [
+        realise(n, {k: np.broadcast_to(np.asarray(v, float), (B,)) for k, v in vals.items()})
+        for n, vals in zip(nets, values, strict=True)
+    ]
     sizes = [s.A.shape[-1] for s in ss]
     nx = int(sum(sizes))
     N = 2 * nq + nx
@@ -140,33 +142,33 @@ def assemble(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray)
         K += sub["stiffness"] * np.outer(es, es)
         C += sub["damping"] * np.outer(es, es)
     A = np.zeros((B, N, N))
-    A[:, :nq, nq:2 * nq] = np.eye(nq)
-    Fq = np.zeros((B, nq, N))          # generalised force (non-inertial) as a function of state
+    A[:, :nq, nq : 2 * nq] = np.eye(nq)
+    Fq = np.zeros((B, nq, N))  # generalised force (non-inertial) as a function of state
     Fq[:, :, :nq] -= K
-    Fq[:, :, nq:2 * nq] -= C
+    Fq[:, :, nq : 2 * nq] -= C
     slices, off = [], 2 * nq
     for i, s in enumerate(ss):
         e = E[i]
         ee = np.outer(e, e)
         M += s.b_direct[:, None, None] * ee
-        Fq[:, :, nq:2 * nq] -= s.D[:, None, None] * ee
+        Fq[:, :, nq : 2 * nq] -= s.D[:, None, None] * ee
         n = sizes[i]
         sl = slice(off, off + n)
         slices.append(sl)
         Fq[:, :, sl] -= e[None, :, None] * s.C[:, None, :]
         A[:, sl, sl] = s.A
-        A[:, sl, nq:2 * nq] = s.B[:, :, None] * e[None, None, :]
+        A[:, sl, nq : 2 * nq] = s.B[:, :, None] * e[None, None, :]
         off += n
     Minv = np.linalg.inv(M)
-    A[:, nq:2 * nq, :] = Minv @ Fq
+    A[:, nq : 2 * nq, :] = Minv @ Fq
     G = np.zeros((B, nq, 8))
     for i in range(4):
         G[:, 3 + i, i] = kl[i]
         G[:, 3 + i, 4 + i] = cl[i]
     Bu = np.zeros((B, N, 8))
-    Bu[:, nq:2 * nq] = Minv @ G
+    Bu[:, nq : 2 * nq] = Minv @ G
     Bq = np.zeros((B, N, nq))
-    Bq[:, nq:2 * nq] = Minv
+    Bq[:, nq : 2 * nq] = Minv
     return Assembled(A=A, Bu=Bu, Bq=Bq, nq=nq, T=T, E=E, net_slices=slices, nets=ss, k_lin=kl, c_lin=cl)
 
 
@@ -194,9 +196,19 @@ def _vectorised(tyres: list):
     return v
 
 
-def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
-             road: Callable[[np.ndarray], tuple], duration: float, fs: float, *,
-             corner_forces: CornerForces | None = None, chunk: int = 2000, progress=None) -> dict:
+def simulate(
+    car: TruthCar,
+    nets: list,
+    values: list,
+    unsprung_mass: np.ndarray,
+    road: Callable[[np.ndarray], tuple],
+    duration: float,
+    fs: float,
+    *,
+    corner_forces: CornerForces | None = None,
+    chunk: int = 2000,
+    progress=None,
+) -> dict:
     """Simulate a batch of rig runs from rest.
 
     Parameters
@@ -220,7 +232,8 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
     -------
     dict of arrays (B, n, 4) at ``fs`` (float32)
         ``t`` (n,), ``post_disp``, ``post_acc``, ``body_acc``, ``hub_acc``, ``pad_load``
-        (static + dynamic) [N], ``susp_force`` [N] (network plus extra corner forces), ``net_force`` [N] (network
+        (static + dynamic) [N], ``susp_force`` [N] (network plus extra corner forces),
+        ``net_force`` [N] (network
         only), ``wheel_travel`` (hub minus body) [m].
     """
     asm = assemble(car, nets, values, unsprung_mass)
@@ -232,7 +245,7 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
     Phi, Gam = _discretise(asm.A, np.concatenate([asm.Bu, asm.Bq], axis=2), dt)
     Gu, Gq = Gam[:, :, :8], Gam[:, :, 8:]
     N = Phi.shape[-1]
-    PG = np.ascontiguousarray(np.concatenate([Phi, Gu], axis=2))     # one product per step
+    PG = np.ascontiguousarray(np.concatenate([Phi, Gu], axis=2))  # one product per step
     W = car.static_loads(m_u)
     kl, cl = asm.k_lin, asm.c_lin
     E = asm.E
@@ -248,22 +261,32 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
         return np.stack([car.tyres[i].force(d[:, i], dd[:, i]) for i in range(4)], axis=1)
 
     def residual(X, r, rd):
-        zu, zud = X[:, 3:7], X[:, nq + 3:nq + 7]
+        zu, zud = X[:, 3:7], X[:, nq + 3 : nq + 7]
         d, dd = r - zu, rd - zud
         ft = tyre_force(d, dd)
-        contact = np.maximum(ft, -W)              # total load W + ft cannot be negative
+        contact = np.maximum(ft, -W)  # total load W + ft cannot be negative
         Q = np.zeros((Bn, nq))
         Q[:, 3:7] = contact - (kl * d + cl * dd)  # nonlinear rest of the tyre force
         if cf is not None:
-            v = X[:, nq:2 * nq] @ E.T
+            v = X[:, nq : 2 * nq] @ E.T
             Q -= cf(v) @ E
         return Q, contact
 
     t = np.arange(nsteps) * dt
     X = np.zeros((Bn, N))
-    out = {k: np.zeros((Bn, nsteps, 4), np.float32) for k in
-           ("post_disp", "post_acc", "body_acc", "hub_acc", "pad_load", "susp_force", "net_force",
-            "wheel_travel")}
+    out = {
+        k: np.zeros((Bn, nsteps, 4), np.float32)
+        for k in (
+            "post_disp",
+            "post_acc",
+            "body_acc",
+            "hub_acc",
+            "pad_load",
+            "susp_force",
+            "net_force",
+            "wheel_travel",
+        )
+    }
     for k0 in range(0, nsteps, chunk):
         k1 = min(k0 + chunk, nsteps)
         tc = t[k0:k1]
@@ -284,20 +307,26 @@ def simulate(car: TruthCar, nets: list, values: list, unsprung_mass: np.ndarray,
             active = Q.any()
             Xp = base + (Gq @ Q[..., None])[..., 0] if active else base
             Qp, _ = residual(Xp, rn[:, j], rdn[:, j])
-            if active or Qp.any():         # Heun corrector on the nonlinear generalised force
+            if active or Qp.any():  # Heun corrector on the nonlinear generalised force
                 X = base + (Gq @ (0.5 * (Q + Qp))[..., None])[..., 0]
             else:
                 X = base
         # outputs of the block
         u = np.concatenate([r, rd], axis=2)
-        Xd = (np.einsum("bij,bkj->bki", asm.A, Xs) + np.einsum("bij,bkj->bki", asm.Bu, u)
-              + np.einsum("bij,bkj->bki", asm.Bq, Qs))
-        q, qd, qdd = Xs[..., :nq], Xs[..., nq:2 * nq], Xd[..., nq:2 * nq]
+        Xd = (
+            np.einsum("bij,bkj->bki", asm.A, Xs)
+            + np.einsum("bij,bkj->bki", asm.Bu, u)
+            + np.einsum("bij,bkj->bki", asm.Bq, Qs)
+        )
+        q, qd, qdd = Xs[..., :nq], Xs[..., nq : 2 * nq], Xd[..., nq : 2 * nq]
         F = np.zeros((Bn, k1 - k0, 4))
-        for i, (sl, s) in enumerate(zip(asm.net_slices, asm.nets)):
+        for i, (sl, s) in enumerate(zip(asm.net_slices, asm.nets, strict=True)):
             e = E[i]
-            F[..., i] = (np.einsum("bn,bkn->bk", s.C, Xs[..., sl]) + s.D[:, None] * (qd @ e)
-                         + s.b_direct[:, None] * (qdd @ e))
+            F[..., i] = (
+                np.einsum("bn,bkn->bk", s.C, Xs[..., sl])
+                + s.D[:, None] * (qd @ e)
+                + s.b_direct[:, None] * (qdd @ e)
+            )
         out["net_force"][:, k0:k1] = F
         if cf is not None:
             F += cf(qd @ E.T)

@@ -25,9 +25,11 @@ from test_virtual_session import short_config  # noqa: E402
 
 runner = CliRunner()
 REPO = Path(__file__).resolve().parents[2]
-RUNS = [{"setup": "conventional", "mode": "pitch", "amplitude": "20 mm", "duration": "6 s"},
-        {"setup": "conventional", "mode": "roll", "amplitude": "20 mm", "duration": "6 s"},
-        {"setup": "setup2", "mode": "heave", "amplitude": "20 mm", "duration": "6 s"}]
+RUNS = [
+    {"setup": "conventional", "mode": "pitch", "amplitude": "20 mm", "duration": "6 s"},
+    {"setup": "conventional", "mode": "roll", "amplitude": "20 mm", "duration": "6 s"},
+    {"setup": "setup2", "mode": "heave", "amplitude": "20 mm", "duration": "6 s"},
+]
 
 
 @pytest.fixture(scope="module")
@@ -42,23 +44,46 @@ def test_json_equals_library_and_artefact(rig):
     d, path = rig
     cfg = REPO / "configs" / "estimate" / "thesis.yaml"
     out = d / "params.h5"
-    r = runner.invoke(app, ["estimate", str(cfg), str(path), "-o", str(out), "--json", "--plots", str(d / "plots")])
+    r = runner.invoke(
+        app, ["estimate", str(cfg), str(path), "-o", str(out), "--json", "--plots", str(d / "plots")]
+    )
     assert r.exit_code == 0, r.output
     rep = json.loads(r.stdout)
     node, _ = load_yaml(cfg)
     lib = estimate([path], load_settings(node)).report
     assert len(rep["parameters"]) == len(lib["parameters"])
-    for got, want in zip(rep["parameters"], lib["parameters"]):
-        assert (got["name"], got["axle"], got["setup"], got["unit"]) == (want["name"], want["axle"], want["setup"],
-                                                                        want["unit"])
+    for got, want in zip(rep["parameters"], lib["parameters"], strict=True):
+        assert (got["name"], got["axle"], got["setup"], got["unit"]) == (
+            want["name"],
+            want["axle"],
+            want["setup"],
+            want["unit"],
+        )
         assert got["value"] == pytest.approx(want["value"], rel=1e-9)
     names = {p["name"] for p in rep["parameters"]}
-    assert {"k_s", "c_s", "k_m", "k_i", "b_s", "k_m2", "c_m2", "c_m3", "a", "d", "n", "pitch_inertia"} <= names
+    assert {
+        "k_s",
+        "c_s",
+        "k_m",
+        "k_i",
+        "b_s",
+        "k_m2",
+        "c_m2",
+        "c_m3",
+        "a",
+        "d",
+        "n",
+        "pitch_inertia",
+    } <= names
     pf = read_params(out)
     assert pf.summary["parameters"][0]["name"] == rep["parameters"][0]["name"]
     assert pf.car.corners["FL"].tyre.model == "exponential"
-    assert sorted(p.name for p in (d / "plots").glob("*.png")) == ["coherence.png", "dynamic_stiffness_conventional.png",
-                                                                  "dynamic_stiffness_setup2.png", "tyre.png"]
+    assert sorted(p.name for p in (d / "plots").glob("*.png")) == [
+        "coherence.png",
+        "dynamic_stiffness_conventional.png",
+        "dynamic_stiffness_setup2.png",
+        "tyre.png",
+    ]
     again = runner.invoke(app, ["estimate", str(path), "-o", str(out)])
     assert again.exit_code == 2 and "--force" in again.stderr
 
@@ -97,11 +122,19 @@ def _damaged_rig(d, path, how):
     return bad
 
 
-@pytest.mark.parametrize("case, needle", [
-    ("unknown_key", "colour"), ("wrong_type", "fit.n_starts"), ("out_of_range", "liftoff_fraction"),
-    ("missing_channel", "hub_acc_RL"), ("nan", "body_acc_FR"), ("wrong_schema", "schema"), ("bad_tyre", "--tyre"),
-    ("bad_layout", "--layout"),
-])
+@pytest.mark.parametrize(
+    "case, needle",
+    [
+        ("unknown_key", "colour"),
+        ("wrong_type", "fit.n_starts"),
+        ("out_of_range", "liftoff_fraction"),
+        ("missing_channel", "hub_acc_RL"),
+        ("nan", "body_acc_FR"),
+        ("wrong_schema", "schema"),
+        ("bad_tyre", "--tyre"),
+        ("bad_layout", "--layout"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line_and_no_file(rig, case, needle):
     d, path = rig
     out = d / f"out_{case}.h5"

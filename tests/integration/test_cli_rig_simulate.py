@@ -18,8 +18,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit" / "rig"))
 from test_virtual_session import short_config  # noqa: E402
 
 runner = CliRunner()
-RUNS = [{"setup": "setup4", "mode": "warp", "amplitude": "8 mm", "duration": "4 s"},
-        {"setup": "conventional", "mode": "heave", "amplitude": "20 mm", "duration": "4 s"}]
+RUNS = [
+    {"setup": "setup4", "mode": "warp", "amplitude": "8 mm", "duration": "4 s"},
+    {"setup": "conventional", "mode": "heave", "amplitude": "20 mm", "duration": "4 s"},
+]
 
 
 def _config(d, **change):
@@ -41,23 +43,29 @@ def test_json_equals_library_and_file_is_valid(tmp_path):
     assert rep["liftoff"] == lib["liftoff"] and rep["truth"] == json.loads(json.dumps(lib["truth"]))
     a, b = read_rig(out), read_rig(tmp_path / "lib.h5")
     assert list(a.runs) == ["r01_setup4_warp_8mm", "r02_conventional_heave_20mm"]
-    assert np.array_equal(a.runs["r01_setup4_warp_8mm"].signals["pad_load"],
-                          b.runs["r01_setup4_warp_8mm"].signals["pad_load"])
+    assert np.array_equal(
+        a.runs["r01_setup4_warp_8mm"].signals["pad_load"], b.runs["r01_setup4_warp_8mm"].signals["pad_load"]
+    )
     assert a.setups["setup4"].inerter_fitted and not a.setups["conventional"].inerter_fitted
-    s = runner.invoke(app, ["rig", "simulate", str(cfg), "-o", str(tmp_path / "s.h5"), "--seed", "22", "--json"])
+    s = runner.invoke(
+        app, ["rig", "simulate", str(cfg), "-o", str(tmp_path / "s.h5"), "--seed", "22", "--json"]
+    )
     assert s.exit_code == 0, s.output
     c = read_rig(tmp_path / "s.h5")
     x, y = a.runs["r01_setup4_warp_8mm"].signals["hub_acc"], c.runs["r01_setup4_warp_8mm"].signals["hub_acc"]
     assert not np.array_equal(x, y)
-    assert np.std(x - y) < 0.2                # same motion, different noise (0.05 m/s^2 per sensor)
+    assert np.std(x - y) < 0.2  # same motion, different noise (0.05 m/s^2 per sensor)
 
 
-@pytest.mark.parametrize("change, needle", [
-    ({"car": {"sprung_mass": "250 kg"}}, "car.pitch_inertia"),
-    ({"noise": {"hub_acc": "-1 m/s^2"}}, "noise.hub_acc"),
-    ({"suspension": {"network": "series(k_s", "front": {}, "rear": {}}}, "suspension.network"),
-    ({"rates": {"internal": "1000 Hz", "export": "300 Hz"}}, "rates.internal"),
-])
+@pytest.mark.parametrize(
+    "change, needle",
+    [
+        ({"car": {"sprung_mass": "250 kg"}}, "car.pitch_inertia"),
+        ({"noise": {"hub_acc": "-1 m/s^2"}}, "noise.hub_acc"),
+        ({"suspension": {"network": "series(k_s", "front": {}, "rear": {}}}, "suspension.network"),
+        ({"rates": {"internal": "1000 Hz", "export": "300 Hz"}}, "rates.internal"),
+    ],
+)
 def test_bad_config_exits_2_one_line_no_file(tmp_path, change, needle):
     cfg = _config(tmp_path, **change)
     out = tmp_path / "rig.h5"

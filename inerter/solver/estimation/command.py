@@ -22,8 +22,15 @@ def split_inputs(files: list) -> tuple[Path | None, list]:
     return None, files
 
 
-def run_estimate(files: list, output: Path, *, layout: str | None = None, tyre: str | None = None,
-                 force: bool = False, plots: Path | None = None) -> dict:
+def run_estimate(
+    files: list,
+    output: Path,
+    *,
+    layout: str | None = None,
+    tyre: str | None = None,
+    force: bool = False,
+    plots: Path | None = None,
+) -> dict:
     """Run the whole stage and write the params file.
 
     Parameters
@@ -56,7 +63,16 @@ def run_estimate(files: list, output: Path, *, layout: str | None = None, tyre: 
     report["output"] = str(output)
     if plots is not None:
         from inerter.solver.estimation.plots import write_plots
+
         report["plots"] = write_plots(res, plots)
-    write_params(output, res, summary_json=to_json(report), config_text=text, config_path=cfg, inputs=rigs,
-                 seeds={"multistart": settings.seed}, force=force)
+    write_params(
+        output,
+        res,
+        summary_json=to_json(report),
+        config_text=text,
+        config_path=cfg,
+        inputs=rigs,
+        seeds={"multistart": settings.seed},
+        force=force,
+    )
     return report

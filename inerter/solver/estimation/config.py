@@ -21,8 +21,13 @@ from inerter.solver.estimation.network_fit import REL_SE_FLAG
 TYRE_FITS = ("linear", "exponential")
 #: default [initial, lower, upper] per element kind (SI); multi-start covers the box
 KIND_BOUNDS = {"spring": (1e5, 1e3, 1e8), "damper": (1e3, 10.0, 1e5), "inerter": (10.0, 0.05, 2000.0)}
-BANDS = {"frf": (0.75, 34.0), "suspension": (1.0, 30.0), "tyre_stiffness": (3.0, 12.0),
-         "tyre_damping": (15.0, 28.0), "inertia": (1.0, 6.0)}
+BANDS = {
+    "frf": (0.75, 34.0),
+    "suspension": (1.0, 30.0),
+    "tyre_stiffness": (3.0, 12.0),
+    "tyre_damping": (15.0, 28.0),
+    "inertia": (1.0, 6.0),
+}
 
 
 @dataclass
@@ -41,7 +46,7 @@ class EstimateSettings:
     unsprung_mass: dict | None = None
     points_per_decade: float = 40.0
 
-    def finish(self) -> "EstimateSettings":
+    def finish(self) -> EstimateSettings:
         """Resolve the installation spring default after the network is known."""
         net = parse_network(self.network)
         if self.installation_spring is None and "k_i" in net.parameters and _top_series(net, "k_i"):
@@ -55,9 +60,13 @@ class EstimateSettings:
 def _top_series(net, name: str) -> bool:
     """Is ``name`` a spring directly in the top-level series combination?"""
     from inerter.model.networks.tree import Combo, Element
+
     t = net.tree
-    return isinstance(t, Combo) and t.op == "series" and any(
-        isinstance(c, Element) and c.name == name and c.kind == "spring" for c in t.children)
+    return (
+        isinstance(t, Combo)
+        and t.op == "series"
+        and any(isinstance(c, Element) and c.name == name and c.kind == "spring" for c in t.children)
+    )
 
 
 def network_expression(text: str, *, file=None, field=None) -> str:
@@ -65,7 +74,9 @@ def network_expression(text: str, *, file=None, field=None) -> str:
     return parse_network(LAYOUTS.get(text, text), file=file, field=field).expression
 
 
-def load_settings(node: ConfigNode | None, *, layout: str | None = None, tyre: str | None = None) -> EstimateSettings:
+def load_settings(
+    node: ConfigNode | None, *, layout: str | None = None, tyre: str | None = None
+) -> EstimateSettings:
     """Read an estimate config; ``layout`` and ``tyre`` (CLI options) override it."""
     s = EstimateSettings()
     if node is not None:
@@ -91,10 +102,14 @@ def load_settings(node: ConfigNode | None, *, layout: str | None = None, tyre: s
         bd = node.sub("bounds", {})
         for key in bd.keys():
             if key not in net.kinds:
-                raise bd.error(key, "not a parameter of the network", expected="one of " + ", ".join(net.parameters))
+                raise bd.error(
+                    key, "not a parameter of the network", expected="one of " + ", ".join(net.parameters)
+                )
             v = bd.quantities(key, UNITS[net.kinds[key]], length=3, min=0.0)
             if not (0 < v[1] <= v[0] <= v[2]) or v[1] == v[2]:
-                raise bd.error(key, f"got {v}", expected="[initial, lower, upper] with 0 < lower <= initial <= upper")
+                raise bd.error(
+                    key, f"got {v}", expected="[initial, lower, upper] with 0 < lower <= initial <= upper"
+                )
             s.bounds[key] = tuple(v)
         bd.done()
         if "unsprung_mass" in node:
@@ -103,14 +118,20 @@ def load_settings(node: ConfigNode | None, *, layout: str | None = None, tyre: s
             un.done()
         node.done()
         if s.installation_spring is not None and not _top_series(net, s.installation_spring):
-            raise node.error("installation_spring", f"{s.installation_spring!r} is not a spring in series at the "
-                             "top of the network", expected="a top-level series spring such as k_i")
+            raise node.error(
+                "installation_spring",
+                f"{s.installation_spring!r} is not a spring in series at the top of the network",
+                expected="a top-level series spring such as k_i",
+            )
     if layout is not None:
         s.network = network_expression(layout, field="--layout")
         s.installation_spring = None
     if tyre is not None:
         if tyre not in TYRE_FITS:
             from inerter.errors import InputError
-            raise InputError(f"unknown tyre fit {tyre!r}", field="--tyre", expected="one of " + ", ".join(TYRE_FITS))
+
+            raise InputError(
+                f"unknown tyre fit {tyre!r}", field="--tyre", expected="one of " + ", ".join(TYRE_FITS)
+            )
         s.tyre = tyre
     return s.finish()

@@ -30,7 +30,7 @@ def suspension_force(cpl: np.ndarray, hub_acc: np.ndarray, m_u) -> np.ndarray:
     m_u : float
         Unsprung mass [kg].
     """
-    return np.asarray(cpl) - m_u * np.asarray(hub_acc)   # eq. (4.14), sign: force into the body
+    return np.asarray(cpl) - m_u * np.asarray(hub_acc)  # eq. (4.14), sign: force into the body
 
 
 def relative_displacement(hub_acc, body_acc, omega) -> np.ndarray:
@@ -40,28 +40,28 @@ def relative_displacement(hub_acc, body_acc, omega) -> np.ndarray:
 
 def dynamic_stiffness(force, displacement) -> np.ndarray:
     """K_dyn = F / x, eq. (4.13) [N/m]."""
-    return np.asarray(force) / np.asarray(displacement)   # eq. (4.13)
+    return np.asarray(force) / np.asarray(displacement)  # eq. (4.13)
 
 
 def tyre_deflection(input_disp, hub_acc, omega) -> np.ndarray:
     """Tyre compression x_input - x_hub, eq. (4.17) [m]."""
-    return np.asarray(input_disp) - displacement_from_acceleration(hub_acc, omega)   # eq. (4.17)
+    return np.asarray(input_disp) - displacement_from_acceleration(hub_acc, omega)  # eq. (4.17)
 
 
 def tyre_dynamic_stiffness(cpl, x_tyre) -> np.ndarray:
     """K_tyre = CPL / x_tyre, eq. (4.16) [N/m]."""
-    return np.asarray(cpl) / np.asarray(x_tyre)   # eq. (4.16)
+    return np.asarray(cpl) / np.asarray(x_tyre)  # eq. (4.16)
 
 
 def tyre_stiffness_damping(k_tyre, omega) -> tuple[np.ndarray, np.ndarray]:
     """k_t = Re K (eq. 4.18) [N/m] and c_t = Im K / w (eq. 4.19) [N s/m]."""
     k_tyre = np.asarray(k_tyre)
-    return k_tyre.real, k_tyre.imag / np.asarray(omega)   # eq. (4.18), (4.19)
+    return k_tyre.real, k_tyre.imag / np.asarray(omega)  # eq. (4.18), (4.19)
 
 
 def ride_height(body_acc, input_disp, omega) -> np.ndarray:
     """Dynamic ride height RH = x_s - x_input, eq. (4.22) [m]."""
-    return displacement_from_acceleration(body_acc, omega) - np.asarray(input_disp)   # eq. (4.22)
+    return displacement_from_acceleration(body_acc, omega) - np.asarray(input_disp)  # eq. (4.22)
 
 
 def dynamic_weight_distribution(cpl_front, cpl_rear, static_front: float, static_rear: float) -> np.ndarray:
@@ -83,11 +83,12 @@ def dynamic_weight_distribution(cpl_front, cpl_rear, static_front: float, static
 
 def apparent_mass(force, body_acc) -> np.ndarray:
     """Dynamic apparent mass m_dyn = F_susp / a_body, eq. (5.1) [kg]."""
-    return np.asarray(force) / np.asarray(body_acc)   # eq. (5.1)
+    return np.asarray(force) / np.asarray(body_acc)  # eq. (5.1)
 
 
-def body_motion(body_acc: np.ndarray, wheelbase: float, track_front: float, track_rear: float,
-                a: float) -> dict:
+def body_motion(
+    body_acc: np.ndarray, wheelbase: float, track_front: float, track_rear: float, a: float
+) -> dict:
     """Heave at the CoG, pitch and roll accelerations from the four body accelerometers.
 
     Parameters
@@ -119,6 +120,8 @@ def body_moments(force: np.ndarray, a: float, b: float, track_front: float, trac
     Signs match :func:`body_motion` (pitch positive front down, roll positive left up).
     """
     fl, fr, rl, rr = force
-    return {"heave": fl + fr + rl + rr,
-            "pitch": -a * (fl + fr) + b * (rl + rr),
-            "roll": track_front / 2 * (fl - fr) + track_rear / 2 * (rl - rr)}
+    return {
+        "heave": fl + fr + rl + rr,
+        "pitch": -a * (fl + fr) + b * (rl + rr),
+        "roll": track_front / 2 * (fl - fr) + track_rear / 2 * (rl - rr),
+    }

@@ -10,8 +10,16 @@ import numpy as np
 from inerter.solver.estimation.derived import body_moments, body_motion
 
 
-def apparent_inertia(force: np.ndarray, body_acc: np.ndarray, mode: str, *, a: float, b: float,
-                     track_front: float, track_rear: float) -> np.ndarray:
+def apparent_inertia(
+    force: np.ndarray,
+    body_acc: np.ndarray,
+    mode: str,
+    *,
+    a: float,
+    b: float,
+    track_front: float,
+    track_rear: float,
+) -> np.ndarray:
     """Apparent sprung mass (heave) or inertia (pitch, roll) as a complex FRF.
 
     Parameters
@@ -34,10 +42,12 @@ def apparent_inertia(force: np.ndarray, body_acc: np.ndarray, mode: str, *, a: f
     """
     mom = body_moments(force, a, b, track_front, track_rear)[mode]
     acc = body_motion(body_acc, a + b, track_front, track_rear, a)[mode]
-    return mom / acc   # eq. (5.1) per degree of freedom
+    return mom / acc  # eq. (5.1) per degree of freedom
 
 
-def band_estimate(value: np.ndarray, weight: np.ndarray, n_independent: float | None = None) -> tuple[float, float]:
+def band_estimate(
+    value: np.ndarray, weight: np.ndarray, n_independent: float | None = None
+) -> tuple[float, float]:
     """Weighted mean of the real part over a band and its standard error.
 
     Parameters

@@ -10,8 +10,15 @@ import numpy as np
 LIFTOFF_FRACTION = 0.10
 
 
-def detect_liftoff(pad_load: np.ndarray, static_load: np.ndarray, time: np.ndarray, f_start: float,
-                   f_end: float, duration: float, fraction: float = LIFTOFF_FRACTION) -> dict:
+def detect_liftoff(
+    pad_load: np.ndarray,
+    static_load: np.ndarray,
+    time: np.ndarray,
+    f_start: float,
+    f_end: float,
+    duration: float,
+    fraction: float = LIFTOFF_FRACTION,
+) -> dict:
     """Check one run for pad loads below ``fraction`` of static.
 
     Parameters
@@ -36,12 +43,18 @@ def detect_liftoff(pad_load: np.ndarray, static_load: np.ndarray, time: np.ndarr
     ratio = np.asarray(pad_load, float) / np.asarray(static_load, float)[:, None]
     below = ratio < fraction
     any_below = below.any(axis=0)
-    corners = [c for c, hit in zip(("FL", "FR", "RL", "RR"), below.any(axis=1)) if hit]
-    out = {"lifted": bool(any_below.any()), "min_ratio": np.round(ratio.min(axis=1), 4).tolist(),
-           "corners": corners, "first_time_s": None, "freq_range_hz": None, "threshold": fraction}
+    corners = [c for c, hit in zip(("FL", "FR", "RL", "RR"), below.any(axis=1), strict=True) if hit]
+    out = {
+        "lifted": bool(any_below.any()),
+        "min_ratio": np.round(ratio.min(axis=1), 4).tolist(),
+        "corners": corners,
+        "first_time_s": None,
+        "freq_range_hz": None,
+        "threshold": fraction,
+    }
     if out["lifted"]:
         t = np.asarray(time)[any_below]
-        k = (f_end / f_start) ** (1.0 / duration)          # eq. (4.12)
+        k = (f_end / f_start) ** (1.0 / duration)  # eq. (4.12)
         out["first_time_s"] = float(t.min())
         out["freq_range_hz"] = [float(f_start * k ** t.min()), float(f_start * k ** t.max())]
     return out

@@ -11,8 +11,8 @@ pin down are flagged instead of being reported as exact.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Callable
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -47,10 +47,18 @@ class FitResult:
 
     def report(self) -> dict:
         """A JSON-friendly summary."""
-        return {"free": list(self.names), "values": dict(self.values), "stderr": dict(self.stderr),
-                "flags": {k: v for k, v in self.flags.items() if v}, "fixed": dict(self.fixed),
-                "corr": np.round(self.corr, 4).tolist(), "rms_rel_residual": self.rms_rel_residual,
-                "n_points": self.n_points, "n_independent": self.n_independent, "starts": self.starts}
+        return {
+            "free": list(self.names),
+            "values": dict(self.values),
+            "stderr": dict(self.stderr),
+            "flags": {k: v for k, v in self.flags.items() if v},
+            "fixed": dict(self.fixed),
+            "corr": np.round(self.corr, 4).tolist(),
+            "rms_rel_residual": self.rms_rel_residual,
+            "n_points": self.n_points,
+            "n_independent": self.n_independent,
+            "starts": self.starts,
+        }
 
 
 def independent_points(freq: np.ndarray, record_duration: float) -> float:
@@ -126,7 +134,7 @@ def _clean(d: FitData):
     w = np.sqrt(np.clip(np.asarray(d.weight, float), 0.0, None))
     good = np.isfinite(k) & np.isfinite(w) & (np.abs(k) > 0) & (w > 0)
     n_ind = good.sum() if d.n_independent is None else d.n_independent * good.sum() / max(om.size, 1)
-    if good.all():                     # keep the caller's omega object (models may cache on it)
+    if good.all():  # keep the caller's omega object (models may cache on it)
         return d.omega, k, w, float(n_ind)
     return om[good], k[good], w[good], float(n_ind)
 
@@ -142,14 +150,20 @@ def _covariance(jac: np.ndarray, s2: float) -> np.ndarray:
         vv = np.outer(vt[i], vt[i])
         if np.isfinite(inv[i]):
             cov += vv * inv[i]
-        else:   # unidentifiable direction: every parameter loading on it is undetermined
+        else:  # unidentifiable direction: every parameter loading on it is undetermined
             cov += np.where(np.abs(vv) > 1e-6, np.inf, 0.0)
     return cov * s2
 
 
-def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, float]],
-                fixed: dict[str, float], *, n_starts: int = 8, seed: int = 0,
-                rel_se_flag: float = REL_SE_FLAG) -> FitResult:
+def fit_network(
+    datasets: list[FitData],
+    free: dict[str, tuple[float, float, float]],
+    fixed: dict[str, float],
+    *,
+    n_starts: int = 8,
+    seed: int = 0,
+    rel_se_flag: float = REL_SE_FLAG,
+) -> FitResult:
     """Fit free network parameters to one or more measured dynamic stiffnesses.
 
     The residual of every data point is ``sqrt(w) log(K_model / K_meas)`` (log-magnitude and
@@ -189,7 +203,7 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
 
     def resid(p):
         vals = dict(fixed)
-        vals.update({n: float(np.exp(v)) for n, v in zip(names, p)})
+        vals.update({n: float(np.exp(v)) for n, v in zip(names, p, strict=True)})
         out = []
         for model, om, k, w, _ in clean:
             km = np.asarray(model(om, vals))
@@ -204,15 +218,16 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
     for s in starts:
         used += 1
         try:
-            r = least_squares(resid, s, bounds=(lo, hi), method="trf", xtol=1e-10, ftol=1e-10,
-                              max_nfev=200 * len(names))
+            r = least_squares(
+                resid, s, bounds=(lo, hi), method="trf", xtol=1e-10, ftol=1e-10, max_nfev=200 * len(names)
+            )
         except (ValueError, np.linalg.LinAlgError):
             continue
         if best is not None and abs(r.cost - best.cost) <= 1e-6 * max(best.cost, 1e-300):
             agree += 1
         elif best is None or r.cost < best.cost:
             best, agree = r, 1
-        if agree >= AGREE_STOP:          # the best minimum was found again from independent starts
+        if agree >= AGREE_STOP:  # the best minimum was found again from independent starts
             break
     if best is None or not np.isfinite(best.cost):
         raise AnalysisError("network fit failed from every start")
@@ -226,8 +241,11 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
     s2 = float(res @ res) / (2 * m) * (2 * n_ind) / max(2 * n_ind - len(names), 1.0)
     cov = _covariance(best.jac * np.sqrt(n_ind / m), s2)
     sd_log = np.sqrt(np.clip(np.diag(cov), 0, None))
-    vals = {n: float(np.exp(v)) for n, v in zip(names, p)}
-    se = {n: float(vals[n] * np.expm1(sd)) if sd < 50 else float("inf") for n, sd in zip(names, sd_log)}
+    vals = {n: float(np.exp(v)) for n, v in zip(names, p, strict=True)}
+    se = {
+        n: float(vals[n] * np.expm1(sd)) if sd < 50 else float("inf")
+        for n, sd in zip(names, sd_log, strict=True)
+    }
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(sd_log, sd_log)
     corr = np.where(np.isfinite(corr), corr, 0.0)
@@ -245,6 +263,18 @@ def fit_network(datasets: list[FitData], free: dict[str, tuple[float, float, flo
                 flags[n].append(f"highly_correlated:{names[j]}")
     wall = np.concatenate([np.concatenate([c[3], c[3]]) for c in clean])
     rms = float(np.sqrt(np.mean((res / np.maximum(wall, 1e-12)) ** 2) * 2))
-    return FitResult(names=names, values=vals, stderr=se, corr=corr, flags=flags, fixed=dict(fixed),
-                     cost=float(best.cost), rms_rel_residual=rms, n_points=m, n_independent=n_ind,
-                     starts=used, success=bool(best.success), residual=res)
+    return FitResult(
+        names=names,
+        values=vals,
+        stderr=se,
+        corr=corr,
+        flags=flags,
+        fixed=dict(fixed),
+        cost=float(best.cost),
+        rms_rel_residual=rms,
+        n_points=m,
+        n_independent=n_ind,
+        starts=used,
+        success=bool(best.success),
+        residual=res,
+    )

@@ -18,6 +18,7 @@ AXLE_CORNERS = {"front": (0, 1), "rear": (2, 3)}
 def write_plots(result, outdir: Path) -> list[str]:
     """Write the PNGs; returns their paths."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -55,8 +56,12 @@ def write_plots(result, outdir: Path) -> list[str]:
     fig, axs = plt.subplots(2, 2, figsize=(11, 7))
     for j, axle in enumerate(("front", "rear")):
         d = result.tyre_data[axle]
-        tyre = next((c.corners["FL" if axle == "front" else "RL"].tyre for c in result.cars.values() if c), None)
-        axs[0, j].plot(d["deflection_amplitude"] * 1e3, d["k_t"], ".", ms=2, alpha=0.5, label="measured (eq. 4.18)")
+        tyre = next(
+            (c.corners["FL" if axle == "front" else "RL"].tyre for c in result.cars.values() if c), None
+        )
+        axs[0, j].plot(
+            d["deflection_amplitude"] * 1e3, d["k_t"], ".", ms=2, alpha=0.5, label="measured (eq. 4.18)"
+        )
         axs[1, j].plot(d["rate_amplitude"], d["c_t"], ".", ms=2, alpha=0.5, label="measured (eq. 4.19)")
         if tyre is not None and d["k_t"].size:
             x = np.linspace(max(d["deflection_amplitude"].min(), 1e-6), d["deflection_amplitude"].max(), 200)
@@ -83,7 +88,12 @@ def write_plots(result, outdir: Path) -> list[str]:
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for fr in result.frfs[:6]:
         for q in ("susp_force", "rel_acc", "strut_disp", "pad_load"):
-            ax.semilogx(fr.freq, fr.coherence[q][0], lw=0.8, label=f"{fr.run_id} {q}" if fr is result.frfs[0] else None)
+            ax.semilogx(
+                fr.freq,
+                fr.coherence[q][0],
+                lw=0.8,
+                label=f"{fr.run_id} {q}" if fr is result.frfs[0] else None,
+            )
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("coherence FL [-]")
     ax.set_ylim(0, 1.05)

@@ -39,14 +39,14 @@ def _datasets(net, frfs: list, axle: str, band: tuple, k_inst: str | None) -> li
     n_ind = float(np.sum(ni))
     cache = {}
 
-    def wheel_model(omega, vals):           # both data sets share omega: evaluate K once per call
+    def wheel_model(omega, vals):  # both data sets share omega: evaluate K once per call
         key = (id(omega), tuple(sorted(vals.items())))
         if cache.get("key") != key:
             cache["key"], cache["K"] = key, net.dynamic_stiffness(omega, vals)
         return cache["K"]
 
     wheel = FitData(wheel_model, om, kw, ww, n_ind)
-    if k_inst is None:       # no series installation spring: the strut measures the same stiffness
+    if k_inst is None:  # no series installation spring: the strut measures the same stiffness
         return [wheel, FitData(wheel_model, om, ku, wu, n_ind)]
 
     def unit_model(omega, vals):
@@ -59,10 +59,20 @@ def _entries(fit, axle: str, setup: str, stage: int, runs: list, kinds: dict) ->
     out = []
     for n in fit.names:
         v, se = fit.values[n], fit.stderr[n]
-        out.append({"name": n, "axle": axle, "setup": setup, "stage": str(stage), "value": v, "unit": UNITS[kinds[n]],
-                    "stderr": se if np.isfinite(se) else None,
-                    "rel_stderr": (se / v) if np.isfinite(se) and v > 0 else None,
-                    "flags": list(fit.flags[n]), "source_runs": list(runs)})
+        out.append(
+            {
+                "name": n,
+                "axle": axle,
+                "setup": setup,
+                "stage": str(stage),
+                "value": v,
+                "unit": UNITS[kinds[n]],
+                "stderr": se if np.isfinite(se) else None,
+                "rel_stderr": (se / v) if np.isfinite(se) and v > 0 else None,
+                "flags": list(fit.flags[n]),
+                "source_runs": list(runs),
+            }
+        )
     return out
 
 
@@ -101,12 +111,27 @@ def staged_fit(frfs: list, setups: dict, settings, *, task=None) -> dict:
     def run_fit(net, runs, free_names, fixed, axle, setup, stage):
         free = {n: settings.bound(n, kinds[n]) for n in free_names}
         data = _datasets(net, runs, axle, band, k_inst if k_inst in net.parameters else None)
-        fit = fit_network(data, free, fixed, n_starts=settings.n_starts, seed=settings.seed,
-                          rel_se_flag=settings.rel_se_flag)
+        fit = fit_network(
+            data,
+            free,
+            fixed,
+            n_starts=settings.n_starts,
+            seed=settings.seed,
+            rel_se_flag=settings.rel_se_flag,
+        )
         ids = [r.run_id for r in runs]
         params.extend(_entries(fit, axle, setup, stage, ids, kinds))
-        fits.append({"axle": axle, "setup": setup, "stage": str(stage), "network": net.expression, "runs": ids,
-                     **fit.report(), "residual": fit.residual})
+        fits.append(
+            {
+                "axle": axle,
+                "setup": setup,
+                "stage": str(stage),
+                "network": net.expression,
+                "runs": ids,
+                **fit.report(),
+                "residual": fit.residual,
+            }
+        )
         if task is not None:
             task.advance()
         return {**fixed, **fit.values}
@@ -128,6 +153,6 @@ def staged_fit(frfs: list, setups: dict, settings, *, task=None) -> dict:
                 values[s][axle] = run_fit(full, by_setup[s], inertances, fixed, axle, s, 3)
         for s in setups:
             if axle not in values[s]:
-                values[s][axle] = None          # no usable run
+                values[s][axle] = None  # no usable run
     nets = {s: (full.expression if fitted else conv.expression) for s, fitted in setups.items()}
     return {"values": values, "networks": nets, "parameters": params, "fits": fits}

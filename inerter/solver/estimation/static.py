@@ -30,14 +30,14 @@ def weight_summary(corner_mass: np.ndarray, wheelbase: float) -> dict:
     """
     w = np.asarray(corner_mass, dtype=float)
     fl, fr, rl, rr = w
-    tot = fl + fr + rl + rr                        # eq. (4.1)
-    long_ = (fl + fr) / tot * 100.0                # eq. (4.2)
-    lat = (fl + rl) / tot * 100.0                  # eq. (4.3)
-    diag = (fl + rr) / tot * 100.0                 # eq. (4.4)
+    tot = fl + fr + rl + rr  # eq. (4.1)
+    long_ = (fl + fr) / tot * 100.0  # eq. (4.2)
+    lat = (fl + rl) / tot * 100.0  # eq. (4.3)
+    diag = (fl + rr) / tot * 100.0  # eq. (4.4)
     # eq. (4.5) prints b = (1 - Long_WDist) wb, but by moment balance (front load = M g b / wb)
     # that product is the CoG-to-FRONT distance; we keep the physics: a = (1 - Long_WDist) wb
-    a = (1.0 - long_ / 100.0) * wheelbase          # eq. (4.5), moment balance
-    b = wheelbase - a                              # eq. (4.6)
+    a = (1.0 - long_ / 100.0) * wheelbase  # eq. (4.5), moment balance
+    b = wheelbase - a  # eq. (4.6)
     return {"total_mass": tot, "long_wdist": long_, "lat_wdist": lat, "diag_wdist": diag, "a": a, "b": b}
 
 
@@ -58,8 +58,13 @@ def sprung_summary(corner_mass: np.ndarray, unsprung_mass: np.ndarray, wheelbase
     """
     ws = np.asarray(corner_mass, float) - np.asarray(unsprung_mass, float)
     s = weight_summary(ws, wheelbase)
-    return {"sprung_mass": s["total_mass"], "sprung_long_wdist": s["long_wdist"], "a_sprung": s["a"],
-            "b_sprung": s["b"], "sprung_corner_mass": ws}
+    return {
+        "sprung_mass": s["total_mass"],
+        "sprung_long_wdist": s["long_wdist"],
+        "a_sprung": s["a"],
+        "b_sprung": s["b"],
+        "sprung_corner_mass": ws,
+    }
 
 
 def regression_slope(x: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
@@ -104,7 +109,7 @@ def unsprung_mass_from_test(pad_force: np.ndarray, hub_acc: np.ndarray) -> tuple
     m_u, stderr : float
         [kg]
     """
-    m, se, _ = regression_slope(hub_acc, pad_force)   # eq. (4.7)
+    m, se, _ = regression_slope(hub_acc, pad_force)  # eq. (4.7)
     return m, se
 
 

@@ -18,7 +18,7 @@ from inerter.errors import AnalysisError
 from inerter.solver.estimation.network_fit import residual_autocorrelation
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
-_THETA = (_GL_X + 1.0) * np.pi / 4.0          # nodes on [0, pi/2]
+_THETA = (_GL_X + 1.0) * np.pi / 4.0  # nodes on [0, pi/2]
 _W_THETA = _GL_W * np.pi / 4.0
 
 
@@ -73,7 +73,7 @@ def _log_fit(fun, x, y, w, free: dict, n_independent: float | None, seed: int, n
     ok = y > 0
     x, y, sw = x[ok], y[ok], sw[ok]
 
-    def resid(p):                      # log error: symmetric in multiplicative noise
+    def resid(p):  # log error: symmetric in multiplicative noise
         return np.log(np.maximum(fun(x, *np.exp(p)), 1e-30) / y) * sw
 
     rng = np.random.default_rng(seed)
@@ -86,7 +86,7 @@ def _log_fit(fun, x, y, w, free: dict, n_independent: float | None, seed: int, n
             best = r
     m = y.size
     order = np.argsort(x)
-    rho = residual_autocorrelation(best.fun[order])     # smooth misfit along the curve
+    rho = residual_autocorrelation(best.fun[order])  # smooth misfit along the curve
     n_ind = float(m if n_independent is None else n_independent) * (1.0 - rho) / (1.0 + rho)
     n_ind = float(min(max(n_ind, len(names) + 1), m))
     s2 = float(best.fun @ best.fun) / m * n_ind / max(n_ind - len(names), 1.0)
@@ -96,11 +96,18 @@ def _log_fit(fun, x, y, w, free: dict, n_independent: float | None, seed: int, n
     vals = np.exp(best.x)
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = np.where(np.outer(sd, sd) > 0, cov / np.outer(sd, sd), 0.0)
-    return {"values": dict(zip(names, vals.tolist())),
-            "stderr": {n: float(v * np.expm1(e)) if e < 50 else float("inf") for n, v, e in zip(names, vals, sd)},
-            "corr": corr, "at_bound": [n for n, p, l, h in zip(names, best.x, lo, hi)
-                                       if min(p - l, h - p) < 1e-3 * (h - l)],
-            "rms_rel_residual": float(np.sqrt(np.mean((best.fun / np.maximum(sw, 1e-12)) ** 2)))}
+    return {
+        "values": dict(zip(names, vals.tolist(), strict=True)),
+        "stderr": {
+            n: float(v * np.expm1(e)) if e < 50 else float("inf")
+            for n, v, e in zip(names, vals, sd, strict=True)
+        },
+        "corr": corr,
+        "at_bound": [
+            n for n, p, l, h in zip(names, best.x, lo, hi, strict=True) if min(p - l, h - p) < 1e-3 * (h - l)
+        ],
+        "rms_rel_residual": float(np.sqrt(np.mean((best.fun / np.maximum(sw, 1e-12)) ** 2))),
+    }
 
 
 def fit_linear_tyre(freq_k, k_t, w_k, freq_c, c_t, w_c, n_ind_k=None, n_ind_c=None) -> dict:
@@ -136,8 +143,19 @@ def fit_linear_tyre(freq_k, k_t, w_k, freq_c, c_t, w_c, n_ind_k=None, n_ind_c=No
     return {"values": out_v, "stderr": out_s}
 
 
-def fit_exponential_tyre(defl_amp, k_t, w_k, rate_amp, c_t, w_c, *, n_ind_k=None, n_ind_c=None,
-                         seed: int = 0, bounds: dict | None = None) -> dict:
+def fit_exponential_tyre(
+    defl_amp,
+    k_t,
+    w_k,
+    rate_amp,
+    c_t,
+    w_c,
+    *,
+    n_ind_k=None,
+    n_ind_c=None,
+    seed: int = 0,
+    bounds: dict | None = None,
+) -> dict:
     """Exponential tyre, eq. (5.7)-(5.8), through its describing function.
 
     Parameters
@@ -157,23 +175,38 @@ def fit_exponential_tyre(defl_amp, k_t, w_k, rate_amp, c_t, w_c, *, n_ind_k=None
     kk = np.asarray(k_t, float)
     cc = np.asarray(c_t, float)
     kmed, cmed = float(np.nanmedian(kk)), float(np.nanmedian(cc))
-    free_k = {"k_t0": (0.8 * kmed, 1e-3 * kmed, 10 * kmed), "a": (0.5 * kmed, 1e-4 * kmed, 20 * kmed),
-              "b": (500.0, 1.0, 1e5)}
-    free_c = {"c_t0": (0.3 * cmed, 1e-4 * cmed, 10 * cmed), "d": (2 * cmed, 1e-3 * cmed, 100 * cmed),
-              "n": (20.0, 0.05, 1e4)}
+    free_k = {
+        "k_t0": (0.8 * kmed, 1e-3 * kmed, 10 * kmed),
+        "a": (0.5 * kmed, 1e-4 * kmed, 20 * kmed),
+        "b": (500.0, 1.0, 1e5),
+    }
+    free_c = {
+        "c_t0": (0.3 * cmed, 1e-4 * cmed, 10 * cmed),
+        "d": (2 * cmed, 1e-3 * cmed, 100 * cmed),
+        "n": (20.0, 0.05, 1e4),
+    }
     for dct in (free_k, free_c):
         for n in dct:
             if bounds and n in bounds:
                 dct[n] = bounds[n]
     out = {"values": {}, "stderr": {}, "flags": {}}
-    for free, x, y, w, n_ind, order in ((free_k, defl_amp, kk, w_k, n_ind_k, ("k_t0", "a", "b")),
-                                        (free_c, rate_amp, cc, w_c, n_ind_c, ("c_t0", "d", "n"))):
+    for free, x, y, w, n_ind, order in (
+        (free_k, defl_amp, kk, w_k, n_ind_k, ("k_t0", "a", "b")),
+        (free_c, rate_amp, cc, w_c, n_ind_c, ("c_t0", "d", "n")),
+    ):
         x, y, w = (np.asarray(v, float) for v in (x, y, w))
         ok = np.isfinite(x) & np.isfinite(y) & (w > 0) & (x > 0)
         if ok.sum() < 6:
             raise AnalysisError(f"exponential tyre fit: too few coherent points for {order}")
-        r = _log_fit(lambda xx, k0, a, b: describing_exponential(xx, k0, a, b), x[ok], y[ok], w[ok],
-                     {n: free[n] for n in order}, n_ind, seed)
+        r = _log_fit(
+            lambda xx, k0, a, b: describing_exponential(xx, k0, a, b),
+            x[ok],
+            y[ok],
+            w[ok],
+            {n: free[n] for n in order},
+            n_ind,
+            seed,
+        )
         for n in order:
             v, s = r["values"][n], r["stderr"][n]
             out["values"][n], out["stderr"][n] = v, s

@@ -1,5 +1,6 @@
 """inerter-params/1 round trip: cars per setup, parameter table, FRFs; schema checks."""
 
+import sys
 from pathlib import Path
 
 import h5py
@@ -15,13 +16,14 @@ from inerter.rig.virtual_config import load_session
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
 
-import sys
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "rig"))
 from test_virtual_session import short_config  # noqa: E402
 
-RUNS = [{"setup": "conventional", "mode": "pitch", "amplitude": "20 mm", "duration": "6 s"},
-        {"setup": "conventional", "mode": "roll", "amplitude": "20 mm", "duration": "6 s"},
-        {"setup": "setup2", "mode": "heave", "amplitude": "20 mm", "duration": "6 s"}]
+RUNS = [
+    {"setup": "conventional", "mode": "pitch", "amplitude": "20 mm", "duration": "6 s"},
+    {"setup": "conventional", "mode": "roll", "amplitude": "20 mm", "duration": "6 s"},
+    {"setup": "setup2", "mode": "heave", "amplitude": "20 mm", "duration": "6 s"},
+]
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +40,7 @@ def result(tmp_path_factory):
 def test_round_trip_cars_parameters_and_frfs(result):
     res, path = result
     pf = read_params(path, frf=True)
-    assert pf.default_setup == "setup2"                  # first setup with inerters
+    assert pf.default_setup == "setup2"  # first setup with inerters
     assert set(pf.cars) == {"conventional", "setup2"}
     for sid, car in pf.cars.items():
         ref = res.cars[sid]
@@ -47,7 +49,7 @@ def test_round_trip_cars_parameters_and_frfs(result):
             assert car.corners[c].network.expression == ref.corners[c].network.expression
         assert car.pitch_inertia == ref.pitch_inertia and car.a == ref.a
     assert len(pf.parameters) == len(res.report["parameters"])
-    for got, want in zip(pf.parameters, res.report["parameters"]):
+    for got, want in zip(pf.parameters, res.report["parameters"], strict=True):
         assert got["name"] == want["name"] and got["axle"] == want["axle"] and got["setup"] == want["setup"]
         assert got["value"] == pytest.approx(want["value"]) and got["flags"] == want["flags"]
         assert (got["stderr"] is None) == (want["stderr"] is None)

@@ -14,8 +14,12 @@ def _ax(v):
 
 
 def test_type1_plus_parasitic_effects_is_type2_in_any_config_order():
-    cfg = {"inerter_friction": {"c_m3": _ax(300)}, "installation_stiffness": {"k_i": _ax(1.2e6)},
-           "inerter_compliance": {"k_m2": _ax(1.8e5), "c_m2": _ax(380)}, "damper_top_mount": {"k_m": _ax(2.2e5)}}
+    cfg = {
+        "inerter_friction": {"c_m3": _ax(300)},
+        "installation_stiffness": {"k_i": _ax(1.2e6)},
+        "inerter_compliance": {"k_m2": _ax(1.8e5), "c_m2": _ax(380)},
+        "damper_top_mount": {"k_m": _ax(2.2e5)},
+    }
     spec = TruthSpec(layout_expression("type1"), {"front": {}, "rear": {}})
     for eff in load_effects(ConfigNode(cfg, "t.yaml", "effects")):
         eff.apply(spec)
@@ -30,8 +34,16 @@ def test_unknown_and_duplicate_effects_are_input_errors():
     eff = load_effects(ConfigNode({"damper_top_mount": {"k_m": _ax(1e5)}}, "t.yaml", "effects"))[0]
     with pytest.raises(InputError, match="already has"):
         eff.apply(spec)
-    assert set(EFFECTS) >= {"installation_stiffness", "damper_top_mount", "inerter_compliance", "inerter_friction",
-                            "unsprung_mass_from_inertance", "sprung_submass", "damper_digressive", "tyre_nonlinear"}
+    assert set(EFFECTS) >= {
+        "installation_stiffness",
+        "damper_top_mount",
+        "inerter_compliance",
+        "inerter_friction",
+        "unsprung_mass_from_inertance",
+        "sprung_submass",
+        "damper_digressive",
+        "tyre_nonlinear",
+    }
 
 
 def test_bilinear_excess_is_zero_below_knee_and_linear_above():

@@ -18,8 +18,16 @@ KT, CT = 250000.0, 300.0
 
 def _car(a=0.78, b=0.78, ms=250.0, jp=None, jr=None, tf=1.3, tr=1.3):
     tyre = make_vertical_tyre("linear", {"k_t": KT, "c_t": CT})
-    return TruthCar(ms, jp if jp is not None else ms * a * b, jr if jr is not None else ms * (tf / 2) ** 2,
-                    a, b, tf, tr, [tyre] * 4)
+    return TruthCar(
+        ms,
+        jp if jp is not None else ms * a * b,
+        jr if jr is not None else ms * (tf / 2) ** 2,
+        a,
+        b,
+        tf,
+        tr,
+        [tyre] * 4,
+    )
 
 
 def _sine(f, amp, sign=(1, 1, 1, 1)):
@@ -29,6 +37,7 @@ def _sine(f, amp, sign=(1, 1, 1, 1)):
     def road(t):
         t = np.asarray(t)[None, :, None]
         return amp * np.sin(w * t) * s, amp * w * np.cos(w * t) * s, -amp * w * w * np.sin(w * t) * s
+
     return road
 
 
@@ -52,7 +61,7 @@ def test_decoupled_heave_equals_quarter_car_closed_form_with_inerter():
     w = 2 * np.pi * f
     s = 1j * w
     ms, m = 250.0 / 4, 14.0
-    ys = vals["k_s"] + vals["c_s"] * s + vals["b_s"] * s**2     # suspension impedance x s
+    ys = vals["k_s"] + vals["c_s"] * s + vals["b_s"] * s**2  # suspension impedance x s
     yt = KT + CT * s
     # [ms s^2 + ys, -ys; -ys, m s^2 + ys + yt] [xs; xu] = [0; yt r]
     M = np.array([[ms * s**2 + ys, -ys], [-ys, m * s**2 + ys + yt]])
@@ -87,14 +96,17 @@ def test_tyre_cannot_pull_and_static_load_balances_weight():
     mu = np.array([[14.0] * 4])
     W = car.static_loads(mu[0])
     assert W.sum() == pytest.approx((250 + 56) * 9.80665)
-    out = simulate(car, [net] * 4, _values({"k_s": 38000.0, "c_s": 300.0}), mu, _sine(17.0, 8e-3), 2.0, 2000.0)
+    out = simulate(
+        car, [net] * 4, _values({"k_s": 38000.0, "c_s": 300.0}), mu, _sine(17.0, 8e-3), 2.0, 2000.0
+    )
     pad = out["pad_load"][0]
-    assert pad.min() >= 0.0 and np.any(pad == 0.0)           # lifted off, never negative
+    assert pad.min() >= 0.0 and np.any(pad == 0.0)  # lifted off, never negative
 
 
 def test_vectorised_tyre_equals_per_corner_tyres():
     from inerter.model.tyres.vertical import tyre_preset
     from inerter.rig.virtual_model import _vectorised
+
     tyres = [tyre_preset("thesis-table-5-8-front")] * 2 + [tyre_preset("thesis-table-5-8-rear")] * 2
     rng = np.random.default_rng(0)
     d, v = rng.normal(0, 2e-3, (3, 4)), rng.normal(0, 0.1, (3, 4))

@@ -20,8 +20,10 @@ def short_config(seed=1, duration="8 s", runs=None, **over):
     cfg = yaml.safe_load(THESIS.read_text())
     cfg["seed"] = seed
     cfg["sweep"]["duration"] = duration
-    cfg["runs"] = runs or [{"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
-                           {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"}]
+    cfg["runs"] = runs or [
+        {"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
+        {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"},
+    ]
     cfg.update(over)
     return cfg
 
@@ -29,7 +31,7 @@ def short_config(seed=1, duration="8 s", runs=None, **over):
 def test_session_is_valid_rig_data_with_static_tests_and_liftoff():
     spec = load_session(ConfigNode(short_config(), "short.yaml"))
     sess, rep = simulate_session(spec)
-    check_session(sess, "virtual")                 # the reader's own rules (format, clipping, phasing)
+    check_session(sess, "virtual")  # the reader's own rules (format, clipping, phasing)
     st = sess.static
     # IR test: 5 um / 10 um noise on 20 mm strokes -> < 0.1 %; unsprung test: 3 N on ~80 N -> < 1 %
     assert np.allclose(st.installation_ratio, [1.52, 1.52, 1.57, 1.57], rtol=1e-3)
@@ -37,7 +39,7 @@ def test_session_is_valid_rig_data_with_static_tests_and_liftoff():
     assert st.corner_weight_kg.sum() == pytest.approx(250 + 58, abs=1.0)
     lo = rep["liftoff"]
     assert min(lo["r01_conventional_heave_25mm"]["min_pad_ratio"]) > 0.3
-    assert min(lo["r02_setup5_heave_35mm"]["min_pad_ratio"]) == 0.0        # heavy inertance lifts off
+    assert min(lo["r02_setup5_heave_35mm"]["min_pad_ratio"]) == 0.0  # heavy inertance lifts off
     run = sess.runs["r01_conventional_heave_25mm"]
     assert run.n_samples == int(8 * sess.sample_rate_hz)
     assert rep["truth"]["setups"]["setup5"]["values"]["rear"]["b_s"] == 56.5
@@ -53,12 +55,18 @@ def test_same_seed_same_numbers_other_seed_other_noise():
     assert not np.array_equal(ra, rc)
 
 
-@pytest.mark.parametrize("change, field", [
-    ({"sweep": {"f_start": "0.5 Hz", "f_end": "90 Hz", "duration": "5 s"}}, "rates.export"),
-    ({"runs": [{"setup": "nope", "mode": "heave", "amplitude": "25 mm"}]}, "runs[0].setup"),
-    ({"runs": [{"setup": "setup1", "mode": "heave", "amplitude": "25 mm", "colour": "red"}]}, "runs[0].colour"),
-    ({"effects": {"damper_top_mount": {"k_m": {"front": 1, "rear": 1}}}}, "effects.damper_top_mount"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        ({"sweep": {"f_start": "0.5 Hz", "f_end": "90 Hz", "duration": "5 s"}}, "rates.export"),
+        ({"runs": [{"setup": "nope", "mode": "heave", "amplitude": "25 mm"}]}, "runs[0].setup"),
+        (
+            {"runs": [{"setup": "setup1", "mode": "heave", "amplitude": "25 mm", "colour": "red"}]},
+            "runs[0].colour",
+        ),
+        ({"effects": {"damper_top_mount": {"k_m": {"front": 1, "rear": 1}}}}, "effects.damper_top_mount"),
+    ],
+)
 def test_bad_config_names_the_field(change, field):
     with pytest.raises(InputError) as err:
         load_session(ConfigNode(short_config(**change), "bad.yaml"))
@@ -66,20 +74,36 @@ def test_bad_config_names_the_field(change, field):
 
 
 def test_all_effects_switch_on_and_show_in_the_truth():
-    cfg = short_config(seed=2, duration="4 s", runs=[{"setup": "setup5", "mode": "heave", "amplitude": "10 mm"}],
-                       rates={"internal": "1000 Hz", "export": "125 Hz"})
-    cfg["car"]["tyre"] = {"model": "linear", "front": {"k_t": "250 N/mm", "c_t": "300 N*s/m"},
-                          "rear": {"k_t": "250 N/mm", "c_t": "300 N*s/m"}}
-    cfg["effects"] = {"tyre_nonlinear": {}, "unsprung_mass_from_inertance": {"kappa": 0.05},
-                      "sprung_submass": {"mass": "30 kg", "stiffness": "60 N/mm", "damping": "600 N*s/m",
-                                         "x": "0.2 m"},
-                      "damper_digressive": {"knee_velocity": {"front": "0.1 m/s", "rear": "0.1 m/s"},
-                                            "high_speed_rate": {"front": "600 N*s/m", "rear": "600 N*s/m"}}}
+    cfg = short_config(
+        seed=2,
+        duration="4 s",
+        runs=[{"setup": "setup5", "mode": "heave", "amplitude": "10 mm"}],
+        rates={"internal": "1000 Hz", "export": "125 Hz"},
+    )
+    cfg["car"]["tyre"] = {
+        "model": "linear",
+        "front": {"k_t": "250 N/mm", "c_t": "300 N*s/m"},
+        "rear": {"k_t": "250 N/mm", "c_t": "300 N*s/m"},
+    }
+    cfg["effects"] = {
+        "tyre_nonlinear": {},
+        "unsprung_mass_from_inertance": {"kappa": 0.05},
+        "sprung_submass": {"mass": "30 kg", "stiffness": "60 N/mm", "damping": "600 N*s/m", "x": "0.2 m"},
+        "damper_digressive": {
+            "knee_velocity": {"front": "0.1 m/s", "rear": "0.1 m/s"},
+            "high_speed_rate": {"front": "600 N*s/m", "rear": "600 N*s/m"},
+        },
+    }
     sess, rep = simulate_session(load_session(ConfigNode(cfg, "fx.yaml")))
     check_session(sess, "effects")
     t = rep["truth"]
-    assert t["effects"] == ["tyre_nonlinear", "unsprung_mass_from_inertance", "sprung_submass", "damper_digressive"]
-    assert t["tyre"]["front"]["model"] == "exponential" and t["tyre"]["rear"]["b"] == 1200.0   # Table 5-8
+    assert t["effects"] == [
+        "tyre_nonlinear",
+        "unsprung_mass_from_inertance",
+        "sprung_submass",
+        "damper_digressive",
+    ]
+    assert t["tyre"]["front"]["model"] == "exponential" and t["tyre"]["rear"]["b"] == 1200.0  # Table 5-8
     assert t["setups"]["setup5"]["unsprung_mass"]["RL"] == pytest.approx(15 + 0.05 * 56.5)
     # the submass weighs on the pads too (250 + 30 kg sprung); the static tests are made with the
     # first setup (conventional: no inertance, no unsprung growth)

@@ -22,7 +22,7 @@ def type2(omega, v):
     return s / (s / v["k_i"] + 1 / y)
 
 
-def unit(omega, v):          # the unit without the series installation spring
+def unit(omega, v):  # the unit without the series installation spring
     return 1 / (1 / type2(omega, v) - 1 / v["k_i"])
 
 
@@ -40,20 +40,23 @@ def test_conventional_stage_needs_both_travels_and_flags_otherwise():
     rng = np.random.default_rng(0)
     # wheel stiffness alone: series(k_i, k_s || (c_s - k_m)) is first order over first order,
     # 3 coefficients for 4 parameters -> structurally unidentifiable, must be flagged
-    r = fit_network([FitData(type2, om, _noisy(type2(om, conv), rng), np.ones(om.size))], _free(CONV), {},
-                    n_starts=4)
+    r = fit_network(
+        [FitData(type2, om, _noisy(type2(om, conv), rng), np.ones(om.size))], _free(CONV), {}, n_starts=4
+    )
     assert all("unidentifiable" in r.flags[n] for n in CONV)
     covered = 0
     for seed in range(4):
         rng = np.random.default_rng(seed)
-        data = [FitData(type2, om, _noisy(type2(om, conv), rng), np.ones(om.size)),
-                FitData(unit, om, _noisy(unit(om, conv), rng), np.ones(om.size))]
+        data = [
+            FitData(type2, om, _noisy(type2(om, conv), rng), np.ones(om.size)),
+            FitData(unit, om, _noisy(unit(om, conv), rng), np.ones(om.size)),
+        ]
         r = fit_network(data, _free(CONV), {}, n_starts=4, seed=seed)
-        for n in ("k_s", "c_s"):      # 2 % noise on 600 points: well inside 3 %
+        for n in ("k_s", "c_s"):  # 2 % noise on 600 points: well inside 3 %
             assert r.values[n] == pytest.approx(TRUTH[n], rel=0.03)
-        for n in CONV:                # 3-sigma coverage of a Gaussian estimate: count the misses
+        for n in CONV:  # 3-sigma coverage of a Gaussian estimate: count the misses
             covered += abs(r.values[n] - TRUTH[n]) < 3 * r.stderr[n]
-    assert covered >= 15             # of 16 (one 3-sigma miss tolerated)
+    assert covered >= 15  # of 16 (one 3-sigma miss tolerated)
 
 
 def test_inerter_stage_recovers_branch_with_conventional_fixed():
@@ -69,6 +72,6 @@ def test_inerter_stage_recovers_branch_with_conventional_fixed():
 
 
 def test_independent_points_counts_record_resolution():
-    f = np.linspace(1, 2, 101)             # 0.01 Hz spacing
-    assert independent_points(f, 10.0) == pytest.approx(10.1, rel=0.02)   # 1/T = 0.1 Hz
+    f = np.linspace(1, 2, 101)  # 0.01 Hz spacing
+    assert independent_points(f, 10.0) == pytest.approx(10.1, rel=0.02)  # 1/T = 0.1 Hz
     assert independent_points(f, 1000.0) == pytest.approx(101)

@@ -8,6 +8,7 @@ truth (3 sigma); lift-off runs reported, not fitted.  Sweeps are shortened to 10
 the file fast; the shipped 60 s session is more accurate (bench/bench_estimate.py).
 """
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -21,24 +22,30 @@ from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
 from inerter.solver.estimation.tyre_fit import describing_exponential
 
-import sys
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "rig"))
 from test_virtual_session import short_config  # noqa: E402
 
-RUNS = [{"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
-        {"setup": "conventional", "mode": "pitch", "amplitude": "25 mm"},
-        {"setup": "conventional", "mode": "roll", "amplitude": "20 mm"},
-        {"setup": "setup1", "mode": "heave", "amplitude": "25 mm"},
-        {"setup": "setup3", "mode": "heave", "amplitude": "30 mm"},
-        {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"}]
+RUNS = [
+    {"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
+    {"setup": "conventional", "mode": "pitch", "amplitude": "25 mm"},
+    {"setup": "conventional", "mode": "roll", "amplitude": "20 mm"},
+    {"setup": "setup1", "mode": "heave", "amplitude": "25 mm"},
+    {"setup": "setup3", "mode": "heave", "amplitude": "30 mm"},
+    {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"},
+]
 PARASITIC = ("k_m", "k_i", "k_m2", "c_m2", "c_m3")
-LINEAR_TYRE = {"model": "linear", "front": {"k_t": "250 N/mm", "c_t": "400 N*s/m"},
-               "rear": {"k_t": "240 N/mm", "c_t": "450 N*s/m"}}
+LINEAR_TYRE = {
+    "model": "linear",
+    "front": {"k_t": "250 N/mm", "c_t": "400 N*s/m"},
+    "rear": {"k_t": "240 N/mm", "c_t": "450 N*s/m"},
+}
 
 
 def _session(tmp, seed, tyre):
     # 1 kHz internal rate: the linear part is discretised exactly, the tyre by Heun (w dt < 0.25)
-    cfg = short_config(seed=seed, duration="10 s", runs=RUNS, rates={"internal": "1000 Hz", "export": "125 Hz"})
+    cfg = short_config(
+        seed=seed, duration="10 s", runs=RUNS, rates={"internal": "1000 Hz", "export": "125 Hz"}
+    )
     if tyre == "linear":
         cfg["car"]["tyre"] = LINEAR_TYRE
     sess, rep = simulate_session(load_session(ConfigNode(cfg, "t.yaml")))
@@ -46,7 +53,9 @@ def _session(tmp, seed, tyre):
     return path, rep["truth"]
 
 
-@pytest.fixture(scope="module", params=[(11, "linear"), (12, "exponential")], ids=["seed11-linear", "seed12-exp"])
+@pytest.fixture(
+    scope="module", params=[(11, "linear"), (12, "exponential")], ids=["seed11-linear", "seed12-exp"]
+)
 def estimated(request, tmp_path_factory):
     seed, tyre = request.param
     path, truth = _session(tmp_path_factory.mktemp("rig"), seed, tyre)
@@ -75,15 +84,21 @@ def test_springs_dampers_and_every_inertance_within_3_percent(estimated):
 def test_tyre_within_10_percent(estimated):
     res, truth, tyre = estimated
     for axle in ("front", "rear"):
-        got = {p["name"]: p["value"] for p in res.report["parameters"] if p["stage"] == "tyre" and p["axle"] == axle}
+        got = {
+            p["name"]: p["value"]
+            for p in res.report["parameters"]
+            if p["stage"] == "tyre" and p["axle"] == axle
+        }
         tt = truth["tyre"][axle]
         if tyre == "linear":
             assert got["k_t"] == pytest.approx(tt["k_t"], rel=0.10)
             assert got["c_t"] == pytest.approx(tt["c_t"], rel=0.10)
-        else:   # the curves the rig can see: weighted RMS error over the measured amplitudes
+        else:  # the curves the rig can see: weighted RMS error over the measured amplitudes
             d = res.tyre_data[axle]
-            for amp, w, names in (("deflection_amplitude", "weight_k", ("k_t0", "a", "b")),
-                                  ("rate_amplitude", "weight_c", ("c_t0", "d", "n"))):
+            for amp, w, names in (
+                ("deflection_amplitude", "weight_k", ("k_t0", "a", "b")),
+                ("rate_amplitude", "weight_c", ("c_t0", "d", "n")),
+            ):
                 fit = describing_exponential(d[amp], *(got[n] for n in names))
                 true = describing_exponential(d[amp], *(tt[n] for n in names))
                 rms = np.sqrt(np.sum(d[w] * (fit / true - 1) ** 2) / np.sum(d[w]))
