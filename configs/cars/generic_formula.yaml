@@ -60,13 +60,13 @@ tyres:
     pCx1: 1.65                      # [BNP] C for Fx
     pDx1: 1.60                      # [MM] ch. 2: racing slicks mu 1.5-1.8
     pDx2: -0.10                     # [MM] ch. 2: load sensitivity, ~10 % mu loss per Fz0
-    pKx1: 20.0                      # estimate: slip stiffness 20 Fz (peak near 8 % slip), [P] ch. 4
+    pKx1: 35.0                      # estimate: slip stiffness 35 Fz, peak near 10 % slip ([MM] ch. 2: 8-12 %)
     pEx1: 0.0                       # E = 0: the plain sine-arctangent shape, [P] ch. 4
     pCy1: 1.30                      # [BNP] C for Fy
     pDy1: 1.60                      # [MM] ch. 2
     pDy2: -0.10                     # [MM] ch. 2
-    pKy1: 25.0                      # estimate: cornering stiffness 25 Fz0/rad, racing slick, [MM] ch. 2
-    pKy2: 2.0                       # [P] typical: stiffness peaks near 2 Fz0
+    pKy1: 75.0                      # estimate: peak slip angle ~7 deg at Fz0 (racing slicks 4-8 deg, [MM] ch. 2)
+    pKy2: 3.0                       # estimate: stiffness keeps rising up to ~3 Fz0 (loads reach 2.7 Fz0 with downforce)
     pEy1: 0.0                       # E = 0, as pEx1
     rBx1: 12.35                     # [P] appendix 3 sample tyre
     rBx2: 10.77                     # [P] appendix 3 (|value|; the sign does not matter in cos(atan()))
@@ -86,13 +86,13 @@ tyres:
     pCx1: 1.65
     pDx1: 1.60
     pDx2: -0.10
-    pKx1: 20.0
+    pKx1: 35.0
     pEx1: 0.0
     pCy1: 1.30
     pDy1: 1.60
     pDy2: -0.10
-    pKy1: 25.0
-    pKy2: 2.0
+    pKy1: 75.0
+    pKy2: 3.0
     pEy1: 0.0                       # E = 0, as pEx1
     rBx1: 12.35
     rBx2: 10.77
