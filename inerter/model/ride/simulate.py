@@ -28,7 +28,7 @@ import scipy.linalg
 from inerter.errors import InputError
 from inerter.model.ride.model import RideModel
 from inerter.model.ride.statespace import LinearSystem, state_space
-from inerter.model.ride.tyrebank import TyreBank
+from inerter.model.ride.tyrebank import TyreBank, auto_substeps
 
 CHUNK = 2000  # steps per block of precomputed inputs
 
@@ -49,6 +49,7 @@ class SimulationResult:
     lift_off: np.ndarray
     segments: int = 1
     passes: int = 1
+    substeps: int = 1
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.data[name]
@@ -64,6 +65,15 @@ def discretise(sys: LinearSystem, dt: float):
     E = scipy.linalg.expm(Maug)
     Phi, E12, E13 = E[:, :n, :n], E[:, :n, n : n + nu], E[:, :n, n + nu :]
     return Phi, E12 - E13, E13
+
+
+def _refine(a: np.ndarray, k: int) -> np.ndarray:
+    """Linear interpolation of a (lead, N, c) to k-times finer samples (first-order hold)."""
+    N = a.shape[1]
+    pos = np.arange((N - 1) * k + 1) / k
+    i0 = np.minimum(pos.astype(int), N - 2)
+    frac = (pos - i0)[None, :, None]
+    return a[:, i0] + frac * (a[:, i0 + 1] - a[:, i0])
 
 
 def _road(model: RideModel, t, road, road_velocity):
@@ -197,6 +207,7 @@ def simulate(
     nonlinear: bool = True,
     segments: int | None = None,
     tol: float = 1e-7,
+    substeps: int | None = None,
 ) -> SimulationResult:
     """Simulate ``model`` driven by post displacements ``road`` on the uniform grid ``t``.
 
@@ -219,6 +230,9 @@ def simulate(
         Number of parareal segments (default: automatic, 1 for large batches).
     tol : float
         Parareal stopping tolerance on the state, relative to its largest value.
+    substeps : int, optional
+        Internal steps per sample of ``t`` (road interpolated linearly; default
+        :func:`~inerter.model.ride.tyrebank.auto_substeps`, 1 for ordinary cars at 1 kHz).
 
     Returns
     -------
@@ -227,6 +241,13 @@ def simulate(
     from inerter.model.ride.segments import run_segmented
 
     t, dt, r, rd = _road(model, t, road, road_velocity)
+    k_sub = int(substeps) if substeps is not None else (auto_substeps(model, dt) if nonlinear else 1)
+    if k_sub < 1:
+        raise InputError(f"substeps {k_sub}", field="substeps", expected=">= 1")
+    t_out = t
+    if k_sub > 1:
+        r, rd, dt = _refine(r, k_sub), _refine(rd, k_sub), dt / k_sub
+        t = t[0] + np.arange(r.shape[1]) * dt
     names = list(outputs) if outputs is not None else model.available_outputs()
     base = list(dict.fromkeys([n for n in names if n != "wdist"] + (["cpl"] if "wdist" in names else [])))
     step = Stepper(model, dt)
@@ -270,10 +291,12 @@ def simulate(
     data = {k: data[k] for k in names}
     labels = {k: labels[k] for k in names}
     static, frac = static_links, lifted / t.size
+    if k_sub > 1:
+        data = {k: v[:, ::k_sub] for k, v in data.items()}
     if model.batch is None:
         data = {k: v[0] for k, v in data.items()}
         static, frac = static[0], frac[0]
-    return SimulationResult(t, data, labels, static, frac, segments_used, passes)
+    return SimulationResult(t_out, data, labels, static, frac, segments_used, passes, k_sub)
 
 
 __all__ = ["SimulationResult", "Stepper", "discretise", "march", "simulate"]

@@ -154,4 +154,34 @@ class TyreBank:
         return np.maximum(F, -static) - lin  # contact force cannot pull
 
 
-__all__ = ["TyreBank"]
+RHO_MAX = 0.5  # largest explicit-correction step ratio accepted (see :func:`auto_substeps`)
+
+
+def _tangent_spread(tyre, k_lin: float, c_lin: float) -> tuple:
+    """Largest deviation of the tyre's tangent (dF/dx, dF/dv) from its linearisation over
+    |x| <= 50 mm, |v| <= 2 m/s, and at lift-off (the whole linear force is corrected)."""
+    x, v = np.meshgrid(np.linspace(-0.05, 0.05, 41), np.linspace(-2.0, 2.0, 81))
+    try:
+        kx, cv = (np.asarray(a, dtype=float) for a in tyre.jacobian(x, v))
+    except NotImplementedError:
+        hx, hv = 1e-7, 1e-5
+        kx = (tyre.force(x + hx, v) - tyre.force(x - hx, v)) / (2 * hx)
+        cv = (tyre.force(x, v + hv) - tyre.force(x, v - hv)) / (2 * hv)
+    return max(np.max(np.abs(kx - k_lin)), k_lin), max(np.max(np.abs(cv - c_lin)), c_lin)
+
+
+def auto_substeps(model: RideModel, dt: float) -> int:
+    """Internal steps per output step that keep the explicit tyre correction well inside
+    its stability region: ``dc dt / m_u`` and ``sqrt(dk / m_u) dt`` at most ``RHO_MAX``,
+    with dk, dc the tangent spread of :func:`_tangent_spread` and m_u the hub mass.
+    1 for ordinary cars at 1 kHz (thesis car: 0.31 and 0.16)."""
+    rho = 0.0
+    for t in model.tyres:
+        m_u = float(np.min(model.M[:, t.u, t.u]))
+        k_lin, c_lin = t.tyre.linearised()
+        dk, dc = _tangent_spread(t.tyre, k_lin, c_lin)
+        rho = max(rho, t.weight * dc * dt / m_u, np.sqrt(t.weight * dk / m_u) * dt)
+    return max(1, int(np.ceil(rho / RHO_MAX)))
+
+
+__all__ = ["FUSED", "RHO_MAX", "TyreBank", "auto_substeps", "fused"]

@@ -97,7 +97,13 @@ def test_second_order_convergence_with_nonlinear_tyre(car):
     errs = []
     for stride in (16, 8, 4):  # h = 2, 1, 0.5 ms
         res = simulate(
-            model, t_ref[::stride], r[::stride], rd[::stride], outputs=["cpl", "body_acc"], segments=1
+            model,
+            t_ref[::stride],
+            r[::stride],
+            rd[::stride],
+            outputs=["cpl", "body_acc"],
+            segments=1,
+            substeps=1,
         )
         errs.append(max(np.max(np.abs(res[k] - ref[k][::stride])) / np.max(np.abs(ref[k])) for k in res.data))
     order = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
@@ -115,6 +121,8 @@ def test_lift_off_contact_force_cannot_pull(car):
     total = res["cpl"][:, 0] + res.static[0]
     assert res.lift_off[0] > 0.01
     assert total.min() >= -1e-9 * res.static[0]
+    seq = simulate(model, t, r, rd, outputs=["cpl", "hub_acc"], segments=1)  # parareal through lift-off
+    assert np.max(np.abs(seq["cpl"] - res["cpl"])) < 1e-5 * res.static[0]
     lin = simulate(model, t, r, rd, outputs=["cpl"], nonlinear=False)
     assert (lin["cpl"][:, 0] + res.static[0]).min() < -0.1 * res.static[0]  # the linear model would pull
 
@@ -207,3 +215,23 @@ def test_one_road_per_design(car):
             segments=1,
         )
         np.testing.assert_allclose(rb["cpl"][i], ri["cpl"], rtol=1e-12, atol=1e-9)
+
+
+def test_light_hub_gets_internal_substeps(car):
+    # a 3 kg hub on the thesis tyre: d dt / m_u > 1 would make the explicit correction unstable
+    # at 1 kHz; the automatic substeps keep it stable and agree with a 4x finer output grid
+    # (both are converged discretisations: 2% covers the 2nd-order error of the coarser one)
+    light = car.replace(
+        corners={n: dataclasses.replace(c, unsprung_mass=3.0) for n, c in car.corners.items()}
+    )
+    model = quarter_car(light, "FL")
+    t = np.arange(1500) / 1000.0
+    r, rd = _sine(t, 9.0, 0.003, ramp=0.3)
+    res = simulate(model, t, r, rd, outputs=["cpl"], segments=1)
+    assert res.substeps >= 2 and np.all(np.isfinite(res["cpl"]))
+    tf = np.arange(6000) / 4000.0
+    rf, rdf = _sine(tf, 9.0, 0.003, ramp=0.3)
+    fine = simulate(model, tf, rf, rdf, outputs=["cpl"], segments=1)
+    scale = np.abs(fine["cpl"]).max()
+    assert np.max(np.abs(res["cpl"][:, 0] - fine["cpl"][::4, 0])) < 0.02 * scale
+    assert simulate(quarter_car(car, "FL"), t, r, rd, outputs=["cpl"]).substeps == 1
