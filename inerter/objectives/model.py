@@ -128,19 +128,24 @@ def objective_values(car, settings, variables, X) -> np.ndarray:
 _CAR_CACHE: dict[str, object] = {}
 
 
-def make_payload(car_tree: dict, car_key: str, settings, variables, x) -> dict:
-    """Plain-data payload of one evaluation (shipped to workers)."""
+def make_payload(car_tree: dict, car_key: str, settings, variables, X) -> dict:
+    """Plain-data payload of one task: design points X (k, d) (shipped to workers)."""
+    X = np.atleast_2d(np.asarray(X, float))
     return {
         "car": car_tree,
         "car_key": car_key,
         "settings": dataclasses.asdict(settings),
         "variables": [list(v) for v in variables],
-        "x": [float(v) for v in np.ravel(x)],
+        "x": X.tolist(),
     }
 
 
 def evaluate_payload(payload: dict) -> np.ndarray:
-    """Module-level task for the evaluation runner: one design -> (6,) values."""
+    """Module-level task for the evaluation runner: k designs -> (k, 6) values.
+
+    The chunk is evaluated as one batch; if that raises, point by point, with NaN rows for
+    the points that fail (the pipeline records them as failed).  All failing re-raises.
+    """
     from inerter.objectives.study import ObjectiveSettings
     from inerter.parameters.car import CarParameters
 
@@ -152,4 +157,19 @@ def evaluate_payload(payload: dict) -> np.ndarray:
         _CAR_CACHE[key] = car
     settings = ObjectiveSettings(**payload["settings"])
     variables = [tuple(v) for v in payload["variables"]]
-    return objective_values(car, settings, variables, np.asarray(payload["x"], float)[None, :])[0]
+    X = np.atleast_2d(np.asarray(payload["x"], float))
+    try:
+        return objective_values(car, settings, variables, X)
+    except Exception:  # noqa: BLE001 - isolate the bad point(s)
+        if len(X) == 1:
+            raise
+    rows, last = [], None
+    for x in X:
+        try:
+            rows.append(objective_values(car, settings, variables, x[None, :])[0])
+        except Exception as exc:  # noqa: BLE001
+            rows.append(np.full(len(VALUE_NAMES), np.nan))
+            last = exc
+    if all(np.isnan(r).all() for r in rows):
+        raise last
+    return np.array(rows)

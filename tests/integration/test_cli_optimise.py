@@ -94,7 +94,7 @@ def test_resume_after_kill_gives_same_file(files, tmp_path, monkeypatch):
     def dying(self, batch, o):
         orig(self, batch, o)
         n["k"] += 1
-        if n["k"] == 30:  # inside the inerter layout's DoE
+        if n["k"] == 9:  # inside the inerter layout's DoE (chunks of 8 points)
             raise KeyboardInterrupt
 
     monkeypatch.setattr(ck.Checkpoint, "record", dying)

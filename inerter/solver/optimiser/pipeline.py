@@ -42,6 +42,7 @@ class StudySettings:
     sqp: bool = True
     sqp_maxiter: int = 50
     kriging_starts: int = 5
+    chunk: int = 8  # design points per true-model task
     seed: int = 1
 
 
@@ -53,33 +54,37 @@ def lhs(lower, upper, n: int, seed: int) -> np.ndarray:
     return np.asarray(LHS(xlimits=xl, criterion="maximin", seed=int(seed))(int(n)), float)
 
 
-def _values(outcomes, m: int) -> tuple[np.ndarray, np.ndarray]:
-    vals = np.full((len(outcomes), m), np.nan)
-    ok = np.zeros(len(outcomes), bool)
-    for i, o in enumerate(outcomes):
-        if o.ok:
-            v = np.asarray(o.value, float).ravel()
-            if v.size == m and np.all(np.isfinite(v)):
-                vals[i], ok[i] = v, True
-    return vals, ok
+def _true(name, batch, X, evaluate, payload, runner, ckpt, m, label, chunk) -> tuple:
+    """Evaluate the true model at X through the runner in chunks of ``chunk`` points.
 
-
-def _true(name, batch, X, evaluate, payload, runner, ckpt, m, label) -> tuple[np.ndarray, np.ndarray, list]:
-    """Evaluate the true model at X through the runner, checkpointed as ``name/batch``."""
-    key = f"{name}/{batch}"
+    Each task evaluates one chunk (``evaluate(payload(X[rows])) -> (k, m)``; a vectorised model
+    amortises its overhead, and Dask tasks are not too small).  Chunks are checkpointed as
+    ``name/batch/c<chunk>`` as they finish.  A failed chunk marks its points failed; a non-finite
+    row marks that point failed.
+    """
+    key = f"{name}/{batch}/c{chunk}"
+    rows = [slice(i, min(i + chunk, len(X))) for i in range(0, len(X), chunk)]
     done = ckpt.outcomes(key) if ckpt is not None else {}
-    done = {i: o for i, o in done.items() if i < len(X)}
+    done = {i: o for i, o in done.items() if i < len(rows)}
     with progress(f"{label}: {batch} ({len(X)} true-model runs)", total=len(X)) as task:
-        task.advance(len(done))
+        task.advance(sum(rows[i].stop - rows[i].start for i in done))
 
         def hook(o):
             if ckpt is not None:
                 ckpt.record(key, o)
-            task.advance()
+            task.advance(rows[o.index].stop - rows[o.index].start)
 
-        outs = runner.map(evaluate, [payload(x) for x in X], skip=done, on_result=hook)
-    vals, ok = _values(outs, m)
-    errors = [o.error for o in outs if not o.ok]
+        outs = runner.map(evaluate, [payload(X[r]) for r in rows], skip=done, on_result=hook)
+    vals = np.full((len(X), m), np.nan)
+    errors = []
+    for r, o in zip(rows, outs, strict=True):
+        k = r.stop - r.start
+        v = np.asarray(o.value, float) if o.ok else None
+        if v is not None and v.size == k * m:
+            vals[r] = v.reshape(k, m)
+        else:
+            errors.append(o.error or f"chunk returned {None if v is None else v.shape} values")
+    ok = np.all(np.isfinite(vals), axis=1)
     return vals, ok, errors
 
 
@@ -103,11 +108,12 @@ def optimise_layout(
     name : str
         Layout name (checkpoint keys).
     evaluate : callable
-        Module-level ``evaluate(payload) -> array (n_values,)``: the true model.
+        Module-level ``evaluate(payload) -> array (k, n_values)``: the true model on a chunk of
+        k design points (NaN rows for points that failed).
     payload : callable
-        ``payload(x)`` builds the task payload for design vector x [SI].
+        ``payload(X)`` builds the task payload for design points X (k, d) [SI].
     n_values : int
-        Length of the vector ``evaluate`` returns.
+        Number of values per point ``evaluate`` returns.
     targets : list of int
         Indices of the optimised objectives in that vector.
     design, doe : (lower, upper)
@@ -129,7 +135,9 @@ def optimise_layout(
     sizes = sorted(set(s.doe_points))
     designs = {n: lhs(dlo, dhi, n, s.seed + n) for n in sizes}
     X_doe = np.vstack([designs[n] for n in sizes])
-    V_doe, ok_doe, err_doe = _true(name, "doe", X_doe, evaluate, payload, runner, ckpt, n_values, name)
+    V_doe, ok_doe, err_doe = _true(
+        name, "doe", X_doe, evaluate, payload, runner, ckpt, n_values, name, s.chunk
+    )
     if err_doe:
         log(f"{name}: {len(err_doe)} DoE evaluations failed, e.g. {err_doe[0]}")
     offset = {n: sum(sizes[:k]) for k, n in enumerate(sizes)}
@@ -160,7 +168,9 @@ def optimise_layout(
     rng = np.random.default_rng(s.seed + 7)
     vlo, vhi = (dlo, dhi) if s.validation_space == "doe" else (lo, hi)
     X_val = vlo + rng.random((s.validation_points, lo.size)) * (vhi - vlo)
-    V_val, ok_val, _ = _true(name, "validation", X_val, evaluate, payload, runner, ckpt, n_values, name)
+    V_val, ok_val, _ = _true(
+        name, "validation", X_val, evaluate, payload, runner, ckpt, n_values, name, s.chunk
+    )
     P_val = predict(X_val)
     accuracy = [validation_errors(P_val[ok_val, j], V_val[ok_val, t]) for j, t in enumerate(targets)]
 
@@ -201,7 +211,9 @@ def optimise_layout(
     X_par, F_sur = X_par[order], F_sur[order]
 
     # -- re-evaluation of the final set on the true model ----------------------
-    V_par, ok_par, err_par = _true(name, "pareto", X_par, evaluate, payload, runner, ckpt, n_values, name)
+    V_par, ok_par, err_par = _true(
+        name, "pareto", X_par, evaluate, payload, runner, ckpt, n_values, name, s.chunk
+    )
     F_true = V_par[:, targets]
     pareto_err = [validation_errors(F_sur[ok_par, j], F_true[ok_par, j]) for j in range(len(targets))]
     return {

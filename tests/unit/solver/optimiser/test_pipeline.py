@@ -11,14 +11,14 @@ from inerter.solver.optimiser.runner import EvaluationRunner
 LO, HI = np.zeros(3), np.ones(3)
 
 
-def dtlz2(x):
+def dtlz2(X):
     """DTLZ2 (3 variables) shifted by +1 so relative errors are meaningful, plus a 4th reported
-    value g; Pareto front: |f - 1| = 1, x3 = 0.5."""
-    x = np.asarray(x, float)
-    g = (x[2] - 0.5) ** 2
-    a, b = 0.5 * np.pi * x[0], 0.5 * np.pi * x[1]
-    f = (1 + g) * np.array([np.cos(a) * np.cos(b), np.cos(a) * np.sin(b), np.sin(a)])
-    return np.r_[f + 1.0, g]
+    value g, for a chunk X (k, 3) -> (k, 4); Pareto front: |f - 1| = 1, x3 = 0.5."""
+    X = np.atleast_2d(np.asarray(X, float))
+    g = (X[:, 2] - 0.5) ** 2
+    a, b = 0.5 * np.pi * X[:, 0], 0.5 * np.pi * X[:, 1]
+    f = (1 + g)[:, None] * np.column_stack([np.cos(a) * np.cos(b), np.cos(a) * np.sin(b), np.sin(a)])
+    return np.column_stack([f + 1.0, g])
 
 
 def settings():
@@ -82,7 +82,7 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
     def dying_record(self, batch, o):
         orig_record(self, batch, o)
         count["n"] += 1
-        if count["n"] == 17:  # killed in the middle of the DoE
+        if count["n"] == 3:  # killed in the middle of the DoE (3 chunks of 8 recorded)
             raise Killed()
 
     monkeypatch.setattr(Checkpoint, "record", dying_record)
@@ -98,9 +98,9 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
     monkeypatch.setattr(Checkpoint, "save_state", dying_save)
     calls = {"n": 0}
 
-    def counted(x):
-        calls["n"] += 1
-        return dtlz2(x)
+    def counted(X):
+        calls["n"] += len(X)
+        return dtlz2(X)
 
     with pytest.raises(Killed), EvaluationRunner("serial") as r:
         optimise_layout(
@@ -115,7 +115,7 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
             runner=r,
             ckpt=Checkpoint(path, "fp", resume=True),
         )
-    assert calls["n"] == 25 + 35 - 17 + 20  # the rest of the DoE + the validation, nothing redone
+    assert calls["n"] == 25 + 35 - 24 + 20  # the rest of the DoE + the validation, nothing redone
     monkeypatch.setattr(Checkpoint, "save_state", orig_save)
     with EvaluationRunner("serial") as r:
         res = run(r, Checkpoint(path, "fp", resume=True))
@@ -128,3 +128,30 @@ def test_dask_local_cluster_same_numbers(reference):
         res = run(r)
     np.testing.assert_array_equal(res["pareto_F_true"], reference["pareto_F_true"])
     np.testing.assert_array_equal(res["doe_values"], reference["doe_values"])
+
+
+def dtlz2_with_holes(X):
+    """dtlz2, but points with x1 > 0.9 give NaN (a failed evaluation inside a chunk)."""
+    V = dtlz2(X)
+    V[np.atleast_2d(X)[:, 0] > 0.9] = np.nan
+    return V
+
+
+def test_failed_points_inside_a_chunk_are_dropped():
+    with EvaluationRunner("serial") as r:
+        res = optimise_layout(
+            "holes",
+            dtlz2_with_holes,
+            lambda x: x,
+            n_values=4,
+            targets=[0, 1, 2],
+            design=(LO + 0.05, HI - 0.05),
+            doe=(LO, HI),
+            settings=settings(),
+            runner=r,
+        )
+    bad = res["doe_X"][:, 0] > 0.9
+    assert bad.any()
+    np.testing.assert_array_equal(res["doe_ok"], ~bad)
+    assert res["failed"]["doe"] == int(bad.sum())
+    assert len(res["surrogates"][2]["y"]) == 35 - int(bad[25:].sum())  # J3 fit on its valid points
