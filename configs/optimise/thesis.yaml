@@ -31,6 +31,7 @@ doe:
   validation: 50            # random points for Table 7-3
   validation_space: doe     # the thesis samples the DoE box
   kriging_starts: 5         # smt KRG multistart of the theta optimisation
+  chunk: 8                  # design points per true-model task (runner / Dask task size)
 
 nsga:                       # Table 7-8
   population: 100

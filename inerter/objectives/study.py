@@ -156,6 +156,7 @@ def load_optimise_config(node: ConfigNode) -> OptimiseConfig:
         validation_points=doe.integer("validation", 50, min=1),
         validation_space=doe.string("validation_space", "doe", choices=["doe", "design"]),
         kriging_starts=doe.integer("kriging_starts", 5, min=1, max=50),
+        chunk=doe.integer("chunk", 8, min=1, max=1000),
         nsga=NsgaSettings(
             pop_size=ns.integer("population", 100, min=4),
             generations=ns.integer("generations", 100, min=1),
