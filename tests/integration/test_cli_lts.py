@@ -163,7 +163,7 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
             "converged": True,
             "solve_time_s": 1.5,
             "s": s,
-            "histories": {"speed": np.full(50, 40.0)},
+            "histories": {"speed": np.full(50, 40.0), "v": np.full(50, 0.3)},
             "iterations": 7,
         }
 
@@ -181,7 +181,10 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     assert rep["method"] == "mloa" and rep["lap_time_s"] == 99.0 and rep["iterations"] == 7
     assert seen["v_ref"][1].min() > 0 and rep["qss_lap_time_s"] > 0  # QSS profile as the reference
     assert seen["car"].name.startswith("F1")
-    assert read_lap(tmp_path / "m.h5").histories["v"][0] == 40.0
+    lap = read_lap(tmp_path / "m.h5")
+    # the MLOA's "v" (lateral velocity) is kept as v_lateral; the lap's v is its speed
+    assert lap.histories["v"][0] == 40.0 and lap.histories["v_lateral"][0] == 0.3
+    assert rep["v_max_kmh"] == pytest.approx(144.0)
 
 
 def test_params_set_the_quasi_static_heave_rates(cfg, tmp_path):

@@ -209,8 +209,11 @@ def _method_mloa(p: LapProblem) -> LapResult:
     )
     hist = {k: np.asarray(v) for k, v in res.get("histories", {}).items()}
     hist.setdefault("s", np.asarray(res["s"], float))
-    if "v" not in hist and "speed" in hist:
+    if "speed" in hist:  # the lap's speed is "v" here; the MLOA's body-frame lateral velocity is v_lateral
+        if "v" in hist:
+            hist["v_lateral"] = hist.pop("v")
         hist["v"] = hist["speed"]
+    line_xy = (hist["x"], hist["y"]) if "x" in hist and "y" in hist else None  # the driven trajectory
     info = {
         k: res[k]
         for k in ("iterations", "message", "cost", "rms_deviation_m", "max_track_excess_m")
@@ -225,6 +228,7 @@ def _method_mloa(p: LapProblem) -> LapResult:
         np.array([]),
         np.array([]),
         hist,
+        line_xy=line_xy,
         info=info,
     )
 
@@ -478,7 +482,7 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
     _, pitch = _first(h, "pitch")
     if pitch is not None:
         axs[0].twinx().plot(s, np.degrees(pitch), "k:", lw=0.8)
-    for key in ("cl_a", "balance"):
+    for key in ("cl_a", "balance", "aero_balance"):
         if key in h:
             axs[1].plot(s, np.asarray(h[key], float), lw=0.8, label=key)
     axs[1].set(xlabel="distance [m]", ylabel="C_L A [m^2] / balance [-]")
