@@ -6,7 +6,8 @@ Keys: ``network`` (layout name or expression), ``tyre`` (linear | exponential),
 the strut potentiometer not spanning it; default k_i when present), ``bands`` (frf,
 suspension, tyre_stiffness, tyre_damping, inertia: [lo, hi]), ``fit`` (n_starts, seed,
 rel_se_flag), ``liftoff_fraction``, ``bounds`` (name: [initial, lower, upper]),
-``unsprung_mass`` (front, rear; overrides the rig file), ``points_per_decade``.
+``unsprung_mass`` (front, rear; overrides the rig file), ``points_per_decade``, ``pitch_inertia``
+and ``roll_inertia`` (known values, used only when the session has no pitch or roll run).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ class EstimateSettings:
     bounds: dict = field(default_factory=dict)
     unsprung_mass: dict | None = None
     points_per_decade: float = 40.0
+    known: dict = field(default_factory=dict)  # pitch_inertia, roll_inertia used when not measured
 
     def finish(self) -> EstimateSettings:
         """Resolve the installation spring default after the network is known."""
@@ -112,6 +114,10 @@ def load_settings(
                 )
             s.bounds[key] = tuple(v)
         bd.done()
+        for key in ("pitch_inertia", "roll_inertia"):
+            val = node.quantity(key, "kg*m^2", None, min=0.0, strict_min=True)
+            if val is not None:
+                s.known[key] = val
         if "unsprung_mass" in node:
             un = node.sub("unsprung_mass")
             s.unsprung_mass = {ax: un.quantity(ax, "kg", min=0, strict_min=True) for ax in ("front", "rear")}

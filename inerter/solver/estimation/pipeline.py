@@ -16,12 +16,11 @@ from inerter.errors import AnalysisError, InputError
 from inerter.parameters.car import CarParameters, Corner, NetworkSpec, TyreSpec
 from inerter.progress import progress
 from inerter.rig.format import CORNERS, RigSession, read_rig
-from inerter.solver.estimation.inertia import apparent_inertia, band_estimate
+from inerter.solver.estimation.body_tyre import fit_inertias, fit_tyres
 from inerter.solver.estimation.liftoff import detect_liftoff
 from inerter.solver.estimation.run_frfs import run_frfs
 from inerter.solver.estimation.stages import staged_fit
 from inerter.solver.estimation.static import G, sprung_summary, weight_summary
-from inerter.solver.estimation.tyre_fit import fit_exponential_tyre, fit_linear_tyre
 
 AXLE_OF = {"FL": "front", "FR": "front", "RL": "rear", "RR": "rear"}
 
@@ -71,122 +70,6 @@ def merge_sessions(paths: list) -> tuple[RigSession, dict]:
             runs[key], origin[key] = r, str(p)
     merged = RigSession(base.sample_rate_hz, base.vehicle, base.static, setups, runs, base.created)
     return merged, origin
-
-
-def _tyre_points(frfs, corners, band_k, band_c):
-    """Stiffness vs deflection amplitude and damping vs rate amplitude (eq. 4.18-4.19)."""
-    xk, yk, wk, nk, xc, yc, wc, nc = ([] for _ in range(8))
-    for fr in frfs:
-        amp = fr.input_amplitude()
-        sk = (fr.freq >= band_k[0]) & (fr.freq <= band_k[1])
-        sc = (fr.freq >= band_c[0]) & (fr.freq <= band_c[1])
-        for i in corners:
-            X = np.abs(fr.derived["x_tyre"][i]) * amp
-            xk.append(X[sk]), yk.append(fr.derived["k_t"][i][sk]), wk.append(fr.weights["k_tyre"][i][sk])
-            nk.append(fr.n_independent[sk])
-            (
-                xc.append((X * fr.omega)[sc]),
-                yc.append(fr.derived["c_t"][i][sc]),
-                wc.append(fr.weights["k_tyre"][i][sc]),
-            )
-            nc.append(fr.n_independent[sc])
-    cat = lambda v: np.concatenate(v) if v else np.zeros(0)  # noqa: E731
-    return tuple(cat(v) for v in (xk, yk, wk, nk, xc, yc, wc, nc))
-
-
-def _tyres(frfs, settings) -> tuple[dict, dict, list]:
-    out, data, params = {}, {}, []
-    for axle, corners in (("front", (0, 1)), ("rear", (2, 3))):
-        xk, yk, wk, nk, xc, yc, wc, nc = _tyre_points(
-            frfs, corners, settings.bands["tyre_stiffness"], settings.bands["tyre_damping"]
-        )
-        data[axle] = {
-            "deflection_amplitude": xk,
-            "k_t": yk,
-            "weight_k": wk,
-            "rate_amplitude": xc,
-            "c_t": yc,
-            "weight_c": wc,
-        }
-        if settings.tyre == "linear":
-            r = fit_linear_tyre(None, yk, wk, None, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum())
-            r["flags"] = {k: [] for k in r["values"]}
-        else:
-            r = fit_exponential_tyre(
-                xk, yk, wk, xc, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum(), seed=settings.seed
-            )
-        units = {
-            "k_t": "N/m",
-            "c_t": "N*s/m",
-            "a": "N/m",
-            "b": "1/m",
-            "k_t0": "N/m",
-            "d": "N*s/m",
-            "n": "s/m",
-            "c_t0": "N*s/m",
-        }
-        for n, v in r["values"].items():
-            se = r["stderr"][n]
-            params.append(
-                {
-                    "name": n,
-                    "axle": axle,
-                    "setup": "all",
-                    "stage": "tyre",
-                    "value": v,
-                    "unit": units[n],
-                    "stderr": se if np.isfinite(se) else None,
-                    "rel_stderr": se / v if np.isfinite(se) and v > 0 else None,
-                    "flags": r["flags"][n],
-                    "source_runs": [f.run_id for f in frfs],
-                }
-            )
-        out[axle] = {"model": settings.tyre, "params": dict(r["values"])}
-    return out, data, params
-
-
-def _inertias(frfs, static, a, b, band) -> tuple[dict, list]:
-    res, params = {}, []
-    for mode, name, unit in (
-        ("heave", "sprung_mass_dynamic", "kg"),
-        ("pitch", "pitch_inertia", "kg*m^2"),
-        ("roll", "roll_inertia", "kg*m^2"),
-    ):
-        vals, ws, ids = [], [], []
-        for fr in frfs:
-            if fr.mode != mode:
-                continue
-            sel = (fr.freq >= band[0]) & (fr.freq <= band[1])
-            J = apparent_inertia(
-                fr.derived["susp_force"][:, sel],
-                fr.channels["body_acc"][:, sel],
-                mode,
-                a=a,
-                b=b,
-                track_front=static.track_front_m,
-                track_rear=static.track_rear_m,
-            )
-            vals.append(J), ws.append(fr.coherence["body_acc"][:, sel].min(axis=0)), ids.append(fr.run_id)
-        if not vals:
-            continue
-        v, w = np.concatenate(vals), np.concatenate(ws)
-        mu, se = band_estimate(v, w)
-        res[name] = mu
-        params.append(
-            {
-                "name": name,
-                "axle": "body",
-                "setup": "all",
-                "stage": "inertia",
-                "value": mu,
-                "unit": unit,
-                "stderr": se if np.isfinite(se) else None,
-                "rel_stderr": se / mu if mu else None,
-                "flags": [] if se < 0.05 * abs(mu) else ["poorly_determined"],
-                "source_runs": ids,
-            }
-        )
-    return res, params
 
 
 def estimate(paths: list, settings) -> EstimateResult:
@@ -252,9 +135,9 @@ def estimate(paths: list, settings) -> EstimateResult:
     setups = {sid: s.inerter_fitted for sid, s in sess.setups.items()}
     with progress("estimate: network fits", total=2 * len(setups)) as task:
         stages = staged_fit(usable, setups, settings, task=task)
-    tyres, tyre_data, tyre_params = _tyres(usable, settings)
+    tyres, tyre_data, tyre_params = fit_tyres(usable, settings)
     a, b = sprung["a_sprung"], sprung["b_sprung"]
-    inert, inert_params = _inertias(usable, st, a, b, settings.bands["inertia"])
+    inert, inert_params = fit_inertias(usable, st, a, b, settings)
     cars = {}
     for sid in setups:
         vals = stages["values"][sid]
