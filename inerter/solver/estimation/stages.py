@@ -3,7 +3,8 @@
 Stage 1 -- setups without inerters: the conventional network (inerter branch removed)
 gives k_s, c_s, k_m, k_i.  Stage 2 -- the first setup with inerters: the inerter-branch
 parameters (b_s, k_m2, c_m2, c_m3) with stage 1 held.  Stage 3 -- every later setup: only
-the inertance(s).  Without a conventional setup, stages 1 and 2 merge.  Each axle (left and
+the inertance(s).  Without a conventional setup, stages 1 and 2 merge (stage "12"); a layout
+without inerters fits every setup on its own.  Each axle (left and
 right corners pooled) is fitted separately.  When the network has an installation spring in
 series at its top, the strut potentiometer (which does not span it) gives a second FRF,
 K_unit = 1 / (1/K - 1/k_i), which makes k_i identifiable (the wheel FRF alone cannot
@@ -144,7 +145,9 @@ def staged_fit(frfs: list, setups: dict, settings, *, task=None) -> dict:
             for s in conv_setups:
                 values[s][axle] = dict(base)
         for j, s in enumerate(inert_setups):
-            if j == 0:
+            if not inertances:  # a layout without inerters: every setup is fitted on its own
+                values[s][axle] = run_fit(full, by_setup[s], list(full.parameters), {}, axle, s, 12)
+            elif j == 0:
                 free = inerter_params if base else list(full.parameters)
                 first = run_fit(full, by_setup[s], free, base, axle, s, 2 if base else 12)
                 values[s][axle] = first

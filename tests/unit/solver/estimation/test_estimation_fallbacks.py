@@ -61,3 +61,9 @@ def test_missing_unsprung_masses_is_an_input_error(rig, tmp_path):
         estimate([bad], load_settings(None))
     node = ConfigNode({"unsprung_mass": {"front": "14 kg", "rear": "15 kg"}}, "u.yaml")
     assert estimate([bad], load_settings(node)).report["static"]["unsprung_mass"] == [14, 14, 15, 15]
+
+
+def test_layout_without_inerters_fits_every_setup_on_its_own(rig):
+    res = estimate([rig], load_settings(None, layout="bennett"))
+    stages = {(p["setup"], p["stage"]) for p in res.report["parameters"] if p["name"] == "k_s"}
+    assert stages == {("conventional", "1"), ("setup1", "12")}
