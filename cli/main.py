@@ -19,6 +19,7 @@ _COMMANDS = [
     ("cli.decide", "decide", "decide"),
     ("cli.estimate", "estimate", "estimate"),
     ("cli.validate", "validate", "validate"),
+    ("cli.refine", "refine", "refine"),
     ("cli.lts", "lts", "lts"),
 ]
 _SUBAPPS: list[tuple[str, str, str]] = [
