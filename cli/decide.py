@@ -34,6 +34,12 @@ def render(rep: dict) -> None:
         if ch:
             vs = ", ".join(f"{n}={v:.4g}" for n, v in ch["variables"].items())
             typer.echo(f"{k}: point {ch['point']} fastest, {_fmt(ch['lap_time_s'])} ({vs})")
+        spread = rep["layouts"][k].get("lap_time_spread_s")
+        if spread is not None and spread < 1e-3:
+            typer.echo(
+                f"  note: the {k} candidates' laps differ by {spread:.1e} s: the {rep['method']} lap "
+                "does not respond to this setup (qss is quasi-static; use mloa)"
+            )
     g = rep["inerter_gain_s"]
     if g is not None:
         typer.echo(

@@ -6,5 +6,5 @@ seed: 1
 candidates: 4
 cluster: kmeans            # or maxmin (deterministic spread)
 lts:
-  config: configs/lts/generic_bahrain_qss.yaml
+  config: configs/lts/demo_bahrain_qss.yaml
   method: qss

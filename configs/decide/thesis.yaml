@@ -5,6 +5,6 @@ seed: 1
 candidates: 10
 cluster: kmeans
 lts:
-  config: configs/lts/generic_bahrain_qss.yaml   # an lts stage config: car, track (Bahrain in the thesis), settings
+  config: configs/lts/demo_bahrain_qss.yaml   # an lts stage config: car, track (Bahrain in the thesis), settings
   method: mloa
   corner_window: 300 m            # width of the speed-trace window at the most telling corner

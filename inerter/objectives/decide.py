@@ -53,70 +53,32 @@ def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
     return float(vec[0]), vec[2 : 2 + n], vec[2 + n : 2 + 2 * n]
 
 
-def _lts_problem(config: str, method: str, ride):
-    """The lap problem of an lts stage config (the keys ``inerter lts`` reads), with ``ride`` as the
-    suspension.  Mirrors ``inerter.solver.ocp.lap.run_lts`` up to the solve, without writing a file."""
-    from inerter.model.vehicle.car import load_car as load_lap_car
-    from inerter.solver.ocp.lap import LapProblem
-    from inerter.track.io import load_raceline, load_track
-
-    root, _ = load_yaml(config)
-    base = Path(config).resolve().parent
-
-    def path(key, required):
-        if root.raw(key, None) is None:
-            if required:
-                raise root.error(key, "missing required key", expected="a file path")
-            return None
-        p = Path(root.string(key))
-        p = p if p.is_absolute() else base / p
-        if not p.exists():
-            raise root.error(key, f"file not found: {p}", expected="an existing file")
-        return p
-
-    root.string("method", "qss")
-    car_path, track_path, line_path = path("car", True), path("track", False), path("line", False)
-    step = root.quantity("step", "m", 5.0, min=0.1, max=50.0)
-    smooth = root.quantity("smoothing_length", "m", None, min=0.0)
-    sectors = root.quantities("sectors", "m", None, min=0.0)
-    seed = root.integer("seed", 1)
-    settings = root.sub(method, {})
-    for other in ("qss", "mloa"):
-        if other != method:
-            root.raw(other, None)
-    road_node = root.sub("road", None)
-    root.done()
-    if track_path is None and line_path is None:
-        raise root.error("line", "neither a line nor a track given", expected="line: or track:")
-    car_obj, _ = load_lap_car(car_path)
-    trk = load_track(track_path, smoothing_length=smooth, ds=step) if track_path is not None else None
-    ln = load_raceline(line_path, trk, smoothing_length=smooth, ds=step) if line_path is not None else trk
-    road = None
-    if road_node is not None:
-        from inerter.track.road import profile_from_config
-
-        road = profile_from_config(road_node, float((trk or ln).length), seed=seed, base_dir=base)
-    return LapProblem(car_obj, ln, trk, settings, ride, road, False), sectors
-
-
-def check_lts_config(config: str, method: str) -> None:
-    """Load the lts config once in the main process so a bad one is one InputError line (exit 2)."""
-    _lts_problem(config, method, None)
-
-
 @register_lap("lts")
 def lts_lap(payload: dict) -> np.ndarray:
-    """One lap of the lts stage (``inerter.solver.ocp.lap.solve_lap``) with the candidate suspension."""
-    from inerter.parameters.car import CarParameters
-    from inerter.solver.ocp.lap import solve_lap
+    """One lap of the lts stage with the candidate suspension.
 
-    ride = CarParameters.from_tree(payload["car"])
-    problem, sectors = _lts_problem(payload["lts_config"], payload["method"], ride)
-    res = solve_lap(payload["method"], problem, sectors)
-    if not res.converged:
+    The candidate car parameter set is written to a temporary inerter-params/1 file and the lts
+    stage itself (``inerter.solver.ocp.lap.run_lts``) drives it round the circuit of the lts
+    config, exactly as ``inerter lts CONFIG --params ... --method ...`` would.
+    """
+    import tempfile
+
+    from inerter.solver.ocp.lap import read_lap, run_lts
+
+    with tempfile.TemporaryDirectory(prefix="inerter-decide-") as d:
+        params, out = Path(d) / "params.h5", Path(d) / "lap.h5"
+        write_artefact(
+            params,
+            "inerter-params/1",
+            lambda h5: write_tree(h5.create_group("car"), payload["car"]),
+            command=["inerter", "decide"],
+        )
+        run_lts(payload["lts_config"], output=out, params=params, method=payload["method"], progress=False)
+        lap = read_lap(out)
+    if not lap.converged:
         raise AnalysisError(f"the {payload['method']} lap did not converge")
-    h = res.histories
-    return pack_trace(res.lap_time_s, h["s"], h["v"])
+    h = lap.histories
+    return pack_trace(lap.lap_time_s, h["s"], h["v"])
 
 
 def load_decide_config(node: ConfigNode, base: Path) -> dict:
@@ -202,8 +164,6 @@ def run_decide(
     out = Path(out)
     if out.exists() and not force:
         raise InputError("output exists; pass --force to overwrite", file=out)
-    if cfg["simulator"] == "lts":
-        check_lts_config(cfg["lts_config"], cfg["method"])
     par = read_pareto(pareto)
     names = cfg["layouts"] or list(par["layouts"])
     for n in names:
@@ -255,6 +215,8 @@ def run_decide(
                     laps.append(float("nan"))
                     traces.append(None)
                     errors.append(o.error)
+            if errors and len(errors) == len(outs) and all(e.startswith("InputError: ") for e in errors):
+                raise InputError(errors[0][len("InputError: ") :].split(" at /")[0])  # a bad lts config
             laps = np.array(laps)
             best = int(np.nanargmin(laps)) if np.isfinite(laps).any() else None
             cands = [
@@ -273,6 +235,10 @@ def run_decide(
                 "chosen": None if best is None else cands[best],
                 "failed_laps": len(errors),
                 "errors": errors[:3],
+                # max - min over the candidates; ~0 means the lap model does not see the setup
+                "lap_time_spread_s": float(np.ptp(laps[np.isfinite(laps)]))
+                if np.isfinite(laps).any()
+                else None,
             }
             plot_data[name] = {
                 "front_F": F,
