@@ -67,3 +67,12 @@ def test_layout_without_inerters_fits_every_setup_on_its_own(rig):
     res = estimate([rig], load_settings(None, layout="bennett"))
     stages = {(p["setup"], p["stage"]) for p in res.report["parameters"] if p["name"] == "k_s"}
     assert stages == {("conventional", "1"), ("setup1", "12")}
+
+
+def test_several_rig_files_are_merged_with_clashing_run_ids_prefixed(rig, tmp_path):
+    other = tmp_path / "second.h5"
+    other.write_bytes(Path(rig).read_bytes())
+    rep = estimate([rig, other], load_settings(None)).report
+    assert rep["n_runs"] == 4 and rep["rig_files"] == [str(rig), str(other)]
+    runs = {r for p in rep["parameters"] for r in p["source_runs"]}
+    assert "second:r01_conventional_heave_20mm" in runs and "r01_conventional_heave_20mm" in runs
