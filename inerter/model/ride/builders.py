@@ -5,6 +5,8 @@
 >>> half_car(car)        # heave, pitch, 2 unsprung; inputs front, rear posts
 >>> quarter_car(car, "RL")
 
+Lumped-parameter models (thesis section 5.3): one rigid sprung body that heaves, pitches
+and rolls about its CoG, unsprung masses moving vertically, massless networks and tyres.
 The half car is the full car with left and right wheels of an axle moving together
 (symmetric inputs, thesis section 5.3.2): both corners' networks act on the axle travel
 (merged into one element of twice the admittance when identical) and the unsprung mass

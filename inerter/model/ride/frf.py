@@ -130,10 +130,9 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
     U, in_labels = input_matrix(model, inputs)
     S, blocks = model.output_matrix(base)
     step = max(1, CHUNK_ENTRIES // f.size)
-    parts = [
-        _frf_core(model.take(slice(i, i + step)), f, U, S[i : i + step]) for i in range(0, model.B, step)
-    ]
-    out = parts[0] if len(parts) == 1 else np.concatenate(parts, axis=0)
+    out = np.empty((model.B, f.size, S.shape[1], U.shape[1]), complex)
+    for i in range(0, model.B, step):  # chunks of the batch: working arrays stay in cache
+        out[i : i + step] = _frf_core(model.take(slice(i, i + step)), f, U, S[i : i + step])
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
     labels = {k: lab for k, (_, lab) in blocks.items()}
     if "apparent_mass" in names:
@@ -181,8 +180,9 @@ def _frf_core(model: RideModel, f: np.ndarray, U: np.ndarray, S: np.ndarray) -> 
         row = model.sig("Ft", i)
         sig[row] = kt[None, :, None] * (U[t.road][None, None, :] - qT[t.u]) if used[row] else 0.0
     sig[model.sig("r") :] = U[:, None, None, :]
-    sig = np.moveaxis(sig, 0, 1).reshape(B, model.n_sig, F * m)
-    return np.moveaxis((S @ sig).reshape(B, -1, F, m), 1, 2)  # (B, F, channels, m)
+    sig = np.ascontiguousarray(np.moveaxis(sig, 0, 1)).reshape(B, model.n_sig, F * m)
+    out = (S @ sig.view(np.float64)).view(complex)  # real S on (re, im) pairs: a real GEMM
+    return np.moveaxis(out.reshape(B, -1, F, m), 1, 2)  # (B, F, channels, m)
 
 
 PIVOT_RTOL = 1e-6  # smaller relative pivots are re-solved with LAPACK (partial pivoting)
