@@ -323,3 +323,24 @@ def test_installation_stiffness_study_table_5_4():
         body_f.append(f[np.argmax(body)])
     assert peaks[0] > peaks[1] > peaks[2]
     assert body_f[0] <= body_f[1] <= body_f[2]
+
+
+def test_inertance_setups_1_to_5_lower_body_and_hub_modes(car):
+    # Tables 5-11..5-15 (front, rear inertance); section 5.5.1 "Discussion of results": more
+    # inertance -> larger effective sprung mass -> lower body-mode frequency and amplitude, and
+    # a hub mode whose frequency "decreases dramatically".  Qualitative (figures are missing):
+    # strict monotonicity over the five setups.
+    b_front, b_rear = [8.6, 10.5, 16.5, 20.8, 30.0], [11.5, 22.5, 31.5, 40.5, 56.5]
+    f = np.linspace(0.5, 40, 4000)
+    w = 2 * np.pi * f
+    body_f, body_amp, hub_f = [], [], []
+    for bf, br in zip(b_front, b_rear, strict=True):
+        c = car.with_network_values("front", b_s=bf).with_network_values("rear", b_s=br)
+        r = frequency_response(half_car(c), f, outputs=["body_acc", "cpl"], inputs="heave")
+        body = np.abs(r["body_acc"][:, :, 0]) / w[:, None] ** 2  # body / post displacement
+        low, high = f < 8, f > 6
+        body_f.append(f[low][np.argmax(body[low], axis=0)])
+        body_amp.append(body[low].max(axis=0))
+        hub_f.append(f[high][np.argmax(np.abs(r["cpl"][high, 1, 0]))])  # rear CPL hub-mode peak
+    assert np.all(np.diff(np.array(body_f), axis=0) < 0) and np.all(np.diff(np.array(body_amp), axis=0) < 0)
+    assert np.all(np.diff(hub_f[1:]) < 0) and hub_f[-1] < 0.7 * hub_f[1]  # setup 1: no peak below 40 Hz
