@@ -92,7 +92,21 @@ def _tyre(name, c: Corner, u, road, weight, load, B) -> TyreLink:
 
 
 def full_car(car: CarParameters) -> RideModel:
-    """7-DOF full car: heave, pitch, roll and four unsprung masses; four post inputs."""
+    """7-DOF full car: heave, pitch, roll and four unsprung masses; four post inputs.
+
+    Parameters
+    ----------
+    car : CarParameters
+        A car or a batch of cars (SI).
+
+    Returns
+    -------
+    RideModel
+        Coordinates ``heave`` [m], ``pitch`` [rad, nose up], ``roll`` [rad, left up],
+        ``unsprung_FL..RR`` [m]; inputs (posts) ``FL, FR, RL, RR``; stations ``FL..RR``
+        (axles front/rear).  Elements: the four corners, then per axle the heave element
+        on the mean wheel travel and the anti-roll spring on the half difference.
+    """
     B = car.batch_size or 1
     coords = ("heave", "pitch", "roll") + tuple(f"unsprung_{c}" for c in CORNERS)
     nq = len(coords)
@@ -122,7 +136,21 @@ def full_car(car: CarParameters) -> RideModel:
 
 
 def half_car(car: CarParameters) -> RideModel:
-    """4-DOF half car in the pitch plane: heave, pitch, front and rear axle unsprung masses."""
+    """4-DOF half car in the pitch plane: heave, pitch, front and rear axle unsprung masses.
+
+    Parameters
+    ----------
+    car : CarParameters
+        A car or a batch of cars (SI); left and right corners are both used.
+
+    Returns
+    -------
+    RideModel
+        Coordinates ``heave`` [m], ``pitch`` [rad, nose up], ``unsprung_front/rear`` [m];
+        inputs (posts) ``front, rear``; stations ``front, rear`` whose forces (``cpl``,
+        ``susp_force``) are axle totals.  Identical left/right corners are merged into one
+        element of twice the admittance (exact); anti-roll stiffness has no effect.
+    """
     B = car.batch_size or 1
     coords = ("heave", "pitch", "unsprung_front", "unsprung_rear")
     M = np.zeros((B, 4, 4))
@@ -160,8 +188,20 @@ def half_car(car: CarParameters) -> RideModel:
 def quarter_car(car: CarParameters, corner: str = "FL") -> RideModel:
     """2-DOF quarter car of one corner: the corner's share of the sprung mass on its network.
 
-    The sprung mass is the corner's static load / g minus its unsprung mass (by default
-    the lever-rule share ``M b / (2 l)`` for a front corner).
+    Parameters
+    ----------
+    car : CarParameters
+        A car or a batch of cars (SI).
+    corner : str
+        ``FL``, ``FR``, ``RL`` or ``RR``.
+
+    Returns
+    -------
+    RideModel
+        Coordinates ``body``, ``unsprung`` [m]; one input ``post``; one station.  The
+        sprung mass is the corner's static load / g minus its unsprung mass (by default the
+        lever-rule share ``M b / (2 l)`` for a front corner); heave and anti-roll elements
+        are not part of a quarter car.
     """
     if corner not in CORNERS:
         raise InputError(
@@ -184,7 +224,29 @@ def quarter_car_model(
     static_load=None,
     network_frame: str = "wheel",
 ) -> RideModel:
-    """A quarter car from explicit values (SI); ``static_load`` defaults to (m_s + m_u) g."""
+    """A quarter car from explicit values.
+
+    Parameters
+    ----------
+    sprung_mass, unsprung_mass : float or array (batch,)
+        [kg].
+    network : NetworkSpec
+        Suspension network (values [N/m, N s/m, kg], floats or (batch,) arrays).
+    tyre : TyreSpec
+        Vertical tyre (registry name and parameters).
+    installation_ratio : float or array
+        Wheel / damper-line travel [-] (strut displacement output; network frame).
+    installation_stiffness : float or array, optional
+        Series installation spring at the wheel [N/m].
+    static_load : float or array, optional
+        Static contact-patch load [N] for lift-off (default (m_s + m_u) g).
+    network_frame : str
+        ``"wheel"`` or ``"strut"`` (values divided by IR^2).
+
+    Returns
+    -------
+    RideModel
+    """
     c = Corner(unsprung_mass, installation_ratio, network, tyre, installation_stiffness)
     vals = [
         sprung_mass,
