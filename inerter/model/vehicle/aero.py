@@ -19,8 +19,8 @@ import numpy as np
 
 from inerter.config import ConfigNode
 from inerter.errors import InputError
-from inerter.model.vehicle import ops
 from inerter.model.vehicle.registry import Registry
+from inerter.model.vehicle.tables import Table2
 
 #: aero model registry: name -> class
 AEROS: Registry = Registry("aero", default="constant")
@@ -97,49 +97,6 @@ class _Poly2:
         return c[0] + c[1] * a + c[2] * b + c[3] * a * a + c[4] * a * b + c[5] * b * b
 
 
-class _Table2:
-    """Bilinear interpolation on a regular (hf, hr) grid, clamped at the edges; numpy or casadi."""
-
-    def __init__(self, hf, hr, values, label):
-        self.hf, self.hr, self.v = np.asarray(hf, float), np.asarray(hr, float), np.asarray(values, float)
-        self.label = label
-        self._ca = None
-
-    def _casadi(self):
-        if self._ca is None:
-            import casadi as ca
-
-            self._ca = ca.interpolant(self.label, "linear", [self.hf, self.hr], self.v.ravel(order="F"))
-        return self._ca
-
-    def __call__(self, hf, hr):
-        hf = ops.fmin(ops.fmax(hf, self.hf[0]), self.hf[-1])
-        hr = ops.fmin(ops.fmax(hr, self.hr[0]), self.hr[-1])
-        if ops.is_symbolic(hf, hr):
-            import casadi as ca
-
-            f = self._casadi()
-            shape = hf.shape if hasattr(hf, "shape") else (1, 1)
-            if shape == (1, 1):
-                return f(ca.vertcat(hf, hr))
-            return ca.vertcat(
-                *[f(ca.vertcat(hf[i], hr[i] if hr.shape == shape else hr)) for i in range(shape[0])]
-            )
-        hf_a, hr_a = np.broadcast_arrays(np.asarray(hf, float), np.asarray(hr, float))
-        i = np.clip(np.searchsorted(self.hf, hf_a, side="right") - 1, 0, len(self.hf) - 2)
-        j = np.clip(np.searchsorted(self.hr, hr_a, side="right") - 1, 0, len(self.hr) - 2)
-        tx = (hf_a - self.hf[i]) / (self.hf[i + 1] - self.hf[i])
-        ty = (hr_a - self.hr[j]) / (self.hr[j + 1] - self.hr[j])
-        v = self.v
-        out = (
-            (1 - tx) * (1 - ty) * v[i, j]
-            + tx * (1 - ty) * v[i + 1, j]
-            + (1 - tx) * ty * v[i, j + 1]
-            + tx * ty * v[i + 1, j + 1]
-        )
-        return float(out) if out.ndim == 0 else out
-
-
 def read_aero_table(path: Path, field: str):
     """Read a CSV aero map with header ``h_front,h_rear,cl,cd,balance`` (heights in m) on a full grid.
 
@@ -210,9 +167,9 @@ class RideHeightMapAero(Aero):
             hf, hr, cl, cd, bal = read_aero_table(p, node.key("table"))
             return cls(
                 area,
-                _Table2(hf, hr, cl, "cl"),
-                _Table2(hf, hr, cd, "cd"),
-                _Table2(hf, hr, bal, "balance"),
+                Table2(hf, hr, cl, "cl"),
+                Table2(hf, hr, cd, "cd"),
+                Table2(hf, hr, bal, "balance"),
                 rho,
             )
         poly = node.sub("polynomial")

@@ -136,15 +136,18 @@ def _remaining(fx_pot, fy_pot, fy_req, n):
     return fx_pot * np.maximum(1.0 - u**n, 0.0) ** (1.0 / n)
 
 
-def drive_force(car, v):
-    """Full-throttle tractive force at the wheels [N] and mass factor e_i [-] at speeds ``v`` (numpy)."""
+def drive_force(car, v, torque=None):
+    """Tractive force at the wheels [N] and mass factor e_i [-] at speeds ``v`` (numpy).
+
+    ``torque(omega_engine) -> [N m]`` is the shaft torque; default the engine at full throttle.
+    """
     v = np.asarray(v, float)
     r = car.driven_tyre.rolling_radius(v)
     gear = car.gearbox.gear_index(v, r)
     G = car.gearbox.overall[gear]
     omega = v / r * G  # eq. (6.2)
-    torque = car.engine.torque(1.0, omega)
-    return car.gearbox.efficiency * torque * G / r, car.gearbox.mass_factors[gear]  # eq. (6.3)
+    tq = car.engine.torque(1.0, omega) if torque is None else torque(omega)
+    return car.gearbox.efficiency * tq * G / r, car.gearbox.mass_factors[gear]  # eq. (6.3)
 
 
 def _resistance(car, v, fz, drag):

@@ -19,6 +19,7 @@ from inerter.config import ConfigNode
 from inerter.errors import InputError
 from inerter.model.vehicle import ops
 from inerter.model.vehicle.registry import Registry
+from inerter.model.vehicle.tables import Table2
 
 #: engine model registry: name -> class
 ENGINES: Registry = Registry("engine")
@@ -105,18 +106,10 @@ class TorqueMapEngine(Engine):
     """
 
     def __init__(self, throttle, speed, torque, power_limit=math.inf):
-        self.throttle = np.asarray(throttle, float)
-        self.speed = np.asarray(speed, float)
-        self.table = np.asarray(torque, float)  # shape (len(throttle), len(speed))
-        if self.table.shape != (len(self.throttle), len(self.speed)):
-            raise ValueError(
-                f"torque table shape {self.table.shape} != ({len(self.throttle)}, {len(self.speed)})"
-            )
-        if np.any(np.diff(self.throttle) <= 0) or np.any(np.diff(self.speed) <= 0):
-            raise ValueError("throttle and speed breakpoints must increase")
+        self.map = Table2(throttle, speed, torque, "engine")  # (throttle [-], speed [rad/s]) -> [N m]
+        self.throttle, self.speed, self.table = self.map.x, self.map.y, self.map.v
         self.power_limit = float(power_limit)
         self.omega_min, self.omega_max = float(self.speed[0]), float(self.speed[-1])
-        self._ca = None
 
     @classmethod
     def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> TorqueMapEngine:
@@ -148,33 +141,8 @@ class TorqueMapEngine(Engine):
         except ValueError as exc:
             raise node.error("torque", str(exc)) from None
 
-    def _interp(self, throttle, omega):
-        th = ops.fmin(ops.fmax(throttle, self.throttle[0]), self.throttle[-1])
-        w = ops.fmin(ops.fmax(omega, self.speed[0]), self.speed[-1])
-        if ops.is_symbolic(th, w):
-            import casadi as ca
-
-            if self._ca is None:
-                self._ca = ca.interpolant(
-                    "engine", "linear", [self.throttle, self.speed], self.table.ravel(order="F")
-                )
-            return self._ca(ca.vertcat(th, w))
-        th_a, w_a = np.broadcast_arrays(np.asarray(th, float), np.asarray(w, float))
-        i = np.clip(np.searchsorted(self.throttle, th_a, side="right") - 1, 0, len(self.throttle) - 2)
-        j = np.clip(np.searchsorted(self.speed, w_a, side="right") - 1, 0, len(self.speed) - 2)
-        tx = (th_a - self.throttle[i]) / (self.throttle[i + 1] - self.throttle[i])
-        ty = (w_a - self.speed[j]) / (self.speed[j + 1] - self.speed[j])
-        t = self.table
-        out = (
-            (1 - tx) * (1 - ty) * t[i, j]
-            + tx * (1 - ty) * t[i + 1, j]
-            + (1 - tx) * ty * t[i, j + 1]
-            + tx * ty * t[i + 1, j + 1]
-        )
-        return float(out) if out.ndim == 0 else out
-
     def torque(self, throttle, omega):
-        tq = ops.if_else(omega > self.omega_max, 0.0, self._interp(throttle, omega))
+        tq = ops.if_else(omega > self.omega_max, 0.0, self.map(throttle, omega))
         if math.isfinite(self.power_limit):
             tq = ops.fmin(tq, self.power_limit / ops.fmax(omega, 1e-3))
         return tq

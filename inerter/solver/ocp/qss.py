@@ -97,16 +97,12 @@ def filter_curvature(kappa: np.ndarray, ds: float, width: float, closed: bool) -
 
 
 def _boost_force(car):
+    """``f(v)``: the electric boost's tractive force [N] (zero below its minimum speed)."""
     e = car.electric
 
     def f(v):
         v = np.asarray(v, float)
-        r = car.driven_tyre.rolling_radius(v)
-        gear = car.gearbox.gear_index(v, r)
-        G = car.gearbox.overall[gear]
-        omega = v / r * G
-        force = car.gearbox.efficiency * e.torque(omega) * G / r
-        return np.where(v >= e.min_speed, force, 0.0)
+        return np.where(v >= e.min_speed, drive_force(car, v, e.torque)[0], 0.0)
 
     return f
 

@@ -175,3 +175,20 @@ def test_loads_brakes_rolling_ride_heights_casadi_equal_numpy():
     num = [*fzn, stn["h_front"], stn["h_rear"], stn["drag"], *b.torques(args[3]),
            car.rolling.force(fzn[0] + fzn[1], args[0])]
     np.testing.assert_allclose(sym, num, rtol=1e-12)    # same arithmetic: round-off only
+
+
+def test_table2_numpy_and_casadi_paths_agree():
+    from inerter.model.vehicle.tables import Table2
+
+    t = Table2([0.0, 1.0, 3.0], [10.0, 20.0], [[0.0, 1.0], [2.0, 5.0], [4.0, 4.0]], "t")
+    assert t(2.0, 15.0) == pytest.approx(0.5 * (3.5 + 4.0))          # bilinear by hand
+    assert t(-1.0, 99.0) == pytest.approx(1.0)                        # clamped to (0, 20)
+    for sym in (ca.SX, ca.MX):
+        x = sym.sym("x")
+        f = ca.Function("f", [x], [t(x, 12.0)])                      # symbol mixed with a float
+        assert float(f(0.7)) == pytest.approx(t(0.7, 12.0), rel=1e-12)
+    xv = ca.MX.sym("xv", 2)
+    f = ca.Function("f", [xv], [t(xv, 18.0)])                        # a column of points
+    np.testing.assert_allclose(f([0.2, 2.5]).full().ravel(), t(np.array([0.2, 2.5]), 18.0), rtol=1e-12)
+    with pytest.raises(ValueError, match="increase"):
+        Table2([0.0, 0.0], [1.0, 2.0], [[1, 2], [3, 4]])
