@@ -16,8 +16,11 @@ element and anti-roll stiffness (see :mod:`inerter.parameters.car`).  Inputs are
 post (road) displacements [m].  Outputs (:data:`OUTPUTS`): ``body_acc``, ``hub_acc``
 [m/s^2], ``cpl`` (dynamic contact-patch load) [N], ``tyre_deflection``, ``wheel_travel``,
 ``strut_disp`` [m], ``susp_force`` [N], ``ride_height`` [m] (eq. 4.22), ``pitch_acc``,
-``roll_acc`` [rad/s^2], ``wdist`` [%] (eq. 4.23) and, in the FRF, ``apparent_mass`` [kg]
-(eq. 5.1).  Models and results carry a leading batch axis only when the car is a batch.
+``roll_acc`` [rad/s^2], ``wdist`` [%] (eq. 4.23) and, in the FRF only, ``apparent_mass``
+[kg] (eq. 5.1), ``susp_dynamic_stiffness`` (eq. 4.13) and ``tyre_dynamic_stiffness``
+(eq. 4.16) [N/m].  Models and results carry a leading batch axis only when the car is a
+batch.  Time-domain runs use internal substeps automatically when a light hub would make
+the explicit tyre correction unstable (``res.substeps``).
 """
 
 from inerter.model.ride.builders import full_car, half_car, quarter_car, quarter_car_model

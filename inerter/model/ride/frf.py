@@ -34,8 +34,18 @@ MODES = {
 #: batch rows x frequencies per chunk: keeps the working arrays in cache
 CHUNK_ENTRIES = 16384
 
-#: outputs computed from others (FRF only)
-DERIVED = ("apparent_mass",)
+#: outputs computed from others (FRF only): name -> (outputs it needs, function, kinds)
+DERIVED: dict = {}
+
+
+def derived(name: str, needs: tuple, kinds=("quarter", "half", "full")):
+    """Register a derived FRF output ``f(model, data) -> (array, labels)``."""
+
+    def deco(fn):
+        DERIVED[name] = (needs, fn, kinds)
+        return fn
+
+    return deco
 
 
 @dataclass
@@ -104,8 +114,11 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
     freqs : array_like, shape (F,)
         Frequencies [Hz], > 0.
     outputs : sequence of str, optional
-        Names from :data:`~inerter.model.ride.model.OUTPUTS` plus ``"apparent_mass"``
-        (eq. 5.1: axle suspension force / axle body acceleration [kg]).
+        Names from :data:`~inerter.model.ride.model.OUTPUTS` plus the ratios of
+        :data:`DERIVED`: ``apparent_mass`` (eq. 5.1, axle suspension force / axle body
+        acceleration [kg]; half and full car), ``susp_dynamic_stiffness`` (eq. 4.13,
+        suspension force / wheel travel [N/m]) and ``tyre_dynamic_stiffness`` (eq. 4.16,
+        CPL / tyre deflection [N/m]) per station.
     inputs : see :func:`input_matrix`.
 
     Returns
@@ -115,18 +128,19 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
     f = np.asarray(freqs, dtype=float).ravel()
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
         raise InputError("frequencies must be finite and > 0", field="freqs", expected="positive Hz")
-    names = (
-        list(outputs)
-        if outputs is not None
-        else model.available_outputs() + (["apparent_mass"] if model.kind != "quarter" else [])
-    )
+    extra = [k for k, (_, _, kinds) in DERIVED.items() if model.kind in kinds]
+    names = list(outputs) if outputs is not None else model.available_outputs() + extra
     base = [n for n in names if n not in DERIVED]
-    if "apparent_mass" in names:
-        if model.kind == "quarter":
-            raise InputError(
-                "apparent mass is defined per axle", field="outputs", expected="half or full car"
-            )
-        base += [n for n in ("susp_force", "body_acc") if n not in base]
+    for n in names:
+        if n in DERIVED:
+            needs, _, kinds = DERIVED[n]
+            if model.kind not in kinds:
+                raise InputError(
+                    f"output {n!r} is not defined for the {model.kind} car",
+                    field="outputs",
+                    expected="one of " + ", ".join(model.available_outputs() + extra),
+                )
+            base += [k for k in needs if k not in base]
     U, in_labels = input_matrix(model, inputs)
     S, blocks = model.output_matrix(base)
     step = max(1, CHUNK_ENTRIES // f.size)
@@ -135,8 +149,10 @@ def frequency_response(model: RideModel, freqs, outputs=None, inputs=None) -> Fr
         out[i : i + step] = _frf_core(model.take(slice(i, i + step)), f, U, S[i : i + step])
     data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
     labels = {k: lab for k, (_, lab) in blocks.items()}
-    if "apparent_mass" in names:
-        data["apparent_mass"], labels["apparent_mass"] = _apparent_mass(model, data, labels)
+    for n in names:
+        if n in DERIVED:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                data[n], labels[n] = DERIVED[n][1](model, data)
     data = {k: data[k] for k in names}
     labels = {k: labels[k] for k in names}
     if model.batch is None:
@@ -225,19 +241,29 @@ def solve_small(Z: np.ndarray, R: np.ndarray) -> np.ndarray:
     return x
 
 
-def _apparent_mass(model: RideModel, data: dict, labels: dict):
+@derived("apparent_mass", ("susp_force", "body_acc"), kinds=("half", "full"))
+def _apparent_mass(model: RideModel, data: dict):
     """Eq. (5.1) per axle: sum of the axle's suspension forces over its mean body acceleration."""
     axles, cols = [], []
     for axle in ("front", "rear"):
         idx = [i for i, st in enumerate(model.stations) if st.axle == axle]
-        if not idx:
-            continue
         force = data["susp_force"][:, :, idx].sum(axis=2)
         acc = data["body_acc"][:, :, idx].mean(axis=2)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cols.append(force / acc)  # eq. (5.1)
+        cols.append(force / acc)  # eq. (5.1)
         axles.append(axle)
     return np.stack(cols, axis=2), tuple(axles)
+
+
+@derived("susp_dynamic_stiffness", ("susp_force", "wheel_travel"))
+def _susp_kdyn(model: RideModel, data: dict):
+    """Eq. (4.13): K_dyn = F_susp / x_susp per station, x_susp the wheel travel [N/m]."""
+    return data["susp_force"] / data["wheel_travel"], tuple(st.name for st in model.stations)
+
+
+@derived("tyre_dynamic_stiffness", ("cpl", "tyre_deflection"))
+def _tyre_kdyn(model: RideModel, data: dict):
+    """Eq. (4.16): K_tyre_dyn = CPL / x_tyre per station [N/m]."""
+    return data["cpl"] / data["tyre_deflection"], tuple(st.name for st in model.stations)
 
 
 __all__ = ["DERIVED", "MODES", "FrequencyResponse", "element_stiffness", "frequency_response", "input_matrix"]

@@ -92,6 +92,11 @@ def test_quarter_car_closed_form(k_inst):
     strut = ((zu - zs) - (0 if k_inst is None else F_s / k_inst)) / ir
     assert _rel(r["strut_disp"][:, 0, 0], strut) < TIGHT
     assert _rel(r["wheel_travel"][:, 0, 0], zu - zs) < TIGHT
+    # eq. (4.13) and (4.16): the dynamic stiffnesses are the suspension's and the tyre's
+    assert _rel(r["susp_dynamic_stiffness"][:, 0, 0], Ks) < TIGHT
+    assert _rel(r["tyre_dynamic_stiffness"][:, 0, 0], Kt) < TIGHT
+    with pytest.raises(InputError, match="not defined"):
+        frequency_response(model, F, outputs=["apparent_mass"])
 
 
 def test_quarter_car_white_road_velocity_lyapunov_vs_frf_integral():
