@@ -287,38 +287,49 @@ def _path(node: ConfigNode, key: str, base: Path, override=None, required=True):
     return p
 
 
-def run_lts(
+@dataclasses.dataclass
+class LtsSetup:
+    """An lts stage config resolved into a lap problem (:func:`load_lts`)."""
+
+    problem: LapProblem
+    method: str
+    sectors: list | None
+    seed: int
+    config_path: Path
+    config_text: str
+    inputs: list  # input files (for provenance)
+    line_label: str
+
+
+def load_lts(
     config: str | Path,
     *,
-    output: str | Path,
     params=None,
     method=None,
     track=None,
     car=None,
     line=None,
-    plots=None,
-    force: bool = False,
     seed: int | None = None,
     progress: bool = True,
-) -> dict:
-    """Run the lts stage: load config and inputs, solve the lap, write ``output``, return the report.
+) -> LtsSetup:
+    """Read an lts stage config and its inputs into an :class:`LtsSetup` (no solving, no writing).
 
     Parameters
     ----------
     config : path
         lts stage config (see the module docstring and ``configs/lts/*.yaml``).
-    output : path
-        The ``inerter-lap/1`` artefact to write.
-    params : path, optional
-        Ride parameter set (``inerter-params/1``) for the suspension; overrides the car's ``ride:``.
+    params : path or CarParameters, optional
+        Ride parameter set for the suspension (an ``inerter-params/1`` file, a car ride YAML or
+        the object); overrides the car config's ``ride:``.
     method, track, car, line : optional
         Overrides of the config's keys (CLI options).
-    plots : path, optional
-        Folder for PNG plots.
     seed : int, optional
         Overrides the config's ``seed`` (road profile synthesis).
+    progress : bool
+        Let the method show its progress.
     """
     from inerter.model.vehicle.car import load_car
+    from inerter.model.vehicle.ride_link import load_ride
     from inerter.track.io import load_raceline, load_track
 
     cfg_path = Path(config)
@@ -348,12 +359,18 @@ def run_lts(
             root.raw(other, None)  # settings of the other method may stay in the file
     road_node = root.sub("road", None)
     root.done()
-    if track_path is None and line_path is None:
+    if track_path is None and line_path is None and planned is None:
         raise root.error("line", "neither a line nor a track given", expected="line: or track: (a file path)")
-    if params is not None and not Path(params).exists():
-        raise InputError("file not found", file=params, field="--params")
+    params_path = None
+    if isinstance(params, (str, Path)):
+        params_path = Path(params)
+        if not params_path.exists():
+            raise InputError("file not found", file=params_path, field="--params")
+    ride = load_ride(params) if params is not None else None  # parsed once: a bad file is exit 2 here
 
     car_obj, _ = load_car(car_path)
+    if ride is None:
+        ride = car_obj.ride
     trk = load_track(track_path, smoothing_length=smooth, ds=step) if track_path is not None else None
     if planned is not None:
         if trk is None:
@@ -361,40 +378,66 @@ def run_lts(
         ln = planned_line(trk, planned, step)
     else:
         ln = load_raceline(line_path, trk, smoothing_length=smooth, ds=step) if line_path is not None else trk
-    ride = params if params is not None else car_obj.ride
-    if params is not None:
-        _check_params(params)
     road = None
     if road_node is not None:
         from inerter.track.road import profile_from_config
 
         road = profile_from_config(road_node, float((trk or ln).length), seed=seed_v, base_dir=base)
-    problem = LapProblem(car_obj, ln, trk, settings, ride, road, progress)
-    res = solve_lap(meth, problem, sectors)
+    inputs = [p for p in (car_path, track_path, line_path, params_path) if p is not None]
+    return LtsSetup(
+        LapProblem(car_obj, ln, trk, settings, ride, road, progress),
+        meth,
+        sectors,
+        seed_v,
+        cfg_path,
+        text,
+        inputs,
+        str(line_path or planned or track_path),
+    )
+
+
+def run_lts(
+    config: str | Path,
+    *,
+    output: str | Path,
+    params=None,
+    method=None,
+    track=None,
+    car=None,
+    line=None,
+    plots=None,
+    force: bool = False,
+    seed: int | None = None,
+    progress: bool = True,
+) -> dict:
+    """Run the lts stage: :func:`load_lts`, solve the lap, write ``output``, return the report.
+
+    ``plots`` is a folder for PNG plots; the other arguments are those of :func:`load_lts`.
+    """
+    st = load_lts(
+        config, params=params, method=method, track=track, car=car, line=line, seed=seed, progress=progress
+    )
+    res = solve_lap(st.method, st.problem, st.sectors)
     report = res.report()
     report.update(
-        car=car_obj.name,
-        line=str(line_path or planned or track_path),
-        line_length_m=float(ln.length),
-        n_points=int(len(ln.s)),
-        seed=seed_v,
+        car=st.problem.car.name,
+        line=st.line_label,
+        line_length_m=float(st.problem.line.length),
+        n_points=int(len(st.problem.line.s)),
+        seed=st.seed,
         output=str(output),
     )
-    if meth == "qss" and road is not None:
+    if st.method == "qss" and st.problem.road is not None:
         report["note"] = "qss is quasi-static: the road profile does not affect it"
-    files = []
-    if plots is not None:
-        files = [str(p) for p in plot_lap(res, Path(plots))]
-    report["plots"] = files
-    inputs = [p for p in (car_path, track_path, line_path, params) if p is not None]
+    report["plots"] = [str(p) for p in plot_lap(res, Path(plots))] if plots is not None else []
     write_lap(
         output,
         res,
         report=report,
-        config_text=text,
-        config_path=cfg_path,
-        inputs=inputs,
-        seeds={"road": seed_v},
+        config_text=st.config_text,
+        config_path=st.config_path,
+        inputs=st.inputs,
+        seeds={"road": st.seed},
         force=force,
     )
     return report
@@ -411,15 +454,6 @@ def planned_line(track, kind: str, step: float):
     lv = plan(track, ds=step)
     eps = np.zeros(lv.n_sections) if kind == "min_curvature" else np.ones(lv.n_sections)
     return lv.line_track(eps)
-
-
-def _check_params(path) -> None:
-    """Fail early (exit 2) if ``--params`` is not a readable ride parameter set."""
-    with read_artefact(path, "inerter-params/1") as h5:
-        if "car" not in h5:
-            raise InputError(
-                "no /car group", file=path, field="car", expected="an inerter-params/1 car parameter set"
-            )
 
 
 # -- plots (fig. 6-24 .. 6-33) ----------------------------------------------------------------
