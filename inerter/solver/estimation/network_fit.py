@@ -100,16 +100,6 @@ class FitData:
     n_independent: float | None = None
 
 
-def frf_relative_variance(coherence: np.ndarray, bins: np.ndarray) -> np.ndarray:
-    """Relative variance of a band-averaged FRF estimate from its coherence [-].
-
-    For K averaged DFT bins with coherence gamma^2, var(H)/|H|^2 = (1 - gamma^2) / (2 K gamma^2)
-    (Bendat & Piersol, random error of the frequency response estimate).
-    """
-    g = np.clip(np.asarray(coherence, float), 1e-6, 1.0)
-    return (1.0 - g) / (2.0 * np.maximum(np.asarray(bins, float), 1.0) * g)
-
-
 def inverse_variance_weight(rel_variances, floor: float = 0.01) -> np.ndarray:
     """Weight 1 / (sum of relative variances + floor^2) of a ratio of FRF estimates.
 
@@ -169,7 +159,7 @@ def fit_network(
     The residual of every data point is ``sqrt(w) log(K_model / K_meas)`` (log-magnitude and
     phase error; unbiased for multiplicative noise, unlike a relative error divided by the
     noisy measurement), with ``w`` the inverse relative variance of the measured point (see
-    :func:`frf_relative_variance`).
+    :func:`inverse_variance_weight` of the FRFs' standard errors).
 
     Parameters
     ----------

@@ -15,7 +15,7 @@ from inerter.errors import InputError
 from inerter.rig.format import CHANNELS, CORNERS, RigRun
 from inerter.solver.estimation import derived as dv
 from inerter.solver.estimation.frf import frf_whole_record
-from inerter.solver.estimation.network_fit import frf_relative_variance, inverse_variance_weight
+from inerter.solver.estimation.network_fit import inverse_variance_weight
 
 
 @dataclass
@@ -94,6 +94,7 @@ def run_frfs(
     m = frf.freq.size
     H = frf.H.reshape(len(names), 4, m)
     C = frf.coherence.reshape(len(names), 4, m)
+    S = frf.std.reshape(len(names), 4, m)
     ch = {q: H[i] for i, q in enumerate(names)}
     co = {q: C[i] for i, q in enumerate(names)}
     om = 2 * np.pi * frf.freq
@@ -126,7 +127,10 @@ def run_frfs(
             ]
         ),
     }
-    var = {q: frf_relative_variance(co[q], frf.bins) for q in co}
+    with np.errstate(invalid="ignore", divide="ignore"):  # relative variance from the FRF's std
+        var = {
+            q: np.where(np.isfinite(S[i]), (S[i] / np.abs(H[i])) ** 2, np.inf) for i, q in enumerate(names)
+        }
     wts = {
         "k_wheel": inverse_variance_weight([var["susp_force"], var["rel_acc"]]),
         "k_unit": inverse_variance_weight([var["susp_force"], var["strut_disp"]]),
