@@ -299,26 +299,30 @@ def solve_qss(car, line, options: QSSOptions | None = None, *, closed: bool | No
     }
 
 
-def _boost_iterations(car, ggv, ggv_b, kappa, ds, prof, kw, iterations: int = 4):
+def _boost_iterations(car, ggv, ggv_b, kappa, ds, prof, kw, iterations: int = 6):
     """First-come-first-served boost: on full-throttle steps above the boost's minimum speed,
-    from the start of the lap until the energy per lap is spent; re-run until the set is stable."""
+    from the start of the lap until the energy per lap is spent; re-run until the set is stable.
+
+    The energy is the motor's shaft energy (its power is given after its own losses), i.e. the
+    wheel power of :func:`_boost_force` over the driveline efficiency, times the step's time.
+    """
     e = car.electric
     bf = _boost_force(car)
-    mask = np.zeros(len(kappa), bool)
-    used = 0.0
-    for _ in range(iterations):
-        v = prof["v"]
-        full = prof["limit"][:-1] == 1 if kw["closed"] else prof["limit"][:-1] == 1
+
+    def step_energy(p):
+        v = p["v"]
         dt = 2.0 * ds[: len(v) - 1] / (v[:-1] + v[1:])
-        power = bf(v[:-1]) * v[:-1]
-        energy = np.where(full & (v[:-1] >= e.min_speed), power * dt, 0.0)
+        return bf(v[:-1]) * v[:-1] / car.gearbox.efficiency * dt
+
+    mask = np.zeros(len(kappa), bool)
+    for _ in range(iterations):
+        energy = np.where(prof["limit"][:-1] == 1, step_energy(prof), 0.0)  # full-throttle steps
         new_mask = (np.cumsum(energy) <= e.energy) & (energy > 0)
-        used = float(np.sum(energy[new_mask]))
         if np.array_equal(new_mask, mask):
             break
         mask = new_mask
         prof = speed_profile(ggv, kappa, ds, boost_mask=mask, ggv_boost=ggv_b, **kw)
-    return prof, used
+    return prof, float(np.sum(step_energy(prof)[mask[: len(prof["v"]) - 1]]))
 
 
 def qss_histories(car, result: dict) -> dict:
