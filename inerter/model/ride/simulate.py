@@ -55,6 +55,14 @@ class SimulationResult:
         return self.data[name]
 
 
+def _expm_balanced(M: np.ndarray) -> np.ndarray:
+    """expm(M) computed on the diagonally balanced matrix (states in N, m, m/s differ by
+    orders of magnitude; balancing keeps scaling-and-squaring accurate to rounding, so a
+    design's numbers do not depend on the padding or batch it is computed in)."""
+    _, (d, _) = scipy.linalg.matrix_balance(M, permute=False, separate=True)
+    return scipy.linalg.expm(M * (1.0 / d)[:, None] * d[None, :]) * d[:, None] * (1.0 / d)[None, :]
+
+
 def discretise(sys: LinearSystem, dt: float):
     """Exact FOH discretisation: Phi (B, n, n), G0, G1 (B, n, n_u)."""
     B, n, nu = sys.Bu.shape
@@ -62,7 +70,7 @@ def discretise(sys: LinearSystem, dt: float):
     Maug[:, :n, :n] = sys.A * dt
     Maug[:, :n, n : n + nu] = sys.Bu * dt
     Maug[:, n : n + nu, n + nu :] = np.eye(nu)
-    E = scipy.linalg.expm(Maug)
+    E = np.stack([_expm_balanced(m) for m in Maug])
     Phi, E12, E13 = E[:, :n, :n], E[:, :n, n : n + nu], E[:, :n, n + nu :]
     return Phi, E12 - E13, E13
 

@@ -14,7 +14,7 @@ import pytest
 
 from inerter.errors import InputError
 from inerter.model.ride import frequency_response, full_car, half_car, quarter_car, simulate
-from inerter.parameters import CarParameters, TyreSpec
+from inerter.parameters import Axle, CarParameters, NetworkSpec, TyreSpec
 
 ROOT = Path(__file__).resolve().parents[4]
 THESIS_CAR = ROOT / "configs" / "cars" / "thesis_test_car.yaml"
@@ -45,11 +45,29 @@ def _phasor(t, y, f0):
     return c[0] + 1j * c[1]
 
 
-@pytest.mark.parametrize("kind", ["quarter", "half", "full"])
-def test_linear_steady_state_matches_frf(car, kind):
-    model = {"quarter": lambda c: quarter_car(c, "FL"), "half": half_car, "full": full_car}[kind](
-        _linear(car)
+def _extras(car):
+    """Heave element on the front axle, anti-roll bars, strut-frame values (x IR^2)."""
+    corners = {
+        n: dataclasses.replace(c, network=c.network.scaled(c.installation_ratio**2))
+        for n, c in car.corners.items()
+    }
+    heave = NetworkSpec("parallel(k_h, series(c_h, k_hm))", {"k_h": 60e3, "c_h": 900.0, "k_hm": 4e5})
+    return car.replace(
+        corners=corners,
+        network_frame="strut",
+        axles={"front": Axle(heave, 1.3, 15e3), "rear": Axle(None, 1.0, 9e3)},
     )
+
+
+@pytest.mark.parametrize("kind", ["quarter", "half", "full", "full_extras"])
+def test_linear_steady_state_matches_frf(car, kind):
+    build = {
+        "quarter": lambda c: quarter_car(c, "FL"),
+        "half": half_car,
+        "full": full_car,
+        "full_extras": lambda c: full_car(_extras(c)),
+    }
+    model = build[kind](_linear(car))
     fs, T, amp = 1000.0, 3.0, 5e-4  # small enough that no wheel lifts off
     t = np.arange(int(T * fs)) / fs
     n = len(model.inputs)
@@ -144,8 +162,10 @@ def test_parareal_equals_step_by_step(car):
 
 
 def test_batch_rows_equal_single_runs_and_deterministic(car):
-    cs = np.array([800.0, 2500.0])
-    batch = car.with_network_values(c_s=cs)
+    # the second design has no inertance: its realisation prunes the inerter branch and is
+    # padded to the batch's state count
+    cs, bs = np.array([800.0, 2500.0]), np.array([20.0, 0.0])
+    batch = car.with_network_values(c_s=cs, b_s=bs)
     t = np.arange(1500) / 1000.0
     r, rd = _sine(t, 6.0, 0.004)
     road = np.stack([r, 0.5 * r], axis=1)
@@ -153,7 +173,7 @@ def test_batch_rows_equal_single_runs_and_deterministic(car):
     assert rb["cpl"].shape == (2, t.size, 2) and rb["wdist"].shape == (2, t.size, 1)
     for i in range(2):
         ri = simulate(
-            half_car(car.with_network_values(c_s=cs[i])),
+            half_car(car.with_network_values(c_s=cs[i], b_s=bs[i])),
             t,
             road,
             outputs=["cpl", "ride_height", "wdist"],
