@@ -76,6 +76,7 @@ powertrain:
     max_torque: 200 N*m             # [TUM] torque_e_motor_max (at the engine shaft)
     min_speed: 27.777 m/s           # [TUM] vel_min_e_motor
     energy: 4 MJ                    # [TUM] main_laptimesim.py driver_opts initial_energy
+    efficiency: 0.9                 # [TUM] eta_e_motor (store energy -> shaft energy when driving)
 
 brakes:
   bias: ideal                       # [TUM] braking uses the potential of all four wheels

@@ -22,6 +22,8 @@ import dataclasses
 import math
 from pathlib import Path
 
+import numpy as np
+
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import InputError
 from inerter.model.vehicle.aero import AEROS, Aero
@@ -35,15 +37,14 @@ DRIVES = ("rear", "front", "all")
 class ElectricBoost:
     """An electric motor adding torque at the engine shaft (hybrid), limited by power, torque and energy."""
 
-    power: float  # [W] deliverable power (after efficiency)
+    power: float  # [W] deliverable shaft power (after the motor's losses)
     max_torque: float  # [N m] at the engine shaft
     min_speed: float = 0.0  # [m/s] road speed below which it is not used
-    energy: float = math.inf  # [J] usable per lap
+    energy: float = math.inf  # [J] store energy usable per lap
+    efficiency: float = 1.0  # [-] shaft energy = efficiency * energy drawn from the store
 
     def torque(self, omega):
         """Boost torque [N m] available at engine speed ``omega`` [rad/s] (numpy)."""
-        import numpy as np
-
         return np.minimum(self.max_torque, self.power / np.maximum(omega, 1e-3))
 
 
@@ -146,6 +147,7 @@ def _load_electric(node: ConfigNode | None) -> ElectricBoost | None:
         node.quantity("max_torque", "N*m", min=0.0, strict_min=True),
         node.quantity("min_speed", "m/s", 0.0, min=0.0),
         node.quantity("energy", "J", None, min=0.0) or math.inf,
+        node.quantity("efficiency", "1", 1.0, min=0.0, max=1.0, strict_min=True),
     )
     node.done()
     return e

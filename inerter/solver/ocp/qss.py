@@ -303,8 +303,8 @@ def _boost_iterations(car, ggv, ggv_b, kappa, ds, prof, kw, iterations: int = 6)
     """First-come-first-served boost: on full-throttle steps above the boost's minimum speed,
     from the start of the lap until the energy per lap is spent; re-run until the set is stable.
 
-    The energy is the motor's shaft energy (its power is given after its own losses), i.e. the
-    wheel power of :func:`_boost_force` over the driveline efficiency, times the step's time.
+    The energy drawn from the store is the wheel power of :func:`_boost_force` over the driveline
+    and motor efficiencies (the motor's power is given at its shaft), times the step's time.
     """
     e = car.electric
     bf = _boost_force(car)
@@ -312,7 +312,7 @@ def _boost_iterations(car, ggv, ggv_b, kappa, ds, prof, kw, iterations: int = 6)
     def step_energy(p):
         v = p["v"]
         dt = 2.0 * ds[: len(v) - 1] / (v[:-1] + v[1:])
-        return bf(v[:-1]) * v[:-1] / car.gearbox.efficiency * dt
+        return bf(v[:-1]) * v[:-1] / (car.gearbox.efficiency * e.efficiency) * dt
 
     mask = np.zeros(len(kappa), bool)
     for _ in range(iterations):
