@@ -19,6 +19,7 @@ import numpy as np
 import yaml
 from scipy.signal import resample_poly
 
+from inerter.errors import InputError
 from inerter.model.networks import parse_network, remove_inerters
 from inerter.progress import progress
 from inerter.rig.format import CORNERS, MODES, RigRun, RigSession, RigSetup, RigStatic
@@ -64,8 +65,6 @@ def setup_network(s: SessionSpec, setup_id: str):
         v.update(st.values[ax])
         missing = [p for p in net.parameters if p not in v]
         if missing:
-            from inerter.errors import InputError
-
             raise InputError(
                 f"setup {setup_id!r}: no value for {missing[0]!r} on the {ax} axle",
                 field=f"setups.{setup_id}.values.{ax}",
@@ -84,7 +83,8 @@ def unsprung_masses(s: SessionSpec, setup_id: str) -> np.ndarray:
     return mu
 
 
-def _corner_forces(s: SessionSpec, nrun: int) -> CornerForces | None:
+def _corner_forces(s: SessionSpec) -> CornerForces | None:
+    """The digressive damper's excess force over its linear rate, per corner (or None)."""
     if not s.spec.digressive:
         return None
     c_lo, knee, c_hi = (np.array([s.spec.digressive[ax][i] for ax in AXLE]) for i in range(3))
@@ -114,9 +114,7 @@ def _simulate_group(s: SessionSpec, car: TruthCar, runs: list, task) -> dict:
         )
 
     dur = (n2 // 2) / fs - 1.0 / fs
-    out = simulate(
-        car, [net] * 4, values, m_u, road, dur, fs, corner_forces=_corner_forces(s, len(runs)), progress=task
-    )
+    out = simulate(car, [net] * 4, values, m_u, road, dur, fs, corner_forces=_corner_forces(s), progress=task)
     q = int(round(s.fs_internal / s.fs_export))
     ir = np.array([s.car["installation_ratio"][ax] for ax in AXLE])
     k_name = s.spec.installation_spring if s.spec.installation_spring in net.parameters else None

@@ -60,11 +60,21 @@ class TruthCar:
         return np.array([self.a, self.a, -self.b, -self.b]), np.array([tf, -tf, tr, -tr])
 
     def static_loads(self, unsprung_mass: np.ndarray, g: float = 9.80665) -> np.ndarray:
-        """Static contact loads [N], shape (..., 4) (sprung mass split by lever, L/R symmetric)."""
-        ms = self.sprung_mass + (self.submass or {}).get("mass", 0.0)
-        wf = ms * self.b / self.wheelbase / 2
-        wr = ms * self.a / self.wheelbase / 2
-        return (np.array([wf, wf, wr, wr]) + np.asarray(unsprung_mass)) * g
+        """Static contact loads [N], shape (..., 4): the sprung mass (at the CoG) and the submass
+        (at x ahead, y left of it) split by the lever rule on each axle and across each track."""
+        loads = np.zeros(4)
+        l, y = self.lever()
+        sub = self.submass or {}
+        for m, x0, y0 in (
+            (self.sprung_mass, 0.0, 0.0),
+            (sub.get("mass", 0.0), sub.get("x", 0.0), sub.get("y", 0.0)),
+        ):
+            front = m * (self.b + x0) / self.wheelbase  # moment balance about the rear axle
+            for i, ax_load in enumerate((front, front, m - front, m - front)):
+                t = self.track_front if i < 2 else self.track_rear
+                side = 0.5 + (y0 / t if y[i] > 0 else -y0 / t)  # lateral lever rule
+                loads[i] += ax_load * side
+        return (loads + np.asarray(unsprung_mass)) * g
 
 
 @dataclass

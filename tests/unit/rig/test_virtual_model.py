@@ -113,3 +113,13 @@ def test_vectorised_tyre_equals_per_corner_tyres():
     ref = np.stack([tyres[i].force(d[:, i], v[:, i]) for i in range(4)], axis=1)
     assert np.array_equal(_vectorised(tyres).force(d, v), ref)
     assert _vectorised([tyres[0], make_vertical_tyre("linear", {"k_t": 1.0, "c_t": 1.0})] * 2) is None
+
+
+def test_static_loads_balance_forces_and_moments_with_an_offset_submass():
+    car = _car(a=0.7, b=0.9, tf=1.3, tr=1.2)
+    car.submass = {"mass": 40.0, "stiffness": 1e5, "damping": 500.0, "x": 0.3, "y": 0.2}
+    W = car.static_loads(np.zeros(4), g=1.0)
+    l, y = car.lever()
+    assert W.sum() == pytest.approx(290.0)
+    assert W @ l == pytest.approx(40.0 * 0.3)  # pitch moment about the CoG
+    assert W @ y == pytest.approx(40.0 * 0.2)  # roll moment
