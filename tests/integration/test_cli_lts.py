@@ -72,6 +72,7 @@ def test_json_equals_library_and_artefact(cfg, tmp_path):
         assert k in lap.histories
     assert lap.histories["t"][-1] == pytest.approx(rep["lap_time_s"])
     assert lap.car["name"].startswith("F1") and lap.car["mass_kg"] == 733.0
+    assert lap.car["tyres"]["rear"]["mu_y"] == 2.15 and lap.car["gearbox"]["ratios"][0] == 25.0
     # refuses to overwrite, --force overwrites
     again = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out)])
     assert again.exit_code == 2 and "--force" in again.stderr

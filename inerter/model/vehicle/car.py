@@ -123,6 +123,9 @@ class LapCar:
             "gears": len(self.gearbox.ratios),
             "electric": self.electric is not None,
             "ride": None if self.ride is None else str(self.ride),
+            "tyres": {"front": self.tyre_front.to_dict(), "rear": self.tyre_rear.to_dict()},
+            "gearbox": self.gearbox.to_dict(),
+            "brakes": self.brakes.to_dict(),
         }
 
 
