@@ -43,7 +43,7 @@ tyres:
     ellipse_exponent: 2.0           # [TUM] tires.tire_model_exp
     radius: 2.073 m / (2 * pi)      # [TUM] tires.f.circ_ref (loaded circumference at 60 km/h)
     radius_growth: 8.1e-4 s/m       # [TUM] car.py: 0.045/200 per km/h
-    radius_growth_ref_speed: 60 km/h
+    radius_growth_ref_speed: 60 km/h  # [TUM] car.py: reference speed of circ_ref
   rear:
     model: friction_ellipse
     fz0: 3000 N                     # [TUM] tires.r.fz_0
@@ -54,7 +54,7 @@ tyres:
     ellipse_exponent: 2.0           # [TUM] tires.tire_model_exp
     radius: 2.073 m / (2 * pi)      # [TUM] tires.r.circ_ref
     radius_growth: 8.1e-4 s/m       # [TUM] car.py
-    radius_growth_ref_speed: 60 km/h
+    radius_growth_ref_speed: 60 km/h  # [TUM] car.py: reference speed of circ_ref
 
 powertrain:
   drive: rear                       # [TUM] topology RWD

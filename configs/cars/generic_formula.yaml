@@ -12,7 +12,7 @@
 # "estimate" marks a number no source gives for this car; the basis is stated.
 name: generic high-downforce formula car
 source: thesis tables 5-7..5-9 chassis and suspension; public references for tyres, aero, engine
-gravity: 9.81 m/s^2
+gravity: 9.81 m/s^2                 # standard gravity
 
 mass:
   total: 308 kg                     # [T] table 5-7: sprung 250 kg + 2 x 14 kg + 2 x 15 kg unsprung
@@ -40,7 +40,7 @@ aero:
     # C_D 1.0-1.2.  Slopes: C_L rises ~17 % (i.e. it is ~15 % lower at static height) when both
     # ends sink 25 mm, as the thesis reports for low- vs high-speed corners ([T] sec. 6.5.2);
     # the negative curvature makes the map peak below the reference (ground-effect stall, fig. 6-8).
-    cl: [3.0, -8.0, -13.0, -60.0, 0.0, -100.0]
+    cl: [3.0, -8.0, -13.0, -60.0, 0.0, -100.0]   # [K] level, [T] sec. 6.5.2 slope (see above)
     cd: [1.1, -1.5, -2.5, 0.0, 0.0, 0.0]        # estimate: drag follows downforce (induced drag), [K] ch. 1
     balance: [0.45, -2.0, 2.0, 0.0, 0.0, 0.0]    # estimate: front share 45 %, rises as the nose drops
 
@@ -49,7 +49,7 @@ ride_height:
   rear: 0.065 m                     # estimate: with 15 mm rake
   # axle heave rate: 2 x (wheel rate k_s in series with installation stiffness k_i, [T] table 5-11,
   # and the tyre k_t, [T] table 5-8): front 2 / (1/38000 + 1/1225000 + 1/171000) = 60.6 kN/m
-  heave_rate_front: 60.6 kN/m
+  heave_rate_front: 60.6 kN/m       # [T] tables 5-11, 5-8 (formula above)
   heave_rate_rear: 58.3 kN/m        # 2 / (1/35500 + 1/1950000 + 1/178000)
 
 tyres:
@@ -113,17 +113,17 @@ powertrain:
     # a 600 cm^3 four-cylinder motorcycle engine (the class used in small formula cars):
     # ~65 N m from 8000 to 11000 rpm, ~85 kW near 13000 rpm (class figures from manufacturers'
     # data); part throttle scales the full-load curve, closed throttle gives engine braking.
-    throttle: [0.0, 0.5, 1.0]
-    speed: [3000 rpm, 6000 rpm, 8000 rpm, 11000 rpm, 13000 rpm, 14500 rpm]
+    throttle: [0.0, 0.5, 1.0]       # breakpoints of the map (rows of torque below)
+    speed: [3000 rpm, 6000 rpm, 8000 rpm, 11000 rpm, 13000 rpm, 14500 rpm]  # 14500 rpm: rev limit (class figure)
     torque:
       - [-8.0, -10.0, -12.0, -15.0, -18.0, -20.0]
       - [20.0, 25.0, 32.0, 33.0, 31.0, 25.0]
       - [40.0, 52.0, 64.0, 66.0, 62.0, 50.0]
-    power_limit: 86 kW
+    power_limit: 86 kW              # class figure (see above)
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
     ratios: [2.750, 2.000, 1.667, 1.444, 1.304, 1.208]   # 600 cm^3 sports-bike gearbox ratios
     final_drive: 8.0                # estimate: primary x chain reduction for a ~140 km/h top speed
-    shift_speed: 13500 rpm
+    shift_speed: 13500 rpm          # estimate: upshift just past peak power
     efficiency: 0.92                # [G] ch. 2: chain/gear driveline 0.90-0.95
     mass_factors: [1.30, 1.18, 1.12, 1.09, 1.07, 1.06]  # estimate: [G] ch. 2 rule 1 + 0.04 + 0.0025 G^2
 
