@@ -62,7 +62,10 @@ class KrigingSurrogate:
         self.X, self.y = X[good], y[good]
         m = _krg([1e-2] * X.shape[1], "TNC", n_start, seed)
         m.set_training_values(self._scale(self.X), self.y)
-        m.train()
+        try:
+            m.train()
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            raise AnalysisError(f"Kriging fit failed: {exc}") from None
         self.theta = np.asarray(m.optimal_theta, float).copy()
         self._model = m
         return self

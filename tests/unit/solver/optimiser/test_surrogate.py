@@ -38,3 +38,15 @@ def test_interpolates_training_points():
 def test_validation_errors_ignore_nan():
     e = validation_errors([1.1, np.nan, 2.0], [1.0, 1.0, 2.0])
     assert e["n"] == 2 and abs(e["max"] - 0.1) < 1e-12 and abs(e["mean"] - 0.05) < 1e-12
+
+
+def test_too_few_valid_samples_is_analysis_error():
+    import pytest
+
+    from inerter.errors import AnalysisError
+
+    X = lhs(LO, HI, 6, seed=1)
+    y = smooth(X)
+    y[1:] = np.nan                       # every evaluation but one failed
+    with pytest.raises(AnalysisError, match="valid samples"):
+        KrigingSurrogate(LO, HI).fit(X, y)
