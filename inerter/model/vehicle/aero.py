@@ -6,7 +6,8 @@
 ``ride_height_map``
     C_L, C_D and aero balance as functions of front and rear ride height (fig. 6-8):
     a quadratic polynomial about reference heights, or a regular table (CSV) interpolated
-    bilinearly.  Inputs outside the table are clamped to its edge.
+    bilinearly or by a cubic spline (``interpolation: spline``).  Inputs outside the table are
+    clamped to its edge.
 
 All methods accept floats, numpy arrays or casadi symbols.
 """
@@ -164,14 +165,13 @@ class RideHeightMapAero(Aero):
             p = Path(rel) if Path(rel).is_absolute() else (base_dir or Path(".")) / rel
             if not p.exists():
                 raise node.error("table", f"file not found: {p}", expected="a CSV aero map")
+            method = node.string("interpolation", "bilinear", choices=Table2.METHODS)
             hf, hr, cl, cd, bal = read_aero_table(p, node.key("table"))
-            return cls(
-                area,
-                Table2(hf, hr, cl, "cl"),
-                Table2(hf, hr, cd, "cd"),
-                Table2(hf, hr, bal, "balance"),
-                rho,
-            )
+            try:
+                maps = [Table2(hf, hr, v, n, method) for v, n in ((cl, "cl"), (cd, "cd"), (bal, "balance"))]
+            except ValueError as exc:
+                raise node.error("interpolation", str(exc)) from None
+            return cls(area, *maps, rho)
         poly = node.sub("polynomial")
         hf_ref = poly.quantity("h_front_ref", "m", min=0.0)
         hr_ref = poly.quantity("h_rear_ref", "m", min=0.0)

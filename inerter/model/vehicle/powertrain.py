@@ -100,13 +100,16 @@ class PowerCurveEngine(Engine):
 class TorqueMapEngine(Engine):
     """2-D lookup table torque(throttle, speed) (thesis fig. 6-5), optionally power-limited.
 
-    Bilinear interpolation, clamped at the table edges in throttle and at the lowest speed; above
+    Bilinear (or, with ``interpolation: spline``, cubic-spline) interpolation, clamped at the table
+    edges in throttle and at the lowest speed; above
     the highest speed of the table the torque is zero (the rev limiter).  ``power_limit`` [W] caps
     the torque to P_lim/omega.
     """
 
-    def __init__(self, throttle, speed, torque, power_limit=math.inf):
-        self.map = Table2(throttle, speed, torque, "engine")  # (throttle [-], speed [rad/s]) -> [N m]
+    def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear"):
+        self.map = Table2(
+            throttle, speed, torque, "engine", interpolation
+        )  # (throttle [-], speed [rad/s]) -> [N m]
         self.throttle, self.speed, self.table = self.map.x, self.map.y, self.map.v
         self.power_limit = float(power_limit)
         self.omega_min, self.omega_max = float(self.speed[0]), float(self.speed[-1])
@@ -136,8 +139,9 @@ class TorqueMapEngine(Engine):
             raise node.error("torque", "non-finite torque", expected="finite numbers")
         plim = node.quantity("power_limit", "W", None, min=0.0, strict_min=True)
         plim = math.inf if plim is None else plim
+        method = node.string("interpolation", "bilinear", choices=Table2.METHODS)
         try:
-            return cls(thr, spd, tab, plim)
+            return cls(thr, spd, tab, plim, method)
         except ValueError as exc:
             raise node.error("torque", str(exc)) from None
 

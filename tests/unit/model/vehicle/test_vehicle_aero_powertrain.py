@@ -162,33 +162,89 @@ def test_loads_brakes_rolling_ride_heights_casadi_equal_numpy():
     car = load_car(Path(__file__).resolve().parents[4] / "configs" / "cars" / "generic_formula.yaml")[0]
     v, ax, ay, u = (ca.SX.sym(n) for n in ("v", "ax", "ay", "u"))
     st = aero_state(car, v, ax)
-    fz = wheel_loads(car.mass, car.gravity, car.lf, car.lr, car.h_cog, car.track_front, car.track_rear,
-                     car.lltd_front, st["down_front"], st["down_rear"], ax, ay)
+    fz = wheel_loads(
+        car.mass,
+        car.gravity,
+        car.lf,
+        car.lr,
+        car.h_cog,
+        car.track_front,
+        car.track_rear,
+        car.lltd_front,
+        st["down_front"],
+        st["down_rear"],
+        ax,
+        ay,
+    )
     b = Brakes(max_torque=2000.0, bias=0.65)
     outs = [*fz, st["h_front"], st["h_rear"], st["drag"], *b.torques(u), car.rolling.force(fz[0] + fz[1], v)]
     f = ca.Function("f", [v, ax, ay, u], outs)
     args = (42.0, -8.0, 15.0, -0.7)
     sym = [float(o) for o in f(*args)]
     stn = aero_state(car, args[0], args[1])
-    fzn = wheel_loads(car.mass, car.gravity, car.lf, car.lr, car.h_cog, car.track_front, car.track_rear,
-                      car.lltd_front, stn["down_front"], stn["down_rear"], args[1], args[2])
-    num = [*fzn, stn["h_front"], stn["h_rear"], stn["drag"], *b.torques(args[3]),
-           car.rolling.force(fzn[0] + fzn[1], args[0])]
-    np.testing.assert_allclose(sym, num, rtol=1e-12)    # same arithmetic: round-off only
+    fzn = wheel_loads(
+        car.mass,
+        car.gravity,
+        car.lf,
+        car.lr,
+        car.h_cog,
+        car.track_front,
+        car.track_rear,
+        car.lltd_front,
+        stn["down_front"],
+        stn["down_rear"],
+        args[1],
+        args[2],
+    )
+    num = [
+        *fzn,
+        stn["h_front"],
+        stn["h_rear"],
+        stn["drag"],
+        *b.torques(args[3]),
+        car.rolling.force(fzn[0] + fzn[1], args[0]),
+    ]
+    np.testing.assert_allclose(sym, num, rtol=1e-12)  # same arithmetic: round-off only
 
 
 def test_table2_numpy_and_casadi_paths_agree():
     from inerter.model.vehicle.tables import Table2
 
     t = Table2([0.0, 1.0, 3.0], [10.0, 20.0], [[0.0, 1.0], [2.0, 5.0], [4.0, 4.0]], "t")
-    assert t(2.0, 15.0) == pytest.approx(0.5 * (3.5 + 4.0))          # bilinear by hand
-    assert t(-1.0, 99.0) == pytest.approx(1.0)                        # clamped to (0, 20)
+    assert t(2.0, 15.0) == pytest.approx(0.5 * (3.5 + 4.0))  # bilinear by hand
+    assert t(-1.0, 99.0) == pytest.approx(1.0)  # clamped to (0, 20)
     for sym in (ca.SX, ca.MX):
         x = sym.sym("x")
-        f = ca.Function("f", [x], [t(x, 12.0)])                      # symbol mixed with a float
+        f = ca.Function("f", [x], [t(x, 12.0)])  # symbol mixed with a float
         assert float(f(0.7)) == pytest.approx(t(0.7, 12.0), rel=1e-12)
     xv = ca.MX.sym("xv", 2)
-    f = ca.Function("f", [xv], [t(xv, 18.0)])                        # a column of points
+    f = ca.Function("f", [xv], [t(xv, 18.0)])  # a column of points
     np.testing.assert_allclose(f([0.2, 2.5]).full().ravel(), t(np.array([0.2, 2.5]), 18.0), rtol=1e-12)
     with pytest.raises(ValueError, match="increase"):
         Table2([0.0, 0.0], [1.0, 2.0], [[1, 2], [3, 4]])
+
+
+def test_spline_table_reproduces_a_cubic_and_matches_casadi(tmp_path):
+    from inerter.model.vehicle.tables import Table2
+
+    x, y = np.linspace(0.0, 1.0, 7), np.linspace(0.0, 2.0, 9)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    t = Table2(x, y, X**3 - 2 * X * Y + Y**2, "t", method="spline")
+    # a cubic B-spline interpolant is exact for cubics only up to its end conditions: inside the
+    # grid the error of this smooth cubic is below 1e-3 of its range (about 3)
+    assert t(0.45, 1.1) == pytest.approx(0.45**3 - 2 * 0.45 * 1.1 + 1.1**2, abs=3e-3)
+    s = ca.SX.sym("s")
+    f = ca.Function("f", [s], [t(s, 0.7)])
+    assert float(f(0.3)) == pytest.approx(t(0.3, 0.7), rel=1e-12)
+    with pytest.raises(ValueError, match="4 breakpoints"):
+        Table2([0, 1, 2], [0, 1, 2, 3], np.zeros((3, 4)), method="spline")
+    # the aero map takes interpolation: spline
+    rows = ["h_front,h_rear,cl,cd,balance"] + [f"{a},{b},{3 - 5 * a},{1.1},{0.45}" for a in x for b in y]
+    (tmp_path / "m.csv").write_text("\n".join(rows) + "\n")
+    node = ConfigNode(
+        {"model": "ride_height_map", "area": 1.0, "table": "m.csv", "interpolation": "spline"},
+        "c.yaml",
+        "aero",
+    )
+    aero = AEROS.build(node, base_dir=tmp_path)
+    assert aero.coefficients(0.5, 1.0)[0] == pytest.approx(0.5, rel=1e-9)  # linear data: exact
