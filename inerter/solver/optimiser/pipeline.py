@@ -138,6 +138,10 @@ def optimise_layout(
     V_doe, ok_doe, err_doe = _true(
         name, "doe", X_doe, evaluate, payload, runner, ckpt, n_values, name, s.chunk
     )
+    if not ok_doe.any():
+        raise AnalysisError(
+            f"{name}: every true-model DoE evaluation failed, e.g. {err_doe[0] if err_doe else '?'}"
+        )
     if err_doe:
         log(f"{name}: {len(err_doe)} DoE evaluations failed, e.g. {err_doe[0]}")
     offset = {n: sum(sizes[:k]) for k, n in enumerate(sizes)}

@@ -155,3 +155,27 @@ def test_failed_points_inside_a_chunk_are_dropped():
     np.testing.assert_array_equal(res["doe_ok"], ~bad)
     assert res["failed"]["doe"] == int(bad.sum())
     assert len(res["surrogates"][2]["y"]) == 35 - int(bad[25:].sum())  # J3 fit on its valid points
+
+
+def always_nan(X):
+    return np.full((len(np.atleast_2d(X)), 4), np.nan)
+
+
+def test_every_evaluation_failed_is_analysis_error():
+    from inerter.errors import AnalysisError
+
+    with (
+        pytest.raises(AnalysisError, match="every true-model DoE evaluation failed"),
+        EvaluationRunner() as r,
+    ):
+        optimise_layout(
+            "nan",
+            always_nan,
+            lambda x: x,
+            n_values=4,
+            targets=[0, 1, 2],
+            design=(LO + 0.05, HI - 0.05),
+            doe=(LO, HI),
+            settings=settings(),
+            runner=r,
+        )
