@@ -58,6 +58,26 @@ $(RESULTS)/rig_sim.h5: .venv/.stamp configs/rig/thesis_session.yaml
 rig-data: .venv/.stamp
 	$(INERTER) rig simulate configs/rig/thesis_session.yaml -o $(RIG_SESSION) --force
 
+# ---- validate + refine (chapter 5.5): a session whose truth has the exponential tyre, declared linear ----
+REFINE_SESSION ?= rig_data/refine_demo.h5
+REFINE_CONFIG  ?= configs/refine/demo.yaml
+$(RESULTS)/declared.h5: .venv/.stamp $(REFINE_CONFIG) $(REFINE_SESSION)
+	@mkdir -p $(RESULTS)
+	$(INERTER) estimate $(REFINE_SESSION) --layout type1 --tyre linear -o $@ --force
+$(RESULTS)/validation_before.h5: $(RESULTS)/declared.h5
+	$(INERTER) validate $< $(REFINE_SESSION) --band 0.5,20 --plots $(PLOTS)/validate_before -o $@ --force
+$(RESULTS)/refined.h5: .venv/.stamp $(REFINE_CONFIG) $(REFINE_SESSION)
+	@mkdir -p $(RESULTS)
+	$(INERTER) refine $(REFINE_CONFIG) $(REFINE_SESSION) --plots $(PLOTS)/refine -o $@ --force
+$(RESULTS)/validation_after.h5: $(RESULTS)/refined.h5 $(RESULTS)/validation_before.h5
+	$(INERTER) validate $< $(REFINE_SESSION) --band 0.5,20 --plots $(PLOTS)/validate_after -o $@ --force
+
+DEMO_TARGETS += $(RESULTS)/validation_before.h5 $(RESULTS)/refined.h5 $(RESULTS)/validation_after.h5
+
+.PHONY: refine-data
+refine-data: .venv/.stamp
+	$(INERTER) rig simulate configs/rig/refine_demo.yaml -o $(REFINE_SESSION) --force
+
 # ---- lap time (chapter 6): QSS of the generic car on the shipped Bahrain-like circuit ----
 LTS_CONFIG ?= configs/lts/demo_bahrain_qss.yaml
 $(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.yaml tracks/bahrain.yaml
