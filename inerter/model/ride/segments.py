@@ -22,6 +22,7 @@ import numpy as np
 from inerter.model.ride.simulate import CHUNK, Stepper, march
 
 MAX_ITER = 25
+WINDOW = 65536  # steps per parareal window (memory bound: inputs and states of a window)
 MIN_SEGMENT = 250  # steps
 TARGET_ROWS = 128
 
@@ -40,11 +41,12 @@ def _pad(ur: np.ndarray, n: int) -> np.ndarray:
     return np.concatenate([ur, np.repeat(ur[:, -1:], n - ur.shape[1], axis=1)], axis=1)
 
 
-def run_sequential(step: Stepper, ur: np.ndarray, sink) -> None:
-    """March all rows step by step; ``sink(k0, Xs, fs)`` receives each chunk (time-major)."""
+def run_sequential(step: Stepper, ur: np.ndarray, sink, k_off: int = 0, X0=None, f0=None) -> None:
+    """March all rows step by step from state ``X0`` (B, n) and last correction ``f0``
+    (default: rest); ``sink(k_off + k0, Xs, fs)`` receives each chunk (time-major)."""
     B, N = step.model.B, ur.shape[1]
-    X = np.zeros((B, 1, step.n))
-    fprev = np.zeros((B, 1, step.nt))
+    X = np.zeros((B, 1, step.n)) if X0 is None else X0[:, None].copy()
+    fprev = np.zeros((B, 1, step.nt)) if f0 is None else f0[:, None].copy()
     y = step.y0(X[:, 0], ur[:, 0])[:, None]
     static = step.bank.static[:, None]
     for k0 in range(0, N, CHUNK):
@@ -52,14 +54,18 @@ def run_sequential(step: Stepper, ur: np.ndarray, sink) -> None:
         V = step.inputs(_pad(ur[:, k0:], L + 1))[:, :, None]  # (L, B, 1, m)
         Xs, fs = np.empty((L, B, 1, step.n)), np.empty((L, B, 1, step.nt))
         X, fprev, y = march(step, V, static, X, fprev, y, Xs, fs)
-        sink(k0, Xs[:, :, 0], fs[:, :, 0])
+        sink(k_off + k0, Xs[:, :, 0], fs[:, :, 0])
 
 
-def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int:
-    """Parareal over ``P`` segments (see the module docstring).
+def run_parareal(step: Stepper, ur: np.ndarray, N: int, P: int, tol: float, sink, k_off: int, X0, f0):
+    """Parareal over ``P`` segments of steps ``k_off .. k_off + N`` (module docstring).
 
-    Returns the number of fine passes, 0 if it did not converge (nothing was sunk)."""
-    B, N = step.model.B, ur.shape[1]
+    ``ur`` holds the window's inputs (at least N + 1 samples, or N at the record's end),
+    ``X0`` (B, n) and ``f0`` (B, nt) the state and last correction at its start.  Returns
+    (fine passes, X, f) with the state and correction after the window's last step (valid
+    when N is a multiple of P), or (0, None, None) if it did not converge (nothing sunk).
+    """
+    B = step.model.B
     n, nt = step.n, step.nt
     L = -(-N // P)
     seg = _pad(ur, P * L + 1)
@@ -70,6 +76,7 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
     PhiL = np.linalg.matrix_power(step.Phi, L)
     Xst = np.zeros((B, P, n))
     fst = np.zeros((B, P, nt))
+    Xst[:, 0], fst[:, 0] = X0, f0
     Xs, fs = np.empty((L, B, P, n)), np.empty((L, B, P, nt))
     y0u = np.einsum("bij,bpj->bpi", step.Dyr, np.broadcast_to(useg[:, :, 0], (B, P, useg.shape[-1])))
     scale = None
@@ -78,6 +85,7 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
         Xend, flast, _ = march(step, V, static, Xst, fst, y0, Xs, fs)
         new = np.zeros_like(Xst)
         fnew = np.zeros_like(fst)
+        new[:, 0], fnew[:, 0] = X0, f0
         for j in range(P - 1):  # sequential coarse correction
             new[:, j + 1] = Xend[:, j] + np.einsum("bij,bj->bi", PhiL, new[:, j] - Xst[:, j])
             fnew[:, j + 1] = flast[:, j]
@@ -90,22 +98,30 @@ def run_parareal(step: Stepper, ur: np.ndarray, P: int, tol: float, sink) -> int
             Xs_t = np.moveaxis(Xs, 2, 0).reshape(P * L, B, n)[:N]  # segments back in time order
             fs_t = np.moveaxis(fs, 2, 0).reshape(P * L, B, nt)[:N]
             for k0 in range(0, N, CHUNK):
-                sink(k0, Xs_t[k0 : k0 + CHUNK], fs_t[k0 : k0 + CHUNK])
-            return it
-    return 0
+                sink(k_off + k0, Xs_t[k0 : k0 + CHUNK], fs_t[k0 : k0 + CHUNK])
+            return it, Xend[:, -1], flast[:, -1]
+    return 0, None, None
 
 
 def run_segmented(step: Stepper, ur: np.ndarray, segments: int | None, tol: float, sink) -> tuple:
     """Run with ``segments`` (None: :func:`auto_segments`).
 
-    Returns (segments used, fine passes): (1, 1) when marched step by step."""
+    Long records are cut into windows of at most ``WINDOW`` steps, each stitched by
+    parareal from the previous window's end state (bounded memory).  Returns (segments
+    used, largest number of fine passes of a window): (1, 1) when marched step by step."""
     B, N = step.model.B, ur.shape[1]
     P = auto_segments(B, N) if segments is None else max(1, min(int(segments), N // 2 or 1))
-    if P > 1:
-        it = run_parareal(step, ur, P, tol, sink)
-        if it:
-            return P, it
-    run_sequential(step, ur, sink)
+    X, f = np.zeros((B, step.n)), np.zeros((B, step.nt))
+    passes, k0 = 0, 0
+    while P > 1 and k0 < N:
+        Nw = min(N - k0, max(P, WINDOW // P * P))
+        it, X_end, f_end = run_parareal(step, ur[:, k0 : k0 + Nw + 1], Nw, P, tol, sink, k0, X, f)
+        if not it:  # did not converge: the rest step by step from this window's start
+            break
+        passes, k0, X, f = max(passes, it), k0 + Nw, X_end, f_end
+    if k0 >= N and passes:
+        return P, passes
+    run_sequential(step, ur[:, k0:], sink, k0, X, f)
     return 1, 1
 
 

@@ -39,7 +39,8 @@ class SimulationResult:
 
     ``static`` holds the static contact-patch load of each tyre link [N];
     ``lift_off`` the fraction of steps each link spent without contact; ``segments`` the
-    number of parareal segments used (1: step by step), ``passes`` the fine passes.
+    number of parareal segments used (1: step by step), ``passes`` the fine passes,
+    ``substeps`` the internal steps per sample of ``t``.
     """
 
     t: np.ndarray

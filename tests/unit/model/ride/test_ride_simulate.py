@@ -255,3 +255,23 @@ def test_light_hub_gets_internal_substeps(car):
     scale = np.abs(fine["cpl"]).max()
     assert np.max(np.abs(res["cpl"][:, 0] - fine["cpl"][::4, 0])) < 0.02 * scale
     assert simulate(quarter_car(car, "FL"), t, r, rd, outputs=["cpl"]).substeps == 1
+
+
+def test_parareal_windows_and_fallback_equal_step_by_step(car, monkeypatch):
+    import inerter.model.ride.segments as seg
+
+    model = half_car(car)
+    t = np.arange(6000) / 1000.0
+    r, rd = _sine(t, 7.0, 0.01)
+    road = np.stack([r, 0.8 * r], axis=1)
+    ref = simulate(model, t, road, outputs=["cpl", "ride_height"], segments=1)
+    monkeypatch.setattr(seg, "WINDOW", 1600)  # 4 windows of 8 segments, chained end states
+    win = simulate(model, t, road, outputs=["cpl", "ride_height"], segments=8)
+    assert win.segments == 8
+    monkeypatch.setattr(seg, "MAX_ITER", 1)  # parareal cannot converge: step by step instead
+    fall = simulate(model, t, road, outputs=["cpl", "ride_height"], segments=8)
+    assert fall.segments == 1
+    for name in ref.data:
+        scale = np.max(np.abs(ref[name]))
+        assert np.max(np.abs(win[name] - ref[name])) < 1e-5 * scale, name
+        np.testing.assert_array_equal(fall[name], ref[name])
