@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from inerter.errors import AnalysisError
 from inerter.solver.estimation.inertia import apparent_inertia, band_estimate
 from inerter.solver.estimation.tyre_fit import fit_exponential_tyre, fit_linear_tyre
 
@@ -35,51 +36,84 @@ def _tyre_points(frfs, corners, band_k, band_c):
     return tuple(cat(v) for v in (xk, yk, wk, nk, xc, yc, wc, nc))
 
 
+UNITS = {
+    "k_t": "N/m",
+    "c_t": "N*s/m",
+    "a": "N/m",
+    "b": "1/m",
+    "k_t0": "N/m",
+    "d": "N*s/m",
+    "n": "s/m",
+    "c_t0": "N*s/m",
+}
+
+
+def _fit_axle(frfs, corners, settings) -> tuple[dict, dict, list]:
+    """One axle's tyre fit on the given runs: fit result, measured points, band fallbacks."""
+    band_k, band_c = settings.bands["tyre_stiffness"], settings.bands["tyre_damping"]
+    xk, yk, wk, nk, xc, yc, wc, nc = _tyre_points(frfs, corners, band_k, band_c)
+    wide = []
+    if yk.size < MIN_BAND_POINTS or yc.size < MIN_BAND_POINTS:  # band outside the swept range
+        whole = _tyre_points(frfs, corners, (0.0, np.inf), (0.0, np.inf))
+        if yk.size < MIN_BAND_POINTS:
+            xk, yk, wk, nk = whole[:4]
+            wide += ["k_t", "k_t0", "a", "b"]
+        if yc.size < MIN_BAND_POINTS:
+            xc, yc, wc, nc = whole[4:]
+            wide += ["c_t", "c_t0", "d", "n"]
+    data = {
+        "deflection_amplitude": xk,
+        "k_t": yk,
+        "weight_k": wk,
+        "rate_amplitude": xc,
+        "c_t": yc,
+        "weight_c": wc,
+    }
+    if settings.tyre == "linear":
+        r = fit_linear_tyre(None, yk, wk, None, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum())
+        r["flags"] = {k: [] for k in r["values"]}
+    else:
+        r = fit_exponential_tyre(
+            xk, yk, wk, xc, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum(), seed=settings.seed
+        )
+    return r, data, wide
+
+
+def _jackknife(frfs, corners, settings, names) -> dict:
+    """Leave-one-run-out standard errors: run-to-run scatter the per-point noise model misses."""
+    if len(frfs) < 3:
+        return {}
+    vals = []
+    for k in range(len(frfs)):
+        try:
+            r, _, _ = _fit_axle(frfs[:k] + frfs[k + 1 :], corners, settings)
+        except AnalysisError:
+            return {}
+        vals.append([r["values"][n] for n in names])
+    v = np.asarray(vals)
+    n = len(v)
+    se = np.sqrt((n - 1) / n * np.sum((v - v.mean(axis=0)) ** 2, axis=0))
+    return dict(zip(names, se.tolist(), strict=True))
+
+
 def fit_tyres(frfs, settings) -> tuple[dict, dict, list]:
-    """Tyre model per axle (settings.tyre): model/params, measured points, parameter entries."""
+    """Tyre model per axle (settings.tyre): model/params, measured points, parameter entries.
+
+    Each standard error is the larger of the fit's (Jacobian and residual variance) and the
+    leave-one-run-out jackknife's, so run-to-run differences the describing function does not
+    model (amplitude, mode) widen it honestly.
+    """
     out, data, params = {}, {}, []
     for axle, corners in (("front", (0, 1)), ("rear", (2, 3))):
-        band_k, band_c = settings.bands["tyre_stiffness"], settings.bands["tyre_damping"]
-        xk, yk, wk, nk, xc, yc, wc, nc = _tyre_points(frfs, corners, band_k, band_c)
-        wide = []
-        if yk.size < MIN_BAND_POINTS or yc.size < MIN_BAND_POINTS:  # band outside the swept range
-            whole = (0.0, np.inf)
-            wk_ = _tyre_points(frfs, corners, whole, whole)
-            if yk.size < MIN_BAND_POINTS:
-                xk, yk, wk, nk = wk_[:4]
-                wide += ["k_t", "k_t0", "a", "b"]
-            if yc.size < MIN_BAND_POINTS:
-                xc, yc, wc, nc = wk_[4:]
-                wide += ["c_t", "c_t0", "d", "n"]
-        data[axle] = {
-            "deflection_amplitude": xk,
-            "k_t": yk,
-            "weight_k": wk,
-            "rate_amplitude": xc,
-            "c_t": yc,
-            "weight_c": wc,
-        }
-        if settings.tyre == "linear":
-            r = fit_linear_tyre(None, yk, wk, None, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum())
-            r["flags"] = {k: [] for k in r["values"]}
-        else:
-            r = fit_exponential_tyre(
-                xk, yk, wk, xc, yc, wc, n_ind_k=nk.sum(), n_ind_c=nc.sum(), seed=settings.seed
-            )
-        units = {
-            "k_t": "N/m",
-            "c_t": "N*s/m",
-            "a": "N/m",
-            "b": "1/m",
-            "k_t0": "N/m",
-            "d": "N*s/m",
-            "n": "s/m",
-            "c_t0": "N*s/m",
-        }
+        r, data[axle], wide = _fit_axle(frfs, corners, settings)
+        jk = _jackknife(frfs, corners, settings, list(r["values"]))
         for n, v in r["values"].items():
-            se = r["stderr"][n]
+            se = max(r["stderr"][n], jk.get(n, 0.0))
+            flags = [f for f in r["flags"][n] if f != "poorly_determined"]
+            if not np.isfinite(se) or se > settings.rel_se_flag * v:
+                flags.append("poorly_determined")
             if n in wide:
-                r["flags"][n] = list(r["flags"][n]) + ["outside_band"]
+                flags.append("outside_band")
             params.append(
                 {
                     "name": n,
@@ -87,10 +121,10 @@ def fit_tyres(frfs, settings) -> tuple[dict, dict, list]:
                     "setup": "all",
                     "stage": "tyre",
                     "value": v,
-                    "unit": units[n],
+                    "unit": UNITS[n],
                     "stderr": se if np.isfinite(se) else None,
                     "rel_stderr": se / v if np.isfinite(se) and v > 0 else None,
-                    "flags": r["flags"][n],
+                    "flags": flags,
                     "source_runs": [f.run_id for f in frfs],
                 }
             )
