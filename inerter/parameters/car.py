@@ -267,6 +267,39 @@ class CarParameters:
                 f"unknown frame {self.network_frame!r}", field="network_frame", expected="wheel or strut"
             )
         self.batch_size  # noqa: B018  (validates batch consistency)
+        self._check_ranges()
+
+    def _check_ranges(self) -> None:
+        """Physical ranges (also for sets built in code or read from files of other tools)."""
+        checks = [
+            (k, getattr(self, k), "> 0")
+            for k in ("sprung_mass", "pitch_inertia", "roll_inertia", "track_front", "track_rear")
+        ]
+        checks += [("a", self.a, ">= 0"), ("b", self.b, ">= 0"), ("wheelbase", self.a + self.b, "> 0")]
+        for name, c in self.corners.items():
+            checks += [
+                (f"corners.{name}.unsprung_mass", c.unsprung_mass, "> 0"),
+                (f"corners.{name}.installation_ratio", c.installation_ratio, "> 0"),
+            ]
+            if c.installation_stiffness is not None:
+                checks.append((f"corners.{name}.installation_stiffness", c.installation_stiffness, "> 0"))
+            if c.static_load is not None:
+                checks.append((f"corners.{name}.static_load", c.static_load, ">= 0"))
+            checks += [(f"corners.{name}.network.values.{k}", v, ">= 0") for k, v in c.network.values.items()]
+        for name, ax in self.axles.items():
+            checks += [
+                (f"axles.{name}.heave_installation_ratio", ax.heave_installation_ratio, "> 0"),
+                (f"axles.{name}.anti_roll_stiffness", ax.anti_roll_stiffness, ">= 0"),
+            ]
+        for field_, value, rule in checks:
+            arr = np.asarray(value, dtype=float)
+            bad = ~np.isfinite(arr) | ((arr <= 0) if rule == "> 0" else (arr < 0))
+            if np.any(bad):
+                raise InputError(
+                    f"value {float(arr[bad].ravel()[0]):g} out of range",
+                    field=field_,
+                    expected=f"a finite number {rule}",
+                )
 
     # -- derived quantities ------------------------------------------------
     @property

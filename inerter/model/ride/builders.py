@@ -269,6 +269,8 @@ def _quarter(m_s, c: Corner, frame: str, load, batch, name: str) -> RideModel:
     M = np.zeros((B, 2, 2))
     M[:, 0, 0] = _b(m_s, B)
     M[:, 1, 1] = _b(c.unsprung_mass, B)
+    if np.any(M[:, 1, 1] <= 0) or not np.all(np.isfinite(M)):
+        raise InputError("unsprung mass is not positive", field="unsprung_mass", expected="> 0 kg")
     if np.any(M[:, 0, 0] <= 0):
         raise InputError("sprung mass share is not positive", field="sprung_mass", expected="> 0 kg")
     row = np.tile([1.0, 0.0], (B, 1))

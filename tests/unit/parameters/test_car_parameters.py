@@ -159,3 +159,21 @@ def test_from_tree_missing_key_is_input_error():
     del tree["corners"]["RL"]["tyre"]
     with pytest.raises(InputError, match="tyre"):
         CarParameters.from_tree(tree, file="x.h5")
+
+
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        (lambda car: car.replace(sprung_mass=-1.0), "sprung_mass"),
+        (lambda car: car.replace(track_rear=0.0), "track_rear"),
+        (
+            lambda car: car.with_network_values("RL", c_s=np.array([1000.0, -5.0])),
+            "corners.RL.network.values.c_s",
+        ),
+    ],
+)
+def test_ranges_checked_for_sets_built_in_code(change, field):
+    car = CarParameters.load(THESIS_CAR)
+    with pytest.raises(InputError) as exc:
+        change(car)
+    assert exc.value.field == field
