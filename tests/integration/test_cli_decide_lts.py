@@ -57,9 +57,10 @@ def test_decide_qss_equals_lts(setup):
     ref = run_lts(lts, output=d / "lap.h5", params=params, progress=False)
     for L in rep["layouts"].values():
         for c in L["candidates"]:
-            # QSS is quasi-static: the dampers/inerters do not enter it, so every candidate's lap
-            # is the lts stage's lap for this config (same code path, same numbers)
-            assert c["lap_time_s"] == pytest.approx(ref["lap_time_s"], rel=1e-12)
+            # QSS is quasi-static: it takes only the ride set's static (heave) rates, which dampers
+            # and inerters do not change, so every candidate's lap is the lts stage's lap for this
+            # config up to round-off in those rates (measured 6e-12 relative)
+            assert c["lap_time_s"] == pytest.approx(ref["lap_time_s"], rel=1e-9)
     assert rep["inerter_gain_s"] == pytest.approx(0.0, abs=1e-9)
     assert np.isfinite(rep["layouts"]["inerter"]["chosen"]["lap_time_s"])
 
