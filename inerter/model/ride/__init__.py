@@ -15,8 +15,9 @@ conversion, with an optional series installation spring; per axle an optional he
 element and anti-roll stiffness (see :mod:`inerter.parameters.car`).  Inputs are the
 post (road) displacements [m].  Outputs (:data:`OUTPUTS`): ``body_acc``, ``hub_acc``
 [m/s^2], ``cpl`` (dynamic contact-patch load) [N], ``tyre_deflection``, ``wheel_travel``,
-``strut_disp`` [m], ``susp_force`` [N], ``ride_height`` [m] (eq. 4.22), ``pitch_acc``,
-``roll_acc`` [rad/s^2], ``wdist`` [%] (eq. 4.23) and, in the FRF only, ``apparent_mass``
+``strut_disp`` [m], ``susp_force`` [N], ``ride_height`` [m] (eq. 4.22), ``heave_acc`` (CoG)
+[m/s^2], ``pitch_acc``, ``roll_acc`` [rad/s^2], ``wdist`` [%] (eq. 4.23) and, in the FRF
+only, ``apparent_mass``
 [kg] (eq. 5.1), ``susp_dynamic_stiffness`` (eq. 4.13) and ``tyre_dynamic_stiffness``
 (eq. 4.16) [N/m].  Models and results carry a leading batch axis only when the car is a
 batch.  Time-domain runs use internal substeps automatically when a light hub would make

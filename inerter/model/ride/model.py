@@ -293,6 +293,16 @@ def _ride_height(m):
     return list(rows), S
 
 
+@output("heave_acc")
+def _heave_acc(m):
+    """Body (CoG) vertical acceleration [m/s^2]; a body point (x fwd, y left) [m] from the CoG
+    accelerates as heave_acc + x pitch_acc + y roll_acc (accelerometers off the wheel axis)."""
+    name = "heave" if "heave" in m.coords else "body"
+    S = _zeros(m, 1)
+    S[:, 0, m.sig("qdd", m.coord(name))] = 1.0
+    return ["cog"], S
+
+
 @output("pitch_acc")
 def _pitch_acc(m):
     """Pitch acceleration [rad/s^2], positive nose up."""

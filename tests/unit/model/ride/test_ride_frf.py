@@ -349,3 +349,10 @@ def test_inertance_setups_1_to_5_lower_body_and_hub_modes(car):
         hub_f.append(f[high][np.argmax(np.abs(r["cpl"][high, 1, 0]))])  # rear CPL hub-mode peak
     assert np.all(np.diff(np.array(body_f), axis=0) < 0) and np.all(np.diff(np.array(body_amp), axis=0) < 0)
     assert np.all(np.diff(hub_f[1:]) < 0) and hub_f[-1] < 0.7 * hub_f[1]  # setup 1: no peak below 40 Hz
+
+
+def test_body_point_acceleration_from_heave_pitch_roll(car):
+    # rigid body: the acceleration above FL (x = a, y = t_f / 2) is heave + x pitch + y roll
+    r = frequency_response(full_car(car), F, outputs=["body_acc", "heave_acc", "pitch_acc", "roll_acc"])
+    point = r["heave_acc"][:, 0] + car.a * r["pitch_acc"][:, 0] + 0.5 * car.track_front * r["roll_acc"][:, 0]
+    assert _rel(point, r["body_acc"][:, 0]) < TIGHT
