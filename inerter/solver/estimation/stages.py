@@ -56,6 +56,32 @@ def _datasets(net, frfs: list, axle: str, band: tuple, k_inst: str | None) -> li
     return [wheel, FitData(unit_model, om, ku, wu, n_ind)]
 
 
+def _widen_by_jackknife(fit, net, runs, free, fixed, axle, band, k_inst, settings) -> None:
+    """With three or more runs, raise each standard error to the leave-one-run-out jackknife's
+    (refits started at the full solution): run-to-run scatter the per-point noise model misses."""
+    if len(runs) < 3:
+        return
+    start = {n: (fit.values[n], free[n][1], free[n][2]) for n in fit.names}
+    vals = []
+    for k in range(len(runs)):
+        sub = runs[:k] + runs[k + 1 :]
+        data = _datasets(net, sub, axle, band, k_inst if k_inst in net.parameters else None)
+        try:
+            r = fit_network(data, start, fixed, n_starts=1, seed=settings.seed)
+        except AnalysisError:
+            return
+        vals.append([np.log(r.values[n]) for n in fit.names])
+    v = np.asarray(vals)
+    n = len(v)
+    sd = np.sqrt((n - 1) / n * np.sum((v - v.mean(axis=0)) ** 2, axis=0))  # in log space, as the fit
+    for name, s_log in zip(fit.names, sd, strict=True):
+        jk = fit.values[name] * np.expm1(s_log)
+        if np.isfinite(fit.stderr[name]) and jk > fit.stderr[name]:
+            fit.stderr[name] = float(jk)
+            if jk > settings.rel_se_flag * fit.values[name] and "poorly_determined" not in fit.flags[name]:
+                fit.flags[name].append("poorly_determined")
+
+
 def _entries(fit, axle: str, setup: str, stage: int, runs: list, kinds: dict) -> list[dict]:
     out = []
     for n in fit.names:
@@ -120,6 +146,7 @@ def staged_fit(frfs: list, setups: dict, settings, *, task=None) -> dict:
             seed=settings.seed,
             rel_se_flag=settings.rel_se_flag,
         )
+        _widen_by_jackknife(fit, net, runs, free, fixed, axle, band, k_inst, settings)
         ids = [r.run_id for r in runs]
         params.extend(_entries(fit, axle, setup, stage, ids, kinds))
         fits.append(
