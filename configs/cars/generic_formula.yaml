@@ -122,7 +122,7 @@ powertrain:
     power_limit: 86 kW              # class figure (see above)
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
     ratios: [2.750, 2.000, 1.667, 1.444, 1.304, 1.208]   # 600 cm^3 sports-bike gearbox ratios
-    final_drive: 8.0                # estimate: primary x chain reduction for a ~140 km/h top speed
+    final_drive: 6.33               # estimate: primary 2.111 x chain 3.0, top speed ~180 km/h
     shift_speed: 13500 rpm          # estimate: upshift just past peak power
     efficiency: 0.92                # [G] ch. 2: chain/gear driveline 0.90-0.95
     mass_factors: [1.30, 1.18, 1.12, 1.09, 1.07, 1.06]  # estimate: [G] ch. 2 rule 1 + 0.04 + 0.0025 G^2

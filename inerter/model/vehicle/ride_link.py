@@ -16,7 +16,7 @@ import numpy as np
 
 from inerter.errors import InputError
 
-_OMEGA_STATIC = 1e-3  # [rad/s] "static" frequency for the network stiffness (finite at 0, eq. 5.4)
+_OMEGA_STATIC = 1e-9  # [rad/s] "static" frequency: damper branches add ~(c w)^2/k, 1e-20 relative (eq. 5.4)
 
 
 def load_ride(ride):

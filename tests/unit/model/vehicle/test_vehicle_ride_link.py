@@ -24,8 +24,8 @@ def test_heave_rates_are_springs_in_series_with_tyres():
             k_t = ride.tyre(n).linearised()[0]
             expect += 1 / (1 / k_s + 1 / k_t)
         # the other branches (damper with top mount, inerter branch) carry no static load:
-        # at 1e-3 rad/s their stiffness is below 1e-6 of the spring's
-        assert k == pytest.approx(expect, rel=1e-6)
+        # at 1e-9 rad/s their stiffness is ~1e-20 of the spring's
+        assert k == pytest.approx(expect, rel=1e-12)
 
 
 def test_with_ride_replaces_only_the_rates():
