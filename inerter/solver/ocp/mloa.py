@@ -89,9 +89,16 @@ class MloaSettings:
     stability_safety : float
         Fraction of the linearised RK4 stability step used (the car's modes stiffen
         away from straight running: 0.5 keeps a margin).
+    speed_feedback : bool
+        True: the control points are offsets added to the speed-tracking (PID)
+        driver's pedal, which stays in the loop during the optimisation (its
+        reference is the initial guess's); a closed longitudinal loop, like the
+        yaw-rate feedback, keeps the single-shooting lap stable and the NLP
+        starts exactly at the clean PID lap.  False: the thesis's open-loop
+        pedal points (fitted to the PID run for the initial guess).
     guess_attempts, guess_backoff : int, float
-        Initial guess: tries, and the factor on the reference speed after a
-        try that leaves the track.
+        Initial guess: tries, and the factor on the reference speed before the
+        first point where a try leaves the track.
     jit : bool or "auto"
         Compile the RK4 step to C (about 4x faster gradients); ``"auto"`` when a C
         compiler is found.
@@ -123,7 +130,8 @@ class MloaSettings:
     min_relaxation: float = 0.1
     residualise_above: float = 2513.0
     stability_safety: float = 0.5
-    guess_attempts: int = 6
+    guess_attempts: int = 12
+    speed_feedback: bool = True
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
     jit_flags: str = "-O0"
@@ -166,6 +174,7 @@ class MloaSettings:
             min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
             residualise_above=node.quantity("residualise_above", "1/s", d.residualise_above, min=1.0),
             stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
+            speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),
@@ -261,55 +270,82 @@ class _Recorder(ca.Callback):
         return [0]
 
 
-def _initial_guess(model, inp: LapInputs, step_pid, st: MloaSettings):
-    """PID run along the reference speed (fig. 6-19), flying: started from its own end state.
+def _initial_guess(loop, inp: LapInputs, step_pid, step, st: MloaSettings):
+    """Initial controls from the PID run along the reference speed (eq. 6.39, fig. 6-19).
 
-    A reference the car cannot follow (it leaves the track or spins) is scaled
-    down by ``st.guess_backoff`` up to ``st.guess_attempts`` times, so the NLP
-    starts from a lap within the track limits when one is found.  The flying
-    lap (second pass) is preferred; the first pass from rest-state vertical
-    equilibrium is the fallback.
+    The PID run is flying (started from the end state of a first pass); its
+    pedal is fitted on the control grid and replayed open loop, which is what
+    the NLP starts from.  Where that lap leaves the track or spins, the
+    reference is lowered by ``1 - guess_backoff`` over the 200 m before and
+    30 m after the first point off the track, and all is repeated, up to
+    ``guess_attempts`` times; the best attempt (within the limits, else the
+    one that stays on the track longest) is returned.
 
     Returns
     -------
-    X : array (nx + 1, K)
-        States of the run (plus the PID integral) at nodes 1..K.
-    x_start : array (nx + 1,)
-        Its state at s = 0.
-    scale : float
-        Factor applied to the reference speed.
+    u0 : array (p,)
+        Control points.
+    x0 : array (nx,) or (nx + 1,)
+        State at s = 0 (with the PID integral when ``speed_feedback``).
+    t_pid : float
+        Lap time of the PID run [s].
+    factor : array (K + 1,)
+        Factor applied to the reference speed at the nodes.
     """
-    sim = step_pid.mapaccum(inp.n_steps)
-    pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
+    model = loop.model
+    sim_pid = step_pid.mapaccum(inp.n_steps)
+    sim = step.mapaccum(inp.n_steps)
+    pd_line = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
+    s_nodes = inp.nodes
+    L = float(s_nodes[-1])
+    factor = np.ones_like(s_nodes)
     best = None
-    scale = 1.0
 
-    def excess_of(X):
+    def first_off(X):
         n = X[IDX["n"]]
-        return float(np.max(np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim)))
+        bad = ~np.isfinite(X).all(axis=0)
+        with np.errstate(invalid="ignore"):
+            bad |= np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim) > 0.0
+        k = np.flatnonzero(bad)
+        return None if len(k) == 0 else float(s_nodes[k[0] + 1])
 
     for _ in range(max(st.guess_attempts, 1)):
-        pn = inp.pn_scaled_reference(scale)
-        x_first = np.append(static_state(model, float(inp.v_ref_nodes[0]) * scale), 0.0)
-        X1 = np.asarray(sim(x_first, pn, pd, inp.h))
-        candidates = []
+        pn = inp.pn_scaled_reference(factor)
+        x = np.append(static_state(model, float(inp.v_ref_nodes[0] * factor[0])), 0.0)
+        X1 = np.asarray(sim_pid(x, pn, pd_line, inp.h))
         if np.all(np.isfinite(X1)):
-            x_fly = X1[:, -1].copy()
-            x_fly[IDX["t"]] = 0.0
-            x_fly[-1] = 0.0
-            X2 = np.asarray(sim(x_fly, pn, pd, inp.h))
-            if np.all(np.isfinite(X2)):
-                candidates.append((excess_of(X2), X2, x_fly))
-            candidates.append((excess_of(X1), X1, x_first))
-        for exc, X, x0 in candidates:
-            if best is None or exc < best[0] - 1e-9:
-                best = (exc, X, x0, scale)
-        if best is not None and best[0] <= 0.0:
-            break
-        scale *= st.guess_backoff
+            x = X1[:, -1].copy()
+            x[IDX["t"]] = 0.0
+            x[-1] = 0.0
+            X = np.asarray(sim_pid(x, pn, pd_line, inp.h))
+            if not np.all(np.isfinite(X)):
+                X, x = X1, np.append(static_state(model, float(inp.v_ref_nodes[0] * factor[0])), 0.0)
+        else:
+            X = X1
+        off = first_off(X)
+        if st.speed_feedback:   # the NLP starts at this very lap (zero pedal offsets)
+            score = (0, 0.0) if off is None else (1, -off)
+            if np.all(np.isfinite(X)) and (best is None or score < best[0]):
+                best = (score, np.zeros(inp.n_controls), x.copy(), float(X[IDX["t"], -1]), factor.copy())
+            if off is None:
+                break
+        elif off is None:       # the PID lap is clean: replay its fitted pedal open loop
+            u0 = inp.controls_from_history(loop, X, loop.speed_driver, factor)
+            x0 = x[:model.n_states].copy()
+            X_ol = np.asarray(sim(x0, inp.pn, inp.pd_numeric(u0, inp.eps_initial), inp.h))
+            off = first_off(X_ol)
+            score = (0, 0.0) if off is None else (1, -off)
+            if best is None or score < best[0]:
+                best = (score, u0, x0, float(X[IDX["t"], -1]), factor.copy())
+            if off is None:
+                break
+        d = np.mod(off - s_nodes, L)           # distance back from the trouble spot
+        window = (d <= 200.0) | (np.mod(s_nodes - off, L) <= 30.0)
+        factor = np.where(window, factor * st.guess_backoff, factor)
     if best is None:
-        raise AnalysisError("initial-guess simulation diverged at every reference-speed scale")
-    return best[1], best[2], best[3]
+        raise AnalysisError("no initial guess: the PID run left the track at every reference speed tried",
+                            expected=f"more guess_attempts than {st.guess_attempts} or a lower reference")
+    return best[1], best[2], best[3], best[4]
 
 
 def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool = True, *,
@@ -385,9 +421,7 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     timings = {"setup": time.perf_counter() - t_start}
     # -- initial guess: PID along the reference speed, eq. (6.39) --------------
     t_mark = time.perf_counter()
-    X_pid, x_start, scale = _initial_guess(model, inp, step_pid, st)
-    u0 = inp.controls_from_history(loop, X_pid, speed_driver, scale)
-    x0 = x_start[:model.n_states].copy()
+    u0, x0, t_pid, factor = _initial_guess(loop, inp, step_pid, step, st)
 
     timings["initial_guess"] = time.perf_counter() - t_mark
     t_mark = time.perf_counter()
@@ -395,8 +429,12 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     p, m = inp.n_controls, inp.n_sections
     Y = ca.MX.sym("y", p + m)
     PD = inp.pd_symbolic(Y[:p], Y[p:])
+    if st.speed_feedback:
+        step, pn_nlp = step_pid, inp.pn_scaled_reference(factor)
+    else:
+        pn_nlp = inp.pn
     sim = step.mapaccum(K)
-    X = sim(ca.DM(x0), ca.DM(inp.pn), PD, ca.DM(inp.h).T)
+    X = sim(ca.DM(x0), ca.DM(pn_nlp), PD, ca.DM(inp.h).T)
     lap_time = X[IDX["t"], -1]
     n_nodes = X[IDX["n"], :].T
     n_target = inp.target_nodes(Y[p:])
@@ -411,8 +449,9 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     evaluate = ca.Function("lap_eval", [Y], [lap_time, rms])
 
     y0 = np.concatenate([u0, inp.eps_initial])
-    lbx = np.concatenate([-np.ones(p), np.zeros(m)])
-    ubx = np.concatenate([np.ones(p), np.ones(m)])
+    u_lim = 2.0 if st.speed_feedback else 1.0     # an offset may override the tracker fully
+    lbx = np.concatenate([-u_lim * np.ones(p), np.zeros(m)])
+    ubx = np.concatenate([u_lim * np.ones(p), np.ones(m)])
     bar = _progress.progress if show else _quiet
     with bar("mloa", total=st.max_iter + 1) as task:
         rec = _Recorder(p + m, 2, lambda y: tuple(float(v) for v in evaluate(y)), task)
@@ -441,10 +480,10 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         converged = False
         if rec.best is not None:
             y_sol = rec.best[1]
-    result = _result(loop, inp, x0, y_sol, step, st)
+    result = _result(loop, inp, x0, y_sol, step, st, pn_nlp, st.speed_feedback)
     result.update(converged=converged, message=status, iterations=rec.iterations,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
-                  initial_guess_lap_time_s=float(X_pid[IDX["t"], -1]), initial_guess_speed_scale=scale,
+                  initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),
                   reference_speed=reference, timings_s=timings,
                   solver_times_s={k[len("t_wall_"):]: float(v) for k, v in stats.items()
                                   if k.startswith("t_wall_") and isinstance(v, (int, float))})
@@ -454,21 +493,23 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     return result
 
 
-def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, step, st) -> dict:
+def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, step, st, pn, pid) -> dict:
     """Simulate the decision ``y`` and collect lap time, constraints and histories."""
     p = inp.n_controls
     u, eps = y[:p], y[p:]
     pd = inp.pd_numeric(u, eps)
-    X = np.asarray(step.mapaccum(inp.n_steps)(x0, inp.pn, pd, inp.h))
+    X = np.asarray(step.mapaccum(inp.n_steps)(x0, pn, pd, inp.h))
     X = np.column_stack([x0, X])
     # outputs at the nodes: start-of-step inputs, plus the end of the last step
-    G = loop.output_function(pid=False).map(inp.n_steps + 1)
-    pn_nodes = np.column_stack([inp.pn[:loop.layout.n_num, :], inp.pn[-loop.layout.n_num:, -1]])
+    G = loop.output_function(pid=pid).map(inp.n_steps + 1)
+    pn_nodes = np.column_stack([pn[:loop.layout.n_num, :], pn[-loop.layout.n_num:, -1]])
     pd_nodes = np.column_stack([pd[:loop.layout.n_dec, :], pd[-loop.layout.n_dec:, -1]])
     Y = np.asarray(G(X, pn_nodes, pd_nodes))
     n = X[IDX["n"]]
     excess = np.maximum(n - inp.w_left_lim_all, -n - inp.w_right_lim_all)
     hist = {name: X[i] for i, name in enumerate(loop.model.state_names())}
+    if pid:
+        hist["pid_integral"] = X[-1]
     hist.update({name: Y[i] for i, name in enumerate(OUTPUT_NAMES)})
     hist.update(inp.extra_histories(loop.model, X, Y))
     lap = float(X[IDX["t"], -1])
@@ -478,4 +519,5 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
             "rms_deviation_m": rms, "max_track_excess_m": float(excess.max() + st.track_margin),
             "within_track": bool(excess.max() <= 1e-6), "sections": inp.section_bounds.tolist(),
             "eps": eps.tolist(), "control_s": inp.control_s.tolist(), "u_tb": u.tolist(),
+            "u_tb_is_offset": bool(pid),
             "s": inp.nodes, "histories": hist, "n_steps": inp.n_steps}

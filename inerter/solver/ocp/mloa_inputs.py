@@ -42,12 +42,15 @@ def _periodic(s_data: np.ndarray, values: np.ndarray, length: float):
 def _road_function(road):
     if road is None:
         return lambda s: np.zeros_like(np.asarray(s, float))
+    if hasattr(road, "elevation") and hasattr(road, "z"):   # RoadProfile: the axle's mean (no roll)
+        lines = list(road.z)
+        return lambda s: np.mean([road.elevation(ln, s) for ln in lines], axis=0)
     if hasattr(road, "height"):
         return road.height
     if callable(road):
         return road
     raise InputError(f"road of type {type(road).__name__}", field="road",
-                     expected="None, a callable height(s) or an object with height(s)")
+                     expected="None, a RoadProfile, a callable height(s) or an object with height(s)")
 
 
 def line_curvature(track, n_of_s, ds: float = 1.0, smooth: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
@@ -124,18 +127,22 @@ class LapInputs:
         n_mcp, dn, W = self.target_map
         return ca.DM(n_mcp) + ca.DM(dn) * ca.mtimes(_to_casadi(W), yeps)
 
-    def pn_scaled_reference(self, scale: float) -> np.ndarray:
-        """Numeric inputs with the PID's reference speed times ``scale`` (preview levers unchanged)."""
+    def pn_scaled_reference(self, factor) -> np.ndarray:
+        """Numeric inputs with the PID's reference speed times ``factor`` (scalar or per node;
+        preview levers unchanged)."""
         pn = self.pn.copy()
         n_num = pn.shape[0] // 3
+        f = np.broadcast_to(np.asarray(factor, float), self.nodes.shape)
+        sub = (f[:-1], 0.5 * (f[:-1] + f[1:]), f[1:])
         for j in range(3):
-            pn[j * n_num + 5] *= scale
+            pn[j * n_num + 5] *= sub[j]
         return pn
 
-    def controls_from_history(self, loop, X: np.ndarray, speed_driver, scale: float = 1.0) -> np.ndarray:
+    def controls_from_history(self, loop, X: np.ndarray, speed_driver, factor=1.0) -> np.ndarray:
         """Least-squares control points reproducing the PID run's pedal (the initial guess)."""
         nx = loop.nx
-        err = scale * self.v_ref_nodes[1:] - X[IDX["u"]]
+        f = np.broadcast_to(np.asarray(factor, float), self.nodes.shape)
+        err = f[1:] * self.v_ref_nodes[1:] - X[IDX["u"]]
         u = np.array([float(speed_driver.pedal(e, i, 0.0)) for e, i in zip(err, X[nx])])
         Phi = self.phi_nodes[1:]
         sol = sparse_linalg.lsqr(Phi, u, atol=1e-10, btol=1e-10)[0]

@@ -99,9 +99,9 @@ class ClosedLoopCar:
         m = self.model
         xm = x[:self.nx]
         steer, n_t0 = self._driver(xm, pn, pd)
-        if pid:
+        if pid:   # speed-tracking driver; the decision pedal pd[0] is added to its output
             err = pn[5] - xm[IDX["u"]]
-            u_cmd = self.speed_driver.pedal(err, x[self.nx], 0.0)
+            u_cmd = self.speed_driver.pedal(err, x[self.nx], 0.0) + pd[0]
         else:
             u_cmd = pd[0]
         u_tbc = self.pedal.pedal(u_cmd, xm[IDX["r"]])

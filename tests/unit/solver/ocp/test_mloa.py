@@ -3,6 +3,7 @@ derivatives of the closed-loop lap; settings validation; the car adapter."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import casadi as ca
@@ -90,11 +91,37 @@ def test_lap_time_is_near_the_qss_lap_on_the_driven_path(lap, car):
     assert 0.96 * qss < lap["lap_time_s"] < 1.25 * qss
 
 
+class SmoothParts:
+    """Smooth force submodels (no gear steps, no table kinks): derivatives are exact everywhere."""
+
+    def tyre_forces(self, axle, kappa, alpha, fz):
+        return (1.5 * fz * ca.sin(1.6 * ca.atan(12.0 * kappa)) * ca.cos(ca.atan(8 * alpha)),
+                1.5 * fz * ca.sin(1.4 * ca.atan(10.0 * alpha)) * ca.cos(ca.atan(8 * kappa)))
+
+    def relaxation_lengths(self, axle, fz):
+        return 0.15 + 0.0 * fz, 0.3 + 0.0 * fz
+
+    def aero(self, h_f, h_r, speed):
+        q = 0.5 * 1.225 * speed * speed
+        return 1.0 * q, (1.3 - 5 * h_f) * q, (1.7 - 5 * h_r) * q
+
+    def drive_torque(self, throttle, omega_r, speed):
+        return throttle * 60e3 / ca.sqrt(speed * speed + 25.0) * 0.26
+
+    def brake_torques(self, brake):
+        return 0.68 * 2400 * brake, 0.32 * 2400 * brake
+
+    def rolling_resistance(self, fz_total, speed):
+        return 0.015 * fz_total
+
+
 def test_gradient_of_the_closed_loop_lap_is_exact(car, small_track):
-    # casadi's algorithmic derivative of the lap time over the first 60 m against central
-    # differences of the same function (step 1e-4 in the pedal: truncation ~1e-8 relative)
+    # casadi's algorithmic derivative of the time over the first 60 m against central differences
+    # of the same function (step 1e-4 in the pedal: truncation ~1e-8 relative), with smooth
+    # submodels (gear steps and table kinks make one-sided derivatives differ)
     st = MloaSettings.from_mapping(COARSE)
-    model = model_from_car(car, RIDE)
+    base = model_from_car(car, RIDE)
+    model = dataclasses.replace(base, parts=SmoothParts())
     loop = ClosedLoopCar(model, *_drivers(st))
     inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
     K = int(np.searchsorted(inp.nodes, 60.0))
@@ -112,7 +139,7 @@ def test_gradient_of_the_closed_loop_lap_is_exact(car, small_track):
         e = np.zeros(p + m)
         e[j] = 1e-4
         fd = (float(f(y0 + e)) - float(f(y0 - e))) / 2e-4
-        assert grad[j] == pytest.approx(fd, rel=1e-4, abs=1e-9)
+        assert grad[j] == pytest.approx(fd, rel=1e-5, abs=1e-9)
     assert grad[0] < 0   # more throttle at the start is faster
 
 
