@@ -41,11 +41,13 @@ def session_config() -> dict:
             runs.append({"setup": setup, "mode": "heave", "amplitude": amp})
         runs.append({"setup": setup, "mode": "pitch", "amplitude": "10 mm"})
         runs.append({"setup": setup, "mode": "roll", "amplitude": "10 mm"})
-    runs += [{"setup": "conventional", "mode": "warp", "amplitude": "5 mm"},
-             {"setup": "setup1", "mode": "heave", "amplitude": "20 mm"},
-             {"setup": "setup3", "mode": "heave", "amplitude": "20 mm"},
-             {"setup": "setup3", "mode": "warp", "amplitude": "5 mm"},
-             {"setup": "setup1", "mode": "pitch", "amplitude": "5 mm"}]
+    runs += [
+        {"setup": "conventional", "mode": "warp", "amplitude": "5 mm"},
+        {"setup": "setup1", "mode": "heave", "amplitude": "20 mm"},
+        {"setup": "setup3", "mode": "heave", "amplitude": "20 mm"},
+        {"setup": "setup3", "mode": "warp", "amplitude": "5 mm"},
+        {"setup": "setup1", "mode": "pitch", "amplitude": "5 mm"},
+    ]
     cfg["runs"] = runs
     return cfg
 
@@ -61,10 +63,15 @@ def main() -> None:
         t0 = time.perf_counter()
         rep, _ = refine([str(rig)], load_settings(None, layout="type1", tyre="linear"), RefineSettings())
         t = time.perf_counter() - t0
-    print(f"session: {len(sess.runs)} runs of {cfg['sweep']['duration']} simulated in {t_sim:.1f} s (not timed)")
+    print(
+        f"session: {len(sess.runs)} runs of {cfg['sweep']['duration']} simulated in {t_sim:.1f} s (not timed)"
+    )
     print(f"refine (20 runs): {t:.1f} s; target {TARGET_S:.0f} s; ratio {t / TARGET_S:.3f}")
-    print(f"effects added: {rep['effects_added']}; held-out error {rep['error_before']:.2f} % -> "
-          f"{rep['error_after']:.2f} %; in-sample {rep['in_sample_before']:.2f} % -> {rep['in_sample_after']:.2f} %")
+    print(
+        f"effects added: {rep['effects_added']}; held-out error {rep['error_before']:.2f} % -> "
+        f"{rep['error_after']:.2f} %; in-sample {rep['in_sample_before']:.2f} % -> "
+        f"{rep['in_sample_after']:.2f} %"
+    )
 
 
 if __name__ == "__main__":

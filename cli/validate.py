@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import List, Optional
+from typing import Optional
 
 import typer
 
@@ -18,11 +18,15 @@ def render_tables(rep: dict, title: str = "validation errors [%]") -> None:
         print_table(rows, ["channel"] + runs, title=f"{title}, {sub}")
 
 
-def validate(params: Path = typer.Argument(..., help="inerter-params/1 file (estimate or refine)."),
-             rigs: List[Path] = typer.Argument(..., help="One or more inerter-rig/1 files."),
-             output: Path = OUTPUT,
-             band: Optional[str] = typer.Option(None, "--band", help="Error band F0,F1 in Hz (default 0.5,20)."),
-             json_: bool = JSON, plots: Optional[Path] = PLOTS, force: bool = FORCE) -> None:
+def validate(
+    params: Path = typer.Argument(..., help="inerter-params/1 file (estimate or refine)."),
+    rigs: list[Path] = typer.Argument(..., help="One or more inerter-rig/1 files."),
+    output: Path = OUTPUT,
+    band: Optional[str] = typer.Option(None, "--band", help="Error band F0,F1 in Hz (default 0.5,20)."),
+    json_: bool = JSON,
+    plots: Optional[Path] = PLOTS,
+    force: bool = FORCE,
+) -> None:
     """Simulate the model with each run's measured post inputs and compare FRFs (eq. 5.11, 5.12)."""
     from inerter.solver.validation.command import run_validate
 
@@ -30,11 +34,16 @@ def validate(params: Path = typer.Argument(..., help="inerter-params/1 file (est
 
     def render(rep: dict) -> None:
         render_tables(rep)
-        typer.echo(f"overall error: {rep['overall_error_full']:.2f} % (full band), "
-                   f"{rep['overall_error_band']:.2f} % ({rep['band_hz'][0]:g}-{rep['band_hz'][1]:g} Hz)")
+        typer.echo(
+            f"overall error: {rep['overall_error_full']:.2f} % (full band), "
+            f"{rep['overall_error_band']:.2f} % ({rep['band_hz'][0]:g}-{rep['band_hz'][1]:g} Hz)"
+        )
         for e in rep["effects_not_simulated"]:
             typer.echo(f"note: refined effect {e} is not part of the ride model; validated without it")
         typer.echo(f"wrote {rep['output']}")
 
-    run(lambda: run_validate(params, rigs, output, band=band, force=force, plots=plots_dir(plots)),
-        json_=json_, render=render)
+    run(
+        lambda: run_validate(params, rigs, output, band=band, force=force, plots=plots_dir(plots)),
+        json_=json_,
+        render=render,
+    )

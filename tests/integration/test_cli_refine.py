@@ -20,25 +20,52 @@ from inerter.solver.refine.command import load_refine_settings, refine
 runner = CliRunner()
 
 CFG = {
-    "vehicle": "cli refine car", "seed": 9,
+    "vehicle": "cli refine car",
+    "seed": 9,
     "rates": {"internal": "600 Hz", "export": "60 Hz"},
     "sweep": {"f_start": "1 Hz", "f_end": "22 Hz", "duration": "12 s"},
-    "car": {"sprung_mass": "250 kg", "pitch_inertia": "30.5 kg*m^2", "roll_inertia": "28 kg*m^2",
-            "wheelbase": "1565 mm", "front_weight_distribution": 0.505, "track_front": "1320 mm",
-            "track_rear": "1210 mm", "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
-            "installation_ratio": {"front": 1.52, "rear": 1.57},
-            "tyre": {"model": "exponential",
-                     "front": {"a": "171000 N/m", "b": 1250, "k_t0": "195000 N/m", "d": "3850 N*s/m", "n": 45,
-                               "c_t0": "200 N*s/m"},
-                     "rear": {"a": "178000 N/m", "b": 1200, "k_t0": "185000 N/m", "d": "4100 N*s/m", "n": 50,
-                              "c_t0": "350 N*s/m"}}},
-    "suspension": {"network": "type1", "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
-                   "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"}},
+    "car": {
+        "sprung_mass": "250 kg",
+        "pitch_inertia": "30.5 kg*m^2",
+        "roll_inertia": "28 kg*m^2",
+        "wheelbase": "1565 mm",
+        "front_weight_distribution": 0.505,
+        "track_front": "1320 mm",
+        "track_rear": "1210 mm",
+        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
+        "installation_ratio": {"front": 1.52, "rear": 1.57},
+        "tyre": {
+            "model": "exponential",
+            "front": {
+                "a": "171000 N/m",
+                "b": 1250,
+                "k_t0": "195000 N/m",
+                "d": "3850 N*s/m",
+                "n": 45,
+                "c_t0": "200 N*s/m",
+            },
+            "rear": {
+                "a": "178000 N/m",
+                "b": 1200,
+                "k_t0": "185000 N/m",
+                "d": "4100 N*s/m",
+                "n": 50,
+                "c_t0": "350 N*s/m",
+            },
+        },
+    },
+    "suspension": {
+        "network": "type1",
+        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
+        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
+    },
     "setups": [{"id": "s1", "inerter": True}],
-    "runs": [{"setup": "s1", "mode": "heave", "amplitude": "5 mm"},
-             {"setup": "s1", "mode": "heave", "amplitude": "15 mm"},
-             {"setup": "s1", "mode": "pitch", "amplitude": "10 mm"},
-             {"setup": "s1", "mode": "roll", "amplitude": "10 mm"}],
+    "runs": [
+        {"setup": "s1", "mode": "heave", "amplitude": "5 mm"},
+        {"setup": "s1", "mode": "heave", "amplitude": "15 mm"},
+        {"setup": "s1", "mode": "pitch", "amplitude": "10 mm"},
+        {"setup": "s1", "mode": "roll", "amplitude": "10 mm"},
+    ],
 }
 REFINE_YAML = """# declared model: type 1 with a linear tyre; two candidates keep the test short
 network: type1
@@ -63,11 +90,15 @@ def files(tmp_path_factory):
 def test_refine_json_equals_library_and_feeds_validate(files):
     d, rig, cfg = files
     out = d / "refined.h5"
-    r = runner.invoke(app, ["refine", str(cfg), str(rig), "-o", str(out), "--json", "--plots", str(d / "plots")])
+    r = runner.invoke(
+        app, ["refine", str(cfg), str(rig), "-o", str(out), "--json", "--plots", str(d / "plots")]
+    )
     assert r.exit_code == 0, r.output
     rep = json.loads(r.stdout)
     settings = load_settings(ConfigNode({"network": "type1", "tyre": "linear"}, "<t>"))
-    rs = load_refine_settings(ConfigNode({"candidates": ["tyre_nonlinear", "damper_top_mount"], "folds": 2}, "<t>"))
+    rs = load_refine_settings(
+        ConfigNode({"candidates": ["tyre_nonlinear", "damper_top_mount"], "folds": 2}, "<t>")
+    )
     lib, _ = refine([str(rig)], settings, rs)
     assert rep["effects_added"] == lib["effects_added"] == ["tyre_nonlinear"]
     assert rep["error_before"] == pytest.approx(lib["error_before"], rel=1e-9)
@@ -88,12 +119,15 @@ def test_refine_json_equals_library_and_feeds_validate(files):
     assert r2.exit_code == 2 and "--force" in r2.output
 
 
-@pytest.mark.parametrize("text,needle", [
-    ("network: type1\nrefine:\n  candidates: [warp_drive]\n", "warp_drive"),
-    ("network: type1\nrefine:\n  fold: 3\n", "refine.fold"),
-    ("network: type1\nrefine:\n  folds: 1\n", "refine.folds"),
-    ("netwrok: type1\n", "netwrok"),
-])
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        ("network: type1\nrefine:\n  candidates: [warp_drive]\n", "warp_drive"),
+        ("network: type1\nrefine:\n  fold: 3\n", "refine.fold"),
+        ("network: type1\nrefine:\n  folds: 1\n", "refine.folds"),
+        ("netwrok: type1\n", "netwrok"),
+    ],
+)
 def test_refine_bad_config(files, text, needle):
     d, rig, _ = files
     cfg = d / "bad.yaml"

@@ -21,21 +21,37 @@ from inerter.solver.validation.compare import validate_session
 runner = CliRunner()
 
 CFG = {
-    "vehicle": "cli validate car", "seed": 5,
+    "vehicle": "cli validate car",
+    "seed": 5,
     "rates": {"internal": "600 Hz", "export": "60 Hz"},
     "sweep": {"f_start": "1 Hz", "f_end": "20 Hz", "duration": "10 s"},
-    "car": {"sprung_mass": "250 kg", "pitch_inertia": "30.5 kg*m^2", "roll_inertia": "28 kg*m^2",
-            "wheelbase": "1565 mm", "front_weight_distribution": 0.505, "track_front": "1320 mm",
-            "track_rear": "1210 mm", "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
-            "installation_ratio": {"front": 1.52, "rear": 1.57},
-            "tyre": {"model": "linear", "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
-                     "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"}}},
-    "suspension": {"network": "type1", "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
-                   "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"}},
+    "car": {
+        "sprung_mass": "250 kg",
+        "pitch_inertia": "30.5 kg*m^2",
+        "roll_inertia": "28 kg*m^2",
+        "wheelbase": "1565 mm",
+        "front_weight_distribution": 0.505,
+        "track_front": "1320 mm",
+        "track_rear": "1210 mm",
+        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
+        "installation_ratio": {"front": 1.52, "rear": 1.57},
+        "tyre": {
+            "model": "linear",
+            "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
+            "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"},
+        },
+    },
+    "suspension": {
+        "network": "type1",
+        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
+        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
+    },
     "setups": [{"id": "s1", "inerter": True}],
-    "runs": [{"setup": "s1", "mode": "heave", "amplitude": "10 mm"},
-             {"setup": "s1", "mode": "pitch", "amplitude": "10 mm"},
-             {"setup": "s1", "mode": "roll", "amplitude": "10 mm"}],
+    "runs": [
+        {"setup": "s1", "mode": "heave", "amplitude": "10 mm"},
+        {"setup": "s1", "mode": "pitch", "amplitude": "10 mm"},
+        {"setup": "s1", "mode": "roll", "amplitude": "10 mm"},
+    ],
 }
 
 
@@ -53,8 +69,21 @@ def files(tmp_path_factory):
 def test_validate_json_equals_library(files):
     d, rig, params = files
     out = d / "val.h5"
-    r = runner.invoke(app, ["validate", str(params), str(rig), "-o", str(out), "--band", "1,15", "--json",
-                            "--plots", str(d / "plots")])
+    r = runner.invoke(
+        app,
+        [
+            "validate",
+            str(params),
+            str(rig),
+            "-o",
+            str(out),
+            "--band",
+            "1,15",
+            "--json",
+            "--plots",
+            str(d / "plots"),
+        ],
+    )
     assert r.exit_code == 0, r.output
     rep = json.loads(r.stdout)
     lib = validate_session(read_params(params), read_rig(rig), band=(1.0, 15.0)).report
@@ -64,7 +93,9 @@ def test_validate_json_equals_library(files):
             assert rep["table_band"][row][run] == pytest.approx(v, rel=1e-9)
     with h5py.File(out, "r") as h5:
         assert h5.attrs["schema"] == "inerter-validation/1"
-        assert json.loads(h5.attrs["summary"])["overall_error_band"] == pytest.approx(rep["overall_error_band"])
+        assert json.loads(h5.attrs["summary"])["overall_error_band"] == pytest.approx(
+            rep["overall_error_band"]
+        )
         g = h5["runs"][next(iter(rep["runs"]))]
         res = g["residual/body_acc"][()]
         assert np.allclose(res, g["simulated/body_acc"][()] - g["measured/body_acc"][()])
@@ -77,10 +108,13 @@ def test_validate_json_equals_library(files):
     assert r3.exit_code == 0 and "overall error" in r3.output and "Hub" in r3.output
 
 
-@pytest.mark.parametrize("args,needle", [
-    (["--band", "20,5"], "--band"),
-    (["--band", "abc"], "--band"),
-])
+@pytest.mark.parametrize(
+    "args,needle",
+    [
+        (["--band", "20,5"], "--band"),
+        (["--band", "abc"], "--band"),
+    ],
+)
 def test_validate_bad_band(files, args, needle):
     d, rig, params = files
     out = d / "bad.h5"
@@ -94,7 +128,7 @@ def test_validate_bad_band(files, args, needle):
 def test_validate_wrong_files(files):
     d, rig, params = files
     out = d / "bad2.h5"
-    r = runner.invoke(app, ["validate", str(rig), str(rig), "-o", str(out)])   # a rig file is no params file
+    r = runner.invoke(app, ["validate", str(rig), str(rig), "-o", str(out)])  # a rig file is no params file
     assert r.exit_code == 2 and "schema" in r.output and not out.exists()
     r = runner.invoke(app, ["validate", str(params), str(d / "missing.h5"), "-o", str(out)])
     assert r.exit_code == 2 and "missing.h5" in r.output and not out.exists()

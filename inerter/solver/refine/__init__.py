@@ -12,7 +12,3 @@ optional sprung submass) driven by each run's measured post FRFs; nonlinear part
 eq. 5.7-5.8, digressive damper) enter through describing-function linearisation at the
 run's measured amplitudes.
 """
-
-
-
-

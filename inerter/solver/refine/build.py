@@ -9,7 +9,7 @@ import numpy as np
 
 from inerter.errors import AnalysisError
 from inerter.model.networks import parse_network, remove_inerters
-from inerter.parameters.car import CORNERS, Corner, CarParameters, NetworkSpec, TyreSpec
+from inerter.parameters.car import CORNERS, CarParameters, Corner, NetworkSpec, TyreSpec
 from inerter.solver.estimation.static import G
 from inerter.solver.refine.model import AXLE_OF, AXLES, RefineModel
 
@@ -19,28 +19,52 @@ def from_estimate(res, session, settings) -> RefineModel:
     rep = res.report
     car = next((c for c in res.cars.values() if c is not None), None)
     if car is None:
-        raise AnalysisError("the declared model could not be estimated for any setup (pitch/roll runs missing?)")
+        raise AnalysisError(
+            "the declared model could not be estimated for any setup (pitch/roll runs missing?)"
+        )
     st = session.static
     fitted = {sid: bool(v["inerter_fitted"]) for sid, v in rep["setups"].items()}
     full = parse_network(settings.network)
     have_fitted = [sid for sid, f in fitted.items() if f and rep["setups"][sid]["values"].get("front")]
     net = full if have_fitted else remove_inerters(full)
     inert_names = [p for p in net.parameters if net.kinds[p] == "inerter"]
-    src = have_fitted[0] if have_fitted else next(sid for sid in fitted if rep["setups"][sid]["values"].get("front"))
-    shared = {ax: {k: float(v) for k, v in rep["setups"][src]["values"][ax].items() if k not in inert_names}
-              for ax in AXLES}
-    inertance = {sid: {ax: {b: float(rep["setups"][sid]["values"][ax][b]) for b in inert_names} for ax in AXLES}
-                 for sid in have_fitted}
-    tyre = {"model": car.corners["FL"].tyre.model, "front": dict(car.corners["FL"].tyre.params),
-            "rear": dict(car.corners["RL"].tyre.params)}
+    src = (
+        have_fitted[0]
+        if have_fitted
+        else next(sid for sid in fitted if rep["setups"][sid]["values"].get("front"))
+    )
+    shared = {
+        ax: {k: float(v) for k, v in rep["setups"][src]["values"][ax].items() if k not in inert_names}
+        for ax in AXLES
+    }
+    inertance = {
+        sid: {ax: {b: float(rep["setups"][sid]["values"][ax][b]) for b in inert_names} for ax in AXLES}
+        for sid in have_fitted
+    }
+    tyre = {
+        "model": car.corners["FL"].tyre.model,
+        "front": dict(car.corners["FL"].tyre.params),
+        "rear": dict(car.corners["RL"].tyre.params),
+    }
     mu = np.array([car.corners[c].unsprung_mass for c in CORNERS], float)
-    return RefineModel(sprung_mass=float(car.sprung_mass), pitch_inertia=float(car.pitch_inertia),
-                       roll_inertia=float(car.roll_inertia), a=float(car.a), b=float(car.b),
-                       track_front=float(car.track_front), track_rear=float(car.track_rear),
-                       installation_ratio=np.asarray(st.installation_ratio, float), unsprung_mass=mu,
-                       static_load=np.asarray(st.corner_weight_kg, float) * G, expression=net.expression,
-                       installation_spring=settings.installation_spring, shared=shared, inertance=inertance,
-                       fitted={sid: fitted[sid] and sid in inertance for sid in fitted}, tyre=tyre)
+    return RefineModel(
+        sprung_mass=float(car.sprung_mass),
+        pitch_inertia=float(car.pitch_inertia),
+        roll_inertia=float(car.roll_inertia),
+        a=float(car.a),
+        b=float(car.b),
+        track_front=float(car.track_front),
+        track_rear=float(car.track_rear),
+        installation_ratio=np.asarray(st.installation_ratio, float),
+        unsprung_mass=mu,
+        static_load=np.asarray(st.corner_weight_kg, float) * G,
+        expression=net.expression,
+        installation_spring=settings.installation_spring,
+        shared=shared,
+        inertance=inertance,
+        fitted={sid: fitted[sid] and sid in inertance for sid in fitted},
+        tyre=tyre,
+    )
 
 
 def to_cars(m: RefineModel, template: CarParameters, setups) -> dict:
@@ -60,11 +84,17 @@ def to_cars(m: RefineModel, template: CarParameters, setups) -> dict:
             ax = AXLE_OF[i]
             vals = m.values(sid, ax)
             c0 = template.corners[cn]
-            corners[cn] = Corner(unsprung_mass=float(mu[i]), installation_ratio=float(m.installation_ratio[i]),
-                                 network=NetworkSpec(net.expression, {p: float(vals[p]) for p in net.parameters}),
-                                 tyre=TyreSpec(m.tyre["model"], dict(m.tyre[ax])),
-                                 static_load=c0.static_load)
-        cars[sid] = dataclasses.replace(template, corners=corners,
-                                        name=f"{template.name.split(' / ')[0]} / {sid} (refined)",
-                                        source=template.source.replace("estimate", "refine"))
+            corners[cn] = Corner(
+                unsprung_mass=float(mu[i]),
+                installation_ratio=float(m.installation_ratio[i]),
+                network=NetworkSpec(net.expression, {p: float(vals[p]) for p in net.parameters}),
+                tyre=TyreSpec(m.tyre["model"], dict(m.tyre[ax])),
+                static_load=c0.static_load,
+            )
+        cars[sid] = dataclasses.replace(
+            template,
+            corners=corners,
+            name=f"{template.name.split(' / ')[0]} / {sid} (refined)",
+            source=template.source.replace("estimate", "refine"),
+        )
     return cars

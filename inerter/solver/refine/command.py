@@ -33,8 +33,18 @@ from inerter.solver.refine.effects import EFFECTS
 from inerter.solver.refine.loop import RefineSettings, run_loop
 from inerter.solver.refine.model import key_name
 
-UNITS = {"k": "N/m", "c": "N*s/m", "b": "kg", "kappa": "kg/kg", "knee": "m/s", "c_high": "N*s/m",
-         "mass": "kg", "stiffness": "N/m", "damping": "N*s/m", "x": "m"}
+UNITS = {
+    "k": "N/m",
+    "c": "N*s/m",
+    "b": "kg",
+    "kappa": "kg/kg",
+    "knee": "m/s",
+    "c_high": "N*s/m",
+    "mass": "kg",
+    "stiffness": "N/m",
+    "damping": "N*s/m",
+    "x": "m",
+}
 
 
 def load_refine_settings(node: ConfigNode | None) -> RefineSettings:
@@ -48,7 +58,9 @@ def load_refine_settings(node: ConfigNode | None) -> RefineSettings:
             raise node.error("candidates", f"got {raw!r}", expected="a list of effect names")
         for x in raw:
             if x not in EFFECTS:
-                raise node.error("candidates", f"unknown effect {x!r}", expected="one of " + ", ".join(EFFECTS))
+                raise node.error(
+                    "candidates", f"unknown effect {x!r}", expected="one of " + ", ".join(EFFECTS)
+                )
         s.candidates = tuple(raw)
     s.folds = node.integer("folds", s.folds, min=2, max=20)
     s.min_gain = node.quantity("min_gain", "1", s.min_gain, min=0.0, max=0.9)
@@ -67,8 +79,14 @@ def _tyre_start(res) -> dict:
     out = {}
     for ax, d in (res.tyre_data or {}).items():
         try:
-            r = fit_exponential_tyre(d["deflection_amplitude"], d["k_t"], d["weight_k"], d["rate_amplitude"],
-                                     d["c_t"], d["weight_c"])
+            r = fit_exponential_tyre(
+                d["deflection_amplitude"],
+                d["k_t"],
+                d["weight_k"],
+                d["rate_amplitude"],
+                d["c_t"],
+                d["weight_c"],
+            )
             out[ax] = r["values"]
         except Exception:  # noqa: BLE001  (a failed start-value fit only costs the default start)
             continue
@@ -107,30 +125,65 @@ def refine(rigs: list, settings, rs: RefineSettings) -> tuple:
         setup = k[1] if k[0] == "inert" else "all"
         if k[0] == "extra" and name.endswith(("_front", "_rear")):
             name, axle = name.rsplit("_", 1)
-        entries.append({"name": name, "axle": axle, "setup": setup, "stage": "refine", "value": float(v),
-                        "unit": _unit(name), "stderr": se if se is not None and np.isfinite(se) else None,
-                        "rel_stderr": (se / abs(v)) if se is not None and np.isfinite(se) and v else None,
-                        "flags": [], "source_runs": [r.run_id for r in runs]})
+        entries.append(
+            {
+                "name": name,
+                "axle": axle,
+                "setup": setup,
+                "stage": "refine",
+                "value": float(v),
+                "unit": _unit(name),
+                "stderr": se if se is not None and np.isfinite(se) else None,
+                "rel_stderr": (se / abs(v)) if se is not None and np.isfinite(se) and v else None,
+                "flags": [],
+                "source_runs": [r.run_id for r in runs],
+            }
+        )
     new_setups = {}
     for sid, v in res.report["setups"].items():
-        new_setups[sid] = dict(v, network=cars[sid].corners["FL"].network.expression,
-                               values={ax: m.values(sid, ax) if cars.get(sid) else None for ax in ("front", "rear")},
-                               car=True)
+        new_setups[sid] = dict(
+            v,
+            network=cars[sid].corners["FL"].network.expression,
+            values={ax: m.values(sid, ax) if cars.get(sid) else None for ax in ("front", "rear")},
+            car=True,
+        )
     static_entries = [p for p in res.report["parameters"] if p["stage"] == "static"]
-    report = {"ok": True, "declared": {"network": settings.network, "tyre": settings.tyre},
-              "network": m.expression, "tyre_model": m.tyre["model"], "installation_spring": m.installation_spring,
-              "rig_files": [str(p) for p in rigs], "n_runs": len(sess.runs), "n_used": len(runs),
-              "lifted_off": res.report["lifted_off"], **rep,
-              "refined_model": {"network": m.expression, "tyre": m.tyre, "extra": m.extra,
-                                "unsprung_mass": {sid: m.unsprung(sid).tolist() for sid in res.report["setups"]}},
-              "parameters": static_entries + entries, "setups": new_setups,
-              "fitted_parameters": {key_name(k): {"value": v, "stderr": fin.stderr.get(k)} for k, v in fin.values.items()}}
+    report = {
+        "ok": True,
+        "declared": {"network": settings.network, "tyre": settings.tyre},
+        "network": m.expression,
+        "tyre_model": m.tyre["model"],
+        "installation_spring": m.installation_spring,
+        "rig_files": [str(p) for p in rigs],
+        "n_runs": len(sess.runs),
+        "n_used": len(runs),
+        "lifted_off": res.report["lifted_off"],
+        **rep,
+        "refined_model": {
+            "network": m.expression,
+            "tyre": m.tyre,
+            "extra": m.extra,
+            "unsprung_mass": {sid: m.unsprung(sid).tolist() for sid in res.report["setups"]},
+        },
+        "parameters": static_entries + entries,
+        "setups": new_setups,
+        "fitted_parameters": {
+            key_name(k): {"value": v, "stderr": fin.stderr.get(k)} for k, v in fin.values.items()
+        },
+    }
     result = dataclasses.replace(res, cars=cars, report=report, fits=[])
     return report, result
 
 
-def run_refine(files: list, output: Path, *, layout: str | None = None, tyre: str | None = None,
-               force: bool = False, plots: Path | None = None) -> dict:
+def run_refine(
+    files: list,
+    output: Path,
+    *,
+    layout: str | None = None,
+    tyre: str | None = None,
+    force: bool = False,
+    plots: Path | None = None,
+) -> dict:
     """``[CONFIG] RIG.h5...`` -> refined inerter-params/1 file; returns the report."""
     from cli.common import to_json
 
@@ -148,7 +201,16 @@ def run_refine(files: list, output: Path, *, layout: str | None = None, tyre: st
     report["output"] = str(output)
     if plots is not None:
         from inerter.solver.refine.plots import write_plots
+
         report["plots"] = write_plots(report, plots)
-    write_params(output, result, summary_json=to_json(report), config_text=text, config_path=cfg, inputs=rigs,
-                 seeds={"multistart": settings.seed}, force=force)
+    write_params(
+        output,
+        result,
+        summary_json=to_json(report),
+        config_text=text,
+        config_path=cfg,
+        inputs=rigs,
+        seeds={"multistart": settings.seed},
+        force=force,
+    )
     return report

@@ -23,14 +23,14 @@ class RunData:
     setup: str
     mode: str
     amplitude: float
-    freq: np.ndarray            # (m,) [Hz]
-    post: np.ndarray            # (4, m) measured post displacement FRFs (phasing)
-    H: dict                     # channel -> complex (4, m)
-    norm: dict                  # channel -> (4, m): |H_sim - H_exp| * norm is the eq. 5.11/5.12 summand [-]
-    tyre_defl_amp: np.ndarray   # (4, m) [m]
-    wheel_vel_amp: np.ndarray   # (4, m) relative wheel velocity amplitude [m/s]
-    n_independent: float        # independent frequency points of the grid
-    noise: dict | None = None   # channel -> (4, m): expected eq. 5.11/5.12 summand of measurement noise [%]
+    freq: np.ndarray  # (m,) [Hz]
+    post: np.ndarray  # (4, m) measured post displacement FRFs (phasing)
+    H: dict  # channel -> complex (4, m)
+    norm: dict  # channel -> (4, m): |H_sim - H_exp| * norm is the eq. 5.11/5.12 summand [-]
+    tyre_defl_amp: np.ndarray  # (4, m) [m]
+    wheel_vel_amp: np.ndarray  # (4, m) relative wheel velocity amplitude [m/s]
+    n_independent: float  # independent frequency points of the grid
+    noise: dict | None = None  # channel -> (4, m): expected eq. 5.11/5.12 summand of measurement noise [%]
 
     @property
     def omega(self) -> np.ndarray:
@@ -66,14 +66,28 @@ def from_run_frf(fr: RunFRF, static_load: np.ndarray, stride: int = 1, std: dict
     om = fr.omega[k]
     ch = {q: v[:, k] for q, v in fr.channels.items()}
     der = {q: fr.derived[q][:, k] for q in ("x_tyre", "x_wheel")}
-    norm = {"body_acc": 1.0 / np.abs(ch["pad_acc"]), "hub_acc": 1.0 / np.abs(ch["pad_acc"]),    # eq. (5.11)
-            "pad_load": np.broadcast_to(x_in / np.asarray(static_load, float)[:, None], (4, om.size)),  # eq. (5.12)
-            "strut_disp": 1.0 / np.abs(ch["actuator_disp"])}
-    return RunData(run_id=fr.run_id, setup=fr.setup, mode=fr.mode, amplitude=fr.amplitude, freq=fr.freq[k],
-                   post=ch["actuator_disp"], H={q: ch[q] for q in CHANNELS}, norm=norm,
-                   tyre_defl_amp=np.abs(der["x_tyre"]) * x_in, wheel_vel_amp=om * np.abs(der["x_wheel"]) * x_in,
-                   n_independent=float(min(np.sum(fr.n_independent), om.size)),
-                   noise=None if std is None else {q: 100.0 * std[q] * norm[q] for q in CHANNELS})
+    norm = {
+        "body_acc": 1.0 / np.abs(ch["pad_acc"]),
+        "hub_acc": 1.0 / np.abs(ch["pad_acc"]),  # eq. (5.11)
+        "pad_load": np.broadcast_to(
+            x_in / np.asarray(static_load, float)[:, None], (4, om.size)
+        ),  # eq. (5.12)
+        "strut_disp": 1.0 / np.abs(ch["actuator_disp"]),
+    }
+    return RunData(
+        run_id=fr.run_id,
+        setup=fr.setup,
+        mode=fr.mode,
+        amplitude=fr.amplitude,
+        freq=fr.freq[k],
+        post=ch["actuator_disp"],
+        H={q: ch[q] for q in CHANNELS},
+        norm=norm,
+        tyre_defl_amp=np.abs(der["x_tyre"]) * x_in,
+        wheel_vel_amp=om * np.abs(der["x_wheel"]) * x_in,
+        n_independent=float(min(np.sum(fr.n_independent), om.size)),
+        noise=None if std is None else {q: 100.0 * std[q] * norm[q] for q in CHANNELS},
+    )
 
 
 def pointwise(run: RunData, pred: dict, channels=CHANNELS) -> dict:

@@ -22,10 +22,12 @@ EFFECTS: dict[str, type] = {}
 
 def register(name: str):
     """Class decorator adding an effect class to :data:`EFFECTS`."""
+
     def deco(cls):
         cls.name = name
         EFFECTS[name] = cls
         return cls
+
     return deco
 
 
@@ -189,16 +191,29 @@ class TyreNonlinear(Effect):
         bounds = {}
         for ax in AXLES:
             k, c = m.tyre[ax]["k_t"], m.tyre[ax]["c_t"]
-            new[ax] = {"a": 0.4 * k, "b": 0.5 / max(x_med, 1e-5), "k_t0": 0.75 * k,
-                       "d": 1.0 * c, "n": 0.5 / max(v_med, 1e-4), "c_t0": 0.6 * c}
+            new[ax] = {
+                "a": 0.4 * k,
+                "b": 0.5 / max(x_med, 1e-5),
+                "k_t0": 0.75 * k,
+                "d": 1.0 * c,
+                "n": 0.5 / max(v_med, 1e-4),
+                "c_t0": 0.6 * c,
+            }
             # the estimate's describing-function fit of the measured tyre stiffness, if it is sane
             st = start.get(ax) or {}
             if st and all(np.isfinite(v) and v > 0 for v in st.values()) and 0.05 * k < st["k_t0"] < 2 * k:
                 new[ax].update({p: float(st[p]) for p in new[ax]})
             # physical box: floors and decays within a decade of the linear fit
-            bounds.update({("tyre", ax, "k_t0"): (0.1 * k, 3.0 * k), ("tyre", ax, "a"): (1e-3 * k, 5.0 * k),
-                           ("tyre", ax, "b"): (1.0, 1e5), ("tyre", ax, "c_t0"): (1e-3 * c, 5.0 * c),
-                           ("tyre", ax, "d"): (1e-3 * c, 100.0 * c), ("tyre", ax, "n"): (0.05, 1e4)})
+            bounds.update(
+                {
+                    ("tyre", ax, "k_t0"): (0.1 * k, 3.0 * k),
+                    ("tyre", ax, "a"): (1e-3 * k, 5.0 * k),
+                    ("tyre", ax, "b"): (1.0, 1e5),
+                    ("tyre", ax, "c_t0"): (1e-3 * c, 5.0 * c),
+                    ("tyre", ax, "d"): (1e-3 * c, 100.0 * c),
+                    ("tyre", ax, "n"): (0.05, 1e4),
+                }
+            )
         m.tyre = new
         m.effects.append(self.name)
         keys = [("tyre", ax, p) for ax in AXLES for p in new[ax]]
@@ -273,6 +288,8 @@ class SprungSubmass(Effect):
         keys = [("extra", "submass", p) for p in ("mass", "stiffness", "damping")]
         if any(r.mode == "pitch" for r in runs):
             keys.append(("extra", "submass", "x"))
-        bounds = {("extra", "submass", "mass"): (1e-3 * m.sprung_mass, 0.6 * m.sprung_mass),
-                  ("extra", "submass", "x"): (-m.b, m.a)}
+        bounds = {
+            ("extra", "submass", "mass"): (1e-3 * m.sprung_mass, 0.6 * m.sprung_mass),
+            ("extra", "submass", "x"): (-m.b, m.a),
+        }
         return m, keys, bounds

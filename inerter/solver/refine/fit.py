@@ -18,7 +18,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from inerter.errors import AnalysisError
-from inerter.solver.refine.data import CHANNELS, SCORED, RunData, run_error
+from inerter.solver.refine.data import CHANNELS, SCORED, run_error
 from inerter.solver.refine.kernel import predict
 from inerter.solver.refine.model import RefineModel
 
@@ -31,18 +31,18 @@ LINEAR = {("extra", "submass", "x")}
 class FitResult:
     model: RefineModel
     keys: list
-    values: dict                   # key -> value
-    stderr: dict                   # key -> standard error (nan where not estimable)
+    values: dict  # key -> value
+    stderr: dict  # key -> standard error (nan where not estimable)
     cost: float
     nfev: int
-    errors: dict = field(default_factory=dict)   # run id -> error [%]
+    errors: dict = field(default_factory=dict)  # run id -> error [%]
 
 
 def residuals(model: RefineModel, runs: list, channels=CHANNELS) -> np.ndarray:
     """Real vector of normalised complex residuals [%] of all runs."""
     preds = predict(model, runs)
     parts = []
-    for r, p in zip(runs, preds):
+    for r, p in zip(runs, preds, strict=True):
         for q in channels:
             d = 100.0 * (p[q] - r.H[q]) * r.norm[q]
             parts += [d.real.ravel(), d.imag.ravel()]
@@ -51,15 +51,22 @@ def residuals(model: RefineModel, runs: list, channels=CHANNELS) -> np.ndarray:
 
 def errors(model: RefineModel, runs: list, channels=SCORED) -> dict:
     """Run id -> mean eq. 5.11/5.12 error [%] over ``channels``."""
-    return {r.run_id: run_error(r, p, channels) for r, p in zip(runs, predict(model, runs))}
+    return {r.run_id: run_error(r, p, channels) for r, p in zip(runs, predict(model, runs), strict=True)}
 
 
 def mean_error(errs: dict) -> float:
     return float(np.mean(list(errs.values()))) if errs else float("nan")
 
 
-def fit(model: RefineModel, runs: list, keys: list, *, bounds: dict | None = None, max_nfev: int = 60,
-        channels=CHANNELS) -> FitResult:
+def fit(
+    model: RefineModel,
+    runs: list,
+    keys: list,
+    *,
+    bounds: dict | None = None,
+    max_nfev: int = 60,
+    channels=CHANNELS,
+) -> FitResult:
     """Least-squares fit of the parameters ``keys`` of ``model`` (a copy is returned).
 
     Parameters
@@ -86,7 +93,9 @@ def fit(model: RefineModel, runs: list, keys: list, *, bounds: dict | None = Non
             lo[i], hi[i] = b if b else (x0[i] - 10.0, x0[i] + 10.0)
         else:
             if not x0[i] > 0:
-                raise AnalysisError(f"parameter {k} starts at {x0[i]:g}; refine fits positive values in log space")
+                raise AnalysisError(
+                    f"parameter {k} starts at {x0[i]:g}; refine fits positive values in log space"
+                )
             bl, bh = b if b else (x0[i] / SPAN, x0[i] * SPAN)
             lo[i], hi[i] = np.log(bl), np.log(bh)
             x0[i] = np.log(x0[i])
@@ -100,8 +109,9 @@ def fit(model: RefineModel, runs: list, keys: list, *, bounds: dict | None = Non
         apply(z)
         return residuals(m, runs, channels)
 
-    sol = least_squares(fun, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev,
-                        xtol=1e-6, ftol=1e-6)
+    sol = least_squares(
+        fun, x0, bounds=(lo, hi), method="trf", x_scale="jac", max_nfev=max_nfev, xtol=1e-6, ftol=1e-6
+    )
     apply(sol.x)
     J = sol.jac
     n, p = J.shape

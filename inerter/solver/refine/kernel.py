@@ -21,7 +21,6 @@ import numpy as np
 
 from inerter.model.networks import parse_network
 from inerter.model.tyres import make_vertical_tyre
-from inerter.solver.refine.data import RunData
 from inerter.solver.refine.model import AXLE_OF, AXLES, RefineModel
 
 _NET_CACHE: dict = {}
@@ -98,7 +97,7 @@ def predict(m: RefineModel, runs) -> list:
     out = [None] * len(runs)
     for idx in groups.values():
         res = _predict_group(m, [runs[j] for j in idx])
-        for j, p in zip(idx, res):
+        for j, p in zip(idx, res, strict=True):
             out[j] = p
     return out
 
@@ -123,8 +122,11 @@ def _predict_group(m: RefineModel, runs: list) -> list:
     for j, r in enumerate(runs):
         if r.setup not in cache:
             vals = {ax: m.values(r.setup, ax) for ax in AXLES}
-            cache[r.setup] = (vals, {ax: net.dynamic_stiffness(om, vals[ax]) for ax in AXLES},   # eq. (5.4)
-                              m.unsprung(r.setup))
+            cache[r.setup] = (
+                vals,
+                {ax: net.dynamic_stiffness(om, vals[ax]) for ax in AXLES},  # eq. (5.4)
+                m.unsprung(r.setup),
+            )
         vals, ds, mu_s = cache[r.setup]
         mu[j] = mu_s
         for i, ax in enumerate(AXLE_OF):
@@ -139,15 +141,15 @@ def _predict_group(m: RefineModel, runs: list) -> list:
         knee = np.array([dig[f"knee_{ax}"] for ax in AXLE_OF])[None, :, None]
         chi = np.array([dig[f"c_high_{ax}"] for ax in AXLE_OF])[None, :, None]
         K = Knet + 1j * om * bilinear_excess_gain(vel, knee, chi - c_lo[:, :, None])
-    xt = np.stack([r.tyre_defl_amp for r in runs])                       # (R, 4, nf)
+    xt = np.stack([r.tyre_defl_amp for r in runs])  # (R, 4, nf)
     Z = np.empty((R, 4, nf), complex)
     for ax, sl in (("front", slice(0, 2)), ("rear", slice(2, 4))):
         tyre = make_vertical_tyre(m.tyre["model"], m.tyre[ax])
-        k, c = describing_tyre(tyre, xt[:, sl], om * xt[:, sl])          # eq. (5.7)-(5.8), first harmonic
+        k, c = describing_tyre(tyre, xt[:, sl], om * xt[:, sl])  # eq. (5.7)-(5.8), first harmonic
         Z[:, sl] = k + 1j * om * c
     post = np.stack([r.post for r in runs])
     M = np.zeros((R, nq, nq))
-    M[:, 0, 0] = m.sprung_mass - (sub["mass"] if sub else 0.0)     # the static sprung mass holds the submass
+    M[:, 0, 0] = m.sprung_mass - (sub["mass"] if sub else 0.0)  # the static sprung mass holds the submass
     M[:, 1, 1], M[:, 2, 2] = m.pitch_inertia, m.roll_inertia
     M[:, 3:7, 3:7] = mu[:, :, None] * np.eye(4)
     gg = np.einsum("ia,ib->iab", g, g)
@@ -161,12 +163,14 @@ def _predict_group(m: RefineModel, runs: list) -> list:
         D = D + (sub["stiffness"] + 1j * om * sub["damping"])[None, :, None, None] * np.outer(gs, gs)
     rhs = np.zeros((R, nf, nq), complex)
     rhs[:, :, 3:7] = np.swapaxes(Z * post, 1, 2)
-    q = np.linalg.solve(D, rhs[..., None])[..., 0]                       # (R, nf, nq)
-    travel = np.swapaxes(q @ g.T, 1, 2)                                  # (R, 4, nf)
+    q = np.linalg.solve(D, rhs[..., None])[..., 0]  # (R, nf, nq)
+    travel = np.swapaxes(q @ g.T, 1, 2)  # (R, 4, nf)
     body = np.swapaxes(q @ T.T, 1, 2)
     hub = np.swapaxes(q[:, :, 3:7], 1, 2)
     w2 = om**2
     ir = np.asarray(m.installation_ratio, float)[None, :, None]
     strut = (travel - Knet * travel / kinst[:, :, None]) / ir
     ba, ha, pl = -w2 * body, -w2 * hub, Z * (post - hub)
-    return [{"body_acc": ba[j], "hub_acc": ha[j], "pad_load": pl[j], "strut_disp": strut[j]} for j in range(R)]
+    return [
+        {"body_acc": ba[j], "hub_acc": ha[j], "pad_load": pl[j], "strut_disp": strut[j]} for j in range(R)
+    ]

@@ -32,13 +32,13 @@ class RefineSettings:
 
     candidates: tuple = tuple(EFFECTS)
     folds: int = 3
-    min_gain: float = 0.08          # held-out error must fall by 8 % (relative) after the penalty
-    penalty: float = 0.01           # per added parameter, relative
+    min_gain: float = 0.08  # held-out error must fall by 8 % (relative) after the penalty
+    penalty: float = 0.01  # per added parameter, relative
     max_effects: int = 4
     n_scored: int = 3
-    max_nfev: int = 20              # least-squares evaluations per held-out fold
-    screen_nfev: int = 12           # ... per screening fit
-    stride: int = 2                 # keep every 2nd point of the estimate's FRF grid
+    max_nfev: int = 20  # least-squares evaluations per held-out fold
+    screen_nfev: int = 12  # ... per screening fit
+    stride: int = 2  # keep every 2nd point of the estimate's FRF grid
 
 
 @dataclass
@@ -51,7 +51,9 @@ class RefineOutcome:
 
 
 def _order(runs):
-    return sorted(range(len(runs)), key=lambda j: (runs[j].setup, runs[j].mode, runs[j].amplitude, runs[j].run_id))
+    return sorted(
+        range(len(runs)), key=lambda j: (runs[j].setup, runs[j].mode, runs[j].amplitude, runs[j].run_id)
+    )
 
 
 def _keys(model: RefineModel, extra: list, setups=None) -> list:
@@ -73,8 +75,13 @@ def cross_validate(model: RefineModel, runs: list, extra: list, bounds: dict, s:
         tr_setups = {r.setup for r in train}
         f = fit(model, train, _keys(model, extra, tr_setups), bounds=bounds, max_nfev=s.max_nfev)
         m = f.model
-        nuis = [("inert", st, ax, n) for st in {r.setup for r in test} - tr_setups if st in m.inertance
-                for ax in m.inertance[st] for n in m.inertance[st][ax]]
+        nuis = [
+            ("inert", st, ax, n)
+            for st in {r.setup for r in test} - tr_setups
+            if st in m.inertance
+            for ax in m.inertance[st]
+            for n in m.inertance[st][ax]
+        ]
         if nuis:
             m = fit(m, test, nuis, max_nfev=s.max_nfev).model
         out.update(errors(m, test))
@@ -84,17 +91,21 @@ def cross_validate(model: RefineModel, runs: list, extra: list, bounds: dict, s:
 def channel_table(model: RefineModel, runs: list) -> dict:
     """Table 5-21 layout of in-sample errors: row label -> run id -> axle-mean error [%]."""
     from inerter.solver.refine.data import pointwise
+
     labels = {"body_acc": "Body Acc", "pad_load": "CPL", "hub_acc": "Hub Acc", "strut_disp": "Strut Disp"}
     out = {}
     preds = predict(model, runs)
-    pws = [pointwise(r, p) for r, p in zip(runs, preds)]
+    pws = [pointwise(r, p) for r, p in zip(runs, preds, strict=True)]
     for q, lab in labels.items():
         for ax, idx in (("front", [0, 1]), ("rear", [2, 3])):
-            out[f"{ax.capitalize()} {lab}"] = {r.run_id: float(pw[q][idx].mean()) for r, pw in zip(runs, pws)}
+            row = {r.run_id: float(pw[q][idx].mean()) for r, pw in zip(runs, pws, strict=True)}
+            out[f"{ax.capitalize()} {lab}"] = row
     return out
 
 
-def run_loop(model0: RefineModel, runs: list, s: RefineSettings, context: dict | None = None) -> RefineOutcome:
+def run_loop(
+    model0: RefineModel, runs: list, s: RefineSettings, context: dict | None = None
+) -> RefineOutcome:
     """Fit the declared model, then add effects while the held-out error falls clearly.
 
     ``context`` carries data effects may use for start values (``tyre_start``: the
@@ -129,17 +140,35 @@ def run_loop(model0: RefineModel, runs: list, s: RefineSettings, context: dict |
                 bb = {**bounds, **b_c}
                 ex = extra + [k for k in keys_c if k[0] == "extra"]
                 f = fit(m_c, runs, _keys(m_c, ex), bounds=bb, max_nfev=s.screen_nfev)
-                cands.append({"effect": name, "eff": eff, "fit": f, "keys": keys_c, "extra": ex, "bounds": bb,
-                              "in_sample": mean_error(f.errors)})
+                cands.append(
+                    {
+                        "effect": name,
+                        "eff": eff,
+                        "fit": f,
+                        "keys": keys_c,
+                        "extra": ex,
+                        "bounds": bb,
+                        "in_sample": mean_error(f.errors),
+                    }
+                )
                 task.advance()
         cands.sort(key=lambda c: c["in_sample"])
-        scored = [c for c in cands[:s.n_scored] if c["in_sample"] < ins_cur * (1 - 0.5 * s.min_gain)]
+        scored = [c for c in cands[: s.n_scored] if c["in_sample"] < ins_cur * (1 - 0.5 * s.min_gain)]
         for c in cands:
-            considered.append({"round": rnd + 1, "effect": c["effect"], "in_sample_error": c["in_sample"],
-                               "n_params": len(c["keys"]), "held_out_error": None})
+            considered.append(
+                {
+                    "round": rnd + 1,
+                    "effect": c["effect"],
+                    "in_sample_error": c["in_sample"],
+                    "n_params": len(c["keys"]),
+                    "held_out_error": None,
+                }
+            )
         with progress(f"refine: round {rnd + 1} held-out scoring", total=len(scored)) as task:
             for c in scored:
-                c["held_out"], c["held_out_runs"] = cross_validate(c["fit"].model, runs, c["extra"], c["bounds"], s)
+                c["held_out"], c["held_out_runs"] = cross_validate(
+                    c["fit"].model, runs, c["extra"], c["bounds"], s
+                )
                 c["score"] = c["held_out"] * (1 + s.penalty * len(c["keys"]))
                 for row in considered:
                     if row.get("round") == rnd + 1 and row["effect"] == c["effect"] and "skipped" not in row:
@@ -150,11 +179,20 @@ def run_loop(model0: RefineModel, runs: list, s: RefineSettings, context: dict |
             log(f"refine: round {rnd + 1}: no candidate lowers the held-out error clearly; stop")
             break
         eff = best["eff"]
-        history.append({"effect": best["effect"], "round": rnd + 1, "meaning": eff.meaning,
-                        "signature": eff.signature, "evidence": eff.evidence(diag),
-                        "held_out_before": cv_cur, "held_out_after": best["held_out"],
-                        "in_sample_before": ins_cur, "in_sample_after": best["in_sample"],
-                        "keys": best["keys"]})
+        history.append(
+            {
+                "effect": best["effect"],
+                "round": rnd + 1,
+                "meaning": eff.meaning,
+                "signature": eff.signature,
+                "evidence": eff.evidence(diag),
+                "held_out_before": cv_cur,
+                "held_out_after": best["held_out"],
+                "in_sample_before": ins_cur,
+                "in_sample_after": best["in_sample"],
+                "keys": best["keys"],
+            }
+        )
         log(f"refine: added {best['effect']}: held-out error {cv_cur:.3g} % -> {best['held_out']:.3g} %")
         current, extra, bounds = best["fit"].model, best["extra"], best["bounds"]
         cv_cur, cv_runs, ins_cur = best["held_out"], best["held_out_runs"], best["in_sample"]
@@ -163,20 +201,35 @@ def run_loop(model0: RefineModel, runs: list, s: RefineSettings, context: dict |
     diag = diagnose(current, runs, predict(current, runs))
     diag.pop("context", None)
     for h in history:
-        h["parameters"] = {key_name(k): {"value": final.values.get(k, current.get(k)),
-                                         "stderr": final.stderr.get(k)} for k in h.pop("keys")}
+        h["parameters"] = {
+            key_name(k): {"value": final.values.get(k, current.get(k)), "stderr": final.stderr.get(k)}
+            for k in h.pop("keys")
+        }
     out = RefineOutcome(model=current, base=base.model, history=history, final_fit=final)
     out.report = {
-        "effects_added": [h["effect"] for h in history], "effects": history,
-        "error_before": cv_base, "error_after": cv_cur,
-        "in_sample_before": mean_error(errors(base.model, runs)), "in_sample_after": mean_error(final.errors),
-        "held_out_before_runs": cv_base_runs, "held_out_after_runs": cv_runs,
-        "table_before": channel_table(base.model, runs), "table_after": channel_table(current, runs),
-        "candidates": considered, "diagnosis": diag, "diagnosis_before": diag0,
+        "effects_added": [h["effect"] for h in history],
+        "effects": history,
+        "error_before": cv_base,
+        "error_after": cv_cur,
+        "in_sample_before": mean_error(errors(base.model, runs)),
+        "in_sample_after": mean_error(final.errors),
+        "held_out_before_runs": cv_base_runs,
+        "held_out_after_runs": cv_runs,
+        "table_before": channel_table(base.model, runs),
+        "table_after": channel_table(current, runs),
+        "candidates": considered,
+        "diagnosis": diag,
+        "diagnosis_before": diag0,
         "unexplained": [dict(c, where=f"{c['channel']} in the {c['band']} band") for c in diag["structured"]],
         "metric": "mean of eq. 5.11 (body, hub acceleration) and eq. 5.12 (pad load) errors over "
-                  "runs, corners and frequencies [%]", "scored_channels": list(SCORED),
-        "settings": {"folds": s.folds, "min_gain": s.min_gain, "penalty": s.penalty, "candidates": list(s.candidates)},
+        "runs, corners and frequencies [%]",
+        "scored_channels": list(SCORED),
+        "settings": {
+            "folds": s.folds,
+            "min_gain": s.min_gain,
+            "penalty": s.penalty,
+            "candidates": list(s.candidates),
+        },
     }
     if not np.isfinite(cv_cur):
         raise AnalysisError("refine: held-out error is not finite")

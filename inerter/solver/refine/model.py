@@ -27,6 +27,8 @@ def _parse(expr: str):
     if expr not in _PARSED:
         _PARSED[expr] = parse_network(expr)
     return _PARSED[expr]
+
+
 AXLE_OF = ("front", "front", "rear", "rear")
 
 
@@ -41,19 +43,19 @@ class RefineModel:
     b: float
     track_front: float
     track_rear: float
-    installation_ratio: np.ndarray      # (4,)
-    unsprung_mass: np.ndarray           # (4,) m_u0 [kg]
-    static_load: np.ndarray             # (4,) [N]
+    installation_ratio: np.ndarray  # (4,)
+    unsprung_mass: np.ndarray  # (4,) m_u0 [kg]
+    static_load: np.ndarray  # (4,) [N]
     expression: str
     installation_spring: str | None
-    shared: dict                        # axle -> {name: value}
-    inertance: dict                     # setup -> axle -> {name: value}
-    fitted: dict                        # setup -> inerter fitted
-    tyre: dict                          # {"model": name, "front": {...}, "rear": {...}}
+    shared: dict  # axle -> {name: value}
+    inertance: dict  # setup -> axle -> {name: value}
+    fitted: dict  # setup -> inerter fitted
+    tyre: dict  # {"model": name, "front": {...}, "rear": {...}}
     extra: dict = field(default_factory=dict)
     effects: list = field(default_factory=list)
 
-    def copy(self) -> "RefineModel":
+    def copy(self) -> RefineModel:
         return copy.deepcopy(self)
 
     @property
@@ -68,7 +70,9 @@ class RefineModel:
         """Element values of one setup and axle (inertances 0 without inerters)."""
         out = dict(self.shared[axle])
         for b in self.inertance_names():
-            out[b] = self.inertance.get(setup, {}).get(axle, {}).get(b, 0.0) if self.fitted.get(setup) else 0.0
+            out[b] = (
+                self.inertance.get(setup, {}).get(axle, {}).get(b, 0.0) if self.fitted.get(setup) else 0.0
+            )
         return out
 
     # -- free parameter access --------------------------------------------------
@@ -96,7 +100,7 @@ class RefineModel:
     def base_keys(self, setups=None) -> list:
         """Keys of the declared model's free parameters (network, inertances of ``setups``, tyre)."""
         keys = [("shared", ax, n) for ax in AXLES for n in self.shared[ax]]
-        for s in (setups if setups is not None else self.inertance):
+        for s in setups if setups is not None else self.inertance:
             if s in self.inertance:
                 keys += [("inert", s, ax, n) for ax in AXLES for n in self.inertance[s][ax]]
         keys += [("tyre", ax, n) for ax in AXLES for n in self.tyre[ax]]

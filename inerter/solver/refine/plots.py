@@ -10,6 +10,7 @@ import numpy as np
 def write_plots(report: dict, folder: Path) -> list:
     """``refine_errors.png`` (held-out error per run, before/after) and ``refine_channels.png``."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -20,8 +21,12 @@ def write_plots(report: dict, folder: Path) -> list:
     x = np.arange(len(runs))
     fig, ax = plt.subplots(figsize=(max(6, 0.5 * len(runs)), 4))
     ax.bar(x - 0.2, [report["held_out_before_runs"][r] for r in runs], 0.4, label="declared model")
-    ax.bar(x + 0.2, [report["held_out_after_runs"].get(r, np.nan) for r in runs], 0.4,
-           label="refined: " + (", ".join(report["effects_added"]) or "nothing added"))
+    ax.bar(
+        x + 0.2,
+        [report["held_out_after_runs"].get(r, np.nan) for r in runs],
+        0.4,
+        label="refined: " + (", ".join(report["effects_added"]) or "nothing added"),
+    )
     ax.set_xticks(x, runs, rotation=60, ha="right", fontsize=7)
     ax.set_ylabel("held-out error [%] (eq. 5.11/5.12)")
     ax.legend(fontsize=8)

@@ -36,20 +36,31 @@ def write_validation(path, result, *, summary_json: str, inputs=(), force: bool 
         h5.attrs["summary"] = summary_json
         g = h5.create_group("runs")
         for r in result.runs:
-            write_tree(g.create_group(r.run_id), {
-                "freq": r.freq,
-                "measured": {q: r.measured[q] for q in SCORED},
-                "simulated": {q: r.simulated[q] for q in SCORED},
-                "residual": {q: r.residual(q) for q in SCORED},
-                "input": {"pad_acc": r.measured["pad_acc"], "actuator_disp": r.measured["actuator_disp"]},
-                "errors": {q: {w: np.asarray(v) for w, v in r.errors[q].items()} for q in SCORED}})
+            write_tree(
+                g.create_group(r.run_id),
+                {
+                    "freq": r.freq,
+                    "measured": {q: r.measured[q] for q in SCORED},
+                    "simulated": {q: r.simulated[q] for q in SCORED},
+                    "residual": {q: r.residual(q) for q in SCORED},
+                    "input": {"pad_acc": r.measured["pad_acc"], "actuator_disp": r.measured["actuator_disp"]},
+                    "errors": {q: {w: np.asarray(v) for w, v in r.errors[q].items()} for q in SCORED},
+                },
+            )
             g[r.run_id].attrs.update({"setup": r.setup, "mode": r.mode, "amplitude_m": r.amplitude})
 
     return write_artefact(path, SCHEMA, fill, inputs=inputs, force=force)
 
 
-def run_validate(params: Path, rigs: list, output: Path, *, band: str | None = None, force: bool = False,
-                 plots: Path | None = None) -> dict:
+def run_validate(
+    params: Path,
+    rigs: list,
+    output: Path,
+    *,
+    band: str | None = None,
+    force: bool = False,
+    plots: Path | None = None,
+) -> dict:
     """Validate ``params`` on the rig files and write ``output``.
 
     Returns
@@ -71,6 +82,7 @@ def run_validate(params: Path, rigs: list, output: Path, *, band: str | None = N
     report["output"] = str(output)
     if plots is not None:
         from inerter.solver.validation.plots import write_plots
+
         report["plots"] = write_plots(res.runs, plots)
     write_validation(output, res, summary_json=to_json(report), inputs=[params, *rigs], force=force)
     return report

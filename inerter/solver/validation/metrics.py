@@ -57,7 +57,7 @@ def force_error(h_exp, h_sim, x_input, static_load, axis=-1) -> np.ndarray:
         ``100 mean_j |F_exp - F_sim| / (W0 g)`` with F = H x_input.
     """
     d = np.abs(np.asarray(h_exp) - np.asarray(h_sim)) * np.abs(x_input)
-    return 100.0 * np.mean(d, axis=axis) / np.asarray(static_load, float)   # eq. (5.12)
+    return 100.0 * np.mean(d, axis=axis) / np.asarray(static_load, float)  # eq. (5.12)
 
 
 def displacement_error(h_exp, h_sim, h_input_disp, axis=-1) -> np.ndarray:
@@ -84,9 +84,9 @@ def pointwise_error(channel: str, h_exp, h_sim, *, h_pad_acc, h_act, x_input, st
     diff = np.abs(np.asarray(h_exp) - np.asarray(h_sim))
     kind = CHANNEL_METRIC[channel]
     if kind == "acc":
-        return 100.0 * diff / np.abs(h_pad_acc)                          # eq. (5.11)
+        return 100.0 * diff / np.abs(h_pad_acc)  # eq. (5.11)
     if kind == "force":
-        return 100.0 * diff * np.abs(x_input) / np.asarray(static_load, float)[:, None]   # eq. (5.12)
+        return 100.0 * diff * np.abs(x_input) / np.asarray(static_load, float)[:, None]  # eq. (5.12)
     return 100.0 * diff / np.abs(h_act)
 
 

@@ -14,6 +14,7 @@ _CORNERS = ((0, "FL"), (2, "RL"))
 def write_plots(runs: list, folder: Path) -> list:
     """One PNG per run: rows = scored channels, columns = magnitude and phase; FL and RL corners."""
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 

@@ -34,19 +34,28 @@ def split_installation_spring(car: CarParameters, name: str | None) -> CarParame
     for cn in CORNERS:
         c = car.corners[cn]
         tree = parse_network(c.network.expression).tree
-        if (c.installation_stiffness is not None or not isinstance(tree, Combo) or tree.op != "series"
-                or not any(isinstance(ch, Element) and ch.name == name for ch in tree.children)):
+        if (
+            c.installation_stiffness is not None
+            or not isinstance(tree, Combo)
+            or tree.op != "series"
+            or not any(isinstance(ch, Element) and ch.name == name for ch in tree.children)
+        ):
             corners[cn] = c
             continue
         rest = [ch for ch in tree.children if not (isinstance(ch, Element) and ch.name == name)]
         expr = rest[0].expression() if len(rest) == 1 else Combo("series", tuple(rest)).expression()
         vals = {k: v for k, v in c.network.values.items() if k != name}
-        corners[cn] = dataclasses.replace(c, network=NetworkSpec(parse_network(expr).expression, vals),
-                                          installation_stiffness=c.network.values[name])
+        corners[cn] = dataclasses.replace(
+            c,
+            network=NetworkSpec(parse_network(expr).expression, vals),
+            installation_stiffness=c.network.values[name],
+        )
     return car.replace(corners=corners)
 
 
-def simulate_run(car: CarParameters, run: RigRun, fs: float, *, min_internal_hz: float = MIN_INTERNAL_HZ) -> dict:
+def simulate_run(
+    car: CarParameters, run: RigRun, fs: float, *, min_internal_hz: float = MIN_INTERNAL_HZ
+) -> dict:
     """Channels the model produces for the run's measured post displacements.
 
     Parameters
@@ -77,8 +86,12 @@ def simulate_run(car: CarParameters, run: RigRun, fs: float, *, min_internal_hz:
     res = simulate(model, t, road, outputs=["body_acc", "hub_acc", "cpl", "strut_disp"])
     static = car.static_loads()
     out = {"actuator_disp": act, "pad_acc": np.asarray(run.signals["pad_acc"], float)}
-    for name, q in (("body_acc", "body_acc"), ("hub_acc", "hub_acc"), ("pad_load", "cpl"),
-                    ("strut_disp", "strut_disp")):
+    for name, q in (
+        ("body_acc", "body_acc"),
+        ("hub_acc", "hub_acc"),
+        ("pad_load", "cpl"),
+        ("strut_disp", "strut_disp"),
+    ):
         y = res[q]
         y = resample_poly(y, 1, up, axis=0) if up > 1 else y
         y = y[:n].T

@@ -13,26 +13,44 @@ from inerter.solver.refine.command import refine
 from inerter.solver.refine.loop import RefineSettings
 
 BASE = {
-    "vehicle": "refine test car", "seed": 3,
+    "vehicle": "refine test car",
+    "seed": 3,
     "rates": {"internal": "800 Hz", "export": "80 Hz"},
     "sweep": {"f_start": "0.8 Hz", "f_end": "25 Hz", "duration": "16 s"},
-    "car": {"sprung_mass": "250 kg", "pitch_inertia": "30.5 kg*m^2", "roll_inertia": "28 kg*m^2",
-            "wheelbase": "1565 mm", "front_weight_distribution": 0.505, "track_front": "1320 mm",
-            "track_rear": "1210 mm", "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
-            "installation_ratio": {"front": 1.52, "rear": 1.57},
-            "tyre": {"model": "linear", "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
-                     "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"}}},
-    "suspension": {"network": "type1", "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
-                   "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"}},
-    "setups": [{"id": "conventional", "inerter": False},
-               {"id": "light", "values": {"front": {"b_s": "8 kg"}, "rear": {"b_s": "10 kg"}}},
-               {"id": "heavy", "values": {"front": {"b_s": "25 kg"}, "rear": {"b_s": "35 kg"}}}],
-    "runs": [{"setup": "conventional", "mode": "heave", "amplitude": "5 mm"},
-             {"setup": "conventional", "mode": "heave", "amplitude": "15 mm"},
-             {"setup": "conventional", "mode": "pitch", "amplitude": "10 mm"},
-             {"setup": "conventional", "mode": "roll", "amplitude": "10 mm"},
-             {"setup": "light", "mode": "heave", "amplitude": "10 mm"},
-             {"setup": "heavy", "mode": "heave", "amplitude": "10 mm"}],
+    "car": {
+        "sprung_mass": "250 kg",
+        "pitch_inertia": "30.5 kg*m^2",
+        "roll_inertia": "28 kg*m^2",
+        "wheelbase": "1565 mm",
+        "front_weight_distribution": 0.505,
+        "track_front": "1320 mm",
+        "track_rear": "1210 mm",
+        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
+        "installation_ratio": {"front": 1.52, "rear": 1.57},
+        "tyre": {
+            "model": "linear",
+            "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
+            "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"},
+        },
+    },
+    "suspension": {
+        "network": "type1",
+        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
+        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
+    },
+    "setups": [
+        {"id": "conventional", "inerter": False},
+        {"id": "light", "values": {"front": {"b_s": "8 kg"}, "rear": {"b_s": "10 kg"}}},
+        {"id": "heavy", "values": {"front": {"b_s": "25 kg"}, "rear": {"b_s": "35 kg"}}},
+    ],
+    "runs": [
+        {"setup": "conventional", "mode": "heave", "amplitude": "5 mm"},
+        {"setup": "conventional", "mode": "heave", "amplitude": "15 mm"},
+        {"setup": "conventional", "mode": "pitch", "amplitude": "10 mm"},
+        {"setup": "conventional", "mode": "roll", "amplitude": "10 mm"},
+        {"setup": "light", "mode": "heave", "amplitude": "10 mm"},
+        {"setup": "heavy", "mode": "heave", "amplitude": "10 mm"},
+    ],
 }
 #: the virtual rig may still carry the effect names used before docs/interfaces.md fixed them
 _OLD = {"unsprung_mass_from_inertance": "unsprung_mass_growth", "damper_digressive": "digressive_damper"}
@@ -55,5 +73,7 @@ def write_session(path, cfg: dict) -> dict:
 
 
 def run_refine(rigs) -> dict:
-    report, _ = refine([str(r) for r in rigs], load_settings(None, layout="type1", tyre="linear"), RefineSettings())
+    report, _ = refine(
+        [str(r) for r in rigs], load_settings(None, layout="type1", tyre="linear"), RefineSettings()
+    )
     return report

@@ -10,16 +10,31 @@ session with m_u = m_u0 + kappa b_s in the car data.
 
 import numpy as np
 import pytest
+from refine_sessions import config, run_refine, truth_name, write_session
 
 from inerter.model.tyres import make_vertical_tyre
 from inerter.solver.refine.kernel import describing_tyre
 
-from refine_sessions import config, run_refine, truth_name, write_session
-
-EXP_TYRE = {"model": "exponential",
-            "front": {"a": "171000 N/m", "b": 1250, "k_t0": "195000 N/m", "d": "3850 N*s/m", "n": 45, "c_t0": "200 N*s/m"},
-            "rear": {"a": "178000 N/m", "b": 1200, "k_t0": "185000 N/m", "d": "4100 N*s/m", "n": 50, "c_t0": "350 N*s/m"}}
-SUB_K = 20.0 * (2 * np.pi * 12.0) ** 2            # 20 kg at 12 Hz
+EXP_TYRE = {
+    "model": "exponential",
+    "front": {
+        "a": "171000 N/m",
+        "b": 1250,
+        "k_t0": "195000 N/m",
+        "d": "3850 N*s/m",
+        "n": 45,
+        "c_t0": "200 N*s/m",
+    },
+    "rear": {
+        "a": "178000 N/m",
+        "b": 1200,
+        "k_t0": "185000 N/m",
+        "d": "4100 N*s/m",
+        "n": 50,
+        "c_t0": "350 N*s/m",
+    },
+}
+SUB_K = 20.0 * (2 * np.pi * 12.0) ** 2  # 20 kg at 12 Hz
 KAPPA = 0.08
 
 _CACHE = {}
@@ -36,12 +51,26 @@ def _case(name, d):
         cfg["car"]["tyre"] = EXP_TYRE
         write_session(rigs[0], cfg)
     elif name == "digressive":
-        write_session(rigs[0], config(effects={truth_name("damper_digressive"): {
-            "knee_velocity": {"front": "0.05 m/s", "rear": "0.05 m/s"},
-            "high_speed_rate": {"front": "400 N*s/m", "rear": "400 N*s/m"}}}))
+        write_session(
+            rigs[0],
+            config(
+                effects={
+                    truth_name("damper_digressive"): {
+                        "knee_velocity": {"front": "0.05 m/s", "rear": "0.05 m/s"},
+                        "high_speed_rate": {"front": "400 N*s/m", "rear": "400 N*s/m"},
+                    }
+                }
+            ),
+        )
     elif name == "submass":
-        write_session(rigs[0], config(effects={"sprung_submass": {"mass": "20 kg", "stiffness": f"{SUB_K} N/m",
-                                                                  "damping": "150 N*s/m"}}))
+        write_session(
+            rigs[0],
+            config(
+                effects={
+                    "sprung_submass": {"mass": "20 kg", "stiffness": f"{SUB_K} N/m", "damping": "150 N*s/m"}
+                }
+            ),
+        )
     elif name == "unsprung":
         base = config()
         conv_runs = [r for r in base["runs"] if r["setup"] == "conventional"]
@@ -50,8 +79,10 @@ def _case(name, d):
             b = {ax: float(st["values"][ax]["b_s"].split()[0]) for ax in ("front", "rear")}
             cfg = config(setups=[st], runs=[r for r in base["runs"] if r["setup"] == st["id"]], seed=20 + i)
             # the independent truth: m_u = m_u0 + kappa b_s, written into the car data
-            cfg["car"]["unsprung_mass"] = {"front": f"{14 + KAPPA * b['front']} kg",
-                                           "rear": f"{15 + KAPPA * b['rear']} kg"}
+            cfg["car"]["unsprung_mass"] = {
+                "front": f"{14 + KAPPA * b['front']} kg",
+                "rear": f"{15 + KAPPA * b['rear']} kg",
+            }
             p = d / f"unsprung_{st['id']}.h5"
             write_session(p, cfg)
             rigs.append(p)
@@ -71,9 +102,15 @@ def test_no_undeclared_effect_adds_nothing(refine_dir):
     assert rep["unexplained"] == []
 
 
-@pytest.mark.parametrize("case,effect", [("tyre", "tyre_nonlinear"), ("digressive", "damper_digressive"),
-                                         ("submass", "sprung_submass"),
-                                         ("unsprung", "unsprung_mass_from_inertance")])
+@pytest.mark.parametrize(
+    "case,effect",
+    [
+        ("tyre", "tyre_nonlinear"),
+        ("digressive", "damper_digressive"),
+        ("submass", "sprung_submass"),
+        ("unsprung", "unsprung_mass_from_inertance"),
+    ],
+)
 def test_right_effect_added_and_held_out_error_falls(refine_dir, case, effect):
     rep = _case(case, refine_dir)
     assert rep["effects_added"][:1] == [effect]

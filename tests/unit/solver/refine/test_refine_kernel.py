@@ -15,24 +15,50 @@ def _car():
     corners = {}
     for c in CORNERS:
         front = c[0] == "F"
-        corners[c] = Corner(unsprung_mass=14.0 if front else 15.0, installation_ratio=1.5,
-                            network=NetworkSpec("parallel(k_s, c_s, b_s)",
-                                                {"k_s": 38000.0, "c_s": 1200.0, "b_s": 10.0 if front else 20.0}),
-                            tyre=TyreSpec("linear", {"k_t": 190000.0 if front else 185000.0, "c_t": 250.0}))
-    return CarParameters(sprung_mass=250.0, pitch_inertia=30.5, roll_inertia=28.0, a=0.78, b=0.785,
-                         track_front=1.32, track_rear=1.21, corners=corners)
+        corners[c] = Corner(
+            unsprung_mass=14.0 if front else 15.0,
+            installation_ratio=1.5,
+            network=NetworkSpec(
+                "parallel(k_s, c_s, b_s)", {"k_s": 38000.0, "c_s": 1200.0, "b_s": 10.0 if front else 20.0}
+            ),
+            tyre=TyreSpec("linear", {"k_t": 190000.0 if front else 185000.0, "c_t": 250.0}),
+        )
+    return CarParameters(
+        sprung_mass=250.0,
+        pitch_inertia=30.5,
+        roll_inertia=28.0,
+        a=0.78,
+        b=0.785,
+        track_front=1.32,
+        track_rear=1.21,
+        corners=corners,
+    )
 
 
 def _model(car):
     ax = {"front": "FL", "rear": "RL"}
-    return RefineModel(sprung_mass=car.sprung_mass, pitch_inertia=car.pitch_inertia, roll_inertia=car.roll_inertia,
-                       a=car.a, b=car.b, track_front=car.track_front, track_rear=car.track_rear,
-                       installation_ratio=np.full(4, 1.5), unsprung_mass=np.array([14.0, 14.0, 15.0, 15.0]),
-                       static_load=np.full(4, 800.0), expression="parallel(k_s, c_s, b_s)", installation_spring=None,
-                       shared={a: {"k_s": 38000.0, "c_s": 1200.0} for a in ax},
-                       inertance={"s": {"front": {"b_s": 10.0}, "rear": {"b_s": 20.0}}}, fitted={"s": True},
-                       tyre={"model": "linear", "front": {"k_t": 190000.0, "c_t": 250.0},
-                             "rear": {"k_t": 185000.0, "c_t": 250.0}})
+    return RefineModel(
+        sprung_mass=car.sprung_mass,
+        pitch_inertia=car.pitch_inertia,
+        roll_inertia=car.roll_inertia,
+        a=car.a,
+        b=car.b,
+        track_front=car.track_front,
+        track_rear=car.track_rear,
+        installation_ratio=np.full(4, 1.5),
+        unsprung_mass=np.array([14.0, 14.0, 15.0, 15.0]),
+        static_load=np.full(4, 800.0),
+        expression="parallel(k_s, c_s, b_s)",
+        installation_spring=None,
+        shared={a: {"k_s": 38000.0, "c_s": 1200.0} for a in ax},
+        inertance={"s": {"front": {"b_s": 10.0}, "rear": {"b_s": 20.0}}},
+        fitted={"s": True},
+        tyre={
+            "model": "linear",
+            "front": {"k_t": 190000.0, "c_t": 250.0},
+            "rear": {"k_t": 185000.0, "c_t": 250.0},
+        },
+    )
 
 
 @pytest.mark.parametrize("pattern", [[1, 1, 1, 1], [1, 1, -1, -1], [1, -1, 1, -1]])
@@ -42,13 +68,32 @@ def test_predict_equals_ride_model_frf(pattern):
     car = _car()
     f = np.geomspace(0.5, 30, 40)
     post = np.outer(pattern, np.ones(f.size)).astype(complex)
-    run = RunData("r", "s", "heave", 0.01, f, post, {q: np.zeros((4, f.size), complex) for q in CHANNELS},
-                  {q: np.ones((4, f.size)) for q in CHANNELS}, np.full((4, f.size), 1e-3), np.full((4, f.size), 0.05),
-                  float(f.size))
+    run = RunData(
+        "r",
+        "s",
+        "heave",
+        0.01,
+        f,
+        post,
+        {q: np.zeros((4, f.size), complex) for q in CHANNELS},
+        {q: np.ones((4, f.size)) for q in CHANNELS},
+        np.full((4, f.size), 1e-3),
+        np.full((4, f.size), 0.05),
+        float(f.size),
+    )
     p = predict(_model(car), [run])[0]
-    ex = frequency_response(full_car(car), f, outputs=["body_acc", "hub_acc", "cpl", "strut_disp"],
-                            inputs=np.array(pattern, float)[:, None])
-    for q, qe in (("body_acc", "body_acc"), ("hub_acc", "hub_acc"), ("pad_load", "cpl"), ("strut_disp", "strut_disp")):
+    ex = frequency_response(
+        full_car(car),
+        f,
+        outputs=["body_acc", "hub_acc", "cpl", "strut_disp"],
+        inputs=np.array(pattern, float)[:, None],
+    )
+    for q, qe in (
+        ("body_acc", "body_acc"),
+        ("hub_acc", "hub_acc"),
+        ("pad_load", "cpl"),
+        ("strut_disp", "strut_disp"),
+    ):
         ref = ex[qe][:, :, 0].T
         assert np.allclose(p[q], ref, rtol=1e-8, atol=1e-10 * np.abs(ref).max()), q
 

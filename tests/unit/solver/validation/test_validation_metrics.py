@@ -19,9 +19,15 @@ def test_force_error_uses_run_amplitude_and_static_weight():
 def test_channel_error_band_mask_and_empty_band():
     h_exp = np.ones((4, 3), complex)
     h_sim = np.array([[1, 1, 2]] * 4, complex)
-    kw = {"h_pad_acc": np.ones((4, 3)), "h_act": np.ones((4, 3)), "x_input": np.ones(3),
-          "static_load": np.ones(4)}
+    kw = {
+        "h_pad_acc": np.ones((4, 3)),
+        "h_act": np.ones((4, 3)),
+        "x_input": np.ones(3),
+        "static_load": np.ones(4),
+    }
     full = channel_error("body_acc", h_exp, h_sim, None, **kw)
     assert full == pytest.approx(np.full(4, 100 / 3))
-    assert channel_error("body_acc", h_exp, h_sim, np.array([True, True, False]), **kw) == pytest.approx(np.zeros(4))
+    assert channel_error("body_acc", h_exp, h_sim, np.array([True, True, False]), **kw) == pytest.approx(
+        np.zeros(4)
+    )
     assert np.all(np.isnan(channel_error("pad_load", h_exp, h_sim, np.zeros(3, bool), **kw)))
