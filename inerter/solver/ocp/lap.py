@@ -6,10 +6,10 @@ the lap with the method chosen from :data:`METHODS` (``qss`` here, ``mloa`` disp
 :mod:`inerter.solver.ocp.mloa`), writes the artefact and returns the JSON report.
 
 Artefact layout (``inerter-lap/1``): root attrs ``summary`` (the report JSON) and provenance;
-``/lap`` attrs (method, lap_time_s, converged, solve_time_s, line_length_m); ``/sectors``
+``/lap`` attrs (method, lap_time_s, converged, solve_time_s, info as JSON); ``/sectors``
 (``bounds_m``, ``times_s``); ``/histories`` (one dataset per signal on the samples ``s``);
 ``/line`` (``x``, ``y`` of the driven line); ``/ggv`` (``v``, ``frac``, ``ay_max``, ``ax_acc``,
-``ax_brk``; QSS only); ``/car`` (attrs of the car summary).
+``ax_brk``; QSS only); ``/car`` (the car summary; tyres, gearbox and brakes as subgroups).
 """
 
 from __future__ import annotations
