@@ -1,5 +1,6 @@
 # QSS lap of the TUM laptime-simulation F1 car on the racetrack-database Sakhir raceline, with the
 # modelling assumptions of that simulator, for the comparison of docs/lts.md (89.20 s there).
+# Needs the shared reference data next to the repository (../shared, not shipped).
 car: ../cars/f1_shanghai.yaml
 track: ../../../shared/tracks/racetrack-database/tracks/Sakhir.csv     # the circuit (widths)
 line: ../../../shared/tracks/racetrack-database/racelines/Sakhir.csv   # its minimum-curvature line
