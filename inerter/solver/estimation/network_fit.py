@@ -61,19 +61,6 @@ class FitResult:
         }
 
 
-def independent_points(freq: np.ndarray, record_duration: float) -> float:
-    """Number of statistically independent points on a frequency grid [-].
-
-    Neighbouring FFT bins of a record of length T are independent at spacing 1/T; a grid
-    denser than that carries correlated noise.  Each grid point counts min(1, df_i * T).
-    """
-    f = np.sort(np.asarray(freq, float))
-    if f.size < 2:
-        return float(f.size)
-    df = np.gradient(f)
-    return float(np.sum(np.minimum(1.0, np.abs(df) * record_duration)))
-
-
 @dataclass
 class FitData:
     """One measured dynamic stiffness and the model that predicts it.
@@ -90,7 +77,8 @@ class FitData:
         Non-negative weights: the inverse relative variance of each point
         (:func:`inverse_variance_weight`).
     n_independent : float, optional
-        Independent points among the m (see :func:`independent_points`); default m.
+        Statistically independent points among the m (an FRF grid denser than the record's 1/T
+        resolution carries correlated noise); default m.
     """
 
     model: Callable[[np.ndarray, dict], np.ndarray]

@@ -7,7 +7,7 @@ independent of inerter.model.networks.
 import numpy as np
 import pytest
 
-from inerter.solver.estimation.network_fit import FitData, fit_network, independent_points
+from inerter.solver.estimation.network_fit import FitData, fit_network
 
 TRUTH = dict(k_s=38000, c_s=1200, k_m=225000, k_i=1225e3, b_s=8.6, k_m2=187000, c_m2=380, c_m3=300)
 CONV = ("k_s", "c_s", "k_m", "k_i")
@@ -69,9 +69,3 @@ def test_inerter_stage_recovers_branch_with_conventional_fixed():
     for n in INERTER:
         assert abs(r.values[n] - TRUTH[n]) < 4 * r.stderr[n] or r.flags[n]
     assert r.corr.shape == (4, 4) and np.allclose(np.diag(r.corr), 1.0)
-
-
-def test_independent_points_counts_record_resolution():
-    f = np.linspace(1, 2, 101)  # 0.01 Hz spacing
-    assert independent_points(f, 10.0) == pytest.approx(10.1, rel=0.02)  # 1/T = 0.1 Hz
-    assert independent_points(f, 1000.0) == pytest.approx(101)
