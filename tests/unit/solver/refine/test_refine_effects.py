@@ -158,3 +158,21 @@ def test_tyre_law_recovered(refine_dir):
         assert np.allclose(k_f, k_t, rtol=0.2), ax
         for p in ("d", "n", "c_t0"):
             assert tyre[ax][p] == pytest.approx(truth.as_dict()[p], rel=0.2), (ax, p)
+
+
+def test_unexplained_residual_is_reported_not_pinned(refine_dir):
+    """Truth with a sprung submass, candidates without it: nothing is added, and the residual is
+    reported as unexplained where it lives (body acceleration around the 12 Hz submass mode)."""
+    from inerter.solver.estimation.config import load_settings
+    from inerter.solver.refine.command import refine
+    from inerter.solver.refine.effects import EFFECTS
+    from inerter.solver.refine.loop import RefineSettings
+
+    _case("submass", refine_dir)
+    rs = RefineSettings(candidates=tuple(n for n in EFFECTS if n != "sprung_submass"))
+    rep, _ = refine([str(refine_dir / "submass.h5")], load_settings(None, layout="type1", tyre="linear"), rs)
+    assert rep["effects_added"] == []
+    where = {(u["channel"], u["band"]) for u in rep["unexplained"]}
+    assert ("body_acc", "hub") in where
+    bands = rep["diagnosis"]["bands_hz"]["hub"]
+    assert bands[0] < 12.0 < bands[1]
