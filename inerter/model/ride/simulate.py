@@ -20,7 +20,7 @@ result equals the step-by-step one to ``tol``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
@@ -40,7 +40,9 @@ class SimulationResult:
     ``static`` holds the static contact-patch load of each tyre link [N];
     ``lift_off`` the fraction of steps each link spent without contact; ``segments`` the
     number of parareal segments used (1: step by step), ``passes`` the fine passes,
-    ``substeps`` the internal steps per sample of ``t``.
+    ``substeps`` the internal steps per sample of ``t``; ``rms[name]`` and ``peak[name]``
+    ((batch,) + (channel,)) the RMS and largest magnitude of each output from
+    ``stats_from`` on (over the internal steps; NaN samples skipped).
     """
 
     t: np.ndarray
@@ -51,6 +53,8 @@ class SimulationResult:
     segments: int = 1
     passes: int = 1
     substeps: int = 1
+    rms: dict = field(default_factory=dict)
+    peak: dict = field(default_factory=dict)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.data[name]
@@ -217,6 +221,8 @@ def simulate(
     segments: int | None = None,
     tol: float = 1e-7,
     substeps: int | None = None,
+    store: bool = True,
+    stats_from: float = 0.0,
 ) -> SimulationResult:
     """Simulate ``model`` driven by post displacements ``road`` on the uniform grid ``t``.
 
@@ -242,6 +248,10 @@ def simulate(
     substeps : int, optional
         Internal steps per sample of ``t`` (road interpolated linearly; default
         :func:`~inerter.model.ride.tyrebank.auto_substeps`, 1 for ordinary cars at 1 kHz).
+    store : bool
+        False: keep no time histories, only ``rms`` and ``peak`` (large batches).
+    stats_from : float
+        Time [s] from which ``rms`` and ``peak`` are accumulated (skip the start transient).
 
     Returns
     -------
@@ -272,8 +282,21 @@ def simulate(
     Ds_o = np.concatenate([S @ step.sys.Ds, step.sys.Ds[:, ft_rows]], axis=1)
     OxT, OrT, OfT = tr(Cs_o), tr(Ds_o[:, :, :nr2]), tr(Ds_o[:, :, nr2:])
     n_out = S.shape[1]
-    out = np.empty((model.B, t.size, S.shape[1]))
+    labels = {k: lab for k, (_, lab) in blocks.items()}
+    cols = dict(blocks)
+    wd_col = None
+    if "wdist" in names:  # eq. (4.23) of the total loads, appended as one more column
+        W = model.static_axle_loads()
+        front = [cols["cpl"][0].start + i for i, st in enumerate(model.stations) if st.axle == "front"]
+        rear = [cols["cpl"][0].start + i for i, st in enumerate(model.stations) if st.axle == "rear"]
+        wd0 = 100 * W["front"] / (W["front"] + W["rear"])
+        wd_col, labels["wdist"] = n_out, ("front",)
+        cols["wdist"] = (slice(n_out, n_out + 1), ("front",))
+    n_col = n_out + (wd_col is not None)
+    out = np.empty((model.B, t.size, n_col)) if store else None
     lifted = np.zeros((model.B, len(model.tyres)))
+    sumsq, peak, count = np.zeros((model.B, n_col)), np.zeros((model.B, n_col)), np.zeros((model.B, n_col))
+    k_stats = int(np.ceil((stats_from - t[0]) / dt - 1e-9)) if stats_from > t[0] else 0
     static_links = np.stack([tl.static_load for tl in model.tyres], axis=-1)
 
     def sink(k0, Xs, fs):
@@ -282,30 +305,38 @@ def simulate(
         o = tmm(ur[:, k0 : k0 + L], OrT)
         for b in range(model.B):
             o[:, b] += Xs[:, b] @ OxT[b] + fs[:, b] @ OfT[b]
-        out[:, k0 : k0 + L] = np.swapaxes(o[:, :, :n_out], 0, 1)
         lifted[:] += np.sum(o[:, :, n_out:] + static_links <= 1e-9 * static_links, axis=0)
+        ob = o[:, :, :n_out]
+        if wd_col is not None:
+            FF = W["front"] + ob[:, :, front].sum(axis=2)
+            FR = W["rear"] + ob[:, :, rear].sum(axis=2)
+            with np.errstate(divide="ignore", invalid="ignore"):  # NaN while every wheel is airborne
+                wd = 100 * FF / (FF + FR) - wd0  # eq. (4.23)
+            ob = np.concatenate([ob, wd[:, :, None]], axis=2)
+        if store:
+            out[:, k0 : k0 + L] = np.swapaxes(ob, 0, 1)
+        tail = ob[max(0, k_stats - k0) :]
+        if tail.shape[0]:
+            ok = np.isfinite(tail)
+            sumsq[:] += np.square(np.where(ok, tail, 0.0)).sum(axis=0)
+            count[:] += ok.sum(axis=0)
+            peak[:] = np.maximum(peak, np.where(ok, np.abs(tail), 0.0).max(axis=0))
 
     segments_used, passes = run_segmented(step, ur, segments, tol, sink)
-    data = {k: out[:, :, sl] for k, (sl, _) in blocks.items()}
-    labels = {k: lab for k, (_, lab) in blocks.items()}
-    if "wdist" in names:
-        W = model.static_axle_loads()
-        front = [i for i, st in enumerate(model.stations) if st.axle == "front"]
-        rear = [i for i, st in enumerate(model.stations) if st.axle == "rear"]
-        FF = W["front"][:, None] + data["cpl"][:, :, front].sum(axis=2)
-        FR = W["rear"][:, None] + data["cpl"][:, :, rear].sum(axis=2)
-        with np.errstate(divide="ignore", invalid="ignore"):  # NaN while every wheel is airborne
-            wd = 100 * FF / (FF + FR) - (100 * W["front"] / (W["front"] + W["rear"]))[:, None]  # eq. (4.23)
-        data["wdist"], labels["wdist"] = wd[:, :, None], ("front",)
-    data = {k: data[k] for k in names}
+    with np.errstate(invalid="ignore", divide="ignore"):
+        rms_all = np.sqrt(sumsq / count)
+    rms = {k: rms_all[:, cols[k][0]] for k in names}
+    peaks = {k: peak[:, cols[k][0]] for k in names}
+    data = {k: out[:, :, cols[k][0]] for k in names} if store else {}
     labels = {k: labels[k] for k in names}
     static, frac = static_links, lifted / t.size
     if k_sub > 1:
         data = {k: v[:, ::k_sub] for k, v in data.items()}
     if model.batch is None:
         data = {k: v[0] for k, v in data.items()}
+        rms, peaks = {k: v[0] for k, v in rms.items()}, {k: v[0] for k, v in peaks.items()}
         static, frac = static[0], frac[0]
-    return SimulationResult(t_out, data, labels, static, frac, segments_used, passes, k_sub)
+    return SimulationResult(t_out, data, labels, static, frac, segments_used, passes, k_sub, rms, peaks)
 
 
 __all__ = ["SimulationResult", "Stepper", "discretise", "march", "simulate"]

@@ -275,3 +275,22 @@ def test_parareal_windows_and_fallback_equal_step_by_step(car, monkeypatch):
         scale = np.max(np.abs(ref[name]))
         assert np.max(np.abs(win[name] - ref[name])) < 1e-5 * scale, name
         np.testing.assert_array_equal(fall[name], ref[name])
+
+
+def test_statistics_without_time_histories(car):
+    # store=False keeps only RMS and peak (large optimiser batches); they equal the statistics
+    # of the stored histories from stats_from on
+    batch = car.with_network_values(c_s=np.array([900.0, 2400.0]))
+    t = np.arange(3000) / 1000.0
+    r, rd = _sine(t, 8.0, 0.004)
+    road = np.stack([r, -r], axis=1)
+    names = ["cpl", "ride_height", "wdist"]
+    full = simulate(half_car(batch), t, road, outputs=names, stats_from=1.0, segments=1)
+    lean = simulate(half_car(batch), t, road, outputs=names, stats_from=1.0, segments=1, store=False)
+    assert lean.data == {}
+    keep = t >= 1.0
+    for name in names:
+        y = full[name][:, keep]
+        np.testing.assert_allclose(lean.rms[name], np.sqrt(np.mean(y**2, axis=1)), rtol=1e-12)
+        np.testing.assert_allclose(lean.peak[name], np.abs(y).max(axis=1), rtol=1e-12)
+        np.testing.assert_allclose(full.rms[name], lean.rms[name], rtol=1e-12)
