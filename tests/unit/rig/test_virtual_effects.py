@@ -50,3 +50,18 @@ def test_bilinear_excess_is_zero_below_knee_and_linear_above():
     v = np.array([-0.3, -0.05, 0.0, 0.05, 0.3])
     out = bilinear_excess(v, 1200.0, 0.1, 400.0)
     assert np.allclose(out, [0.2 * 800, 0, 0, 0, -0.2 * 800])
+
+
+def test_shipped_effects_session_is_type2_with_the_plain_session_values():
+    from pathlib import Path
+
+    from inerter.config.node import load_yaml
+    from inerter.rig.virtual_config import load_session
+
+    cfg = Path(__file__).resolve().parents[3] / "configs" / "rig"
+    plain = load_session(load_yaml(cfg / "thesis_session.yaml")[0])
+    fx = load_session(load_yaml(cfg / "thesis_effects_session.yaml")[0])
+    assert parse_network(fx.spec.expression).expression == parse_network(plain.spec.expression).expression
+    assert fx.spec.values == plain.spec.values
+    assert fx.spec.installation_spring == "k_i" and fx.spec.submass["mass"] == 30.0
+    assert fx.tyres["rear"].as_dict() == plain.tyres["rear"].as_dict()  # Table 5-8 either way
