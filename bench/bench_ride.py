@@ -76,6 +76,9 @@ def main() -> None:
     report("half car, 100 designs, nonlinear tyre, 60 s @ 1 kHz", best, med, cpu, 6.6, 0.66, per=100)
     print(f"  lift-off fraction max {res.lift_off.max():.3f}; segments {res.segments}", flush=True)
 
+    best, med, cpu, res = timed(lambda: simulate(half, t, road, outputs=["cpl", "ride_height"], store=False))
+    report("  same, statistics only (store=False)", best, med, cpu, 6.6, 0.66, per=100)
+
     one_half = half_car(car)
     best, med, cpu, res = timed(lambda: simulate(one_half, t, road))
     report(

@@ -25,13 +25,16 @@ MAX_ITER = 25
 WINDOW = 65536  # steps per parareal window (memory bound: inputs and states of a window)
 MIN_SEGMENT = 250  # steps
 TARGET_ROWS = 128
+MIN_SEGMENTS = 16
 
 
 def auto_segments(B: int, N: int) -> int:
-    """Number of parareal segments for a batch of ``B`` runs of ``N`` steps (1: step by step)."""
-    if B >= TARGET_ROWS // 4 or N < 4 * MIN_SEGMENT:
-        return 1
-    return int(max(1, min(TARGET_ROWS // B, N // MIN_SEGMENT)))
+    """Number of parareal segments for a batch of ``B`` runs of ``N`` steps (1: step by step).
+
+    Parareal costs about 5 fine passes, so it pays only with at least ``MIN_SEGMENTS``
+    segments of at least ``MIN_SEGMENT`` steps (a few designs, long runs)."""
+    P = min(TARGET_ROWS // B, N // MIN_SEGMENT)
+    return int(P) if P >= MIN_SEGMENTS else 1
 
 
 def _pad(ur: np.ndarray, n: int) -> np.ndarray:

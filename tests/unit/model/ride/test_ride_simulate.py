@@ -135,7 +135,8 @@ def test_lift_off_contact_force_cannot_pull(car):
     fs, T = 1000.0, 2.0
     t = np.arange(int(T * fs)) / fs
     r, rd = _sine(t, 17.0, 0.012, ramp=0.2)
-    res = simulate(model, t, r, rd, outputs=["cpl", "hub_acc"])
+    res = simulate(model, t, r, rd, outputs=["cpl", "hub_acc"], segments=8)
+    assert res.segments == 8  # parareal converged through the lift-off
     total = res["cpl"][:, 0] + res.static[0]
     assert res.lift_off[0] > 0.01
     assert total.min() >= -1e-9 * res.static[0]
@@ -181,7 +182,7 @@ def test_batch_rows_equal_single_runs_and_deterministic(car):
         )
         for name in ri.data:
             np.testing.assert_allclose(rb[name][i], ri[name], rtol=1e-12, atol=1e-12 * np.abs(ri[name]).max())
-    once = simulate(half_car(batch), t, road, outputs=["cpl"])  # default (parareal) path
+    once = simulate(half_car(batch), t, road, outputs=["cpl"])  # default path
     again = simulate(half_car(batch), t, road, outputs=["cpl"])
     assert np.array_equal(again["cpl"], once["cpl"])
 
