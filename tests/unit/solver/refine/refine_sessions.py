@@ -72,8 +72,11 @@ def write_session(path, cfg: dict) -> dict:
     return rep
 
 
-def run_refine(rigs) -> dict:
-    report, _ = refine(
-        [str(r) for r in rigs], load_settings(None, layout="type1", tyre="linear"), RefineSettings()
-    )
+#: the loop's defaults except two (not three) candidates cross-validated per round: the same
+#: logic at less cost, for a fast suite
+FAST = RefineSettings(n_scored=2)
+
+
+def run_refine(rigs, settings: RefineSettings = FAST) -> dict:
+    report, _ = refine([str(r) for r in rigs], load_settings(None, layout="type1", tyre="linear"), settings)
     return report

@@ -10,7 +10,7 @@ session with m_u = m_u0 + kappa b_s in the car data.
 
 import numpy as np
 import pytest
-from refine_sessions import config, run_refine, truth_name, write_session
+from refine_sessions import FAST, config, run_refine, truth_name, write_session
 
 from inerter.model.tyres import make_vertical_tyre
 from inerter.solver.refine.kernel import describing_tyre
@@ -163,14 +163,13 @@ def test_tyre_law_recovered(refine_dir):
 def test_unexplained_residual_is_reported_not_pinned(refine_dir):
     """Truth with a sprung submass, candidates without it: nothing is added, and the residual is
     reported as unexplained where it lives (body acceleration around the 12 Hz submass mode)."""
-    from inerter.solver.estimation.config import load_settings
-    from inerter.solver.refine.command import refine
+    import dataclasses
+
     from inerter.solver.refine.effects import EFFECTS
-    from inerter.solver.refine.loop import RefineSettings
 
     _case("submass", refine_dir)
-    rs = RefineSettings(candidates=tuple(n for n in EFFECTS if n != "sprung_submass"))
-    rep, _ = refine([str(refine_dir / "submass.h5")], load_settings(None, layout="type1", tyre="linear"), rs)
+    rs = dataclasses.replace(FAST, candidates=tuple(n for n in EFFECTS if n != "sprung_submass"))
+    rep = run_refine([refine_dir / "submass.h5"], rs)
     assert rep["effects_added"] == []
     where = {(u["channel"], u["band"]) for u in rep["unexplained"]}
     assert ("body_acc", "hub") in where
