@@ -39,6 +39,7 @@ class FitResult:
     fixed: dict[str, float]
     cost: float
     rms_rel_residual: float
+    chi2_reduced: float
     n_points: int
     n_independent: float
     starts: int
@@ -55,6 +56,7 @@ class FitResult:
             "fixed": dict(self.fixed),
             "corr": np.round(self.corr, 4).tolist(),
             "rms_rel_residual": self.rms_rel_residual,
+            "chi2_reduced": self.chi2_reduced,
             "n_points": self.n_points,
             "n_independent": self.n_independent,
             "starts": self.starts,
@@ -217,6 +219,7 @@ def fit_network(
     n_ind = float(min(max(n_ind, len(names) + 1), m))
     # 2m residuals carry the information of 2 n_ind independent ones (oversampled FRF grid)
     s2 = float(res @ res) / (2 * m) * (2 * n_ind) / max(2 * n_ind - len(names), 1.0)
+    chi2 = float(res @ res) / max(2 * m - len(names), 1)
     cov = _covariance(best.jac * np.sqrt(n_ind / m), s2)
     sd_log = np.sqrt(np.clip(np.diag(cov), 0, None))
     vals = {n: float(np.exp(v)) for n, v in zip(names, p, strict=True)}
@@ -249,6 +252,7 @@ def fit_network(
         flags=flags,
         fixed=dict(fixed),
         cost=float(best.cost),
+        chi2_reduced=chi2,
         rms_rel_residual=rms,
         n_points=m,
         n_independent=n_ind,
