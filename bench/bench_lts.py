@@ -98,8 +98,103 @@ def bench_qss() -> None:
     assert math.isfinite(r["lap_time_s"])
 
 
+# -- MLOA (added by the MLOA stage) -------------------------------------------------------------
+def _mloa_lap(car, track, ride, settings, road=None):
+    from inerter.solver.ocp.mloa import solve_mloa
+
+    t0 = time.perf_counter()
+    res = solve_mloa(car, track, settings, ride=ride, road=road, progress=False)
+    return time.perf_counter() - t0, res
+
+
+def _load_response(res, band):
+    """Peak frequency [Hz] in ``band`` of the contact-patch load response to the road (fig. 6-33):
+    |H1| = |P(road, load) / P(road, road)| from the lap's histories resampled in time."""
+    from scipy.signal import csd, welch
+
+    h = res["histories"]
+    t = np.asarray(h["t"], float)
+    fs = 200.0
+    tu = np.arange(t[0], t[-1], 1.0 / fs)
+    out = {}
+    for load, road in (("fz_f", "zr_f"), ("fz_r", "zr_r")):
+        y = np.interp(tu, t, np.asarray(h[load], float))
+        x = np.interp(tu, t, np.asarray(h[road], float))
+        f, pxy = csd(x - x.mean(), y - y.mean(), fs=fs, nperseg=2048)
+        _, pxx = welch(x - x.mean(), fs=fs, nperseg=2048)
+        sel = (f >= band[0]) & (f <= band[1])
+        out[load] = float(f[sel][np.argmax(np.abs(pxy[sel] / pxx[sel]))])
+    return out
+
+
+def bench_mloa() -> None:
+    """MLOA: full lap of the shipped Bahrain-like track (target 120 s, goal 30 s, < 2 GB), its lap
+    time against the QSS of the same car on the same line limits (-3 % / +2 %), the body and hub
+    modes in the contact-patch load spectrum (fig. 6-33), and the sensitivities decide relies on
+    (downforce, mass, road roughness, damping, inertance) on the smaller hairpin track."""
+    import copy
+    import resource
+
+    from inerter.parameters.car import CarParameters
+    from inerter.solver.ocp.mloa import MloaSettings
+    from inerter.solver.ocp.mloa_inputs import default_lines
+    from inerter.track.io import load_track
+    from inerter.track.road import generate, iso8608
+
+    car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
+    ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    bahrain = load_track(ROOT / "tracks" / "bahrain.yaml")
+    budget = int(os.environ.get("MLOA_BENCH_ITER", "40"))
+    g0, w, oref = iso8608("B")
+    road = generate(bahrain.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
+    t, res = _mloa_lap(car, bahrain, ride, {"max_iter": budget}, road=road)
+    mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0 ** 2
+    report("mloa: Bahrain-like full lap (ISO B road)", t, 120.0,
+           extra=f"lap {res['lap_time_s']:.2f} s, converged {res['converged']}, {res['iterations']} it, "
+                 f"{res['n_steps']} steps, within track {res['within_track']}")
+    report("mloa: Bahrain-like full lap vs goal", t, 30.0)
+    report("mloa: peak memory", mem, 2.0, unit="GB")
+    st = MloaSettings()
+    lines = default_lines(bahrain, st)
+    n = np.interp(bahrain.s, lines["s"], lines["min_curvature"])
+    qss = solve_qss(car, bahrain.follow(n))["lap_time_s"]
+    report("mloa lap / qss lap (same car, MCP line)", res["lap_time_s"] / qss, 1.0, unit="-",
+           extra=f"qss {qss:.2f} s; accepted -3 %/+2 %")
+    pk = _load_response(res, (1.5, 6.0))
+    hub = _load_response(res, (8.0, 30.0))
+    report("mloa: body-mode peak of the tyre load (front)", pk["fz_f"], 3.0, unit="Hz",
+           extra=f"rear {pk['fz_r']:.2f} Hz")
+    report("mloa: hub-mode peak of the tyre load (front)", hub["fz_f"], 15.0, unit="Hz",
+           extra=f"rear {hub['fz_r']:.2f} Hz")
+
+    hair = load_track(ROOT / "tracks" / "hairpin.yaml")
+    quick = {"max_iter": int(os.environ.get("MLOA_BENCH_ITER_SMALL", "15"))}
+    _, base = _mloa_lap(car, hair, ride, quick)
+    aero = copy.copy(car.aero)
+    aero.area = aero.area * 1.2
+    variants = {
+        "downforce +20 %": (car.replace(aero=aero), ride, None),
+        "mass +10 %": (car.replace(mass=car.mass * 1.1), ride, None),
+        "rough road (ISO C)": (car, ride, generate(hair.length, g0=iso8608("C")[0], waviness=w,
+                                                   omega_ref=oref, seed=1)),
+        "front+rear damping x 1.5": (car, ride.with_network_values(
+            "front", c_s=1.5 * float(ride.corners["FL"].network.values["c_s"])).with_network_values(
+            "rear", c_s=1.5 * float(ride.corners["RL"].network.values["c_s"])), None),
+        "inertance x 2": (car, ride.with_network_values(
+            "front", b_s=2 * float(ride.corners["FL"].network.values["b_s"])).with_network_values(
+            "rear", b_s=2 * float(ride.corners["RL"].network.values["b_s"])), None),
+    }
+    print(f"mloa: hairpin base lap {base['lap_time_s']:.3f} s (converged {base['converged']})")
+    for name, (c, r, rd) in variants.items():
+        _, v = _mloa_lap(c, hair, r, quick, road=rd)
+        d = v["lap_time_s"] - base["lap_time_s"]
+        print(f"mloa: hairpin {name:<28s} lap {v['lap_time_s']:.3f} s  delta {d:+.3f} s "
+              f"(converged {v['converged']})")
+
+
 def main() -> None:
     bench_qss()
+    bench_mloa()
 
 
 if __name__ == "__main__":

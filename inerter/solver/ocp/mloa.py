@@ -96,6 +96,9 @@ class MloaSettings:
         yaw-rate feedback, keeps the single-shooting lap stable and the NLP
         starts exactly at the clean PID lap.  False: the thesis's open-loop
         pedal points (fitted to the PID run for the initial guess).
+    contact_length : float
+        The road is averaged over this length [m] (the tyre envelops shorter
+        unevenness; a formula slick's contact patch is ~0.15-0.25 m long).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.
@@ -130,6 +133,7 @@ class MloaSettings:
     min_relaxation: float = 0.1
     residualise_above: float = 2513.0
     stability_safety: float = 0.5
+    contact_length: float = 0.2
     guess_attempts: int = 12
     speed_feedback: bool = True
     guess_backoff: float = 0.93
@@ -174,6 +178,7 @@ class MloaSettings:
             min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
             residualise_above=node.quantity("residualise_above", "1/s", d.residualise_above, min=1.0),
             stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
+            contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0),
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
@@ -510,6 +515,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     hist = {name: X[i] for i, name in enumerate(loop.model.state_names())}
     if pid:
         hist["pid_integral"] = X[-1]
+    hist["zr_f"], hist["zr_r"] = pn_nodes[1], pn_nodes[3]     # road under the wheels [m]
     hist.update({name: Y[i] for i, name in enumerate(OUTPUT_NAMES)})
     hist.update(inp.extra_histories(loop.model, X, Y))
     lap = float(X[IDX["t"], -1])

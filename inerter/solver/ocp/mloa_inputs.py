@@ -53,6 +53,22 @@ def _road_function(road):
                      expected="None, a RoadProfile, a callable height(s) or an object with height(s)")
 
 
+def _enveloped(road_f, length: float, contact: float, spacing: float = 0.01):
+    """The road as the tyre feels it: a moving average over the contact length (periodic).
+
+    A tyre envelops unevenness shorter than its contact patch; the average also removes the
+    wavelengths the RK4 steps could not resolve (they would alias into the ride band).
+    """
+    s = np.arange(0.0, length, spacing)
+    z = np.asarray(road_f(s), float)
+    k = max(int(round(contact / spacing)), 1)
+    if k > 1:
+        ext = np.concatenate([z[-k:], z, z[:k]])
+        c = np.cumsum(np.concatenate([[0.0], ext]))
+        z = ((c[k:] - c[:-k]) / k)[k // 2:k // 2 + len(z)]
+    return _periodic(s, z, length)
+
+
 def line_curvature(track, n_of_s, ds: float = 1.0, smooth: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
     """Curvature [1/m] of the path at lateral offset ``n(s)``, on a ``ds`` grid (smoothed)."""
     s = np.arange(0.0, track.length, ds)
@@ -212,7 +228,7 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
 
     steering = loop.steering
     P = len(steering.preview_times)
-    road_f = _road_function(road)
+    road_f = _enveloped(_road_function(road), L, st.contact_length) if road is not None else _road_function(None)
     dz = 0.05
 
     pn_blocks, dec_maps = [], []

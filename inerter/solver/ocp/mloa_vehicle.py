@@ -69,12 +69,19 @@ class CarParts:
             raise InputError(f"drive {car.drive!r}", field="powertrain.drive",
                              expected="rear (the MLOA single-track model is RWD, section 6.2.2)")
 
+    #: load [N] per wheel below which the tyre is evaluated at this load and its forces scaled
+    #: down linearly: Magic Formula factors are 0/0 at zero load (a lifted wheel)
+    FZ_FLOOR = 10.0
+
     def tyre_forces(self, axle, kappa, alpha, fz):
-        fx, fy = self._tyres[axle].forces(kappa, alpha, 0.5 * fz)
-        return 2.0 * fx, 2.0 * fy
+        fzw = 0.5 * fz
+        fz_eval = ca.fmax(fzw, self.FZ_FLOOR)
+        fx, fy = self._tyres[axle].forces(kappa, alpha, fz_eval)
+        scale = fzw / fz_eval
+        return 2.0 * fx * scale, 2.0 * fy * scale
 
     def relaxation_lengths(self, axle, fz):
-        sk, sa = self._tyres[axle].relaxation_lengths(0.5 * fz)
+        sk, sa = self._tyres[axle].relaxation_lengths(ca.fmax(0.5 * fz, self.FZ_FLOOR))
         return ca.fmax(sk, self.min_relaxation), ca.fmax(sa, self.min_relaxation)
 
     def aero(self, h_f, h_r, speed):
