@@ -86,6 +86,18 @@ $(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.y
 
 DEMO_TARGETS += $(RESULTS)/lap_qss.h5
 
+# ---- transient lap (MLOA, thesis sec. 6.4) driven by the estimated ride model; a lap that does not
+# converge within the iteration budget exits 1 but is saved (best lap found, converged=false) ----
+MLOA_PARAMS ?= $(RESULTS)/params.h5
+$(RESULTS)/lap_mloa.h5: .venv/.stamp $(LTS_CONFIG) $(MLOA_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml
+	@mkdir -p $(RESULTS)
+	$(INERTER) lts $(LTS_CONFIG) --method mloa --params $(MLOA_PARAMS) --plots $(PLOTS)/lts_mloa -o $@ --force \
+	    || [ $$? -eq 1 ]
+
+ifneq ($(filter $(MLOA_PARAMS),$(DEMO_TARGETS))$(wildcard $(MLOA_PARAMS)),)
+DEMO_TARGETS += $(RESULTS)/lap_mloa.h5
+endif
+
 # ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
 OPT_PARAMS    ?= $(RESULTS)/params.h5
 OPT_CONFIG    ?= configs/optimise/demo.yaml
