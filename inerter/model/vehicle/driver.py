@@ -14,8 +14,9 @@ All functions use casadi operations, so they accept floats and casadi symbols.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -113,7 +114,7 @@ def preview_errors(n, xi, lever: Sequence[Any], geo: Sequence[Sequence[Any]], n_
         Error [m], positive when the preview point is left of the path.
     """
     out = []
-    for L, (A, D, sdp, cdp), nt in zip(lever, geo, n_target):
+    for L, (A, D, sdp, cdp), nt in zip(lever, geo, n_target, strict=True):
         px = L * ca.cos(xi) - A          # preview point relative to the centreline point at s + L
         py = n + L * ca.sin(xi) - D
         out.append(-px * sdp + py * cdp - nt)
@@ -174,7 +175,7 @@ class PreviewSteering:
         """Road-wheel angle [rad] (positive left) from the errors [m, rad], eq. (6.17)."""
         total = _sat(self.k_offset * e_offset, self.term_limit) + _sat(self.k_heading * e_heading,
                                                                         self.term_limit)
-        for e, k in zip(errors, gains):
+        for e, k in zip(errors, gains, strict=True):
             total = total + _sat(k * e, self.term_limit)
         return -_sat(total, self.delta_max)
 

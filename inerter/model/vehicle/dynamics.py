@@ -29,8 +29,9 @@ solver for exact derivatives.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Protocol, Sequence
+from typing import Any, Protocol
 
 import casadi as ca
 import numpy as np
@@ -188,7 +189,7 @@ def combine_corners(realisations: Sequence[Any]) -> tuple[np.ndarray, np.ndarray
     B = np.zeros(n)
     C = np.zeros(n)
     k = 0
-    for r, m in zip(realisations, sizes):
+    for r, m in zip(realisations, sizes, strict=True):
         if m:
             A[k:k + m, k:k + m] = np.asarray(r.A, float).reshape(m, m)
             B[k:k + m] = np.asarray(r.B, float).reshape(m)
@@ -452,7 +453,7 @@ class SingleTrackModel:
         return dxds, o
 
 
-def stability_step(model: "SingleTrackModel", speeds, safety: float = 0.8) -> np.ndarray:
+def stability_step(model: SingleTrackModel, speeds, safety: float = 0.8) -> np.ndarray:
     """Largest stable RK4 distance step [m] at each speed, from the linearised car.
 
     The time-domain Jacobian at straight running is computed by casadi; RK4 is

@@ -25,12 +25,15 @@ from dataclasses import dataclass, field, fields
 import casadi as ca
 import numpy as np
 
-from inerter.errors import AnalysisError, InerterError, InputError
-from inerter.model.vehicle.driver import (PEDAL_DRIVERS, SPEED_DRIVERS, STEERING_DRIVERS,
-                                          curvature_speed, make_driver)
-from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, static_state
 from inerter import progress as _progress
-from inerter.solver.ocp import mloa_grid as grid
+from inerter.errors import AnalysisError, InerterError, InputError
+from inerter.model.vehicle.driver import (
+    PEDAL_DRIVERS,
+    SPEED_DRIVERS,
+    STEERING_DRIVERS,
+    make_driver,
+)
+from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, static_state
 from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs, default_lines, qss_reference
 from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar, jit_available
 
@@ -141,7 +144,7 @@ class MloaSettings:
     jit_flags: str = "-O0"
 
     @classmethod
-    def from_mapping(cls, data: dict, file: str = "<settings>") -> "MloaSettings":
+    def from_mapping(cls, data: dict, file: str = "<settings>") -> MloaSettings:
         """Settings from a plain mapping; unknown keys are an InputError."""
         names = {f.name: f for f in fields(cls)}
         kw = {}
@@ -153,7 +156,7 @@ class MloaSettings:
         return cls(**kw)
 
     @classmethod
-    def from_config(cls, node) -> "MloaSettings":
+    def from_config(cls, node) -> MloaSettings:
         """Settings from a ConfigNode (unit strings accepted, ranges checked)."""
         d = cls()
         kw = dict(

@@ -159,7 +159,7 @@ class LapInputs:
         nx = loop.nx
         f = np.broadcast_to(np.asarray(factor, float), self.nodes.shape)
         err = f[1:] * self.v_ref_nodes[1:] - X[IDX["u"]]
-        u = np.array([float(speed_driver.pedal(e, i, 0.0)) for e, i in zip(err, X[nx])])
+        u = np.array([float(speed_driver.pedal(e, i, 0.0)) for e, i in zip(err, X[nx], strict=True)])
         Phi = self.phi_nodes[1:]
         sol = sparse_linalg.lsqr(Phi, u, atol=1e-10, btol=1e-10)[0]
         return np.clip(sol, -1.0, 1.0)
@@ -228,7 +228,9 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
 
     steering = loop.steering
     P = len(steering.preview_times)
-    road_f = _enveloped(_road_function(road), L, st.contact_length) if road is not None else _road_function(None)
+    road_f = _road_function(road)
+    if road is not None:
+        road_f = _enveloped(road_f, L, st.contact_length)
     dz = 0.05
 
     pn_blocks, dec_maps = [], []
@@ -268,7 +270,8 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
     Wn = sparse.csr_matrix(weights(nodes[1:]))
     target = (n_mcp_f(nodes[1:]), n_sp_f(nodes[1:]) - n_mcp_f(nodes[1:]), Wn)
     return LapInputs(nodes=nodes, h=h, pn=pn, dec_maps=dec_maps, n_controls=p, n_sections=m,
-                     control_s=ctrl, section_bounds=np.asarray(bounds), eps_initial=np.full(m, st.eps_initial),
+                     control_s=ctrl, section_bounds=np.asarray(bounds),
+                     eps_initial=np.full(m, st.eps_initial),
                      v_ref_nodes=v_f(nodes), w_left_lim_all=wl - st.track_margin,
                      w_right_lim_all=wr - st.track_margin, target_map=target,
                      phi_nodes=grid.interpolation_matrix(ctrl, nodes, L), track=track)

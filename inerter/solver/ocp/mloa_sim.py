@@ -133,7 +133,8 @@ class ClosedLoopCar:
             return self.rhs(xx, sub[0], sub[1], pid)[0]
 
         xn = rk4_step(f, x, subs, h)
-        opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": jit_flags.split(), "verbose": False},
+        opts = {"jit": True, "compiler": "shell",
+                "jit_options": {"flags": jit_flags.split(), "verbose": False},
                 "jit_cleanup": True} if jit else {}
         return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"], opts)
 

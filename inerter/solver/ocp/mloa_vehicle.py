@@ -19,15 +19,21 @@ evaluated per wheel at half the axle load and doubled.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import casadi as ca
 import numpy as np
 
 from inerter.errors import InputError
-from inerter.model.vehicle.dynamics import (AxleSuspension, Chassis, SingleTrackModel, combine_corners,
-                                            residualise)
+from inerter.model.vehicle.dynamics import (
+    AxleSuspension,
+    Chassis,
+    SingleTrackModel,
+    combine_corners,
+    residualise,
+)
 
 #: Wheel + tyre spin inertia assumed when the car config gives none [kg m^2 per wheel]
 #: (a 13-inch formula-car wheel and tyre, ~0.5-1 kg m^2; the value only sets how fast
@@ -43,8 +49,9 @@ def _smooth_abs(x, eps):
 #: the numpy models there do not accept symbols, so the same equations are written here.
 VERTICAL_TYRE_KERNELS: dict[str, Callable[[Any, Any, dict], Any]] = {
     "linear": lambda x, v, p: p["k_t"] * x + p["c_t"] * v,
-    "exponential": lambda x, v, p: ((p["a"] * ca.exp(-p["b"] * _smooth_abs(x, 1e-5)) + p["k_t0"]) * x  # eq. (5.7)
-                                    + (p["d"] * ca.exp(-p["n"] * _smooth_abs(v, 1e-4)) + p["c_t0"]) * v),  # (5.8)
+    "exponential": lambda x, v, p: (
+        (p["a"] * ca.exp(-p["b"] * _smooth_abs(x, 1e-5)) + p["k_t0"]) * x      # eq. (5.7)
+        + (p["d"] * ca.exp(-p["n"] * _smooth_abs(v, 1e-4)) + p["c_t0"]) * v),  # eq. (5.8)
 }
 
 
@@ -59,7 +66,7 @@ def vertical_tyre_function(model: str, params: dict, n_tyres: float = 2.0):
 
 
 class CarParts:
-    """The lap car's force submodels behind the :class:`~inerter.model.vehicle.dynamics.VehicleParts` protocol."""
+    """The lap car's force submodels behind the ``dynamics.VehicleParts`` protocol."""
 
     def __init__(self, car, min_relaxation: float) -> None:
         self.car = car

@@ -7,9 +7,17 @@ import numpy as np
 import pytest
 
 from inerter.errors import InputError
-from inerter.model.vehicle.driver import (PEDAL_DRIVERS, STEERING_DRIVERS, PidSpeed, PreviewSteering,
-                                          YawFeedbackPedal, curvature_speed, make_driver,
-                                          preview_errors, preview_geometry)
+from inerter.model.vehicle.driver import (
+    PEDAL_DRIVERS,
+    STEERING_DRIVERS,
+    PidSpeed,
+    PreviewSteering,
+    YawFeedbackPedal,
+    curvature_speed,
+    make_driver,
+    preview_errors,
+    preview_geometry,
+)
 
 R = 100.0
 

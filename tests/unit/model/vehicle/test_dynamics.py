@@ -8,8 +8,17 @@ import numpy as np
 import pytest
 
 from inerter.model.vehicle.dynamics import (
-    G, IDX, AxleSuspension, Chassis, SingleTrackModel, combine_corners, residualise, rk4_step,
-    stability_step, static_state)
+    IDX,
+    AxleSuspension,
+    Chassis,
+    G,
+    SingleTrackModel,
+    combine_corners,
+    residualise,
+    rk4_step,
+    stability_step,
+    static_state,
+)
 
 
 class SimpleParts:
