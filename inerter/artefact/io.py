@@ -111,6 +111,9 @@ def write_artefact(path: str | Path, schema: str, fill: Callable[[h5py.File], No
             for k, v in (extra_attrs or {}).items():
                 a[k] = v
             fill(h5)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp creates 0600; give the file the usual permissions
         os.replace(tmp, out)
     except BaseException:
         with contextlib.suppress(OSError):

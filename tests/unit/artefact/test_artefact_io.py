@@ -79,3 +79,13 @@ def test_no_pickle_in_tree(tmp_path):
             if isinstance(obj, h5py.Dataset):
                 assert obj.dtype.kind != "O" or h5py.check_string_dtype(obj.dtype) is not None
         h5.visititems(visit)
+
+
+def test_artefact_gets_umask_permissions(tmp_path):
+    import os
+
+    out = tmp_path / "perm.h5"
+    write_artefact(out, "inerter-lap/1", lambda h5: None)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (out.stat().st_mode & 0o777) == (0o666 & ~umask)
