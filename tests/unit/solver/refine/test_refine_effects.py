@@ -62,6 +62,10 @@ def _case(name, d):
                 }
             ),
         )
+    elif name == "topmount":
+        write_session(
+            rigs[0], config(effects={"damper_top_mount": {"k_m": {"front": "60 kN/m", "rear": "60 kN/m"}}})
+        )
     elif name == "submass":
         write_session(
             rigs[0],
@@ -109,6 +113,7 @@ def test_no_undeclared_effect_adds_nothing(refine_dir):
         ("digressive", "damper_digressive"),
         ("submass", "sprung_submass"),
         ("unsprung", "unsprung_mass_from_inertance"),
+        ("topmount", "damper_top_mount"),
     ],
 )
 def test_right_effect_added_and_held_out_error_falls(refine_dir, case, effect):
@@ -132,6 +137,14 @@ def test_submass_parameters_recovered(refine_dir):
     assert _p(rep, "extra/submass/mass") == pytest.approx(20.0, rel=0.2)
     assert _p(rep, "extra/submass/stiffness") == pytest.approx(SUB_K, rel=0.2)
     assert _p(rep, "extra/submass/damping") == pytest.approx(150.0, rel=0.2)
+
+
+def test_top_mount_recovered(refine_dir):
+    """A network effect: c_s -> series(c_s, k_m) rewritten into the corner network."""
+    rep = _case("topmount", refine_dir)
+    for ax in ("front", "rear"):
+        assert _p(rep, f"{ax}/k_m") == pytest.approx(60e3, rel=0.2)
+    assert rep["network"] == "parallel(k_s, series(c_s, k_m), b_s)"
 
 
 def test_unsprung_growth_recovered(refine_dir):
