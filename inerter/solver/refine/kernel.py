@@ -113,7 +113,6 @@ def _predict_group(m: RefineModel, runs: list) -> list:
     g = -T.copy()
     for i in range(4):
         g[i, 3 + i] += 1.0
-    net = _net(m.expression)
     Knet = np.empty((R, 4, nf), complex)
     kinst = np.full((R, 4), np.inf)
     mu = np.empty((R, 4))
@@ -122,6 +121,7 @@ def _predict_group(m: RefineModel, runs: list) -> list:
     for j, r in enumerate(runs):
         if r.setup not in cache:
             vals = {ax: m.values(r.setup, ax) for ax in AXLES}
+            net = _net(m.expression_for(r.setup))
             cache[r.setup] = (
                 vals,
                 {ax: net.dynamic_stiffness(om, vals[ax]) for ax in AXLES},  # eq. (5.4)

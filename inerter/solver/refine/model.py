@@ -17,10 +17,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from inerter.model.networks import parse_network
+from inerter.model.networks import parse_network, remove_inerters
 
 AXLES = ("front", "rear")
 _PARSED: dict = {}
+_CONV: dict = {}
 
 
 def _parse(expr: str):
@@ -66,14 +67,25 @@ class RefineModel:
         net = self.network
         return [p for p in net.parameters if net.kinds[p] == "inerter"]
 
+    def expression_for(self, setup: str) -> str:
+        """The network of a setup: the full one with inerters fitted, else the inerter branch
+        removed (:func:`remove_inerters`: a branch holding an inerter goes with it, so e.g. the
+        friction c_m3 of parallel(b_s, c_m3) is gone too, as on the car)."""
+        if self.fitted.get(setup) or not self.network.has_inerter:
+            return self.expression
+        if self.expression not in _CONV:
+            _CONV[self.expression] = remove_inerters(self.network).expression
+        return _CONV[self.expression]
+
     def values(self, setup: str, axle: str) -> dict:
-        """Element values of one setup and axle (inertances 0 without inerters)."""
+        """Element values of one setup and axle: those of :meth:`expression_for`."""
         out = dict(self.shared[axle])
         for b in self.inertance_names():
             out[b] = (
                 self.inertance.get(setup, {}).get(axle, {}).get(b, 0.0) if self.fitted.get(setup) else 0.0
             )
-        return out
+        names = _parse(self.expression_for(setup)).parameters
+        return {k: v for k, v in out.items() if k in names}
 
     # -- free parameter access --------------------------------------------------
     def get(self, key: tuple) -> float:
@@ -114,7 +126,7 @@ class RefineModel:
             names = self.inertance_names()
             for i, ax in enumerate(AXLE_OF):
                 vals = self.values(setup, ax)
-                mu[i] += k * sum(vals[b] for b in names)
+                mu[i] += k * sum(vals.get(b, 0.0) for b in names)
         return mu
 
 
