@@ -68,9 +68,10 @@ class RefineModel:
         return [p for p in net.parameters if net.kinds[p] == "inerter"]
 
     def expression_for(self, setup: str) -> str:
-        """The network of a setup: the full one with inerters fitted, else the inerter branch
-        removed (:func:`remove_inerters`: a branch holding an inerter goes with it, so e.g. the
-        friction c_m3 of parallel(b_s, c_m3) is gone too, as on the car)."""
+        """The network of a setup: the full one with inerters fitted, else
+        :func:`remove_inerters` of it (a series branch holding an inerter goes whole, with the
+        type 2 mount and friction elements), as the estimate and the rig define a setup
+        without inerters."""
         if self.fitted.get(setup) or not self.network.has_inerter:
             return self.expression
         if self.expression not in _CONV:

@@ -1,5 +1,7 @@
 """refine's frequency-domain model against independent references."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -120,3 +122,37 @@ def test_bilinear_gain_is_first_fourier_coefficient(V):
     f = np.where(np.abs(v) > knee, np.sign(v) * dc * (np.abs(v) - knee), 0.0)
     b1 = 2 * np.mean(f * np.sin(t)) / V
     assert bilinear_excess_gain(V, knee, dc) == pytest.approx(b1, rel=1e-6, abs=1e-9)
+
+
+def test_conventional_setup_drops_the_whole_inerter_branch():
+    """Regression: without inerters the model uses remove_inerters(network) -- the series branch
+    holding the inerter goes with its friction c_m3 (type 2, fig. 5-21), not just b_s = 0 (which
+    left series(k_m2, c_m3) connected) -- and equals the ride model of that network."""
+    car = _car()
+    m = _model(car)
+    m.expression = "parallel(k_s, c_s, series(k_m2, parallel(b_s, c_m3)))"
+    for ax in ("front", "rear"):
+        m.shared[ax].update(c_m3=500.0, k_m2=2e5)
+    m.fitted = {"s": False}
+    conv = {
+        c: dataclasses.replace(v, network=NetworkSpec("parallel(k_s, c_s)", {"k_s": 38000.0, "c_s": 1200.0}))
+        for c, v in car.corners.items()
+    }
+    f = np.geomspace(0.5, 30, 25)
+    post = np.ones((4, f.size), complex)
+    run = RunData(
+        "r",
+        "s",
+        "heave",
+        0.01,
+        f,
+        post,
+        {q: np.zeros((4, f.size), complex) for q in CHANNELS},
+        {q: np.ones((4, f.size)) for q in CHANNELS},
+        np.full((4, f.size), 1e-3),
+        np.full((4, f.size), 0.05),
+        float(f.size),
+    )
+    p = predict(m, [run])[0]
+    ex = frequency_response(full_car(car.replace(corners=conv)), f, outputs=["body_acc"], inputs="heave")
+    assert np.allclose(p["body_acc"], ex["body_acc"][:, :, 0].T, rtol=1e-8)
