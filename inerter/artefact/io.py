@@ -192,7 +192,7 @@ def read_tree(group: h5py.Group) -> dict:
             val = val.decode()
         if isinstance(val, np.generic):
             val = val.item()
-        out[key] = None if val == "null" else val
+        out[key] = None if (isinstance(val, str) and val == "null") else val
     for key, item in group.items():
         if isinstance(item, h5py.Group):
             out[key] = read_tree(item)
