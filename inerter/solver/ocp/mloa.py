@@ -80,6 +80,9 @@ class MloaSettings:
         Sharpness of the smooth max of the track-limit constraint [1/m].
     max_iter, tol : int, float
         Stopping criteria (Table 6-1: 100, 1e-6).
+    time_limit : float
+        Wall-clock limit of the NLP solve [s] (0: none); the best lap so far is
+        returned, ``converged=False``.
     lateral_acc, v_max : float
         Eq. (6.39) reference when no QSS profile is given [m/s^2], [m/s].
     steering, pedal, speed_driver : dict
@@ -127,6 +130,7 @@ class MloaSettings:
     track_margin: float = 1.0
     ks_rho: float = 20.0
     max_iter: int = 100
+    time_limit: float = 0.0
     tol: float = 1e-6
     lateral_acc: float = 25.0
     v_max: float = 90.0
@@ -175,6 +179,7 @@ class MloaSettings:
             track_margin=node.quantity("track_margin", "m", d.track_margin, min=0.0),
             ks_rho=node.quantity("ks_rho", "1/m", d.ks_rho, min=0.1),
             max_iter=node.integer("max_iter", d.max_iter, min=0),
+            time_limit=node.quantity("time_limit", "s", d.time_limit, min=0.0),
             tol=node.quantity("tol", "1", d.tol, min=1e-12, max=1.0),
             lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0),
             v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
@@ -468,6 +473,8 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
                  "acceptable_iter": 5, "print_level": 0, "sb": "yes",
                  "limited_memory_max_history": 20, "mu_strategy": "adaptive",
                  "nlp_scaling_method": "gradient-based"}
+        if st.time_limit > 0:
+            ipopt["max_wall_time"] = float(st.time_limit)
         solver = ca.nlpsol("mloa", "ipopt", {"x": Y, "f": cost, "g": g},
                            {"ipopt": ipopt, "print_time": False, "iteration_callback": rec,
                             "iteration_callback_ignore_errors": False})
