@@ -106,7 +106,8 @@ def print_table(rows: list[list[Any]], header: list[str], title: str | None = No
         t.add_column(h)
     for r in rows:
         t.add_row(*[f"{v:.4g}" if isinstance(v, float) else str(v) for v in r])
-    Console().print(t)
+    # a pipe or a log file gets a wide console, so tables do not wrap into unreadable columns
+    Console(width=None if sys.stdout.isatty() else 200).print(t)
 
 
 def entry_guard() -> None:
