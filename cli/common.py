@@ -103,7 +103,7 @@ def print_table(rows: list[list[Any]], header: list[str], title: str | None = No
 
     t = Table(title=title)
     for h in header:
-        t.add_column(h)
+        t.add_column(h, no_wrap=True)
     for r in rows:
         t.add_row(*[f"{v:.4g}" if isinstance(v, float) else str(v) for v in r])
     # a pipe or a log file gets a wide console, so tables do not wrap into unreadable columns
