@@ -99,13 +99,14 @@ def plots_dir(plots: Optional[Path]) -> Optional[Path]:
 def print_table(rows: list[list[Any]], header: list[str], title: str | None = None) -> None:
     """A plain table on stdout through rich."""
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     t = Table(title=title)
     for h in header:
-        t.add_column(h, no_wrap=True)
+        t.add_column(escape(h), no_wrap=True)  # "[kg]" would otherwise be read as markup
     for r in rows:
-        t.add_row(*[f"{v:.4g}" if isinstance(v, float) else str(v) for v in r])
+        t.add_row(*[f"{v:.4g}" if isinstance(v, float) else escape(str(v)) for v in r])
     # a pipe or a log file gets a wide console, so tables do not wrap into unreadable columns
     Console(width=None if sys.stdout.isatty() else 200).print(t)
 
