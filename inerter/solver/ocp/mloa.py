@@ -105,6 +105,9 @@ class MloaSettings:
     contact_length : float
         The road is averaged over this length [m] (the tyre envelops shorter
         unevenness; a formula slick's contact patch is ~0.15-0.25 m long).
+    offset_limit : float
+        Bound on the pedal offsets of the speed-feedback transcription (2: an
+        offset can override the tracker's full throttle or brake).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.
@@ -143,6 +146,7 @@ class MloaSettings:
     contact_length: float = 0.2
     guess_attempts: int = 12
     speed_feedback: bool = True
+    offset_limit: float = 2.0
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
     jit_flags: str = "-O0"
@@ -188,6 +192,7 @@ class MloaSettings:
             stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
             contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0),
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
+            offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),
@@ -462,7 +467,7 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     evaluate = ca.Function("lap_eval", [Y], [lap_time, rms])
 
     y0 = np.concatenate([u0, inp.eps_initial])
-    u_lim = 2.0 if st.speed_feedback else 1.0     # an offset may override the tracker fully
+    u_lim = st.offset_limit if st.speed_feedback else 1.0
     lbx = np.concatenate([-u_lim * np.ones(p), np.zeros(m)])
     ubx = np.concatenate([u_lim * np.ones(p), np.ones(m)])
     bar = _progress.progress if show else _quiet
