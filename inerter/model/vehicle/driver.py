@@ -214,7 +214,9 @@ class YawFeedbackPedal:
 class PidSpeed:
     """PID speed tracker of the initial-guess run (fig. 6-19).
 
-    ``u_tb = sat(K_p e + K_i int e dt + K_d de/dt)``, ``e = V_ref - u``.
+    ``u_tb = sat(K_p e + K_i int e dt + K_d dV_ref/dt)``, ``e = V_ref - u``: the derivative
+    term acts on the reference (a feedforward: it brakes when the reference falls, instead
+    of waiting for the error to build up, and does not differentiate the measured speed).
 
     Parameters
     ----------
@@ -223,13 +225,13 @@ class PidSpeed:
     ki : float
         [1/m].
     kd : float
-        [s^2/m]; multiplies the rate of the error (reference slope times speed
-        minus the acceleration).
+        [s^2/m]; multiplies the reference's rate dV_ref/dt [m/s^2] (0.06: full pedal
+        for a reference falling at ~17 m/s^2).
     """
 
     kp: float = 0.6
     ki: float = 0.05
-    kd: float = 0.0
+    kd: float = 0.06
 
     def pedal(self, error, error_integral, error_rate):
         """Pedal command in [-1, 1]."""

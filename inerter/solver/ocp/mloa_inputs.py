@@ -152,6 +152,7 @@ class LapInputs:
         sub = (f[:-1], 0.5 * (f[:-1] + f[1:]), f[1:])
         for j in range(3):
             pn[j * n_num + 5] *= sub[j]
+            pn[j * n_num + 10] *= sub[j] ** 2      # the reference's rate scales with its square
         return pn
 
     def controls_from_history(self, loop, X: np.ndarray, speed_driver, factor=1.0) -> np.ndarray:
@@ -159,7 +160,9 @@ class LapInputs:
         nx = loop.nx
         f = np.broadcast_to(np.asarray(factor, float), self.nodes.shape)
         err = f[1:] * self.v_ref_nodes[1:] - X[IDX["u"]]
-        u = np.array([float(speed_driver.pedal(e, i, 0.0)) for e, i in zip(err, X[nx], strict=True)])
+        rate = self.pn[10] * f[:-1] ** 2
+        u = np.array([float(speed_driver.pedal(e, i, r))
+                      for e, i, r in zip(err, X[nx], rate, strict=True)])
         Phi = self.phi_nodes[1:]
         sol = sparse_linalg.lsqr(Phi, u, atol=1e-10, btol=1e-10)[0]
         return np.clip(sol, -1.0, 1.0)
@@ -247,7 +250,8 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
         nm, dn = n_mcp_f(s), n_sp_f(s) - n_mcp_f(s)
         sm = (n_mcp_f(s + 0.5) - n_mcp_f(s - 0.5))
         sd = (n_sp_f(s + 0.5) - n_sp_f(s - 0.5)) - sm
-        cols = [track.curvature(s), zf, dzf, zr, dzr, vr, nm, dn, sm, sd]
+        vrate = vr * (v_f(s + 0.5) - v_f(s - 0.5))        # dV_ref/dt = V dV_ref/ds [m/s^2]
+        cols = [track.curvature(s), zf, dzf, zr, dzr, vr, nm, dn, sm, sd, vrate]
         for i in range(P):
             si = s + lev[:, i]
             cols += [lev[:, i], geo[:, i, 0], geo[:, i, 1], geo[:, i, 2], geo[:, i, 3], gains[:, i],

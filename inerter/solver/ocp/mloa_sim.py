@@ -10,7 +10,7 @@ Per-step inputs hold the values at the step's start, middle and end (RK4 keeps
 its fourth order with distance-varying inputs):
 
 numeric part (``N_NUM`` per sub-point)
-    ``kappa_t, zr_f, dzr_f, zr_r, dzr_r, v_ref, n_mcp, dn, slope_mcp, slope_dn``
+    ``kappa_t, zr_f, dzr_f, zr_r, dzr_r, v_ref, n_mcp, dn, slope_mcp, slope_dn, dv_ref/dt``
     then per preview point ``L, A, D, sin dpsi, cos dpsi, K, n_mcp, dn``;
 decision part (``N_DEC`` per sub-point)
     ``u_tb, eps(s), eps(s + L_1) ... eps(s + L_P)``.
@@ -25,7 +25,7 @@ import casadi as ca
 from inerter.model.vehicle.driver import preview_errors
 from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, rk4_step
 
-N_BASE = 10
+N_BASE = 11
 N_PER_PREVIEW = 8
 
 #: signals recorded along the lap (the lap artefact's histories)
@@ -101,7 +101,7 @@ class ClosedLoopCar:
         steer, n_t0 = self._driver(xm, pn, pd)
         if pid:   # speed-tracking driver; the decision pedal pd[0] is added to its output
             err = pn[5] - xm[IDX["u"]]
-            u_cmd = self.speed_driver.pedal(err, x[self.nx], 0.0) + pd[0]
+            u_cmd = self.speed_driver.pedal(err, x[self.nx], pn[10]) + pd[0]
         else:
             u_cmd = pd[0]
         u_tbc = self.pedal.pedal(u_cmd, xm[IDX["r"]])
