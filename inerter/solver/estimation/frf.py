@@ -114,7 +114,8 @@ class FRF:
         Standard error of ``H`` (same unit; from the band's residual noise power and the local
         model), for weighting fits: |H - H_true| is within ~2 std at 95 % of the points.
     bins : ndarray (m,) int
-        DFT bins used at each grid point (the averaging behind the coherence).
+        DFT bins behind ``H`` at each grid point (the grid cell's bins, or the ``degree + 1``
+        nearest where the cell holds fewer; the coherence and ``std`` use at least ``min_bins``).
     """
 
     freq: np.ndarray
@@ -278,7 +279,8 @@ def swept_band(f_start: float, f_end: float, margin: float = 0.1) -> tuple[float
 
 
 def run_frfs(run, fs: float, *, outputs: tuple[str, ...] = RUN_OUTPUTS, reference: str = "actuator_disp",
-             band: tuple[float, float] | None = None, margin: float = 0.1, **options) -> dict[str, FRF]:
+             band: tuple[float, float] | None = None, margin: float = 0.1, extra: dict | None = None,
+             **options) -> dict[str, FRF]:
     """FRFs of one rig run: every output channel against the post input, per corner.
 
     Parameters
@@ -293,6 +295,9 @@ def run_frfs(run, fs: float, *, outputs: tuple[str, ...] = RUN_OUTPUTS, referenc
         Input quantity (default the post displacement [m]; ``"pad_acc"`` gives accelerances).
     band : (float, float), optional
         Grid range [Hz]; default :func:`swept_band` of the run with ``margin``.
+    extra : dict, optional
+        Name -> array (4, n): further output records derived from the run in time (e.g. the
+        suspension force of eq. 4.14), estimated in the same pass and returned under their names.
     **options
         Passed to :func:`frf_whole_record` (points_per_decade, min_bins, degree, taper_s).
 
@@ -306,10 +311,13 @@ def run_frfs(run, fs: float, *, outputs: tuple[str, ...] = RUN_OUTPUTS, referenc
 
     band = band or swept_band(run.f_start_hz, run.f_end_hz, margin)
     x = np.asarray(run.signals[reference], dtype=float)
-    y = np.stack([np.asarray(run.signals[q], dtype=float) for q in outputs])      # (q, 4, n)
+    extra = dict(extra or {})
+    names = tuple(outputs) + tuple(extra)
+    y = np.stack([np.asarray(run.signals[q], dtype=float) for q in outputs]
+                 + [np.asarray(v, dtype=float) for v in extra.values()])          # (q, 4, n)
     try:
         frf = frf_whole_record(x, y, fs, band, **options)                          # one FFT of x
     except ValueError as exc:
         raise InputError(str(exc), field="run", expected="a record resolving the swept band") from None
     return {q: FRF(freq=frf.freq, H=frf.H[i], coherence=frf.coherence[i], std=frf.std[i], bins=frf.bins)
-            for i, q in enumerate(outputs)}
+            for i, q in enumerate(names)}
