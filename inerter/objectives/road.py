@@ -16,11 +16,12 @@ from __future__ import annotations
 import numpy as np
 
 from inerter.config import ConfigNode
+from inerter.track.road import ISO_8608_CLASSES, ISO_8608_REFERENCE, ISO_8608_WAVINESS, psd_temporal
 
 ROADS: dict[str, type[RoadSpectrum]] = {}
 
-#: ISO 8608 class -> geometric-mean G_d(n0) [m^3] at n0 = 0.1 cycle/m
-ISO8608_CLASSES = {c: 16e-6 * 4**k for k, c in enumerate("ABCDEFGH")}
+#: ISO 8608 class -> geometric-mean G_d(n0) [m^3] at n0 = 0.1 cycle/m (the track module's table)
+ISO8608_CLASSES = ISO_8608_CLASSES
 
 
 def register(name: str):
@@ -58,11 +59,11 @@ class Iso8608(RoadSpectrum):
         )
         if self.gd0 is None:
             raise node.error("class", "missing: give class or gd0", expected="class A..H or gd0")
-        self.waviness = node.quantity("waviness", "1", 2.0, min=0.5, max=4.0)
+        self.waviness = node.quantity("waviness", "1", ISO_8608_WAVINESS, min=0.5, max=4.0)
 
     def psd(self, f, speed):
-        n = np.asarray(f, float) / speed
-        return self.gd0 * (n / 0.1) ** (-self.waviness) / speed
+        # eq. (4.10)-(4.11) with the ISO reference 0.1 cycle/m
+        return psd_temporal(f, self.gd0, self.waviness, speed, omega_ref=ISO_8608_REFERENCE)
 
 
 @register("power_law")
