@@ -57,24 +57,16 @@ def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
 def lts_lap(payload: dict) -> np.ndarray:
     """One lap of the lts stage with the candidate suspension.
 
-    The candidate car parameter set is written to a temporary inerter-params/1 file and the lts
-    stage itself (``inerter.solver.ocp.lap.run_lts``) drives it round the circuit of the lts
-    config, exactly as ``inerter lts CONFIG --params ... --method ...`` would.
+    The lts stage's own loader and solver (``inerter.solver.ocp.lap.load_lts`` with the candidate
+    car parameter set, then ``solve_lap``) drive it round the circuit of the lts config, exactly
+    as ``inerter lts CONFIG --params ... --method ...`` would, without writing files.
     """
-    import tempfile
+    from inerter.parameters.car import CarParameters
+    from inerter.solver.ocp.lap import load_lts, solve_lap
 
-    from inerter.solver.ocp.lap import read_lap, run_lts
-
-    with tempfile.TemporaryDirectory(prefix="inerter-decide-") as d:
-        params, out = Path(d) / "params.h5", Path(d) / "lap.h5"
-        write_artefact(
-            params,
-            "inerter-params/1",
-            lambda h5: write_tree(h5.create_group("car"), payload["car"]),
-            command=["inerter", "decide"],
-        )
-        run_lts(payload["lts_config"], output=out, params=params, method=payload["method"], progress=False)
-        lap = read_lap(out)
+    car = CarParameters.from_tree(payload["car"])
+    st = load_lts(payload["lts_config"], params=car, method=payload["method"], progress=False)
+    lap = solve_lap(st.method, st.problem, st.sectors)
     if not lap.converged:
         raise AnalysisError(f"the {payload['method']} lap did not converge")
     h = lap.histories
