@@ -1,4 +1,5 @@
-"""Lap results: the :class:`LapResult` object, the ``inerter-lap/1`` artefact, plots, and the lts stage.
+"""Lap results: the :class:`LapResult` object, the ``inerter-lap/1`` artefact and the lts stage
+(plots in :mod:`inerter.solver.ocp.lap_plots`, re-exported here as :func:`plot_lap`).
 
 ``run_lts(config_path, ...)`` is the library side of ``inerter lts``: it reads an lts stage config
 (``configs/lts/*.yaml``: car, track, line, method, method settings, road, sectors, seed), solves
@@ -24,6 +25,7 @@ import numpy as np
 from inerter.artefact import read_artefact, read_tree, write_artefact, write_tree
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import AnalysisError, InputError
+from inerter.solver.ocp.lap_plots import plot_lap
 
 SCHEMA = "inerter-lap/1"
 
@@ -454,116 +456,3 @@ def planned_line(track, kind: str, step: float):
     lv = plan(track, ds=step)
     eps = np.zeros(lv.n_sections) if kind == "min_curvature" else np.ones(lv.n_sections)
     return lv.line_track(eps)
-
-
-# -- plots (fig. 6-24 .. 6-33) ----------------------------------------------------------------
-def _first(h: dict, *names):
-    for n in names:
-        if n in h and np.size(h[n]) and np.any(np.isfinite(np.asarray(h[n], float))):
-            return n, np.asarray(h[n], float)
-    return None, None
-
-
-def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
-    """Write the lap's PNG plots into ``outdir``; returns the files."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    outdir.mkdir(parents=True, exist_ok=True)
-    h = res.histories
-    s = np.asarray(h["s"], float)
-    v = np.asarray(h["v"], float)
-    out = []
-
-    def save(fig, name):
-        p = outdir / name
-        fig.tight_layout()
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
-        out.append(p)
-
-    if res.line_xy is not None:  # fig. 6-25
-        x, y = res.line_xy
-        fig, ax = plt.subplots(figsize=(6, 5))
-        sc = ax.scatter(x, y, c=v[: len(x)] * 3.6, s=4, cmap="viridis")
-        fig.colorbar(sc, label="speed [km/h]")
-        ax.set_aspect("equal")
-        ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{res.method}: lap {res.lap_time_s:.2f} s")
-        save(fig, "line_speed.png")
-    fig, ax = plt.subplots(figsize=(8, 3.5))  # fig. 6-26
-    ax.plot(s, v * 3.6, "b-", lw=1)
-    ax.set(xlabel="distance [m]", ylabel="speed [km/h]")
-    _, gear = _first(h, "gear")
-    if gear is not None:
-        ax2 = ax.twinx()
-        ax2.step(s, gear, "r-", lw=0.8, where="post")
-        ax2.set_ylabel("gear")
-    save(fig, "speed_gear.png")
-    fig, ax = plt.subplots(figsize=(8, 3.5))  # fig. 6-24
-    for key in ("u_tb", "throttle", "brake", "steer"):
-        if key in h:
-            ax.plot(s[: np.size(h[key])], np.asarray(h[key], float), lw=0.8, label=key)
-    ax.set(xlabel="distance [m]", ylabel="control [-]")
-    ax.legend(loc="lower right")
-    save(fig, "controls.png")
-    fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)  # fig. 6-29, 6-30
-    for key in ("h_front", "h_rear", "h_f", "h_r"):
-        if key in h and np.any(np.isfinite(np.asarray(h[key], float))):
-            axs[0].plot(s, np.asarray(h[key], float) * 1e3, lw=0.8, label=key)
-    axs[0].set_ylabel("ride height [mm]")
-    _, pitch = _first(h, "pitch")
-    if pitch is not None:
-        axs[0].twinx().plot(s, np.degrees(pitch), "k:", lw=0.8)
-    for key in ("cl_a", "balance", "aero_balance"):
-        if key in h:
-            axs[1].plot(s, np.asarray(h[key], float), lw=0.8, label=key)
-    axs[1].set(xlabel="distance [m]", ylabel="C_L A [m^2] / balance [-]")
-    for a in axs:
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="lower right")
-    save(fig, "ride_aero.png")
-    _, ax_h = _first(h, "ax")
-    _, ay_h = _first(h, "ay")
-    if ax_h is not None and ay_h is not None:  # fig. 6-31
-        fig, ax = plt.subplots(figsize=(5.5, 5))
-        sc = ax.scatter(ay_h / 9.81, ax_h / 9.81, c=v[: len(ax_h)] * 3.6, s=3, cmap="viridis")
-        if res.ggv is not None:
-            g = res.ggv
-            for vv in np.linspace(g["v"][0] + 10, min(g["v"][-1], v.max()), 4):
-                i = int(np.argmin(np.abs(g["v"] - vv)))
-                ay = g["frac"] * g["ay_max"][i] / 9.81
-                axg = np.r_[g["ax_acc"][i], -g["ax_brk"][i][::-1]] / 9.81
-                for side in (1.0, -1.0):  # the envelope at speed vv
-                    ax.plot(side * np.r_[ay, ay[::-1]], axg, "k-", lw=0.5)
-        fig.colorbar(sc, label="speed [km/h]")
-        ax.set(xlabel="a_y [g]", ylabel="a_x [g]", title="g-g-V")
-        save(fig, "ggv.png")
-    keys = [k for k in ("fz_fl", "fz_fr", "fz_rl", "fz_rr", "fz_f", "fz_r") if k in h]
-    if keys:  # fig. 6-32, 6-33
-        fig, axs = plt.subplots(2, 1, figsize=(8, 6))
-        t = np.asarray(h["t"], float)
-        for k in keys:
-            fz = np.asarray(h[k], float)
-            axs[0].plot(s[: len(fz)], fz, lw=0.7, label=k)
-            n = len(fz)
-            tu = np.linspace(t[0], t[n - 1], n)
-            fu = np.interp(tu, t[:n], fz)
-            spec = np.abs(np.fft.rfft(fu - fu.mean())) * 2 / n
-            axs[1].semilogy(np.fft.rfftfreq(n, tu[1] - tu[0])[1:], spec[1:] + 1e-9, lw=0.7, label=k)
-        axs[0].set(xlabel="distance [m]", ylabel="tyre load [N]")
-        axs[1].set(xlabel="frequency [Hz]", ylabel="amplitude [N]")
-        axs[0].legend(loc="upper right", fontsize=7)
-        save(fig, "tyre_loads.png")
-    slip_keys = [
-        k for k in ("alpha_fl", "alpha_rl", "kappa_rl", "alpha_f_ss", "alpha_r_ss", "kappa_r_ss") if k in h
-    ]
-    if slip_keys:  # fig. 6-27, 6-28
-        fig, ax = plt.subplots(figsize=(8, 3.5))
-        for k in slip_keys:
-            ax.plot(s[: np.size(h[k])], np.asarray(h[k], float), lw=0.7, label=k)
-        ax.set(xlabel="distance [m]", ylabel="slip angle [rad] / slip ratio [-]")
-        ax.legend(loc="upper right", fontsize=7)
-        save(fig, "slips.png")
-    return out
