@@ -25,7 +25,7 @@ from bisect import bisect_right
 
 import numpy as np
 
-from inerter.model.vehicle.loads import aero_state, wheel_loads
+from inerter.model.vehicle.loads import aero_state, car_wheel_loads
 
 #: how lateral feasibility is checked while accelerating (see :func:`compute_ggv`)
 LATERAL_CHECKS = ("loaded", "static")
@@ -107,20 +107,7 @@ class GGV:
 
 def _axle_potentials(car, v, ax, ay, aero, mu_scale):
     """Per-wheel loads and pure-slip potentials (arrays broadcast over v, ax, ay)."""
-    fl, fr, rl, rr = wheel_loads(
-        car.mass,
-        car.gravity,
-        car.lf,
-        car.lr,
-        car.h_cog,
-        car.track_front,
-        car.track_rear,
-        car.lltd_front,
-        aero["down_front"],
-        aero["down_rear"],
-        ax,
-        ay,
-    )
+    fl, fr, rl, rr = car_wheel_loads(car, v, ax, ay, aero)
     pf = [car.tyre_front.peak_forces(f) for f in (fl, fr)]
     pr = [car.tyre_rear.peak_forces(f) for f in (rl, rr)]
     return {

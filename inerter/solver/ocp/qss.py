@@ -330,7 +330,7 @@ def qss_histories(car, result: dict) -> dict:
 
     Returns a dict of arrays on the samples of ``result["s"]`` (see :mod:`inerter.solver.ocp.lap`).
     """
-    from inerter.model.vehicle.loads import aero_state, wheel_loads
+    from inerter.model.vehicle.loads import aero_state, car_wheel_loads
     from inerter.model.vehicle.slips import axle_slips
 
     v, s = result["v"], result["s"]
@@ -340,20 +340,7 @@ def qss_histories(car, result: dict) -> dict:
     ax[-1] = ax[0] if result["closed"] else ax[-2]
     ay = v**2 * result["kappa"]
     aero = aero_state(car, v, ax)
-    fz = wheel_loads(
-        car.mass,
-        car.gravity,
-        car.lf,
-        car.lr,
-        car.h_cog,
-        car.track_front,
-        car.track_rear,
-        car.lltd_front,
-        aero["down_front"],
-        aero["down_rear"],
-        ax,
-        ay,
-    )
+    fz = car_wheel_loads(car, v, ax, ay, aero)
     cl_a, balance, cd_a = car.aero.coefficients(
         aero["h_front"] if car.ride_height else 0 * v, aero["h_rear"] if car.ride_height else 0 * v
     )
