@@ -31,6 +31,10 @@ FORCE = typer.Option(False, "--force", help="Overwrite the output file if it exi
 PLOTS = typer.Option(None, "--plots", help="Write PNG plots into this folder.", file_okay=False)
 OUTPUT = typer.Option(..., "-o", "--output", help="Output HDF5 artefact.", dir_okay=False)
 SEED = typer.Option(None, "--seed", help="Random seed (overrides the config's).")
+#: evaluation runner options (optimise, decide): local Dask workers, a running scheduler, resume
+WORKERS = typer.Option(None, "--workers", help="Evaluate on a Dask LocalCluster of N worker processes.")
+SCHEDULER = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler (tcp://host:8786).")
+RESUME = typer.Option(False, "--resume", help="Continue a killed run from OUT.h5.partial.")
 
 
 def _jsonable(obj: Any) -> Any:

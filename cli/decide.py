@@ -7,8 +7,19 @@ from typing import Optional
 
 import typer
 
-from cli.common import FORCE, JSON, OUTPUT, PLOTS, check_output, plots_dir, print_table, run
-from cli.optimise import RESUME, SCHEDULER, WORKERS
+from cli.common import (
+    FORCE,
+    JSON,
+    OUTPUT,
+    PLOTS,
+    RESUME,
+    SCHEDULER,
+    WORKERS,
+    check_output,
+    plots_dir,
+    print_table,
+    run,
+)
 
 
 def _fmt(t):

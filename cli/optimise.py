@@ -7,11 +7,19 @@ from typing import Optional
 
 import typer
 
-from cli.common import FORCE, JSON, OUTPUT, PLOTS, check_output, plots_dir, print_table, run
-
-WORKERS = typer.Option(None, "--workers", help="Evaluate on a Dask LocalCluster of N worker processes.")
-SCHEDULER = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler (tcp://host:8786).")
-RESUME = typer.Option(False, "--resume", help="Continue a killed run from OUT.h5.partial.")
+from cli.common import (
+    FORCE,
+    JSON,
+    OUTPUT,
+    PLOTS,
+    RESUME,
+    SCHEDULER,
+    WORKERS,
+    check_output,
+    plots_dir,
+    print_table,
+    run,
+)
 
 
 def render(rep: dict) -> None:
