@@ -160,6 +160,17 @@ class ConfigNode:
             raise self.error(str(unknown[0]), "unknown key", expected=f"one of {valid}")
 
 
+def read_text(path: str | Path, encoding: str = "utf-8") -> str:
+    """The text of an input file; a missing or unreadable file is one :class:`InputError` line."""
+    p = Path(path)
+    try:
+        return p.read_text(encoding=encoding)
+    except FileNotFoundError:
+        raise InputError("file not found", file=p) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read: {exc}", file=p) from None
+
+
 def load_yaml(path: str | Path) -> tuple[ConfigNode, str]:
     """Load a YAML config with ``safe_load``.
 
@@ -171,12 +182,7 @@ def load_yaml(path: str | Path) -> tuple[ConfigNode, str]:
         The file's text (stored in artefacts with its sha256).
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("file not found", file=p) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read: {exc}", file=p) from None
+    text = read_text(p)
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:

@@ -24,7 +24,7 @@ import numpy as np
 import pint
 import yaml
 
-from inerter.config import ConfigNode, load_yaml
+from inerter.config import ConfigNode, load_yaml, read_text
 from inerter.config.units import registry
 from inerter.errors import InputError
 from inerter.progress import progress
@@ -149,12 +149,7 @@ def _layout(node: ConfigNode) -> CsvLayout:
 
 def read_csv_columns(path: Path, layout: CsvLayout, wanted: list[str]) -> dict[str, np.ndarray]:
     """Read the named columns of a rig export as float arrays (one clear error per problem)."""
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise InputError("file not found", file=path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read: {exc}", file=path) from None
+    text = read_text(path, encoding="utf-8-sig")  # exports from Windows tools may start with a BOM
     lines = [(i + 1, ln) for i, ln in enumerate(text.splitlines())][layout.skip_rows:]
     lines = [(n, ln) for n, ln in lines
              if ln.strip() and not (layout.comment and ln.lstrip().startswith(layout.comment))]

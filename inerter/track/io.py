@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from inerter.config import load_yaml
+from inerter.config import load_yaml, read_text
 from inerter.errors import InputError
 from inerter.track.segments import SegmentLayout
 from inerter.track.track import DEFAULT_SMOOTHING_LENGTH, Track, from_centreline
@@ -37,12 +37,7 @@ def read_columns(path: str | Path, columns: tuple[str, ...],
         Missing file or column, a non-numeric or non-finite entry (naming the line).
     """
     p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("file not found", file=p) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read: {exc}", file=p) from None
+    text = read_text(p)
     header: list[str] | None = None
     rows: list[tuple[int, list[str]]] = []
     for lineno, line in enumerate(text.splitlines(), start=1):
