@@ -10,7 +10,33 @@ A :class:`CarParameters` holds (SI units throughout)
   between the wheel and the strut), vertical :class:`TyreSpec` (registry name + params),
   optional static contact-patch load [N];
 * two :class:`Axle` s (``front, rear``): optional heave (third) element network acting
-  on the axle's mean wheel travel, its installation ratio, and the anti-roll stiffness.
+  on the axle's mean wheel travel, its installation ratio, and the anti-roll stiffness;
+* optionally a :class:`SprungSubmass` (thesis fig. 5-4: a driver/engine/chassis mode) and
+  per corner a :class:`DigressiveDamper` (bilinear damper force above a knee velocity).
+
+Sprung submass.  ``sprung_mass``, ``pitch_inertia``, ``roll_inertia`` and the CoG (``a``,
+``b``) always describe the *whole* sprung mass with the submass locked to it (what the
+static corner weights and the low-frequency rig modes measure), so static loads do not
+change when a submass is added.  The ride models make the submass (mass m at x ahead of
+and y left of that CoG, on a spring k and damper c to the body point above it) an extra
+coordinate; the rigid body keeps the rest: its mass matrix about the CoG is the declared
+``diag(M, I_pitch, I_roll)`` minus the locked point mass ``m t t^T``, t = (1, x, y)
+(so the body must keep a positive-definite matrix: M > m, I_pitch > m x^2, ...).
+
+Digressive damper.  ``Corner.digressive = DigressiveDamper(c_low, v_knee, c_high)``: a
+bilinear damper characteristic, force ``c_low v`` for ``|v| <= v_knee`` and
+``sign(v) (c_low v_knee + c_high (|v| - v_knee))`` above.  It acts on the corner's
+travel rate across the whole unit (wheel travel rate, divided by IR in the strut
+frame: the damper-line velocity when the damper sits directly across the unit, as in
+type 1; behind a top mount or installation spring an approximation, the same one the
+virtual rig and refine make).  It does not add a second damper: the network keeps its
+main damper (whose value is the low-speed rate, so ``c_low`` should equal it, e.g.
+``c_s``), and the models add only the excess ``bilinear(v) - c_low v`` in parallel with
+the network, i.e. the bilinear law *replaces the main damper's force above the knee*.
+The excess is zero below the knee, so FRFs (small amplitude) use the network as it is
+(rate ``c_low``); the time-domain simulation adds the excess as a nonlinear correction.
+Values are in the car's ``network_frame`` like the network's: wheel rates and a wheel
+travel velocity (``wheel``) or component rates and a damper-line velocity (``strut``).
 
 Frames.  ``network_frame="wheel"`` (default, the thesis convention: Table 5-11 lists
 wheel rates, e.g. k_s = 38 N/mm for a 500 lbf/in spring) means network values act at
@@ -52,7 +78,10 @@ YAML (``CarParameters.from_config``)::
         heave: {expression: "parallel(k_h, c_h)", values: {...}}  # optional
         heave_installation_ratio: 1.0  # optional
         anti_roll_stiffness: 0 N/mm    # optional
+        digressive: {c_low: 1.2 N*s/mm, v_knee: 0.1 m/s, c_high: 0.6 N*s/mm}  # optional
       rear: {...}
+    sprung_submass:                    # optional (fig. 5-4)
+      {mass: 12 kg, stiffness: 110 N/mm, damping: 400 N*s/m, x: 0.2 m, y: 0 m}
     corners:                           # optional per-corner overrides of the axle values
       FL: {unsprung_mass: 14.5 kg}
 
@@ -176,9 +205,82 @@ class TyreSpec:
         return cls(model, tyre.as_dict())
 
 
+def _fields_tree(obj, names) -> dict:
+    return {k: getattr(obj, k) for k in names}
+
+
+def _fields_from_tree(cls, t: Mapping, names, what: str):
+    unknown = set(t) - set(names)
+    if unknown:
+        raise InputError(f"unknown keys {sorted(unknown)}", field=what, expected=", ".join(names))
+    return cls(**{k: _value(t[k], f"{what}.{k}") for k in names})
+
+
+@dataclass(frozen=True)
+class DigressiveDamper:
+    """Bilinear damper law of a corner (module docstring): c_low, c_high [N s/m], v_knee [m/s]."""
+
+    c_low: float | np.ndarray
+    v_knee: float | np.ndarray
+    c_high: float | np.ndarray
+
+    FIELDS = ("c_low", "v_knee", "c_high")
+
+    def to_tree(self) -> dict:
+        return _fields_tree(self, self.FIELDS)
+
+    @classmethod
+    def from_tree(cls, t: Mapping) -> DigressiveDamper:
+        return _fields_from_tree(cls, t, cls.FIELDS, "digressive")
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> DigressiveDamper:
+        out = cls(
+            c_low=node.quantity("c_low", "N*s/m", min=0),
+            v_knee=node.quantity("v_knee", "m/s", min=0, strict_min=True),
+            c_high=node.quantity("c_high", "N*s/m", min=0),
+        )
+        node.done()
+        return out
+
+
+@dataclass(frozen=True)
+class SprungSubmass:
+    """Secondary mass inside the sprung mass (fig. 5-4): mass [kg], stiffness [N/m],
+    damping [N s/m] to the body, position x ahead of and y left of the sprung CoG [m]."""
+
+    mass: float | np.ndarray
+    stiffness: float | np.ndarray
+    damping: float | np.ndarray
+    x: float | np.ndarray = 0.0
+    y: float | np.ndarray = 0.0
+
+    FIELDS = ("mass", "stiffness", "damping", "x", "y")
+
+    def to_tree(self) -> dict:
+        return _fields_tree(self, self.FIELDS)
+
+    @classmethod
+    def from_tree(cls, t: Mapping) -> SprungSubmass:
+        return _fields_from_tree(cls, t, cls.FIELDS, "sprung_submass")
+
+    @classmethod
+    def from_config(cls, node: ConfigNode) -> SprungSubmass:
+        out = cls(
+            mass=node.quantity("mass", "kg", min=0, strict_min=True),
+            stiffness=node.quantity("stiffness", "N/m", min=0, strict_min=True),
+            damping=node.quantity("damping", "N*s/m", min=0),
+            x=node.quantity("x", "m", 0.0),
+            y=node.quantity("y", "m", 0.0),
+        )
+        node.done()
+        return out
+
+
 @dataclass(frozen=True)
 class Corner:
-    """One corner: unsprung mass [kg], IR [-], network, installation stiffness [N/m], tyre."""
+    """One corner: unsprung mass [kg], IR [-], network, installation stiffness [N/m], tyre,
+    static load [N], digressive damper law."""
 
     unsprung_mass: float | np.ndarray
     installation_ratio: float | np.ndarray
@@ -186,9 +288,10 @@ class Corner:
     tyre: TyreSpec
     installation_stiffness: float | np.ndarray | None = None
     static_load: float | np.ndarray | None = None
+    digressive: DigressiveDamper | None = None
 
     def to_tree(self) -> dict:
-        return {
+        out = {
             "unsprung_mass": self.unsprung_mass,
             "installation_ratio": self.installation_ratio,
             "installation_stiffness": self.installation_stiffness,
@@ -196,10 +299,14 @@ class Corner:
             "network": self.network.to_tree(),
             "tyre": self.tyre.to_tree(),
         }
+        if self.digressive is not None:
+            out["digressive"] = self.digressive.to_tree()
+        return out
 
     @classmethod
     def from_tree(cls, t: Mapping) -> Corner:
         opt = lambda k: None if t.get(k) is None else _value(t[k], k)  # noqa: E731
+        dig = t.get("digressive")
         return cls(
             _value(t["unsprung_mass"], "unsprung_mass"),
             _value(t["installation_ratio"], "installation_ratio"),
@@ -207,6 +314,7 @@ class Corner:
             TyreSpec.from_tree(t["tyre"]),
             opt("installation_stiffness"),
             opt("static_load"),
+            None if dig is None or isinstance(dig, str) else DigressiveDamper.from_tree(dig),
         )
 
 
@@ -256,6 +364,7 @@ class CarParameters:
     network_frame: str = "wheel"
     name: str = ""
     source: str = ""
+    sprung_submass: SprungSubmass | None = None
 
     def __post_init__(self) -> None:
         if set(self.corners) != set(CORNERS):
@@ -286,20 +395,65 @@ class CarParameters:
             if c.static_load is not None:
                 checks.append((f"corners.{name}.static_load", c.static_load, ">= 0"))
             checks += [(f"corners.{name}.network.values.{k}", v, ">= 0") for k, v in c.network.values.items()]
+            if c.digressive is not None:
+                d = c.digressive
+                checks += [
+                    (f"corners.{name}.digressive.c_low", d.c_low, ">= 0"),
+                    (f"corners.{name}.digressive.v_knee", d.v_knee, "> 0"),
+                    (f"corners.{name}.digressive.c_high", d.c_high, ">= 0"),
+                ]
         for name, ax in self.axles.items():
             checks += [
                 (f"axles.{name}.heave_installation_ratio", ax.heave_installation_ratio, "> 0"),
                 (f"axles.{name}.anti_roll_stiffness", ax.anti_roll_stiffness, ">= 0"),
             ]
+        sub = self.sprung_submass
+        if sub is not None:
+            checks += [
+                ("sprung_submass.mass", sub.mass, "> 0"),
+                ("sprung_submass.stiffness", sub.stiffness, "> 0"),
+                ("sprung_submass.damping", sub.damping, ">= 0"),
+                ("sprung_submass.x", sub.x, "finite"),
+                ("sprung_submass.y", sub.y, "finite"),
+            ]
         for field_, value, rule in checks:
             arr = np.asarray(value, dtype=float)
-            bad = ~np.isfinite(arr) | ((arr <= 0) if rule == "> 0" else (arr < 0))
+            bad = ~np.isfinite(arr)
+            if rule != "finite":
+                bad |= (arr <= 0) if rule == "> 0" else (arr < 0)
             if np.any(bad):
                 raise InputError(
                     f"value {float(arr[bad].ravel()[0]):g} out of range",
                     field=field_,
-                    expected=f"a finite number {rule}",
+                    expected=f"a finite number {rule}" if rule != "finite" else "a finite number",
                 )
+        if sub is not None:
+            eig = np.linalg.eigvalsh(self.body_mass_matrix())
+            if np.any(eig[..., 0] <= 0):
+                raise InputError(
+                    "the submass leaves the rigid body without positive mass/inertia",
+                    field="sprung_submass",
+                    expected="mass < sprung_mass, m x^2 < pitch_inertia, m y^2 < roll_inertia",
+                )
+
+    def body_mass_matrix(self) -> np.ndarray:
+        """Mass matrix of the rigid body about the sprung CoG in (heave, pitch, roll),
+        batch + (3, 3) [kg, kg m, kg m^2]: ``diag(M, I_p, I_r) - m t t^T``, t = (1, x, y)
+        with the submass m at (x, y) (zero without a submass; module docstring)."""
+        n = self.batch_size
+        shape = (n,) if n else ()
+        bc = lambda v: np.broadcast_to(np.asarray(v, dtype=float), shape)  # noqa: E731
+        out = np.zeros(shape + (3, 3))
+        out[..., 0, 0], out[..., 1, 1], out[..., 2, 2] = (
+            bc(self.sprung_mass),
+            bc(self.pitch_inertia),
+            bc(self.roll_inertia),
+        )
+        sub = self.sprung_submass
+        if sub is not None:
+            t = np.stack([bc(1.0), bc(sub.x), bc(sub.y)], axis=-1)
+            out -= bc(sub.mass)[..., None, None] * t[..., :, None] * t[..., None, :]
+        return out
 
     # -- derived quantities ------------------------------------------------
     @property
@@ -318,11 +472,14 @@ class CarParameters:
                 c.installation_stiffness,
                 c.static_load,
                 *c.network.values.values(),
+                *(c.digressive.to_tree().values() if c.digressive is not None else ()),
             ]
         for ax in self.axles.values():
             vals += [ax.heave_installation_ratio, ax.anti_roll_stiffness]
             if ax.heave is not None:
                 vals += list(ax.heave.values.values())
+        if self.sprung_submass is not None:
+            vals += list(self.sprung_submass.to_tree().values())
         return _batch(vals)
 
     def corner_x(self, corner: str):
@@ -395,6 +552,8 @@ class CarParameters:
             corners={k: c.to_tree() for k, c in self.corners.items()},
             axles={k: a.to_tree() for k, a in self.axles.items()},
         )
+        if self.sprung_submass is not None:
+            out["sprung_submass"] = self.sprung_submass.to_tree()
         return out
 
     @classmethod
@@ -408,6 +567,11 @@ class CarParameters:
                 network_frame=str(tree.get("network_frame", "wheel")),
                 name=str(tree.get("name", "")),
                 source=str(tree.get("source", "")),
+                sprung_submass=(
+                    SprungSubmass.from_tree(tree["sprung_submass"])
+                    if isinstance(tree.get("sprung_submass"), Mapping)
+                    else None
+                ),
             )
         except KeyError as exc:
             raise InputError(

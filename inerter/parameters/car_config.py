@@ -8,7 +8,16 @@ unknown keys rejected with the file and key path).
 from __future__ import annotations
 
 from inerter.config import ConfigNode
-from inerter.parameters.car import AXLES, CORNERS, Axle, Corner, NetworkSpec, TyreSpec
+from inerter.parameters.car import (
+    AXLES,
+    CORNERS,
+    Axle,
+    Corner,
+    DigressiveDamper,
+    NetworkSpec,
+    SprungSubmass,
+    TyreSpec,
+)
 
 _CORNER_KEYS = (
     "unsprung_mass",
@@ -17,6 +26,7 @@ _CORNER_KEYS = (
     "network",
     "tyre",
     "static_corner_load",
+    "digressive",
 )
 
 
@@ -43,6 +53,9 @@ def _corner(axle: ConfigNode, corner: ConfigNode | None) -> Corner:
             "installation_stiffness", corner, axle, q("N/m", min=0, strict_min=True), required=False
         ),
         static_load=_pick("static_corner_load", corner, axle, q("N", min=0), required=False),
+        digressive=_pick(
+            "digressive", corner, axle, lambda n, k: DigressiveDamper.from_config(n.sub(k)), required=False
+        ),
     )
 
 
@@ -88,7 +101,9 @@ def car_from_config(cls, node: ConfigNode):
         for key in _CORNER_KEYS:
             ax.raw(key, None)
         ax.done()
+    sub = node.sub("sprung_submass", None)
     car = cls(
+        sprung_submass=None if sub is None else SprungSubmass.from_config(sub),
         sprung_mass=node.quantity("sprung_mass", "kg", min=0, strict_min=True),
         pitch_inertia=node.quantity("pitch_inertia", "kg*m^2", min=0, strict_min=True),
         roll_inertia=node.quantity("roll_inertia", "kg*m^2", min=0, strict_min=True),

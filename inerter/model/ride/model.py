@@ -38,7 +38,10 @@ class Element:
 
     ``k_inst`` (batch,) is the installation stiffness inside ``spec`` (series, wheel side;
     ``None`` if rigid) and ``ir`` (batch,) the installation ratio: the strut (damper-line)
-    displacement is ``(G q - F / k_inst) / ir``.
+    displacement is ``(G q - F / k_inst) / ir``.  ``digressive`` is ``None`` or the
+    wheel-frame bilinear damper law ``(c_low, v_knee, c_high)``, each (batch,) [N s/m, m/s,
+    N s/m], whose excess over ``c_low`` acts in parallel with ``spec`` on the travel rate
+    ``G q'`` (time domain only; :mod:`inerter.parameters.car`).
     """
 
     name: str
@@ -46,6 +49,7 @@ class Element:
     spec: NetworkSpec
     ir: np.ndarray
     k_inst: np.ndarray | None = None
+    digressive: tuple | None = None
 
 
 @dataclass
@@ -155,6 +159,7 @@ class RideModel:
                 G=cut(e.G),
                 ir=cut(e.ir),
                 k_inst=None if e.k_inst is None else cut(e.k_inst),
+                digressive=None if e.digressive is None else tuple(cut(d) for d in e.digressive),
                 spec=NetworkSpec(
                     e.spec.expression,
                     {k: cut(np.asarray(v)) if np.ndim(v) else v for k, v in e.spec.values.items()},

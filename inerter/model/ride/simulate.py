@@ -26,6 +26,7 @@ import numpy as np
 import scipy.linalg
 
 from inerter.errors import InputError
+from inerter.model.ride.dampers import DamperBank
 from inerter.model.ride.model import RideModel
 from inerter.model.ride.statespace import LinearSystem, state_space
 from inerter.model.ride.tyrebank import TyreBank, auto_substeps
@@ -142,13 +143,16 @@ def tmm(a: np.ndarray, M: np.ndarray) -> np.ndarray:
 
 
 class Stepper:
-    """The per-step map on rows: ``[X, f, f_prev] -> [X_next, y_next]`` plus the tyre law."""
+    """The per-step map on rows: ``[X, f, f_prev] -> [X_next, y_next]`` plus the force laws.
+
+    ``f`` holds every correction input: tyre links, then digressive elements; ``nt`` is
+    their number (``sys.n_t + sys.n_d``) and :meth:`correct` evaluates them."""
 
     def __init__(self, model: RideModel, dt: float) -> None:
         self.model = model
         self.sys = sys = state_space(model)
         self.Phi, G0, G1 = discretise(sys, dt)
-        n, nr, nt = sys.n, sys.n_r, sys.n_t
+        n, nr, nt = sys.n, sys.n_r, sys.n_t + sys.n_d
         self.n, self.nr, self.nt = n, nr, nt
         G0r, G1r = G0[:, :, : 2 * nr], G1[:, :, : 2 * nr]
         G0f, G1f = G0[:, :, 2 * nr :], G1[:, :, 2 * nr :]
@@ -162,8 +166,18 @@ class Stepper:
             [np.concatenate([G0r, G1r], axis=2), np.concatenate([Cy @ G0r, Cy @ G1r + self.Dyr], axis=2)],
             axis=1,
         )
-        self.MinT = np.ascontiguousarray(np.swapaxes(Min, 1, 2))  # (B, 4nr, n + 2nt)
+        self.MinT = np.ascontiguousarray(np.swapaxes(Min, 1, 2))  # (B, 4nr, n + ny)
         self.bank = TyreBank(model)
+        self.dampers = DamperBank(model)
+        self._ny_t = 2 * sys.n_t
+        self.correct = self.bank.correction_y if not self.dampers.n else self._correct_all
+
+    def _correct_all(self, y: np.ndarray, static: np.ndarray) -> np.ndarray:
+        """Tyre corrections on ``y[..., :2 n_t]`` and digressive excess forces on the rest."""
+        k = self._ny_t
+        return np.concatenate(
+            [self.bank.correction_y(y[..., :k], static), self.dampers.correction(y[..., k:])], -1
+        )
 
     def inputs(self, ur: np.ndarray) -> np.ndarray:
         """Step inputs V (L, B, n + 2nt) for u = [r, r'] of shape (B or 1, L+1, 2nr).
@@ -194,7 +208,7 @@ def march(step: Stepper, V, static, X0, fprev0, y0, Xs=None, fs=None):
     out = np.empty((B, P, V.shape[3]))  # [X_{k+1}, y_{k+1}]
     out[..., n:] = y0
     y = out[..., n:]
-    corr = step.bank.correction_y
+    corr = step.correct
     MT = step.MT[0] if B == 1 else step.MT
     zz, oo = (z[0], out[0]) if B == 1 else (z, out)
     fz = z[..., n : n + nt]
@@ -273,6 +287,7 @@ def simulate(
     if not nonlinear:
         step.bank.linear = True
         step.bank.static = np.full_like(step.bank.static, np.inf)
+        step.dampers.active = False
     ur = np.concatenate([r, rd], axis=2)  # (B, N, 2nr)
     S, blocks = model.output_matrix(base)
     ft_rows = [model.sig("Ft", i) for i in range(len(model.tyres))]

@@ -2,13 +2,15 @@
 
 States ``X = [q, q', z_1, ..., z_E]``: coordinates, their rates and the internal states
 of every element's realisation (:func:`inerter.model.networks.realise`, ``b_direct``
-joining the mass matrix).  Inputs ``u = [r, r', f]``: post displacements and rates and a
+joining the mass matrix).  Inputs ``u = [r, r', f, f_d]``: post displacements and rates, a
 per-tyre-link force correction ``f`` [N] (the nonlinear tyre minus its linearisation, see
-:mod:`.simulate`; zero for the linear model)::
+:mod:`.simulate`; zero for the linear model) and a force correction ``f_d`` [N] per
+digressive element (:mod:`.dampers`, in parallel with the element: in its force ``F_e``)::
 
     X' = A X + Bu u
     s  = Cs X + Ds u        signals [q, q'', F_e, F_t, r] of :mod:`.model`
-    y  = Cy X + Dy u        tyre deflections and rates [x_t, v_t] per link
+    y  = Cy X + Dy u        tyre deflections and rates [x_t, v_t] per link, then the
+                            travel rates G_e q' of the digressive elements
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from inerter.model.networks import realise
+from inerter.model.ride.dampers import digressive_elements
 from inerter.model.ride.model import RideModel
 
 
@@ -33,6 +36,8 @@ class LinearSystem:
     Dy: np.ndarray
     n_r: int
     n_t: int
+    n_d: int = 0
+    digressive: tuple = ()  # element index of each f_d input
 
     @property
     def n(self) -> int:
@@ -43,7 +48,9 @@ def state_space(model: RideModel) -> LinearSystem:
     """Assemble the state-space form of ``model`` (see the module docstring)."""
     B, nq = model.B, model.n_q
     nr, nt = len(model.inputs), len(model.tyres)
-    nu = 2 * nr + nt
+    dig = digressive_elements(model)
+    nd = len(dig)
+    nu = 2 * nr + nt + nd
     reals = []
     for el in model.elements:
         ss = realise(el.spec.network, el.spec.values)
@@ -72,6 +79,8 @@ def state_space(model: RideModel) -> LinearSystem:
         Ku[:, t.u, t.road] += t.weight * k
         Ku[:, t.u, nr + t.road] += t.weight * c
         Ku[:, t.u, 2 * nr + i] += 1.0
+    for j, e in enumerate(dig):  # excess force in parallel with the element: Q = -G^T f_d
+        Ku[:, :, 2 * nr + nt + j] -= model.elements[e].G
     Minv = np.linalg.inv(Meff)
     Ax, Au = Minv @ Kx, Minv @ Ku  # q'' = Ax X + Au u
     A = np.zeros((B, n, n))
@@ -93,8 +102,12 @@ def state_space(model: RideModel) -> LinearSystem:
         Cs[:, row, v] += De[:, None] * el.G
         Cs[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Ax)
         Ds[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Au)
-    Cy = np.zeros((B, 2 * nt, n))
-    Dy = np.zeros((B, 2 * nt, nu))
+    for j, e in enumerate(dig):
+        Ds[:, model.sig("F", e), 2 * nr + nt + j] += 1.0
+    Cy = np.zeros((B, 2 * nt + nd, n))
+    Dy = np.zeros((B, 2 * nt + nd, nu))
+    for j, e in enumerate(dig):
+        Cy[:, 2 * nt + j, v] = model.elements[e].G
     for i, t in enumerate(model.tyres):
         k, c = t.tyre.linearised()
         row = model.sig("Ft", i)
@@ -108,7 +121,7 @@ def state_space(model: RideModel) -> LinearSystem:
         Dy[:, i, t.road] = 1.0
         Dy[:, nt + i, nr + t.road] = 1.0
     Ds[:, model.sig("r") : model.sig("r") + nr, :nr] = np.eye(nr)
-    return LinearSystem(A, Bu, Cs, Ds, Cy, Dy, nr, nt)
+    return LinearSystem(A, Bu, Cs, Ds, Cy, Dy, nr, nt, nd, tuple(dig))
 
 
 def state_space_frf(model: RideModel, freqs, outputs, U: np.ndarray) -> np.ndarray:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from inerter.model.ride.dampers import damper_step_ratio
 from inerter.model.ride.model import RideModel
 
 
@@ -181,6 +182,7 @@ def auto_substeps(model: RideModel, dt: float) -> int:
         k_lin, c_lin = t.tyre.linearised()
         dk, dc = _tangent_spread(t.tyre, k_lin, c_lin)
         rho = max(rho, t.weight * dc * dt / m_u, np.sqrt(t.weight * dk / m_u) * dt)
+    rho = max(rho, damper_step_ratio(model, dt))  # digressive dampers, same explicit scheme
     return max(1, int(np.ceil(rho / RHO_MAX)))
 
 
