@@ -18,8 +18,9 @@ from __future__ import annotations
 import json
 import math
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Any, Optional
 
 import numpy as np
 import typer
@@ -72,7 +73,7 @@ def run(body: Callable[[], dict], *, json_: bool, render: Callable[[dict], None]
         fail(err)
     except KeyboardInterrupt:
         typer.echo("error: interrupted", err=True)
-        raise typer.Exit(130)
+        raise typer.Exit(130) from None
     if json_:
         typer.echo(to_json(report))
     elif render is not None:

@@ -41,7 +41,9 @@ def weights(
     def body() -> dict:
         w = _list(corner_weights, "kg", "--corner-weights")
         if len(w) != 4:
-            raise InputError(f"got {len(w)} values", field="--corner-weights", expected="4 values FL,FR,RL,RR")
+            raise InputError(
+                f"got {len(w)} values", field="--corner-weights", expected="4 values FL,FR,RL,RR"
+            )
         wb = None if wheelbase is None else to_si(_num(wheelbase), "m", field="--wheelbase")
         if wb is not None and wb <= 0:
             raise InputError(f"value {wb:g} out of range", field="--wheelbase", expected="> 0 m")
@@ -83,9 +85,10 @@ def springs(
 
     def render(r: dict) -> None:
         ir = r["installation_ratio"]
-        header = ["f [Hz]", "wheel [N/mm]"] + [f"IR {v:g} [N/mm]" for v in ir] + [f"IR {v:g} [lbf/in]" for v in ir]
-        rows = [[x["ride_frequency_hz"], x["wheel_rate_n_mm"], *x["spring_rate_n_mm"], *x["spring_rate_lbf_in"]]
-                for x in r["rows"]]
+        header = (["f [Hz]", "wheel [N/mm]"] + [f"IR {v:g} [N/mm]" for v in ir]
+                  + [f"IR {v:g} [lbf/in]" for v in ir])
+        rows = [[x["ride_frequency_hz"], x["wheel_rate_n_mm"], *x["spring_rate_n_mm"],
+                 *x["spring_rate_lbf_in"]] for x in r["rows"]]
         print_table(rows, header, title=f"Spring rates for a {r['corner_mass_kg']:g} kg corner (Table 4-6)")
 
     run(body, json_=json_, render=render)
@@ -104,7 +107,9 @@ def inerter(
         inertias = _list(inertia, "kg*m^2", "--inertia")
         l = to_si(_num(lead), "m", field="--lead")
         if l <= 0 or any(i < 0 for i in inertias):
-            raise InputError("non-positive value", field="--lead/--inertia", expected="lead > 0, inertia >= 0")
+            raise InputError(
+                "non-positive value", field="--lead/--inertia", expected="lead > 0, inertia >= 0"
+            )
         return {"lead_m": l, "cases": [{"inertia_kg_m2": i, "inertance_kg": float(ballscrew_inertance(i, l))}
                                        for i in inertias]}
 

@@ -16,7 +16,9 @@ def sdof(
     mass: str = typer.Option(..., "--mass", help="Mass M [kg] (number or unit string)."),
     stiffness: str = typer.Option(..., "--stiffness", help="Spring k [N/m], e.g. 20000 or '20 N/mm'."),
     damping: str = typer.Option(..., "--damping", help="Damper c [N s/m]."),
-    inertance: str = typer.Option("0", "--inertance", help="Comma-separated inertances b [kg], e.g. 0,60,120."),
+    inertance: str = typer.Option(
+        "0", "--inertance", help="Comma-separated inertances b [kg], e.g. 0,60,120."
+    ),
     x0: str = typer.Option("0.2", "--x0", help="Initial displacement [m] for the transient (Table 3-3)."),
     v0: str = typer.Option("0", "--v0", help="Initial velocity [m/s] for the transient."),
     f_max: float = typer.Option(20.0, "--f-max", help="Upper frequency of the FRF curves [Hz]."),
@@ -84,7 +86,7 @@ def _plot(folder: Path, res: dict) -> list[str]:
 
     cur = res["curves"]
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for b, G in zip(cur["inertance_kg"], cur["transmissibility"]):
+    for b, G in zip(cur["inertance_kg"], cur["transmissibility"], strict=True):
         ax1.semilogy(cur["frequency_hz"], np.abs(G), label=f"b = {b:g} kg")
         ax2.plot(cur["frequency_hz"], np.degrees(np.unwrap(np.angle(G))))
     ax1.set_ylabel("|X/Z| [-]")
@@ -98,7 +100,7 @@ def _plot(folder: Path, res: dict) -> list[str]:
     fig.savefig(p1, dpi=110)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(7, 4))
-    for b, x in zip(cur["inertance_kg"], cur["displacement_m"]):
+    for b, x in zip(cur["inertance_kg"], cur["displacement_m"], strict=True):
         ax.plot(cur["time_s"], x, label=f"b = {b:g} kg")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("x [m]")

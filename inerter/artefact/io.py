@@ -18,8 +18,8 @@ import os
 import shlex
 import sys
 import tempfile
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Callable, Iterable, Iterator
 
 import h5py
 import numpy as np
@@ -165,7 +165,8 @@ def write_tree(group: h5py.Group, data: dict, compression: str | None = "gzip") 
         if isinstance(val, dict):
             write_tree(group.require_group(key), val, compression)
         elif isinstance(val, np.ndarray) and val.ndim > 0:
-            kw = {"compression": compression} if (compression and val.size > 64 and val.dtype != object) else {}
+            packable = compression and val.size > 64 and val.dtype != object
+            kw = {"compression": compression} if packable else {}
             if val.dtype.kind == "U":
                 group.create_dataset(key, data=val.astype(h5py.string_dtype()))
             else:

@@ -9,8 +9,9 @@ an error too: call :meth:`ConfigNode.done` after reading a mapping.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 import yaml
 
@@ -132,7 +133,7 @@ class ConfigNode:
             raise self.error(name, f"got {raw!r}", expected="true or false")
         return raw
 
-    def sub(self, name: str, default: Any = _MISSING) -> "ConfigNode":
+    def sub(self, name: str, default: Any = _MISSING) -> ConfigNode:
         """The child mapping ``name`` as a ConfigNode (``default={}`` makes it optional)."""
         raw = self._raw(name, default)
         if raw is None:
@@ -141,7 +142,7 @@ class ConfigNode:
             raise self.error(name, f"got {type(raw).__name__}", expected="a mapping")
         return ConfigNode(raw, self.file, self.key(name))
 
-    def items(self, name: str, default: Any = _MISSING) -> list["ConfigNode"]:
+    def items(self, name: str, default: Any = _MISSING) -> list[ConfigNode]:
         """A list of mappings as ConfigNodes."""
         raw = self._raw(name, default)
         if not isinstance(raw, list):

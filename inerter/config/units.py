@@ -38,7 +38,9 @@ def to_si(value, unit: str, *, file=None, field=None) -> float:
         The value in ``unit``.
     """
     if isinstance(value, bool):
-        raise InputError(f"got {value!r}", file=file, field=field, expected=f"a number or a quantity in {unit}")
+        raise InputError(
+            f"got {value!r}", file=file, field=field, expected=f"a number or a quantity in {unit}"
+        )
     if isinstance(value, (int, float)):
         out = float(value)
     elif isinstance(value, str):

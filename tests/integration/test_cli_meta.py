@@ -37,8 +37,7 @@ def test_missing_file_is_exit_2_for_file_commands(tmp_path):
         if not args or not all(a.required for a in args):
             continue
         argv = [*path]
-        for a in args:
-            argv.append(missing)
+        argv += [missing] * len(args)
         for o in cmd.params:
             if o.param_type_name == "option" and o.required:
                 argv += [o.opts[0], str(tmp_path / f"out_{checked}.h5")]

@@ -19,7 +19,7 @@ def test_sdof_json_equals_api(tmp_path):
     assert r.exit_code == 0, r.output
     rep = json.loads(r.stdout)
     api = study(100.0, 20000.0, 1000.0, [0, 60, 120])["cases"]
-    for a, b in zip(rep["cases"], api):
+    for a, b in zip(rep["cases"], api, strict=True):
         assert a["damping_ratio"] == pytest.approx(b["damping_ratio"])
         assert a["settling_time_s"] == pytest.approx(b["settling_time_s"])
     assert (tmp_path / "plots" / "sdof_frf.png").stat().st_size > 1000

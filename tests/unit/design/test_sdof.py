@@ -41,7 +41,8 @@ def test_transmissibility_matches_eq_3_22_and_3_23():
     for b in (0.0, 60.0, 120.0):
         c = 1000.0
         G = sdof.transmissibility(w, M, K, c, b)
-        A = np.sqrt(((K - b * w**2) ** 2 + (c * w) ** 2) / ((K - (M + b) * w**2) ** 2 + (c * w) ** 2))  # (3.22)
+        num = (K - b * w**2) ** 2 + (c * w) ** 2
+        A = np.sqrt(num / ((K - (M + b) * w**2) ** 2 + (c * w) ** 2))  # eq. (3.22)
         np.testing.assert_allclose(np.abs(G), A, rtol=1e-12)
         # eq. (3.23) gives tan(phi); compare tangents (the atan folds the branch)
         tan_phi = -c * M * w**3 / (b * (M + b) * w**4 + (c**2 - K * (M + 2 * b)) * w**2 + K**2)

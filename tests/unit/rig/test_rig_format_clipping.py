@@ -12,7 +12,7 @@ from inerter.rig.format import detect_clipping
 from inerter.solver.estimation.frf import cpv_sweep
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _responses(fs: float, f0: float, f1: float, duration: float) -> dict[str, np.ndarray]:
     """Sweep displacement, velocity, acceleration and two SDOF responses (body-like, hub-like)."""
     sw = cpv_sweep(f0, f1, duration, 0.02, fs)
