@@ -2,13 +2,13 @@
 with one line and leaves no file."""
 
 import json
-import sys
 from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
 import yaml
+from rig_sessions import short_config
 from typer.testing import CliRunner
 
 from cli.main import app
@@ -19,9 +19,6 @@ from inerter.rig.virtual import simulate_session
 from inerter.rig.virtual_config import load_session
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit" / "rig"))
-from test_virtual_session import short_config  # noqa: E402
 
 runner = CliRunner()
 REPO = Path(__file__).resolve().parents[2]

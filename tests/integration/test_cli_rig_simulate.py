@@ -2,20 +2,16 @@
 --seed changes the noise only; bad config exits 2 with one line and no file."""
 
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from rig_sessions import short_config
 from typer.testing import CliRunner
 
 from cli.main import app
 from inerter.rig.format import read_rig
 from inerter.rig.virtual_command import run_simulate
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "unit" / "rig"))
-from test_virtual_session import short_config  # noqa: E402
 
 runner = CliRunner()
 RUNS = [

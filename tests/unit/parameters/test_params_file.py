@@ -1,11 +1,10 @@
 """inerter-params/1 round trip: cars per setup, parameter table, FRFs; schema checks."""
 
-import sys
-from pathlib import Path
 
 import h5py
 import numpy as np
 import pytest
+from rig_sessions import short_config
 
 from inerter.config.node import ConfigNode
 from inerter.errors import InputError
@@ -15,9 +14,6 @@ from inerter.rig.virtual import simulate_session
 from inerter.rig.virtual_config import load_session
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "rig"))
-from test_virtual_session import short_config  # noqa: E402
 
 RUNS = [
     {"setup": "conventional", "mode": "pitch", "amplitude": "20 mm", "duration": "6 s"},

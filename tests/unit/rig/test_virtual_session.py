@@ -1,31 +1,15 @@
 """Virtual rig sessions: a valid inerter-rig/1 session, static tests, seeds, lift-off."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
+from rig_sessions import short_config
 
 from inerter.config.node import ConfigNode
 from inerter.errors import InputError
 from inerter.rig.format import check_session
 from inerter.rig.virtual import simulate_session
 from inerter.rig.virtual_config import load_session
-
-THESIS = Path(__file__).resolve().parents[3] / "configs" / "rig" / "thesis_session.yaml"
-
-
-def short_config(seed=1, duration="8 s", runs=None, **over):
-    """The shipped thesis session with short sweeps and few runs (fast tests)."""
-    cfg = yaml.safe_load(THESIS.read_text())
-    cfg["seed"] = seed
-    cfg["sweep"]["duration"] = duration
-    cfg["runs"] = runs or [
-        {"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
-        {"setup": "setup5", "mode": "heave", "amplitude": "35 mm"},
-    ]
-    cfg.update(over)
-    return cfg
 
 
 def test_session_is_valid_rig_data_with_static_tests_and_liftoff():

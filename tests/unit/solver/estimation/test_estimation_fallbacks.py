@@ -2,10 +2,10 @@
 damping band and no pitch or roll run.  Estimate must degrade visibly (flags, config values,
 clear errors), never silently."""
 
-import sys
 from pathlib import Path
 
 import pytest
+from rig_sessions import short_config
 
 from inerter.config.node import ConfigNode
 from inerter.errors import AnalysisError, InputError
@@ -15,9 +15,6 @@ from inerter.rig.virtual import simulate_session
 from inerter.rig.virtual_config import load_session
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "rig"))
-from test_virtual_session import short_config  # noqa: E402
 
 
 @pytest.fixture(scope="module")

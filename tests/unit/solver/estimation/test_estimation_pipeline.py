@@ -8,11 +8,11 @@ truth (3 sigma); lift-off runs reported, not fitted.  Sweeps are shortened to 10
 the file fast; the shipped 60 s session is more accurate (bench/bench_estimate.py).
 """
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from rig_sessions import short_config
 
 from inerter.config.node import ConfigNode
 from inerter.rig.format import write_rig
@@ -21,9 +21,6 @@ from inerter.rig.virtual_config import load_session
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
 from inerter.solver.estimation.tyre_fit import describing_exponential
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "rig"))
-from test_virtual_session import short_config  # noqa: E402
 
 RUNS = [
     {"setup": "conventional", "mode": "heave", "amplitude": "25 mm"},
