@@ -157,45 +157,19 @@ def test_loads_brakes_rolling_ride_heights_casadi_equal_numpy():
     from pathlib import Path
 
     from inerter.model.vehicle.car import load_car
-    from inerter.model.vehicle.loads import aero_state, wheel_loads
+    from inerter.model.vehicle.loads import aero_state, car_wheel_loads
 
     car = load_car(Path(__file__).resolve().parents[4] / "configs" / "cars" / "generic_formula.yaml")[0]
     v, ax, ay, u = (ca.SX.sym(n) for n in ("v", "ax", "ay", "u"))
     st = aero_state(car, v, ax)
-    fz = wheel_loads(
-        car.mass,
-        car.gravity,
-        car.lf,
-        car.lr,
-        car.h_cog,
-        car.track_front,
-        car.track_rear,
-        car.lltd_front,
-        st["down_front"],
-        st["down_rear"],
-        ax,
-        ay,
-    )
+    fz = car_wheel_loads(car, v, ax, ay, st)
     b = Brakes(max_torque=2000.0, bias=0.65)
     outs = [*fz, st["h_front"], st["h_rear"], st["drag"], *b.torques(u), car.rolling.force(fz[0] + fz[1], v)]
     f = ca.Function("f", [v, ax, ay, u], outs)
     args = (42.0, -8.0, 15.0, -0.7)
     sym = [float(o) for o in f(*args)]
     stn = aero_state(car, args[0], args[1])
-    fzn = wheel_loads(
-        car.mass,
-        car.gravity,
-        car.lf,
-        car.lr,
-        car.h_cog,
-        car.track_front,
-        car.track_rear,
-        car.lltd_front,
-        stn["down_front"],
-        stn["down_rear"],
-        args[1],
-        args[2],
-    )
+    fzn = car_wheel_loads(car, args[0], args[1], args[2], stn)
     num = [
         *fzn,
         stn["h_front"],
