@@ -176,6 +176,30 @@ class NetworkSpec:
         return cls(net.expression, vals)
 
 
+def split_series_spring(spec: NetworkSpec, name: str | None) -> tuple:
+    """Take the spring ``name`` out of the top-level series combination of ``spec``.
+
+    ``series(k_i, rest)`` -> ``(NetworkSpec(rest), k_i value)``: the installation spring as
+    :attr:`Corner.installation_stiffness` (the ride model's strut displacement then does
+    not span it, like a rig's damper potentiometer).  Returns ``(spec, None)`` unchanged
+    when ``name`` is None or not a spring directly in a top-level series.
+    """
+    from inerter.model.networks.tree import Combo, Element
+
+    if not name:
+        return spec, None
+    tree = parse_network(spec.expression).tree
+    if not (isinstance(tree, Combo) and tree.op == "series"):
+        return spec, None
+    hit = [ch for ch in tree.children if isinstance(ch, Element) and ch.name == name and ch.kind == "spring"]
+    if not hit or name not in spec.values:
+        return spec, None
+    rest = [ch for ch in tree.children if ch is not hit[0]]
+    expr = rest[0].expression() if len(rest) == 1 else Combo("series", tuple(rest)).expression()
+    vals = {k: v for k, v in spec.values.items() if k != name}
+    return NetworkSpec(parse_network(expr).expression, vals), spec.values[name]
+
+
 @dataclass(frozen=True)
 class TyreSpec:
     """A vertical tyre: registry name (``VERTICAL_TYRES``) and parameters (SI floats)."""

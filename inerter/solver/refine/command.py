@@ -143,7 +143,7 @@ def refine(rigs: list, settings, rs: RefineSettings) -> tuple:
     for sid, v in res.report["setups"].items():
         new_setups[sid] = dict(
             v,
-            network=cars[sid].corners["FL"].network.expression,
+            network=m.expression_for(sid),
             values={ax: m.values(sid, ax) if cars.get(sid) else None for ax in ("front", "rear")},
             car=True,
         )
