@@ -32,10 +32,11 @@ def settings():
     )
 
 
-def run(runner, ckpt=None):
+def run(runner, ckpt=None, name="dtlz", model=None):
+    """optimise_layout on the 4-value test problem (``model`` defaults to dtlz2)."""
     return optimise_layout(
-        "dtlz",
-        dtlz2,
+        name,
+        dtlz2 if model is None else model,
         lambda x: x,
         n_values=4,
         targets=[0, 1, 2],
@@ -103,18 +104,7 @@ def test_kill_and_resume_gives_same_result(tmp_path, reference, monkeypatch):
         return dtlz2(X)
 
     with pytest.raises(Killed), EvaluationRunner("serial") as r:
-        optimise_layout(
-            "dtlz",
-            counted,
-            lambda x: x,
-            n_values=4,
-            targets=[0, 1, 2],
-            design=(LO + 0.05, HI - 0.05),
-            doe=(LO, HI),
-            settings=settings(),
-            runner=r,
-            ckpt=Checkpoint(path, "fp", resume=True),
-        )
+        run(r, ckpt=Checkpoint(path, "fp", resume=True), name="dtlz", model=counted)
     assert calls["n"] == 25 + 35 - 24 + 20  # the rest of the DoE + the validation, nothing redone
     monkeypatch.setattr(Checkpoint, "save_state", orig_save)
     with EvaluationRunner("serial") as r:
@@ -139,17 +129,7 @@ def dtlz2_with_holes(X):
 
 def test_failed_points_inside_a_chunk_are_dropped():
     with EvaluationRunner("serial") as r:
-        res = optimise_layout(
-            "holes",
-            dtlz2_with_holes,
-            lambda x: x,
-            n_values=4,
-            targets=[0, 1, 2],
-            design=(LO + 0.05, HI - 0.05),
-            doe=(LO, HI),
-            settings=settings(),
-            runner=r,
-        )
+        res = run(r, name="holes", model=dtlz2_with_holes)
     bad = res["doe_X"][:, 0] > 0.9
     assert bad.any()
     np.testing.assert_array_equal(res["doe_ok"], ~bad)
@@ -168,14 +148,4 @@ def test_every_evaluation_failed_is_analysis_error():
         pytest.raises(AnalysisError, match="every true-model DoE evaluation failed"),
         EvaluationRunner() as r,
     ):
-        optimise_layout(
-            "nan",
-            always_nan,
-            lambda x: x,
-            n_values=4,
-            targets=[0, 1, 2],
-            design=(LO + 0.05, HI - 0.05),
-            doe=(LO, HI),
-            settings=settings(),
-            runner=r,
-        )
+        run(r, name="nan", model=always_nan)
