@@ -204,3 +204,16 @@ def test_run_frfs_per_corner_against_own_post(quarter_car_record):
                    signals={q: v[:, :2000] for q, v in sig.items()})
     with pytest.raises(InputError, match="outside what a 10 s record"):
         run_frfs(short, FS)
+
+
+def test_run_frfs_extra_records_estimated_in_the_same_pass(quarter_car_record):
+    _, x, y = quarter_car_record
+    signs = np.array([1.0, -1.0, 1.0, -1.0])                     # a roll run
+    sig = {q: np.outer(signs, x) for q in CHANNELS}
+    sig["body_acc"] = np.outer(signs, y[0])
+    run = RigRun(mode="roll", amplitude_m=0.02, f_start_hz=F0, f_end_hz=F1, duration_s=T, setup="a",
+                 signals=sig)
+    frfs = run_frfs(run, FS, outputs=("body_acc",), extra={"twice_body": 2.0 * sig["body_acc"]})
+    assert set(frfs) == {"body_acc", "twice_body"}
+    # linear in the output record: exactly twice the channel's FRF (rounding only)
+    np.testing.assert_allclose(frfs["twice_body"].H, 2.0 * frfs["body_acc"].H, rtol=1e-12)
