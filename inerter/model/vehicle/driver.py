@@ -225,13 +225,14 @@ class PidSpeed:
     ki : float
         [1/m].
     kd : float
-        [s^2/m]; multiplies the reference's rate dV_ref/dt [m/s^2] (0.06: full pedal
-        for a reference falling at ~17 m/s^2).
+        [s^2/m]; multiplies the reference's rate dV_ref/dt [m/s^2] (0.06 gives full
+        pedal for a reference falling at ~17 m/s^2; off by default: on the Bahrain lap
+        with an ISO B road it made every initial-guess run diverge).
     """
 
     kp: float = 0.6
     ki: float = 0.05
-    kd: float = 0.06
+    kd: float = 0.0
 
     def pedal(self, error, error_integral, error_rate):
         """Pedal command in [-1, 1]."""
