@@ -2,7 +2,10 @@
 
 Order (chapter 4.5, 5.5): static data (eq. 4.1-4.7) -> lift-off screening -> per-run FRFs
 and derived FRFs -> staged network fit per axle -> tyre fit -> body inertias -> car
-parameter sets (:class:`inerter.parameters.car.CarParameters`).
+parameter sets (:class:`inerter.parameters.car.CarParameters`).  The fits use the whole
+declared network; in the cars a top-level series ``installation_spring`` (default k_i) is
+``Corner.installation_stiffness`` and the rest is the corner network (the report's
+``setups[..].network``/``values`` keep the declared network).
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from inerter.errors import AnalysisError, InputError
-from inerter.parameters.car import CarParameters, Corner, NetworkSpec, TyreSpec
+from inerter.parameters.car import CarParameters, Corner, NetworkSpec, TyreSpec, split_series_spring
 from inerter.progress import progress
 from inerter.rig.format import CORNERS, RigSession, read_rig
 from inerter.solver.estimation.body_tyre import fit_inertias, fit_tyres
@@ -148,16 +151,21 @@ def estimate(paths: list, settings) -> EstimateResult:
         ):
             cars[sid] = None
             continue
-        corners = {
-            c: Corner(
+        corners = {}
+        for i, c in enumerate(CORNERS):
+            # the series installation spring is the corner's installation stiffness (the
+            # ride model's strut displacement then does not span it, like the potentiometer)
+            spec, k_inst = split_series_spring(
+                NetworkSpec(stages["networks"][sid], dict(vals[AXLE_OF[c]])), settings.installation_spring
+            )
+            corners[c] = Corner(
                 unsprung_mass=float(mu[i]),
                 installation_ratio=float(st.installation_ratio[i]),
-                network=NetworkSpec(stages["networks"][sid], dict(vals[AXLE_OF[c]])),
+                network=spec,
                 tyre=TyreSpec(tyres[AXLE_OF[c]]["model"], tyres[AXLE_OF[c]]["params"]),
+                installation_stiffness=None if k_inst is None else float(k_inst),
                 static_load=float(static_load[i]),
             )
-            for i, c in enumerate(CORNERS)
-        }
         cars[sid] = CarParameters(
             sprung_mass=float(sprung["sprung_mass"]),
             pitch_inertia=float(inert["pitch_inertia"]),

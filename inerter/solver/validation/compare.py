@@ -89,6 +89,21 @@ def overall(runs: list, which: str = "full", channels=None) -> float:
     return float(np.nanmean(np.concatenate(vals))) if vals else float("nan")
 
 
+#: effects that live outside the corner networks and tyres -> "does this car carry it?"
+CARRIED = {
+    "sprung_submass": lambda car: car.sprung_submass is not None,
+    "damper_digressive": lambda car: any(c.digressive is not None for c in car.corners.values()),
+}
+
+
+def carried(pf: ParamsFile, effect: str) -> bool:
+    """Is ``effect`` (a refine effect name) in the file's cars, hence simulated?  Network,
+    tyre and unsprung-mass effects always are; the others only in files that store them
+    (refined files written before the cars held them do not)."""
+    test = CARRIED.get(effect)
+    return test is None or any(test(car) for car in pf.cars.values())
+
+
 def validate_session(
     pf: ParamsFile,
     sess: RigSession,
@@ -198,7 +213,7 @@ def build_report(runs: list, band: tuple, pf: ParamsFile | None = None) -> dict:
         for r in runs
     }
     effects = list((pf.summary or {}).get("effects_added", [])) if pf is not None else []
-    unsim = [e for e in effects if e in ("sprung_submass", "damper_digressive")]
+    unsim = [e for e in effects if not carried(pf, e)]
     return {
         "ok": True,
         "band_hz": list(band),

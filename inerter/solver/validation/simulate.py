@@ -5,7 +5,8 @@ simulated at an internal rate of at least :data:`MIN_INTERNAL_HZ` (the measured 
 signals are band-limited interpolated up by an integer factor), and its outputs are
 decimated back to the rig rate with the same zero-phase polyphase filter, giving the
 channels a rig would have recorded from the model: ``body_acc``, ``hub_acc``,
-``pad_load`` (static + dynamic, compression positive) and ``strut_disp``.
+``pad_load`` (static + dynamic, compression positive) and ``strut_disp``.  The car's
+sprung submass and digressive dampers are simulated (:mod:`inerter.model.ride`).
 """
 
 from __future__ import annotations
@@ -15,11 +16,9 @@ import dataclasses
 import numpy as np
 from scipy.signal import resample_poly
 
-from inerter.model.networks import parse_network
-from inerter.model.networks.tree import Combo, Element
 from inerter.model.ride import full_car
 from inerter.model.ride.simulate import simulate
-from inerter.parameters.car import CORNERS, CarParameters, NetworkSpec
+from inerter.parameters.car import CORNERS, CarParameters, split_series_spring
 from inerter.rig.format import RigRun
 
 MIN_INTERNAL_HZ = 1000.0
@@ -27,29 +26,22 @@ MIN_INTERNAL_HZ = 1000.0
 
 def split_installation_spring(car: CarParameters, name: str | None) -> CarParameters:
     """Move a top-level series spring ``name`` out of each corner network into
-    ``Corner.installation_stiffness`` (so the model's strut potentiometer does not span it)."""
+    ``Corner.installation_stiffness`` (so the model's strut potentiometer does not span it).
+
+    Files written by estimate and refine already store it there; this keeps older files
+    (``series(k_i, ...)`` inside the network) reading correctly.  Corners that already
+    have an installation stiffness are left alone."""
     if not name:
         return car
     corners = {}
     for cn in CORNERS:
         c = car.corners[cn]
-        tree = parse_network(c.network.expression).tree
-        if (
-            c.installation_stiffness is not None
-            or not isinstance(tree, Combo)
-            or tree.op != "series"
-            or not any(isinstance(ch, Element) and ch.name == name for ch in tree.children)
-        ):
-            corners[cn] = c
-            continue
-        rest = [ch for ch in tree.children if not (isinstance(ch, Element) and ch.name == name)]
-        expr = rest[0].expression() if len(rest) == 1 else Combo("series", tuple(rest)).expression()
-        vals = {k: v for k, v in c.network.values.items() if k != name}
-        corners[cn] = dataclasses.replace(
-            c,
-            network=NetworkSpec(parse_network(expr).expression, vals),
-            installation_stiffness=c.network.values[name],
+        spec, k = (
+            (c.network, None)
+            if c.installation_stiffness is not None
+            else split_series_spring(c.network, name)
         )
+        corners[cn] = c if k is None else dataclasses.replace(c, network=spec, installation_stiffness=k)
     return car.replace(corners=corners)
 
 

@@ -54,7 +54,9 @@ def test_round_trip_cars_parameters_and_frfs(result):
     fr = pf.frf[res.frfs[0].run_id]
     assert np.allclose(fr["derived"]["k_wheel"], res.frfs[0].derived["k_wheel"])
     assert np.iscomplexobj(fr["channels"]["hub_acc"])
-    assert load_car(path, "conventional").corners["FL"].network.values.keys() == {"k_s", "c_s", "k_m", "k_i"}
+    conv = load_car(path, "conventional").corners["FL"]  # k_i is the installation stiffness
+    assert conv.network.values.keys() == {"k_s", "c_s", "k_m"}
+    assert conv.installation_stiffness == res.cars["conventional"].corners["FL"].installation_stiffness > 0
     with h5py.File(path) as h5:
         assert h5.attrs["summary"] == '{"ok": true}' and h5["fits"]["000"]["corr"].shape == (4, 4)
 

@@ -116,3 +116,24 @@ def test_masses_inertias_and_liftoff(estimated):
     assert got["a"]["value"] == pytest.approx(truth["a"], rel=0.01)
     car = res.cars["setup1"]
     assert car.corners["RL"].network.values["b_s"] == pytest.approx(11.5, rel=0.03)
+
+
+def test_installation_spring_is_the_corner_installation_stiffness(estimated):
+    """The declared type 2's top-level k_i is written as Corner.installation_stiffness and the
+    corner network is the rest; the wheel stiffness is unchanged (series combination, exact)."""
+    from inerter.model.networks import parse_network
+
+    res, _, _ = estimated
+    rep = res.report
+    assert rep["installation_spring"] == "k_i"
+    for sid in ("conventional", "setup1"):
+        declared = parse_network(rep["setups"][sid]["network"])
+        for cn, ax in (("FL", "front"), ("RR", "rear")):
+            c = res.cars[sid].corners[cn]
+            vals = rep["setups"][sid]["values"][ax]
+            assert c.installation_stiffness == vals["k_i"]
+            assert "k_i" not in parse_network(c.network.expression).parameters
+            w = np.array([2.0, 60.0, 200.0])
+            k_rest = parse_network(c.network.expression).dynamic_stiffness(w, c.network.values)
+            k_all = declared.dynamic_stiffness(w, vals)
+            np.testing.assert_allclose(1 / (1 / k_rest + 1 / vals["k_i"]), k_all, rtol=1e-12)
