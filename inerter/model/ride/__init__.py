@@ -22,6 +22,11 @@ only, ``apparent_mass``
 (eq. 4.16) [N/m].  Models and results carry a leading batch axis only when the car is a
 batch.  Time-domain runs use internal substeps automatically when a light hub would make
 the explicit tyre correction unstable (``res.substeps``).
+
+A car's ``sprung_submass`` is an extra coordinate ``submass`` on a spring and damper to the
+body (thesis fig. 5-4; linear: FRFs and time domain); a corner's ``digressive`` damper law
+adds its excess over the low-speed rate in the time domain only (:mod:`.dampers`; FRFs are
+the small-amplitude linearisation).  See :mod:`inerter.parameters.car`.
 """
 
 from inerter.model.ride.builders import full_car, half_car, quarter_car, quarter_car_model
