@@ -7,7 +7,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import BASE
 
 from inerter.config.node import ConfigNode
 from inerter.parameters.car import DigressiveDamper, NetworkSpec, SprungSubmass
@@ -19,6 +18,44 @@ from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate
 from inerter.solver.validation.compare import build_report, validate_session
 
+# a small type-1 session (short sweeps, 80 Hz export), as the validation conftest's BASE
+BASE = {
+    "vehicle": "validation effects car",
+    "seed": 11,
+    "rates": {"internal": "800 Hz", "export": "80 Hz"},
+    "sweep": {"f_start": "0.8 Hz", "f_end": "25 Hz", "duration": "14 s"},
+    "car": {
+        "sprung_mass": "250 kg",
+        "pitch_inertia": "30.5 kg*m^2",
+        "roll_inertia": "28 kg*m^2",
+        "wheelbase": "1565 mm",
+        "front_weight_distribution": 0.505,
+        "track_front": "1320 mm",
+        "track_rear": "1210 mm",
+        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
+        "installation_ratio": {"front": 1.52, "rear": 1.57},
+        "tyre": {
+            "model": "linear",
+            "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
+            "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"},
+        },
+    },
+    "suspension": {
+        "network": "type1",
+        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
+        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
+    },
+    "setups": [
+        {"id": "conventional", "inerter": False},
+        {"id": "setup1", "values": {"front": {"b_s": "8.6 kg"}, "rear": {"b_s": "11.5 kg"}}},
+    ],
+    "runs": [
+        {"setup": "conventional", "mode": "heave", "amplitude": "10 mm"},
+        {"setup": "conventional", "mode": "pitch", "amplitude": "10 mm"},
+        {"setup": "conventional", "mode": "roll", "amplitude": "10 mm"},
+        {"setup": "setup1", "mode": "heave", "amplitude": "12 mm"},
+    ],
+}
 SUB = {"mass": 20.0, "stiffness": 20.0 * (2 * np.pi * 11.0) ** 2, "damping": 150.0}
 KNEE, C_HIGH = 0.04, 400.0
 TRUTH = {
@@ -42,7 +79,6 @@ def effects_case(tmp_path_factory):
             "high_speed_rate": {"front": C_HIGH, "rear": C_HIGH},
         },
     }
-    cfg["runs"] = [r for r in cfg["runs"] if r["mode"] == "heave"] + [cfg["runs"][1], cfg["runs"][2]]
     sess, _ = simulate_session(load_session(ConfigNode(cfg, "<test>")))
     rig = write_rig(d / "rig.h5", sess, dtype="float32")
     res = estimate([rig], load_settings(None, layout="type1", tyre="linear"))
