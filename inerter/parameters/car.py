@@ -25,11 +25,14 @@ coordinate; the rigid body keeps the rest: its mass matrix about the CoG is the 
 
 Digressive damper.  ``Corner.digressive = DigressiveDamper(c_low, v_knee, c_high)``: a
 bilinear damper characteristic, force ``c_low v`` for ``|v| <= v_knee`` and
-``sign(v) (c_low v_knee + c_high (|v| - v_knee))`` above.  It acts on the corner's
-travel rate across the whole unit (wheel travel rate, divided by IR in the strut
-frame: the damper-line velocity when the damper sits directly across the unit, as in
-type 1; behind a top mount or installation spring an approximation, the same one the
-virtual rig and refine make).  It does not add a second damper: the network keeps its
+``sign(v) (c_low v_knee + c_high (|v| - v_knee))`` above.  ``v`` is the travel rate of
+the unit (the corner network, inside a ``Corner.installation_stiffness``): the wheel
+travel rate minus the installation spring's deflection rate, divided by IR in the strut
+frame, i.e. the damper-line velocity when the damper sits directly across the unit (type
+1); behind a top mount it is an approximation (as in the virtual rig and refine, which use
+the wheel travel rate).  The excess force acts across the whole corner (it bypasses the
+installation spring: exact for a rigid one, an error of order |K_unit| / k_inst
+otherwise).  It does not add a second damper: the network keeps its
 main damper (whose value is the low-speed rate, so ``c_low`` should equal it, e.g.
 ``c_s``), and the models add only the excess ``bilinear(v) - c_low v`` in parallel with
 the network, i.e. the bilinear law *replaces the main damper's force above the knee*.

@@ -6,10 +6,19 @@ network element, the excess of the bilinear law over that rate,
 
     f(v) = (c_high - c_low) sign(v) (|v| - v_knee)   for |v| > v_knee, else 0,
 
-on the element's travel rate ``v = G q'`` (wheel frame).  It enters the state-space form
-as an input (:mod:`.statespace`), evaluated once per step like the nonlinear tyre's
-correction (:mod:`.simulate`).  Below the knee it vanishes, so the FRFs (small amplitude)
-are those of the linear network.
+on the unit's travel rate ``v`` (wheel frame: ``G q'``, minus the installation spring's
+deflection rate when the element has one; evaluated on the terminal rate instead, the
+excess fed the hub-on-installation-spring mode and the thesis car went unstable).  It
+enters the state-space form as an input (:mod:`.statespace`), evaluated once per step like
+the nonlinear tyre's correction (:mod:`.simulate`).  Below the knee it vanishes, so the
+FRFs (small amplitude) are those of the linear network.
+
+Limitation: the excess force bypasses the installation spring (exact for a rigid one; the
+force through k_i of an internal source is k_i / (k_i + K_unit(jw)) of it).  With a stiff
+damper and a strongly digressive law this error grows with frequency: the thesis car's
+half car with c_s >= 3000 N s/m (wheel) and c_high = c_s / 2 grows without bound above
+~38 Hz (bench/bench_ride_effects.py), c_s <= 2500 N s/m stays within a few % of the
+linear model's response there.
 """
 
 from __future__ import annotations

@@ -10,7 +10,8 @@ digressive element (:mod:`.dampers`, in parallel with the element: in its force 
     X' = A X + Bu u
     s  = Cs X + Ds u        signals [q, q'', F_e, F_t, r] of :mod:`.model`
     y  = Cy X + Dy u        tyre deflections and rates [x_t, v_t] per link, then the
-                            travel rates G_e q' of the digressive elements
+                            unit travel rates of the digressive elements (G_e q' minus
+                            the installation spring's deflection rate, wheel frame)
 """
 
 from __future__ import annotations
@@ -106,8 +107,16 @@ def state_space(model: RideModel) -> LinearSystem:
         Ds[:, model.sig("F", e), 2 * nr + nt + j] += 1.0
     Cy = np.zeros((B, 2 * nt + nd, n))
     Dy = np.zeros((B, 2 * nt + nd, nu))
-    for j, e in enumerate(dig):
-        Cy[:, 2 * nt + j, v] = model.elements[e].G
+    for j, e in enumerate(dig):  # unit (strut-side) travel rate of each digressive element
+        el, (Ae, Be, Ce, _, _), o, k = model.elements[e], reals[e], zoff[e], nz[e]
+        if el.k_inst is None:
+            Cy[:, 2 * nt + j, v] = el.G
+            continue
+        # series(k_inst, unit): F = Ce z (no feedthrough behind a spring), F' = k_inst (G q' - v_unit)
+        # -> v_unit = (1 - Ce Be / k_inst) G q' - (Ce Ae / k_inst) z
+        ki = el.k_inst[:, None]
+        Cy[:, 2 * nt + j, v] = (1.0 - np.einsum("bi,bi->b", Ce, Be)[:, None] / ki) * el.G
+        Cy[:, 2 * nt + j, o : o + k] = -np.einsum("bi,bij->bj", Ce, Ae) / ki
     for i, t in enumerate(model.tyres):
         k, c = t.tyre.linearised()
         row = model.sig("Ft", i)

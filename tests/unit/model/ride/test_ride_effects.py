@@ -215,3 +215,63 @@ def test_batched_submass_rows_equal_single_cars():
         np.testing.assert_allclose(fb["cpl"][i], one["cpl"], rtol=1e-10)
         np.testing.assert_allclose(fb["body_acc"][i], one["body_acc"], rtol=1e-10)
     assert car.static_loads().sum() == pytest.approx((250 + 2 * 14 + 2 * 15) * G, rel=1e-12)
+
+
+def _ivp_series(t, r, rd, k_i, c_low, knee, c_high):
+    """Exact reference with the bilinear damper INSIDE a series installation spring k_i:
+    unit travel x_u, k_i (x - x_u) = k_s x_u + bilinear(x_u'), solved for x_u' by the
+    inverse of the (monotone) bilinear law."""
+
+    def inv(F):
+        Fk = c_low * knee
+        return F / c_low if abs(F) <= Fk else np.sign(F) * (knee + (abs(F) - Fk) / c_high)
+
+    def rhs(tt, y):
+        zb, zu, vb, vu, xu = y
+        rr, rrd = np.interp(tt, t, r), np.interp(tt, t, rd)
+        Fi = k_i * (zu - zb - xu)
+        Ft = K_T * (rr - zu) + C_T * (rrd - vu)
+        return [vb, vu, Fi / M_S, (Ft - Fi) / M_U, inv(Fi - K_S * xu)]
+
+    sol = solve_ivp(
+        rhs, (t[0], t[-1]), [0] * 5, t_eval=t, method="LSODA", rtol=1e-9, atol=1e-12, max_step=2e-4
+    )
+    zb, zu, vb, vu, xu = sol.y
+    return K_T * (r - zu) + C_T * (rd - vu), xu
+
+
+def _series_errors(k_i, knee=0.05, c_high=400.0):
+    fs, dur = 5000.0, 1.5
+    t = np.arange(int(dur * fs)) / fs
+    ramp = np.minimum(t / 0.2, 1.0)
+    w = 2 * np.pi * 10.0
+    r = 3e-3 * ramp * np.sin(w * t)
+    rd = 3e-3 * (ramp * w * np.cos(w * t) + (t < 0.2) / 0.2 * np.sin(w * t))
+    model = quarter_car_model(
+        M_S,
+        M_U,
+        NET,
+        TYRE,
+        installation_stiffness=k_i,
+        digressive=DigressiveDamper(C_S, knee, c_high),
+        static_load=1e6,
+    )
+    res = simulate(model, t, r, road_velocity=rd, outputs=["cpl", "strut_disp"])
+    cpl_ref, strut_ref = _ivp_series(t, r, rd, k_i, C_S, knee, c_high)
+    lin = simulate(model, t, r, road_velocity=rd, outputs=["cpl"], nonlinear=False)
+    scale = np.max(np.abs(cpl_ref))
+    err = np.max(np.abs(res["cpl"][:, 0] - cpl_ref)) / scale
+    gap = np.max(np.abs(lin["cpl"][:, 0] - cpl_ref)) / scale
+    s_err = np.max(np.abs(res["strut_disp"][:, 0] - strut_ref)) / np.max(np.abs(strut_ref))
+    return err, gap, s_err
+
+
+def test_digressive_behind_installation_spring_error_is_small():
+    """The excess is evaluated on the unit rate but bypasses k_i: against the exact series
+    model (law inside k_i) the error is of order |K_unit| / k_i of the excess and falls as 1/k_i."""
+    err, gap, s_err = _series_errors(2e6)
+    # measured 2.3 % of the peak load at k_i = 2 MN/m (|K_unit(10 Hz)| / k_i ~ 5 %); the
+    # linear model misses the excess itself (~80 %)
+    assert err < 0.04 and gap > 0.3 and s_err < 0.06, (err, gap, s_err)
+    err10, _, _ = _series_errors(2e7)
+    assert err10 < 0.25 * err, (err, err10)  # 1/k_i: ~10x smaller (time-step error floor ~1e-3)
