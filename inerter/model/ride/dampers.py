@@ -16,8 +16,8 @@ FRFs (small amplitude) are those of the linear network.
 Limitation: the excess force bypasses the installation spring (exact for a rigid one; the
 force through k_i of an internal source is k_i / (k_i + K_unit(jw)) of it).  With a stiff
 damper and a strongly digressive law this error grows with frequency: the thesis car's
-half car with c_s >= 3000 N s/m (wheel) and c_high = c_s / 2 grows without bound above
-~38 Hz (bench/bench_ride_effects.py), c_s <= 2500 N s/m stays within a few % of the
+half car with c_s >= ~3100 N s/m (wheel) and c_high = c_s / 2 grows without bound above
+~38 Hz (bench/bench_ride_effects.py: 14 of 100 designs); lower rates stay close to the
 linear model's response there.
 """
 
