@@ -19,6 +19,8 @@ Public entry: :func:`solve_mloa`.
 from __future__ import annotations
 
 import contextlib
+import gc
+import tempfile
 import time
 from dataclasses import dataclass, field, fields
 
@@ -400,6 +402,14 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         control_s, u_tb, s`` and ``histories`` (states and signals along the
         lap, :data:`OUTPUT_NAMES`), ``iterations_log``.
     """
+    with tempfile.TemporaryDirectory(prefix="inerter_mloa_jit_") as jit_dir:
+        result = _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir)
+        gc.collect()   # the jit'ed Functions are gone (and their files deleted) before the directory
+    return result
+
+
+def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir) -> dict:
+    """:func:`solve_mloa` with the jit's files in ``jit_dir``."""
     show = bool(progress)
     t_start = time.perf_counter()
     st = settings if isinstance(settings, MloaSettings) else MloaSettings.from_mapping(settings or {})
@@ -429,8 +439,9 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
 
     use_jit = jit_available() if st.jit == "auto" else bool(st.jit)
     try:
-        step_pid = loop.step_function(pid=True, name="rk4_pid", jit=use_jit, jit_flags=st.jit_flags)
-        step = loop.step_function(pid=False, jit=use_jit, jit_flags=st.jit_flags)
+        step_pid = loop.step_function(pid=True, name="rk4_pid", jit=use_jit, jit_flags=st.jit_flags,
+                                      jit_dir=jit_dir)
+        step = loop.step_function(pid=False, jit=use_jit, jit_flags=st.jit_flags, jit_dir=jit_dir)
     except RuntimeError as exc:          # no working compiler: the interpreted functions are exact too
         if show:
             _progress.log(f"mloa: jit compilation failed ({str(exc).splitlines()[0]}); interpreting")
@@ -482,6 +493,9 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
             ipopt["max_wall_time"] = float(st.time_limit)
         solver = ca.nlpsol("mloa", "ipopt", {"x": Y, "f": cost, "g": g},
                            {"ipopt": ipopt, "print_time": False, "iteration_callback": rec,
+                            # line-search trials that spin the car evaluate to NaN; IPOPT rejects
+                            # them (backtracking) but casadi would print a warning for each one
+                            "show_eval_warnings": False,
                             "iteration_callback_ignore_errors": False})
         timings["nlp_build"] = time.perf_counter() - t_mark
         t_mark = time.perf_counter()

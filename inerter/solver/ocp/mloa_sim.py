@@ -18,6 +18,7 @@ decision part (``N_DEC`` per sub-point)
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import casadi as ca
@@ -113,13 +114,16 @@ class ClosedLoopCar:
 
     # -- casadi functions --------------------------------------------------
     def step_function(self, pid: bool = False, name: str = "rk4", jit: bool = False,
-                      jit_flags: str = "-O0") -> ca.Function:
+                      jit_flags: str = "-O0", jit_dir: str | None = None) -> ca.Function:
         """``F(x, pn3, pd3, h) -> x_next``: one RK4 step (inputs at start, middle, end).
 
         ``jit`` compiles it (and, on demand, its derivatives) to C with the system
         compiler (``jit_flags``: -O0 compiles the large derivative functions about 4x
         faster than -O1 and runs them only ~30 % slower); :func:`jit_available`
-        tells whether a compiler is there.
+        tells whether a compiler is there.  ``jit_dir`` is the directory of the
+        generated C sources and shared objects (casadi writes them to the current
+        working directory otherwise); it must outlive the Function and its
+        derivatives (see ``solve_mloa``, which uses a temporary directory).
         """
         L = self.layout
         nx = self.nx + (1 if pid else 0)
@@ -133,9 +137,11 @@ class ClosedLoopCar:
             return self.rhs(xx, sub[0], sub[1], pid)[0]
 
         xn = rk4_step(f, x, subs, h)
-        opts = {"jit": True, "compiler": "shell",
-                "jit_options": {"flags": jit_flags.split(), "verbose": False},
-                "jit_cleanup": True} if jit else {}
+        jit_options = {"flags": jit_flags.split(), "verbose": False}
+        if jit_dir is not None:
+            jit_options["directory"] = os.path.join(jit_dir, "")   # casadi wants the trailing separator
+        opts = {"jit": True, "compiler": "shell", "jit_name": f"jit_{name}",
+                "jit_options": jit_options, "jit_cleanup": True} if jit else {}
         return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"], opts)
 
     def output_function(self, pid: bool = False) -> ca.Function:

@@ -4,6 +4,7 @@ derivatives of the closed-loop lap; settings validation; the car adapter."""
 from __future__ import annotations
 
 import dataclasses
+import os
 from pathlib import Path
 
 import casadi as ca
@@ -15,7 +16,7 @@ from inerter.errors import InputError
 from inerter.model.vehicle.dynamics import IDX, static_state
 from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs
-from inerter.solver.ocp.mloa_sim import ClosedLoopCar
+from inerter.solver.ocp.mloa_sim import ClosedLoopCar, jit_available
 from inerter.solver.ocp.mloa_vehicle import model_from_car
 
 REPO = Path(__file__).resolve().parents[4]
@@ -52,8 +53,48 @@ def small_track():
 
 
 @pytest.fixture(scope="module")
-def lap(car, small_track):
-    return solve_mloa(car, small_track, COARSE, ride=RIDE, progress=False)
+def quiet_run(car, small_track, tmp_path_factory):
+    """The coarse lap solved in an empty working directory with stderr (fd 2) captured."""
+    cwd = tmp_path_factory.mktemp("mloa_cwd")
+    err = cwd.parent / "mloa_stderr.txt"
+    old_cwd, old_fd = os.getcwd(), os.dup(2)
+    try:
+        os.chdir(cwd)
+        with open(err, "w") as fh:
+            os.dup2(fh.fileno(), 2)
+            res = solve_mloa(car, small_track, COARSE, ride=RIDE, progress=False)
+    finally:
+        os.dup2(old_fd, 2)
+        os.close(old_fd)
+        os.chdir(old_cwd)
+    return res, sorted(os.listdir(cwd)), err.read_text()
+
+
+@pytest.fixture(scope="module")
+def lap(quiet_run):
+    return quiet_run[0]
+
+
+def test_solve_leaves_no_jit_files_in_the_cwd_and_prints_no_nan_warnings(quiet_run):
+    # casadi's jit writes jit_tmp*.c / tmp_casadi_compiler_shell* into the cwd unless told
+    # otherwise, and prints one "nlp_g failed: NaN detected" line per rejected line-search trial
+    _, files, err = quiet_run
+    assert files == []
+    assert "NaN detected" not in err and "WARNING" not in err
+
+
+def test_jit_step_compiles_into_the_given_directory(car, tmp_path, monkeypatch):
+    if not jit_available():
+        pytest.skip("no C compiler for casadi's jit")
+    monkeypatch.chdir(tmp_path)
+    jit_dir = tmp_path / "jit"
+    jit_dir.mkdir()
+    st = MloaSettings.from_mapping(COARSE)
+    loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
+    step = loop.step_function(jit=True, jit_dir=str(jit_dir))
+    assert any(f.suffix == ".so" for f in jit_dir.iterdir())
+    assert [f.name for f in tmp_path.iterdir()] == ["jit"]
+    del step
 
 
 def test_lap_improves_on_the_initial_guess_within_track_limits(lap):
