@@ -30,9 +30,9 @@ the unit (the corner network, inside a ``Corner.installation_stiffness``): the w
 travel rate minus the installation spring's deflection rate, divided by IR in the strut
 frame, i.e. the damper-line velocity when the damper sits directly across the unit (type
 1); behind a top mount it is an approximation (as in the virtual rig and refine, which use
-the wheel travel rate).  The excess force acts across the whole corner (it bypasses the
-installation spring: exact for a rigid one, an error of order |K_unit| / k_inst
-otherwise).  It does not add a second damper: the network keeps its
+the wheel travel rate).  The excess force acts inside the installation spring, in parallel
+with the unit (:mod:`inerter.model.ride.dampers`).  It does not add a second damper: the
+network keeps its
 main damper (whose value is the low-speed rate, so ``c_low`` should equal it, e.g.
 ``c_s``), and the models add only the excess ``bilinear(v) - c_low v`` in parallel with
 the network, i.e. the bilinear law *replaces the main damper's force above the knee*.

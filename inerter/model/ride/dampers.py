@@ -7,18 +7,19 @@ network element, the excess of the bilinear law over that rate,
     f(v) = (c_high - c_low) sign(v) (|v| - v_knee)   for |v| > v_knee, else 0,
 
 on the unit's travel rate ``v`` (wheel frame: ``G q'``, minus the installation spring's
-deflection rate when the element has one; evaluated on the terminal rate instead, the
-excess fed the hub-on-installation-spring mode and the thesis car went unstable).  It
-enters the state-space form as an input (:mod:`.statespace`), evaluated once per step like
-the nonlinear tyre's correction (:mod:`.simulate`).  Below the knee it vanishes, so the
-FRFs (small amplitude) are those of the linear network.
+deflection rate when the element has one).  Behind an installation spring the excess acts
+inside it, in parallel with the unit: its force reaches the terminals through k_i as
+``H f``, ``H = k_i / (k_i + K_unit) = 1 - K_e(s) / k_i``, realised exactly by a copy of the
+element's realisation (:mod:`.statespace`).  It enters the state-space form as an input,
+evaluated once per step like the nonlinear tyre's correction (:mod:`.simulate`).  Below the
+knee it vanishes, so the FRFs (small amplitude) are those of the linear network.
 
-Limitation: the excess force bypasses the installation spring (exact for a rigid one; the
-force through k_i of an internal source is k_i / (k_i + K_unit(jw)) of it).  With a stiff
-damper and a strongly digressive law this error grows with frequency: the thesis car's
-half car with c_s >= ~3100 N s/m (wheel) and c_high = c_s / 2 grows without bound above
-~38 Hz (bench/bench_ride_effects.py: 14 of 100 designs); lower rates stay close to the
-linear model's response there.
+Approximation: the unit rate the law sees leaves out the unit motion caused by the excess's
+own force through k_i (an explicit scheme cannot take it: including its fast states
+diverged), an error of order |K_unit| / k_i (tests: 3.6 % of the peak contact load at
+k_i = 2 MN/m, 0.4 % at 20 MN/m, against the exact series model).  Evaluating the law on the
+terminal rate and bypassing k_i (the virtual rig's and refine's approximation) made the
+thesis car's hub-on-k_i mode unstable for stiff, strongly digressive dampers.
 """
 
 from __future__ import annotations

@@ -40,9 +40,8 @@ class Element:
     ``None`` if rigid) and ``ir`` (batch,) the installation ratio: the strut (damper-line)
     displacement is ``(G q - F / k_inst) / ir``.  ``digressive`` is ``None`` or the
     wheel-frame bilinear damper law ``(c_low, v_knee, c_high)``, each (batch,) [N s/m, m/s,
-    N s/m], whose excess over ``c_low`` acts in parallel with ``spec``, evaluated on the unit
-    travel rate (``G q'`` minus the installation spring's deflection rate; time domain only;
-    :mod:`inerter.parameters.car`).
+    N s/m], whose excess over ``c_low`` acts in parallel with the unit inside the installation
+    spring, evaluated on the unit travel rate (time domain only; :mod:`.dampers`).
     """
 
     name: str

@@ -62,8 +62,11 @@ def state_space(model: RideModel) -> LinearSystem:
             )
         )
     nz = [r[0].shape[-1] for r in reals]
-    n = 2 * nq + sum(nz)
+    # one filter per digressive element behind an installation spring (see below)
+    filt = {e: nz[e] for e in dig if model.elements[e].k_inst is not None}
+    n = 2 * nq + sum(nz) + sum(filt.values())
     zoff = np.cumsum([2 * nq] + nz)[:-1]
+    foff = dict(zip(filt, np.cumsum([2 * nq + sum(nz)] + list(filt.values()))[:-1], strict=True))
     Meff = model.M.copy()
     Kx = np.zeros((B, nq, n))  # generalised force Q = Kx X + Ku u (inerters moved to Meff)
     Ku = np.zeros((B, nq, nu))
@@ -80,8 +83,24 @@ def state_space(model: RideModel) -> LinearSystem:
         Ku[:, t.u, t.road] += t.weight * k
         Ku[:, t.u, nr + t.road] += t.weight * c
         Ku[:, t.u, 2 * nr + i] += 1.0
-    for j, e in enumerate(dig):  # excess force in parallel with the element: Q = -G^T f_d
-        Ku[:, :, 2 * nr + nt + j] -= model.elements[e].G
+    # Excess force f_d of a digressive element.  Without installation spring it acts across
+    # the element: F_f = f_d.  Behind one (series(k_i, unit), f_d in parallel with the unit)
+    # the terminal force is F_f = H f_d, H = k_i / (k_i + K_unit) = 1 - K_e(s) / k_i with K_e
+    # the element's own dynamic stiffness: a copy w of its realisation driven by f_d / k_i,
+    # w' = A_e w + (A_e B_e / k_i) f_d, F_f = (1 - C_e B_e / k_i) f_d - C_e w (exact).
+    fgain = {}
+    for j, e in enumerate(dig):
+        el, (Ae, Be, Ce, _, _) = model.elements[e], reals[e]
+        col = 2 * nr + nt + j
+        if e in filt:
+            ki = el.k_inst
+            g = 1.0 - np.einsum("bi,bi->b", Ce, Be) / ki
+            o, k = foff[e], filt[e]
+            Kx[:, :, o : o + k] += el.G[:, :, None] * Ce[:, None, :]
+        else:
+            g = np.ones(B)
+        fgain[e] = g
+        Ku[:, :, col] -= g[:, None] * el.G
     Minv = np.linalg.inv(Meff)
     Ax, Au = Minv @ Kx, Minv @ Ku  # q'' = Ax X + Au u
     A = np.zeros((B, n, n))
@@ -92,6 +111,14 @@ def state_space(model: RideModel) -> LinearSystem:
     for el, (Ae, Be, _, _, _), o, k in zip(model.elements, reals, zoff, nz, strict=True):
         A[:, o : o + k, o : o + k] = Ae
         A[:, o : o + k, v] = Be[:, :, None] * el.G[:, None, :]
+    for j, e in enumerate(dig):
+        if e in filt:
+            Ae, Be = reals[e][0], reals[e][1]
+            o, k = foff[e], filt[e]
+            A[:, o : o + k, o : o + k] = Ae
+            Bu[:, o : o + k, 2 * nr + nt + j] = (
+                np.einsum("bij,bj->bi", Ae, Be) / model.elements[e].k_inst[:, None]
+            )
     ns = model.n_sig
     Cs = np.zeros((B, ns, n))
     Ds = np.zeros((B, ns, nu))
@@ -104,7 +131,10 @@ def state_space(model: RideModel) -> LinearSystem:
         Cs[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Ax)
         Ds[:, row] += be[:, None] * np.einsum("bj,bjn->bn", el.G, Au)
     for j, e in enumerate(dig):
-        Ds[:, model.sig("F", e), 2 * nr + nt + j] += 1.0
+        Ds[:, model.sig("F", e), 2 * nr + nt + j] += fgain[e]
+        if e in filt:
+            o, k = foff[e], filt[e]
+            Cs[:, model.sig("F", e), o : o + k] -= reals[e][2]
     Cy = np.zeros((B, 2 * nt + nd, n))
     Dy = np.zeros((B, 2 * nt + nd, nu))
     for j, e in enumerate(dig):  # unit (strut-side) travel rate of each digressive element
@@ -117,6 +147,8 @@ def state_space(model: RideModel) -> LinearSystem:
         ki = el.k_inst[:, None]
         Cy[:, 2 * nt + j, v] = (1.0 - np.einsum("bi,bi->b", Ce, Be)[:, None] / ki) * el.G
         Cy[:, 2 * nt + j, o : o + k] = -np.einsum("bi,bij->bj", Ce, Ae) / ki
+        # (the unit motion caused by the excess's own force through k_i is left out: the
+        # law is evaluated explicitly; including its fast filter states destabilised it)
     for i, t in enumerate(model.tyres):
         k, c = t.tyre.linearised()
         row = model.sig("Ft", i)

@@ -267,11 +267,12 @@ def _series_errors(k_i, knee=0.05, c_high=400.0):
 
 
 def test_digressive_behind_installation_spring_error_is_small():
-    """The excess is evaluated on the unit rate but bypasses k_i: against the exact series
-    model (law inside k_i) the error is of order |K_unit| / k_i of the excess and falls as 1/k_i."""
+    """The excess force reaches the terminals through k_i exactly (filter H = 1 - K_e / k_i);
+    the law is evaluated on the unit rate without the unit motion its own force causes, an
+    error of order |K_unit| / k_i that falls as 1/k_i (exact series model: law inside k_i)."""
     err, gap, s_err = _series_errors(2e6)
-    # measured 2.3 % of the peak load at k_i = 2 MN/m (|K_unit(10 Hz)| / k_i ~ 5 %); the
-    # linear model misses the excess itself (~80 %)
-    assert err < 0.04 and gap > 0.3 and s_err < 0.06, (err, gap, s_err)
+    # measured 3.6 % of the peak load and 1.3 % of the peak strut travel at k_i = 2 MN/m
+    # (|K_unit(10 Hz)| / k_i ~ 5 %); the linear model misses the excess itself (~80 %)
+    assert err < 0.06 and gap > 0.3 and s_err < 0.03, (err, gap, s_err)
     err10, _, _ = _series_errors(2e7)
     assert err10 < 0.25 * err, (err, err10)  # 1/k_i: ~10x smaller (time-step error floor ~1e-3)
