@@ -240,11 +240,17 @@ def _quiet(description: str, total=None):
 
 
 class _Recorder(ca.Callback):
-    """IPOPT iteration callback: progress line and the best feasible iterate."""
+    """IPOPT iteration callback: progress line and the best feasible iterate.
 
-    def __init__(self, nx: int, ng: int, evaluate, task) -> None:
+    The NLP's variables are the design ``y`` (the first ``n_design``) and the
+    epigraph variable; ``evaluate(y) -> (lap, rms, cost)``; an iterate is
+    feasible when the design constraints (the first ``n_design_g`` of g) hold.
+    """
+
+    def __init__(self, nx: int, ng: int, evaluate, task, n_design: int, n_design_g: int) -> None:
         ca.Callback.__init__(self)
         self.nx, self.ng = nx, ng
+        self.n_design, self.n_design_g = n_design, n_design_g
         self.evaluate, self.task = evaluate, task
         self.iterations = 0
         self.best: tuple[float, np.ndarray] | None = None
@@ -275,10 +281,9 @@ class _Recorder(ca.Callback):
         return ca.Sparsity(0, 0)
 
     def eval(self, arg):
-        y = np.asarray(arg[0]).ravel().copy()
-        f = float(arg[1])
-        g = np.asarray(arg[2]).ravel()
-        lap, rms = self.evaluate(y)
+        y = np.asarray(arg[0]).ravel()[:self.n_design].copy()
+        g = np.asarray(arg[2]).ravel()[:self.n_design_g]
+        lap, rms, f = self.evaluate(y)
         feasible = bool(np.all(g <= 1e-3))
         self.history.append({"iteration": self.iterations, "cost": f, "lap_time_s": lap,
                              "rms_deviation_m": rms, "feasible": feasible})
@@ -475,15 +480,25 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     ks = gmax + ca.log(ca.sum1(ca.exp(st.ks_rho * (gl - gmax)))) / st.ks_rho
     flying = x0[IDX["u"]] - X[IDX["u"], -1]
     g = ca.vertcat(ks, flying)
-    evaluate = ca.Function("lap_eval", [Y], [lap_time, rms])
+    evaluate = ca.Function("lap_eval", [Y], [lap_time, rms, cost])
+    # epigraph form: min z s.t. cost(y) <= z.  IPOPT evaluates f, g, grad f and jac g in
+    # separate calls, each re-simulating the lap; with the cost among the constraints the
+    # objective and its gradient are free, and one simulation + 3 adjoint sweeps (jac g) serve
+    # what took two simulations and 3 adjoint sweeps (measured 35-40 % of the solve time).
+    Z = ca.MX.sym("z")
+    W = ca.vertcat(Y, Z)
+    g_nlp = ca.vertcat(g, cost - Z)
 
     y0 = np.concatenate([u0, inp.eps_initial])
+    cost0 = float(evaluate(y0)[2])
+    w0 = np.append(y0, cost0 if np.isfinite(cost0) else 0.0)
     u_lim = st.offset_limit if st.speed_feedback else 1.0
-    lbx = np.concatenate([-u_lim * np.ones(p), np.zeros(m)])
-    ubx = np.concatenate([u_lim * np.ones(p), np.ones(m)])
+    lbx = np.concatenate([-u_lim * np.ones(p), np.zeros(m), [-np.inf]])
+    ubx = np.concatenate([u_lim * np.ones(p), np.ones(m), [np.inf]])
     bar = _progress.progress if show else _quiet
     with bar("mloa", total=st.max_iter + 1) as task:
-        rec = _Recorder(p + m, 2, lambda y: tuple(float(v) for v in evaluate(y)), task)
+        rec = _Recorder(p + m + 1, 3, lambda y: tuple(float(v) for v in evaluate(y)), task,
+                        n_design=p + m, n_design_g=2)
         ipopt = {"hessian_approximation": "limited-memory", "max_iter": int(st.max_iter),
                  "tol": float(st.tol), "acceptable_tol": max(float(st.tol) * 100, 1e-4),
                  "acceptable_iter": 5, "print_level": 0, "sb": "yes",
@@ -491,7 +506,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                  "nlp_scaling_method": "gradient-based"}
         if st.time_limit > 0:
             ipopt["max_wall_time"] = float(st.time_limit)
-        solver = ca.nlpsol("mloa", "ipopt", {"x": Y, "f": cost, "g": g},
+        solver = ca.nlpsol("mloa", "ipopt", {"x": W, "f": Z, "g": g_nlp},
                            {"ipopt": ipopt, "print_time": False, "iteration_callback": rec,
                             # line-search trials that spin the car evaluate to NaN; IPOPT rejects
                             # them (backtracking) but casadi would print a warning for each one
@@ -500,8 +515,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         timings["nlp_build"] = time.perf_counter() - t_mark
         t_mark = time.perf_counter()
         try:
-            sol = solver(x0=y0, lbx=lbx, ubx=ubx, lbg=-np.inf, ubg=0.0)
-            y_sol = np.asarray(sol["x"]).ravel()
+            sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=-np.inf, ubg=0.0)
+            y_sol = np.asarray(sol["x"]).ravel()[:p + m]
             stats = solver.stats()
         except RuntimeError as exc:
             stats = {"success": False, "return_status": f"solver error: {exc}"}
