@@ -105,11 +105,19 @@ class GGV:
         return out
 
 
-def _axle_potentials(car, v, ax, ay, aero, mu_scale):
-    """Per-wheel loads and pure-slip potentials (arrays broadcast over v, ax, ay)."""
+def _axle_potentials(car, v, ax, ay, aero, mu_scale, grip=None):
+    """Per-wheel loads and pure-slip potentials (arrays broadcast over v, ax, ay).
+
+    ``grip`` (see :func:`compute_ggv`) replaces the tyres' ``peak_forces(fz)`` by
+    ``grip.peak_forces(axle, tyre, fz, v)``.
+    """
     fl, fr, rl, rr = car_wheel_loads(car, v, ax, ay, aero)
-    pf = [car.tyre_front.peak_forces(f) for f in (fl, fr)]
-    pr = [car.tyre_rear.peak_forces(f) for f in (rl, rr)]
+    if grip is None:
+        pf = [car.tyre_front.peak_forces(f) for f in (fl, fr)]
+        pr = [car.tyre_rear.peak_forces(f) for f in (rl, rr)]
+    else:
+        pf = [grip.peak_forces("front", car.tyre_front, f, v) for f in (fl, fr)]
+        pr = [grip.peak_forces("rear", car.tyre_rear, f, v) for f in (rl, rr)]
     return {
         "fz": (fl, fr, rl, rr),
         "fx": [mu_scale * p[0] for p in pf + pr],
@@ -151,6 +159,7 @@ def compute_ggv(
     iterations: int = 12,
     extra_drive=None,
     lateral_check: str = "loaded",
+    grip=None,
 ) -> GGV:
     """Compute the g-g-V envelope of ``car``.
 
@@ -171,6 +180,12 @@ def compute_ggv(
         While accelerating, check the axles' lateral potentials with the load transfer of the
         actual a_x (``loaded``: the rearward transfer can leave the front unable to hold the line,
         which caps a_x) or only at a_x = 0 (``static``: the TUM laptime-simulation's assumption).
+    grip : object, optional
+        A per-speed grip and aero provider (e.g. the road-roughness expectation of
+        :mod:`inerter.solver.ocp.qss_ride`) with ``aero_state(car, v, ax) -> dict`` (the keys of
+        :func:`inerter.model.vehicle.loads.aero_state`) and ``peak_forces(axle, tyre, fz, v) ->
+        (Fx_max, Fy_max)`` [N] (``axle`` "front" or "rear").  Default: the car's own
+        ``aero_state`` and ``tyre.peak_forces(fz)`` (the plain envelope).
 
     Returns
     -------
@@ -186,9 +201,11 @@ def compute_ggv(
     if extra_drive is not None:
         f_drive = f_drive + extra_drive(v)
 
+    aero_of = aero_state if grip is None else grip.aero_state
+
     def state(vv, ax, ay):
-        aero = aero_state(car, vv, ax)
-        pot = _axle_potentials(car, vv, ax, ay, aero, mu_scale)
+        aero = aero_of(car, vv, ax)
+        pot = _axle_potentials(car, vv, ax, ay, aero, mu_scale, grip)
         fyf_pot, fyr_pot = pot["fy"][0] + pot["fy"][1], pot["fy"][2] + pot["fy"][3]
         res = _resistance(car, vv, pot["fz"], aero["drag"])
         return pot, fyf_pot, fyr_pot, res

@@ -235,8 +235,18 @@ def _method_mloa(p: LapProblem) -> LapResult:
     )
 
 
+def _method_qss_ride(p: LapProblem) -> LapResult:
+    from inerter.solver.ocp.qss_ride import method_qss_ride
+
+    return method_qss_ride(p, LapResult)
+
+
 #: lap-time methods by name: ``f(LapProblem) -> LapResult``
-METHODS: dict[str, Callable[[LapProblem], LapResult]] = {"qss": _method_qss, "mloa": _method_mloa}
+METHODS: dict[str, Callable[[LapProblem], LapResult]] = {
+    "qss": _method_qss,
+    "mloa": _method_mloa,
+    "qss-ride": _method_qss_ride,
+}
 
 
 def solve_lap(method: str, problem: LapProblem, sectors=None) -> LapResult:
