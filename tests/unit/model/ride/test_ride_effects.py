@@ -276,3 +276,21 @@ def test_digressive_behind_installation_spring_error_is_small():
     assert err < 0.06 and gap > 0.3 and s_err < 0.03, (err, gap, s_err)
     err10, _, _ = _series_errors(2e7)
     assert err10 < 0.25 * err, (err, err10)  # 1/k_i: ~10x smaller (time-step error floor ~1e-3)
+
+
+def test_quarter_car_of_a_car_takes_its_share_of_the_submass():
+    """quarter_car(car, corner): the corner's sprung share m_s = W/g - m_u carries the fraction
+    m_s / M of the submass's mass, stiffness and damping (same frequency and damping ratio)."""
+    car = CarParameters.load(THESIS_CAR)
+    sub = SprungSubmass(20.0, 20.0 * (2 * np.pi * 9.0) ** 2, 200.0)
+    from inerter.model.ride import quarter_car
+
+    q = quarter_car(car.replace(sprung_submass=sub), "RL")
+    c = car.corners["RL"]
+    m_s = car.static_loads()[2] / G - c.unsprung_mass
+    share = m_s / car.sprung_mass
+    assert q.coords == ("body", "unsprung", "submass")
+    assert q.M[0, 0, 0] == pytest.approx(m_s - share * 20.0, rel=1e-12)
+    assert q.M[0, 2, 2] == pytest.approx(share * 20.0, rel=1e-12)
+    k_sub = q.elements[-1].spec.values["k_submass"][0]
+    assert np.sqrt(k_sub / q.M[0, 2, 2]) / (2 * np.pi) == pytest.approx(9.0, rel=1e-12)
