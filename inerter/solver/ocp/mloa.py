@@ -58,7 +58,13 @@ class MloaSettings:
     steps_per_cycle : float
         RK4 steps per period of ``f_max``; the time step is
         ``1 / (f_max * steps_per_cycle)`` and the distance step follows the
-        reference speed (see :func:`mloa_grid.integration_grid`).
+        reference speed (see :func:`mloa_grid.integration_grid`), capped by the
+        RK4 stability step (``stability_safety``).  Default 4: with the
+        thesis suspension the stability cap at safety 0.5 (~4.5 steps per
+        40 Hz period) binds at every speed anyway; against a 32-step reference
+        the lap time agrees to < 1e-4 % and the road-to-tyre-load |H| to ~3 %
+        rms below 30 Hz, ~10 % rms at 30-40 Hz (8 steps: ~1.6 % and ~2.4 %, at
+        1.8x the steps and solve time).
     ds_min, ds_max : float
         Bounds of the distance step [m].
     spacing_min, spacing_max : float
@@ -121,7 +127,7 @@ class MloaSettings:
     """
 
     f_max: float = 40.0
-    steps_per_cycle: float = 8.0
+    steps_per_cycle: float = 4.0
     ds_min: float = 0.05
     ds_max: float = 0.5
     spacing_min: float = 8.0

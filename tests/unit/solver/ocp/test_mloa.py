@@ -206,3 +206,60 @@ def test_car_adapter_needs_a_suspension_and_residualises_fast_modes(car):
     for axle in (model.front, model.rear):
         assert np.all(np.abs(np.linalg.eigvals(axle.A)) <= 2513.0)
     assert model.chassis.m_s == pytest.approx(car.mass - 58.0)   # unsprung 2 x 14 + 2 x 15 kg
+
+
+def _pid_lap(car, track, road, steps_per_cycle):
+    """A flying PID lap at 80 % of the QSS reference on ``road``: lap time and front tyre load."""
+    from inerter.solver.ocp.mloa_inputs import default_lines, qss_reference
+    from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES
+    st = MloaSettings(steps_per_cycle=steps_per_cycle)
+    loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
+    lines = default_lines(track, st)
+    inp = build_inputs(loop, track, st, lines=lines, v_ref=qss_reference(car, track, lines), road=road)
+    pn = inp.pn_scaled_reference(np.full_like(inp.nodes, 0.8))
+    pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
+    sim = loop.step_function(pid=True).mapaccum(inp.n_steps)
+    x = np.append(static_state(loop.model, 0.8 * float(inp.v_ref_nodes[0])), 0.0)
+    x = np.asarray(sim(x, pn, pd, inp.h))[:, -1]
+    x[IDX["t"]], x[-1] = 0.0, 0.0
+    X = np.column_stack([x, np.asarray(sim(x, pn, pd, inp.h))])
+    Y = np.asarray(loop.output_function(pid=True).map(inp.n_steps + 1)(
+        X, np.column_stack([pn[:loop.layout.n_num], pn[-loop.layout.n_num:, -1]]),
+        np.column_stack([pd[:loop.layout.n_dec], pd[-loop.layout.n_dec:, -1]])))
+    return X[IDX["t"]], Y[OUTPUT_NAMES.index("fz_f")]
+
+
+def _band_error(t, y, t_ref, y_ref, f_max):
+    """RMS difference of two histories below ``f_max`` [Hz] over the reference's RMS there."""
+    tu = np.arange(0.0, min(t[-1], t_ref[-1]), 1.0 / 400.0)
+
+    def band(tt, yy):
+        spec = np.fft.rfft(np.interp(tu, tt, yy) - np.mean(yy))
+        spec[np.fft.rfftfreq(len(tu), 1.0 / 400.0) > f_max] = 0.0
+        return np.fft.irfft(spec, len(tu))
+    ref = band(t_ref, y_ref)
+    return float(np.std(band(t, y) - ref) / np.std(ref))
+
+
+def test_default_rk4_step_resolves_lap_time_and_tyre_load_against_a_fine_step(car, small_track):
+    # the default step (4 per 40 Hz period, capped by the stability step) against 8x finer.
+    # Smooth road: the RK4 error itself; lap time measured 1e-7 relative (1e-5 allowed), front
+    # tyre load history 0.45 % of its spread (1 % allowed).  ISO B road: the road is sampled at
+    # the RK4 sub-points, so content near and above the step's Nyquist frequency aliases into the
+    # ride band and the error falls at first order: below 40 Hz measured 6.2 % (default),
+    # 2.4 % (8 steps), 1.2 % (16 steps); 8 % allowed, and 8 steps must at least halve it (0.6).
+    from inerter.track.road import generate, iso8608
+    default = MloaSettings().steps_per_cycle
+    t4, fz4 = _pid_lap(car, small_track, None, default)
+    t32, fz32 = _pid_lap(car, small_track, None, 32.0)
+    assert t4[-1] == pytest.approx(t32[-1], rel=1e-5)
+    assert np.std(np.interp(t32, t4, fz4) - fz32) < 0.01 * np.std(fz32)
+    assert len(t4) < 0.4 * len(t32)   # (the fine step is clipped at ds_min = 0.05 m)
+    g0, w, oref = iso8608("B")
+    road = generate(small_track.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
+    t4, fz4 = _pid_lap(car, small_track, road, default)
+    t8, fz8 = _pid_lap(car, small_track, road, 2 * default)
+    t32, fz32 = _pid_lap(car, small_track, road, 32.0)
+    assert t4[-1] == pytest.approx(t32[-1], rel=1e-5)
+    e4, e8 = _band_error(t4, fz4, t32, fz32, 40.0), _band_error(t8, fz8, t32, fz32, 40.0)
+    assert e4 < 0.08 and e8 < 0.6 * e4
