@@ -151,54 +151,75 @@ def _leggauss(n: int):
     return np.polynomial.legendre.leggauss(n)
 
 
-def expected_potentials(tyre, fz, sigma, nodes: int = 4, tail_nodes: int = 16):
-    """Expected pure-slip potentials E[F_max(max(Fz + dFz, 0))] [N] over dFz ~ N(0, sigma^2).
+def clipped_expectation(fn, fz, sigma, nodes: int = 4, tail_nodes: int = 16):
+    """E[fn(max(Fz + dFz, 0))] over dFz ~ N(0, sigma^2) for a smooth ``fn(load) -> tuple of arrays``
+    with ``fn(0) = 0`` (a wheel in the air carries and transmits nothing).
 
-    A negative load (lift-off) gives no force.  The clip puts a kink into the integrand, where
-    Gauss-Hermite converges slowly and erratically, so the expectation is split::
+    The clip puts a kink into the integrand, where Gauss-Hermite converges slowly and erratically
+    (measured on a lap: 4 / 8 / 16 / 32 points gave 128.11 / 127.85 / 127.82 / 127.87 s), so the
+    expectation is split::
 
-        E = sum_i w_i F(Fz + sigma z_i)  -  integral_{-8}^{z_0} F(Fz + sigma z) phi(z) dz,
+        E = sum_i w_i fn(Fz + sigma z_i)  -  integral_{-8}^{z_0} fn(Fz + sigma z) phi(z) dz,
         z_0 = -Fz / sigma
 
-    the first term Gauss-Hermite on the tyre's smooth formula (``nodes`` points, exact for a
-    potential polynomial of degree 2 nodes - 1 in the load: the linear load sensitivity mu(Fz)
-    of the Pacejka and friction-ellipse tyres gives a quadratic), the second the lift-off part,
-    Gauss-Legendre with ``tail_nodes`` points on [-8, z_0] (only where z_0 > -8).  The tyre's
-    ``peak_forces`` must accept negative loads (both registered tyres do: polynomials).
+    the first term Gauss-Hermite on the smooth formula (``nodes`` points, exact for a polynomial
+    of degree 2 nodes - 1 in the load), the second the lift-off part, Gauss-Legendre with
+    ``tail_nodes`` points on [-8, z_0] (only where z_0 > -8; the normal's mass below -8 is 6e-16).
+    ``fn`` must accept negative loads (the registered tyres' potentials are polynomials).
+    """
+    z, wn = _hermgauss(nodes)
+    fz, sigma = np.broadcast_arrays(np.asarray(fz, float), np.asarray(sigma, float))
+    out = [np.array(np.asarray(q) @ wn) for q in fn(fz[..., None] + sigma[..., None] * z)]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z0 = np.where(sigma > 0, -fz / np.where(sigma > 0, sigma, 1.0), -np.inf)
+    lift = z0 > -Z_TAIL
+    if lift.any():
+        x, w = _leggauss(tail_nodes)
+        hi = np.minimum(z0[lift], Z_TAIL)[..., None]
+        zt = -Z_TAIL + (hi + Z_TAIL) * 0.5 * (x + 1.0)
+        wt = w * 0.5 * (hi + Z_TAIL) * np.exp(-0.5 * zt * zt) / np.sqrt(2.0 * np.pi)
+        tail = fn(fz[lift][..., None] + sigma[lift][..., None] * zt)
+        for o, q in zip(out, tail, strict=True):
+            o[lift] -= (np.asarray(q) * wt).sum(-1)
+    return tuple(out)
+
+
+def expected_potentials(tyre, fz, sigma, nodes: int = 4, tail_nodes: int = 16):
+    """Expected pure-slip potentials [N] of a wheel with a Gaussian load fluctuation and lift-off.
+
+    The contact load is ``L+ = max(Fz + dFz, 0)``, dFz ~ N(0, sigma^2): a load that would go
+    negative is a wheel in the air (no force).  The time mean of a wheel's contact force is its
+    quasi-static load (momentum balance), while E[L+] > Fz once lift-off is possible, so the
+    distribution is scaled to that mean::
+
+        E[F_max] = Fz E[F_max(L+)] / E[L+]
+
+    (the plain clip would add about 0.4 sigma of load out of nothing to a wheel near lift-off: on
+    a hairpin it raised the lateral limit of a rough road above the smooth one's).  A tyre
+    without load sensitivity (F = mu Fz) keeps its potential; mu(Fz) falling with the load loses
+    the load variance: E[F] = F(Fz) - |dmu/dFz| sigma^2 without lift-off.
 
     Parameters
     ----------
     tyre : LapTyre
         Its ``peak_forces(fz) -> (Fx_max, Fy_max)`` [N].
     fz : array_like
-        Quasi-static wheel load [N].
+        Quasi-static wheel load [N], > 0.
     sigma : array_like
         Standard deviation of the wheel's load fluctuation [N] (broadcast with ``fz``).
     nodes, tail_nodes : int
-        Quadrature points.
+        Quadrature points (:func:`clipped_expectation`).
 
     Returns
     -------
     fx, fy : ndarray
         Expected potentials [N], the shape of ``fz`` and ``sigma`` broadcast.
     """
-    z, wn = _hermgauss(nodes)
-    fz, sigma = np.broadcast_arrays(np.asarray(fz, float), np.asarray(sigma, float))
-    fx, fy = tyre.peak_forces(fz[..., None] + sigma[..., None] * z)
-    ex, ey = np.asarray(fx) @ wn, np.asarray(fy) @ wn
-    with np.errstate(divide="ignore"):
-        z0 = np.where(sigma > 0, -fz / np.where(sigma > 0, sigma, 1.0), -np.inf)
-    lift = z0 > -Z_TAIL
-    if lift.any():
-        x, w = _leggauss(tail_nodes)
-        lo, hi = -Z_TAIL, np.minimum(z0[lift], Z_TAIL)[..., None]
-        zt = lo + (hi - lo) * 0.5 * (x + 1.0)
-        wt = w * 0.5 * (hi - lo) * np.exp(-0.5 * zt * zt) / np.sqrt(2.0 * np.pi)
-        tx, ty = tyre.peak_forces(fz[lift][..., None] + sigma[lift][..., None] * zt)
-        ex, ey = np.array(ex, copy=True), np.array(ey, copy=True)
-        ex[lift] -= (np.asarray(tx) * wt).sum(-1)
-        ey[lift] -= (np.asarray(ty) * wt).sum(-1)
-    return ex, ey
+    fx, fy, load = clipped_expectation(
+        lambda L: (*tyre.peak_forces(L), L), fz, sigma, nodes, tail_nodes
+    )
+    scale = np.asarray(fz, float) / load
+    return fx * scale, fy * scale
 
 
 def expected_aero_forces(aero, v, hf, hr, sigma_f, sigma_r, rho, nodes: int = 2):
@@ -206,7 +227,9 @@ def expected_aero_forces(aero, v, hf, hr, sigma_f, sigma_r, rho, nodes: int = 2)
 
     ``sigma_f``, ``sigma_r`` [m] and the correlation ``rho`` [-] broadcast with ``v``, ``hf``,
     ``hr``; tensor Gauss-Hermite , exact for a map polynomial of degree 2 nodes - 1 in each height (cl x balance of two quadratic fits is quartic: 3 nodes).
-    Heights are floored at 0 (the floor on the ground).
+    The fluctuating heights are not floored: a floor at 0 inside the expectation puts a kink
+    under the quadrature nodes (a lap-time sweep over the inertance zigzagged by 10 ms); the map
+    is evaluated on its smooth extension instead (the mean heights are floored by the caller).
     """
     z, w = _hermgauss(nodes)
     zi, zj = np.meshgrid(z, z, indexing="ij")
@@ -214,7 +237,7 @@ def expected_aero_forces(aero, v, hf, hr, sigma_f, sigma_r, rho, nodes: int = 2)
     v, hf, hr, sf, sr, rho = (np.asarray(a, float)[..., None] for a in (v, hf, hr, sigma_f, sigma_r, rho))
     dhf = sf * zi
     dhr = sr * (rho * zi + np.sqrt(np.maximum(1.0 - rho * rho, 0.0)) * zj)
-    df, dr, drag = aero.forces(v, np.maximum(hf + dhf, 0.0), np.maximum(hr + dhr, 0.0))
+    df, dr, drag = aero.forces(v, hf + dhf, hr + dhr)
     return tuple(np.broadcast_to(q, dhf.shape) @ wn for q in (df, dr, drag))
 
 
