@@ -76,7 +76,7 @@ def road_spatial_psd(profile, bins_per_decade: int = 12):
     keep = g > 0
     if not keep.any():
         return np.array([omega[0], omega[-1]]), np.zeros(2)
-    om, gk = omega[keep], g[keep]
+    om = omega[keep]
     k0 = np.floor(np.log10(om[0]) * bins_per_decade)
     k1 = np.ceil(np.log10(om[-1]) * bins_per_decade) + 1
     edges = 10.0 ** (np.arange(k0, k1 + 1) / bins_per_decade)
@@ -226,10 +226,11 @@ def expected_aero_forces(aero, v, hf, hr, sigma_f, sigma_r, rho, nodes: int = 2)
     """E[aero.forces(v, hf + dhf, hr + dhr)] [N] over correlated Gaussian ride-height fluctuations.
 
     ``sigma_f``, ``sigma_r`` [m] and the correlation ``rho`` [-] broadcast with ``v``, ``hf``,
-    ``hr``; tensor Gauss-Hermite , exact for a map polynomial of degree 2 nodes - 1 in each height (cl x balance of two quadratic fits is quartic: 3 nodes).
-    The fluctuating heights are not floored: a floor at 0 inside the expectation puts a kink
-    under the quadrature nodes (a lap-time sweep over the inertance zigzagged by 10 ms); the map
-    is evaluated on its smooth extension instead (the mean heights are floored by the caller).
+    ``hr``; tensor Gauss-Hermite, exact for a map polynomial of degree 2 nodes - 1 in each
+    height (C_L x balance of two quadratic fits is quartic: 3 nodes are exact, the default 2
+    changed the demo lap by 0.2 ms).  The fluctuating heights are not floored (a floor inside
+    the expectation would put a kink under the nodes); the map is evaluated on its smooth
+    extension (the mean heights are floored by the caller, as in ``aero_state``).
     """
     z, w = _hermgauss(nodes)
     zi, zj = np.meshgrid(z, z, indexing="ij")
