@@ -98,6 +98,26 @@ def bench_qss() -> None:
     assert math.isfinite(r["lap_time_s"])
 
 
+def bench_qss_ride() -> None:
+    """qss-ride: the FRFs and sigma tables once, then the 5 km lap on the expected grip and aero."""
+    from inerter.model.vehicle.ride_link import load_ride, with_ride
+    from inerter.solver.ocp.qss_ride import ride_grip, solve_qss_ride
+    from inerter.track.road import generate, iso8608
+
+    car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]  # ride-height aero map
+    ride = load_ride(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    car, _ = with_ride(car, ride)
+    g0, n, ref = iso8608("B")
+    road = generate(5000.0, g0=g0, waviness=n, seed=1, omega_ref=ref, ds=0.05)
+    line = _synthetic_5km()
+    t, grip = timed(lambda: ride_grip(ride, road, 120.0))
+    report("qss-ride: FRFs + sigma tables (400 f x 60 v)", t, 0.3)
+    plain = solve_qss(car, line)["lap_time_s"]
+    t, res = timed(lambda: solve_qss_ride(car, line, grip))
+    report("qss-ride: synthetic 5 km lap, 5 m steps", t, 1.0,
+           extra=f"lap {res['lap_time_s']:.3f} s (plain qss {plain:.3f} s, ISO B)")
+
+
 # -- MLOA (added by the MLOA stage) -------------------------------------------------------------
 def _mloa_lap(car, track, ride, settings, road=None):
     from inerter.solver.ocp.mloa import solve_mloa
@@ -194,6 +214,7 @@ def bench_mloa() -> None:
 
 def main() -> None:
     bench_qss()
+    bench_qss_ride()
     bench_mloa()
 
 

@@ -284,21 +284,27 @@ class RideGrip:
         return cache[key]
 
     def _aero_state(self, car, v, ax, iterations):
+        # The roughness correction dF = E[F(h + dh)] - F(h) is second order in the sigmas and
+        # varies slowly with the mean heights: it is evaluated at the plain state's heights, then
+        # the ride-height fixed point of aero_state is continued on F(h) + dF (two more steps).
         from inerter.model.vehicle import ops
         from inerter.model.vehicle.loads import aero_state
 
+        plain = aero_state(car, v, ax, iterations)
         rh = car.ride_height
         if rh is None or not car.aero.depends_on_ride_height:
-            return aero_state(car, v, ax, iterations)  # no ride-height dependence: nothing to average
+            return plain  # no ride-height dependence: nothing to average
         sf, sr, rho = self._at("rh_front", v), self._at("rh_rear", v), self._at("rho_rh", v)
+        hf, hr = plain["h_front"], plain["h_rear"]
+        mean = expected_aero_forces(car.aero, v, hf, hr, sf, sr, rho, self.aero_nodes)
+        base = car.aero.forces(v, hf, hr)
+        corr = [m - b for m, b in zip(mean, base, strict=True)]
         dtrans = car.mass * ax * car.h_cog / car.wheelbase
-        hf, hr = rh.front + 0.0 * v, rh.rear + 0.0 * v
-        forces = lambda a, b: expected_aero_forces(car.aero, v, a, b, sf, sr, rho, self.aero_nodes)  # noqa: E731
-        for _ in range(iterations):
-            df, dr, drag = forces(hf, hr)
+        for _ in range(2):
+            df, dr, _ = (f + c for f, c in zip(car.aero.forces(v, hf, hr), corr, strict=True))
             hf, hr = rh.heights(df - dtrans, dr + dtrans)
             hf, hr = ops.fmax(hf, 0.0), ops.fmax(hr, 0.0)
-        df, dr, drag = forces(hf, hr)
+        df, dr, drag = (f + c for f, c in zip(car.aero.forces(v, hf, hr), corr, strict=True))
         return {"down_front": df, "down_rear": dr, "drag": drag, "h_front": hf, "h_rear": hr}
 
 
