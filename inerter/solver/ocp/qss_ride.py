@@ -285,8 +285,9 @@ class RideGrip:
 
     def _aero_state(self, car, v, ax, iterations):
         # The roughness correction dF = E[F(h + dh)] - F(h) is second order in the sigmas and
-        # varies slowly with the mean heights: it is evaluated at the plain state's heights, then
-        # the ride-height fixed point of aero_state is continued on F(h) + dF (two more steps).
+        # varies slowly with the mean heights: it is evaluated at the plain state's heights and
+        # added to its forces; the heights take the correction's load change over the heave rates
+        # (the map's change over that fraction of a millimetre is third order and left out).
         from inerter.model.vehicle import ops
         from inerter.model.vehicle.loads import aero_state
 
@@ -299,12 +300,10 @@ class RideGrip:
         mean = expected_aero_forces(car.aero, v, hf, hr, sf, sr, rho, self.aero_nodes)
         base = car.aero.forces(v, hf, hr)
         corr = [m - b for m, b in zip(mean, base, strict=True)]
-        dtrans = car.mass * ax * car.h_cog / car.wheelbase
-        for _ in range(2):
-            df, dr, _ = (f + c for f, c in zip(car.aero.forces(v, hf, hr), corr, strict=True))
-            hf, hr = rh.heights(df - dtrans, dr + dtrans)
-            hf, hr = ops.fmax(hf, 0.0), ops.fmax(hr, 0.0)
-        df, dr, drag = (f + c for f, c in zip(car.aero.forces(v, hf, hr), corr, strict=True))
+        df, dr, drag = (p + c for p, c in zip((plain["down_front"], plain["down_rear"], plain["drag"]), corr,
+                                              strict=True))
+        hf = ops.fmax(hf - corr[0] / rh.heave_rate_front, 0.0)
+        hr = ops.fmax(hr - corr[1] / rh.heave_rate_rear, 0.0)
         return {"down_front": df, "down_rear": dr, "drag": drag, "h_front": hf, "h_rear": hr}
 
 
