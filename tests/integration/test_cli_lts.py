@@ -212,3 +212,32 @@ def test_params_set_the_quasi_static_heave_rates(cfg, tmp_path):
 def read_artefact_inputs(path):
     with read_artefact(path, "inerter-lap/1") as h5:
         return h5.attrs["inputs"]
+
+
+def test_qss_ride_json_equals_library_and_sees_the_road(cfg, tmp_path):
+    # qss-ride (docs/lts.md): the ride set of --params (a car ride YAML), the road of the config
+    ride = ROOT / "configs" / "cars" / "thesis_test_car.yaml"
+    gen = ROOT / "configs" / "cars" / "generic_formula.yaml"
+    cfg.write_text(
+        cfg.read_text().replace("method: qss", "method: qss-ride").replace("qss: {", "qss-ride: {dv: 1 m/s, ")
+        + "road: {iso_class: C, ds: 0.1 m}\n"
+    )
+    out = tmp_path / "ride.h5"
+    args = ["lts", str(cfg), "--car", str(gen), "--params", str(ride), "-o", str(out), "--json"]
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    lib = run_lts(cfg, output=tmp_path / "lib.h5", car=gen, params=ride, progress=False)
+    for key in ("lap_time_s", "sector_times_s", "sigma_cpl_front_mean_N", "grip_factor_front_min"):
+        assert rep[key] == pytest.approx(lib[key], rel=1e-12)
+    assert rep["method"] == "qss-ride" and rep["sigma_cpl_front_mean_N"] > 0
+    lap = read_lap(out)
+    assert lap.method == "qss-ride" and lap.histories["sigma_rh_rear"].shape == lap.histories["s"].shape
+    plain = run_lts(cfg, output=tmp_path / "plain.h5", car=gen, params=ride, method="qss", progress=False)
+    assert rep["lap_time_s"] > plain["lap_time_s"]  # a rough road costs time
+    bad = cfg.read_text().replace("qss-ride: {", "qss-ride: {tyre_nodes: 0, ")
+    cfg.write_text(bad)
+    res = CliRunner().invoke(app, ["lts", str(cfg), "--car", str(gen), "--params", str(ride),
+                                   "-o", str(tmp_path / "bad.h5")])
+    assert res.exit_code == 2 and "tyre_nodes" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "bad.h5").exists()
