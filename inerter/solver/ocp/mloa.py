@@ -340,19 +340,26 @@ def _initial_guess(loop, inp: LapInputs, step_pid, step, st: MloaSettings):
         k = np.flatnonzero(bad)
         return None if len(k) == 0 else float(s_nodes[k[0] + 1])
 
+    fly = None   # flying start of the previous try when its speed change left the lap's end alone
     for _ in range(max(st.guess_attempts, 1)):
         pn = inp.pn_scaled_reference(factor)
-        x = np.append(static_state(model, float(inp.v_ref_nodes[0] * factor[0])), 0.0)
-        X1 = np.asarray(sim_pid(x, pn, pd_line, inp.h))
-        if np.all(np.isfinite(X1)):
-            x = X1[:, -1].copy()
-            x[IDX["t"]] = 0.0
-            x[-1] = 0.0
+        X = None
+        if fly is not None:     # one pass from the previous try's end state (saves a lap per retry)
+            x = fly
             X = np.asarray(sim_pid(x, pn, pd_line, inp.h))
             if not np.all(np.isfinite(X)):
-                X, x = X1, np.append(static_state(model, float(inp.v_ref_nodes[0] * factor[0])), 0.0)
-        else:
-            X = X1
+                X = None
+        if X is None:           # a first pass from the static state, then the flying lap
+            x1 = np.append(static_state(model, float(inp.v_ref_nodes[0] * factor[0])), 0.0)
+            X1 = np.asarray(sim_pid(x1, pn, pd_line, inp.h))
+            X, x = X1, x1
+            if np.all(np.isfinite(X1)):
+                x = X1[:, -1].copy()
+                x[IDX["t"]] = 0.0
+                x[-1] = 0.0
+                X = np.asarray(sim_pid(x, pn, pd_line, inp.h))
+                if not np.all(np.isfinite(X)):
+                    X, x = X1, x1
         off = first_off(X)
         if st.speed_feedback:   # the NLP starts at this very lap (zero pedal offsets)
             score = (0, 0.0) if off is None else (1, -off)
@@ -373,6 +380,11 @@ def _initial_guess(loop, inp: LapInputs, step_pid, step, st: MloaSettings):
         d = np.mod(off - s_nodes, L)           # distance back from the trouble spot
         window = (d <= 200.0) | (np.mod(s_nodes - off, L) <= 30.0)
         factor = np.where(window, factor * st.guess_backoff, factor)
+        fly = None
+        if np.all(np.isfinite(X)) and not np.any(window & ((s_nodes > L - 300.0) | (s_nodes < 30.0))):
+            fly = X[:, -1].copy()
+            fly[IDX["t"]] = 0.0
+            fly[-1] = 0.0
     if best is None:
         raise AnalysisError("no initial guess: the PID run left the track at every reference speed tried",
                             expected=f"more guess_attempts than {st.guess_attempts} or a lower reference")
