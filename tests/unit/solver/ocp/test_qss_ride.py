@@ -180,3 +180,23 @@ def test_lap_method_histories(setup):
     assert np.all(h["sigma_cpl_front"] > 0) and np.all(h["grip_factor_front"] < 1.0)
     with pytest.raises(Exception, match="needs the suspension"):
         solve_lap("qss-ride", LapProblem(car, line, road=road("C")))
+
+
+@pytest.mark.parametrize(("parameter", "values"), [("c_s", np.linspace(600, 3000, 6)),
+                                                   ("b_s", np.linspace(0.0, 40.0, 6))])
+def test_lap_responds_smoothly_with_the_ride_height_map(setup, parameter, values):
+    # the car's own ride-height aero map on an ISO B road (the demo's): smooth sweeps as above.
+    # No J1 sign here: the ride-height variance's downforce change can outweigh the grip (the
+    # inertance sweep gets faster while J1 grows).  Rougher roads (ISO D: sigma_rh ~ 2 cm, the
+    # size of the ride heights at speed) zigzag by ~5 ms (docs/lts.md, limitations).
+    car, ride, line = setup
+    opt = QSSOptions(v_max=100.0, dv=1.0, n_frac=17)
+    rd = road("B")
+    laps = []
+    for x in values:
+        r = ride.with_network_values("front", **{parameter: float(x)})
+        c, _ = with_ride(car, r)
+        laps.append(qr.solve_qss_ride(c, line, qr.ride_grip(r, rd, 100.0), opt)["lap_time_s"])
+    laps = np.array(laps)
+    assert np.ptp(laps) > 2e-4
+    assert np.abs(np.diff(laps, 2)).max() < 0.6 * np.ptp(laps)
