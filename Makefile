@@ -98,6 +98,18 @@ ifneq ($(filter $(MLOA_PARAMS),$(DEMO_TARGETS))$(wildcard $(MLOA_PARAMS)),)
 DEMO_TARGETS += $(RESULTS)/lap_mloa.h5
 endif
 
+# ---- qss-ride (docs/lts.md): the QSS on the expected grip and aero of a rough road, seen through the
+# params file's suspension (the lap method of the decide demo) ----
+RIDE_PARAMS ?= $(RESULTS)/params.h5
+LTS_RIDE_CONFIG ?= configs/lts/demo_bahrain_qss_ride.yaml
+$(RESULTS)/lap_qss_ride.h5: .venv/.stamp $(LTS_RIDE_CONFIG) $(RIDE_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml
+	@mkdir -p $(RESULTS)
+	$(INERTER) lts $(LTS_RIDE_CONFIG) --params $(RIDE_PARAMS) --plots $(PLOTS)/lts_ride -o $@ --force
+
+ifneq ($(filter $(RIDE_PARAMS),$(DEMO_TARGETS))$(wildcard $(RIDE_PARAMS)),)
+DEMO_TARGETS += $(RESULTS)/lap_qss_ride.h5
+endif
+
 # ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
 OPT_PARAMS    ?= $(RESULTS)/params.h5
 OPT_CONFIG    ?= configs/optimise/demo.yaml
