@@ -142,8 +142,8 @@ def ride_sigmas(frf: dict, f, speeds, omega, g, wheelbase: float) -> dict:
     return out
 
 
-#: the standard-normal tail beyond this many sigmas is ignored (mass 6e-16)
-Z_TAIL = 8.0
+#: the standard-normal tail beyond this many sigmas is ignored (mass 1e-9)
+Z_TAIL = 6.0
 
 
 @functools.cache
@@ -159,12 +159,12 @@ def clipped_expectation(fn, fz, sigma, nodes: int = 4, tail_nodes: int = 16):
     (measured on a lap: 4 / 8 / 16 / 32 points gave 128.11 / 127.85 / 127.82 / 127.87 s), so the
     expectation is split::
 
-        E = sum_i w_i fn(Fz + sigma z_i)  -  integral_{-8}^{z_0} fn(Fz + sigma z) phi(z) dz,
+        E = sum_i w_i fn(Fz + sigma z_i)  -  integral_{-6}^{z_0} fn(Fz + sigma z) phi(z) dz,
         z_0 = -Fz / sigma
 
     the first term Gauss-Hermite on the smooth formula (``nodes`` points, exact for a polynomial
     of degree 2 nodes - 1 in the load), the second the lift-off part, Gauss-Legendre with
-    ``tail_nodes`` points on [-8, z_0] (only where z_0 > -8; the normal's mass below -8 is 6e-16).
+    ``tail_nodes`` points on [-6, z_0] (only where z_0 > -6; the normal's mass below -6 is 1e-9).
     ``fn`` must accept negative loads (the registered tyres' potentials are polynomials).
     """
     z, wn = _hermgauss(nodes)
