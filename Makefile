@@ -86,32 +86,29 @@ $(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.y
 
 DEMO_TARGETS += $(RESULTS)/lap_qss.h5
 
-# ---- transient lap (MLOA, thesis sec. 6.4) driven by the estimated ride model; a lap that does not
-# converge within the iteration budget exits 1 but is saved (best lap found, converged=false) ----
+# ---- transient lap (MLOA, thesis sec. 6.4) driven by the estimated ride model, 20-iteration budget
+# (about 100 s); a lap that stops at the budget exits 1 but is saved (best lap, converged=false) ----
+MLOA_CONFIG ?= configs/lts/demo_bahrain_mloa.yaml
 MLOA_PARAMS ?= $(RESULTS)/params.h5
-$(RESULTS)/lap_mloa.h5: .venv/.stamp $(LTS_CONFIG) $(MLOA_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml
+$(RESULTS)/lap_mloa.h5: .venv/.stamp $(MLOA_CONFIG) $(MLOA_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml
 	@mkdir -p $(RESULTS)
-	$(INERTER) lts $(LTS_CONFIG) --method mloa --params $(MLOA_PARAMS) --plots $(PLOTS)/lts_mloa -o $@ --force \
+	$(INERTER) lts $(MLOA_CONFIG) --params $(MLOA_PARAMS) --plots $(PLOTS)/lts_mloa -o $@ --force \
 	    || [ $$? -eq 1 ]
 
-ifneq ($(filter $(MLOA_PARAMS),$(DEMO_TARGETS))$(wildcard $(MLOA_PARAMS)),)
 DEMO_TARGETS += $(RESULTS)/lap_mloa.h5
-endif
 
 # ---- qss-ride (docs/lts.md): the QSS on the expected grip and aero of a rough road, seen through the
-# params file's suspension (the lap method of the decide demo) ----
-RIDE_PARAMS ?= $(RESULTS)/params.h5
+# refined model's suspension (the lap method of the decide demo) ----
+RIDE_PARAMS ?= $(RESULTS)/refined.h5
 LTS_RIDE_CONFIG ?= configs/lts/demo_bahrain_qss_ride.yaml
 $(RESULTS)/lap_qss_ride.h5: .venv/.stamp $(LTS_RIDE_CONFIG) $(RIDE_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml
 	@mkdir -p $(RESULTS)
 	$(INERTER) lts $(LTS_RIDE_CONFIG) --params $(RIDE_PARAMS) --plots $(PLOTS)/lts_ride -o $@ --force
 
-ifneq ($(filter $(RIDE_PARAMS),$(DEMO_TARGETS))$(wildcard $(RIDE_PARAMS)),)
 DEMO_TARGETS += $(RESULTS)/lap_qss_ride.h5
-endif
 
-# ---- optimise + decide (chapter 7): the params file of estimate/refine -> Pareto sets -> lap times ----
-OPT_PARAMS    ?= $(RESULTS)/params.h5
+# ---- optimise + decide (chapter 7): the refined model -> Pareto sets -> lap times (qss-ride) ----
+OPT_PARAMS    ?= $(RESULTS)/refined.h5
 OPT_CONFIG    ?= configs/optimise/demo.yaml
 DECIDE_CONFIG ?= configs/decide/demo.yaml
 
@@ -121,10 +118,7 @@ $(RESULTS)/pareto.h5: $(OPT_PARAMS) $(OPT_CONFIG)
 $(RESULTS)/decision.h5: $(RESULTS)/pareto.h5 $(DECIDE_CONFIG)
 	$(INERTER) decide $(DECIDE_CONFIG) $(RESULTS)/pareto.h5 --plots $(PLOTS)/decide -o $@ --force
 
-# joined to the demo once an earlier stage builds (or someone provides) the params file
-ifneq ($(filter $(OPT_PARAMS),$(DEMO_TARGETS))$(wildcard $(OPT_PARAMS)),)
 DEMO_TARGETS += $(RESULTS)/pareto.h5 $(RESULTS)/decision.h5
-endif
 
 demo: .venv/.stamp $(DEMO_TARGETS)
 	@echo "demo results in $(RESULTS)/, plots in $(PLOTS)/"

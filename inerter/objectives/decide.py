@@ -86,7 +86,9 @@ def load_decide_config(node: ConfigNode, base: Path) -> dict:
     lts = node.sub("lts", {})
     path = lts.string("config", None)
     cfg["lts_config"] = None if path is None else str((base / path) if not Path(path).is_absolute() else path)
-    cfg["method"] = lts.string("method", "qss", choices=["qss", "mloa", "qss-ride"])
+    from inerter.solver.ocp.lap import METHODS  # every registered lap method (qss, qss-ride, mloa, ...)
+
+    cfg["method"] = lts.string("method", "qss", choices=list(METHODS))
     cfg["corner_window"] = lts.quantity("corner_window", "m", 300.0, min=0, strict_min=True)
     lts.done()
     if cfg["simulator"] == "lts":
