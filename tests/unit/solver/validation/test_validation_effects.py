@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from rig_sessions import small_type1_car
 
 from inerter.config.node import ConfigNode
 from inerter.parameters.car import DigressiveDamper, NetworkSpec, SprungSubmass
@@ -24,27 +25,7 @@ BASE = {
     "seed": 11,
     "rates": {"internal": "800 Hz", "export": "80 Hz"},
     "sweep": {"f_start": "0.8 Hz", "f_end": "25 Hz", "duration": "14 s"},
-    "car": {
-        "sprung_mass": "250 kg",
-        "pitch_inertia": "30.5 kg*m^2",
-        "roll_inertia": "28 kg*m^2",
-        "wheelbase": "1565 mm",
-        "front_weight_distribution": 0.505,
-        "track_front": "1320 mm",
-        "track_rear": "1210 mm",
-        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
-        "installation_ratio": {"front": 1.52, "rear": 1.57},
-        "tyre": {
-            "model": "linear",
-            "front": {"k_t": "190 N/mm", "c_t": "250 N*s/m"},
-            "rear": {"k_t": "185 N/mm", "c_t": "300 N*s/m"},
-        },
-    },
-    "suspension": {
-        "network": "type1",
-        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
-        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
-    },
+    **small_type1_car(),
     "setups": [
         {"id": "conventional", "inerter": False},
         {"id": "setup1", "values": {"front": {"b_s": "8.6 kg"}, "rear": {"b_s": "11.5 kg"}}},
