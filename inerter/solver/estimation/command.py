@@ -51,12 +51,8 @@ def run_estimate(
     dict
         The report (also stored as the file's ``summary``).
     """
-    from cli.common import to_json
 
-    cfg, rigs = split_inputs(files)
-    if not rigs:
-        raise InputError("no rig file given", field="RIG.h5", expected="at least one inerter-rig/1 file")
-    node, text = load_yaml(cfg) if cfg is not None else (None, None)
+    cfg, rigs, node, text = read_stage_inputs(files)
     settings = load_settings(node, layout=layout, tyre=tyre)
     res = estimate(rigs, settings)
     report = res.report
@@ -65,9 +61,29 @@ def run_estimate(
         from inerter.solver.estimation.plots import write_plots
 
         report["plots"] = write_plots(res, plots)
+    write_stage_params(output, res, report, cfg, text, rigs, settings, force)
+    return report
+
+
+def read_stage_inputs(files):
+    """Split ``[CONFIG] RIG.h5...`` and load the config: ``(cfg, rigs, node, text)``.
+
+    Shared by the estimate and refine stages; no rig file is bad input.
+    """
+    cfg, rigs = split_inputs(files)
+    if not rigs:
+        raise InputError("no rig file given", field="RIG.h5", expected="at least one inerter-rig/1 file")
+    node, text = load_yaml(cfg) if cfg is not None else (None, None)
+    return cfg, rigs, node, text
+
+
+def write_stage_params(output, result, report, cfg, text, rigs, settings, force) -> None:
+    """Write a stage's params file with its report and provenance (estimate and refine)."""
+    from cli.common import to_json
+
     write_params(
         output,
-        res,
+        result,
         summary_json=to_json(report),
         config_text=text,
         config_path=cfg,
@@ -75,4 +91,3 @@ def run_estimate(
         seeds={"multistart": settings.seed},
         force=force,
     )
-    return report

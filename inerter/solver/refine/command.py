@@ -19,11 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from inerter.config.node import ConfigNode, load_yaml
-from inerter.errors import InputError
-from inerter.parameters.params_file import write_params
+from inerter.config.node import ConfigNode
 from inerter.progress import progress
-from inerter.solver.estimation.command import split_inputs
+from inerter.solver.estimation.command import read_stage_inputs, write_stage_params
 from inerter.solver.estimation.config import load_settings
 from inerter.solver.estimation.pipeline import estimate, merge_sessions
 from inerter.solver.estimation.tyre_fit import fit_exponential_tyre
@@ -185,12 +183,7 @@ def run_refine(
     plots: Path | None = None,
 ) -> dict:
     """``[CONFIG] RIG.h5...`` -> refined inerter-params/1 file; returns the report."""
-    from cli.common import to_json
-
-    cfg, rigs = split_inputs(files)
-    if not rigs:
-        raise InputError("no rig file given", field="RIG.h5", expected="at least one inerter-rig/1 file")
-    node, text = load_yaml(cfg) if cfg is not None else (None, None)
+    cfg, rigs, node, text = read_stage_inputs(files)
     rnode = None
     if node is not None and "refine" in node:
         rnode = node.sub("refine")
@@ -203,14 +196,5 @@ def run_refine(
         from inerter.solver.refine.plots import write_plots
 
         report["plots"] = write_plots(report, plots)
-    write_params(
-        output,
-        result,
-        summary_json=to_json(report),
-        config_text=text,
-        config_path=cfg,
-        inputs=rigs,
-        seeds={"multistart": settings.seed},
-        force=force,
-    )
+    write_stage_params(output, result, report, cfg, text, rigs, settings, force)
     return report
