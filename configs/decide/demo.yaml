@@ -8,5 +8,5 @@ seed: 1
 candidates: 4
 cluster: kmeans            # or maxmin (deterministic spread)
 lts:
-  config: configs/lts/demo_bahrain_qss_ride.yaml
+  config: ../lts/demo_bahrain_qss_ride.yaml
   method: qss-ride

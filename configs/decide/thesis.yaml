@@ -5,7 +5,7 @@ seed: 1
 candidates: 10
 cluster: kmeans
 lts:
-  config: configs/lts/demo_bahrain_qss.yaml   # an lts stage config: car, track (Bahrain in the thesis), settings
+  config: ../lts/demo_bahrain_qss.yaml        # an lts stage config: car, track (Bahrain in the thesis), settings
   method: mloa                    # the fast alternative: qss-ride (QSS on the rough road's expected
                                   # grip and aero, seconds per lap; configs/decide/demo.yaml, docs/lts.md)
   corner_window: 300 m            # width of the speed-trace window at the most telling corner

@@ -154,7 +154,8 @@ def run_decide(
 
     t0 = time.perf_counter()
     node, text = load_yaml(config)
-    cfg = load_decide_config(node, Path.cwd())  # relative paths: from the working directory
+    # relative paths resolve from the config file's folder, as in lts configs
+    cfg = load_decide_config(node, Path(config).resolve().parent)
     out = Path(out)
     if out.exists() and not force:
         raise InputError("output exists; pass --force to overwrite", file=out)

@@ -75,3 +75,20 @@ def test_bad_lts_config_exit_2(setup, tmp_path):
     cfg.write_text(f"lts: {{config: {bad}}}\n")
     res = CliRunner().invoke(app, ["decide", str(cfg), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5")])
     assert res.exit_code == 2 and "car" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_lts_config_path_is_relative_to_the_decide_config(tmp_path, monkeypatch):
+    # A decide config's lts path resolves from the config file's folder (as lts configs resolve
+    # their car and track), so the shipped configs work from any working directory.
+    from pathlib import Path
+
+    from inerter.config import load_yaml
+    from inerter.objectives.decide import load_decide_config
+
+    repo = Path(__file__).resolve().parents[2]
+    monkeypatch.chdir(tmp_path)
+    node, _ = load_yaml(repo / "configs" / "decide" / "demo.yaml")
+    cfg = load_decide_config(node, (repo / "configs" / "decide").resolve())
+    shipped = repo / "configs" / "lts" / "demo_bahrain_qss_ride.yaml"
+    assert Path(cfg["lts_config"]).resolve() == shipped.resolve()
+    assert Path(cfg["lts_config"]).exists()
