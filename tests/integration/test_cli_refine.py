@@ -6,6 +6,7 @@ import json
 
 import h5py
 import pytest
+from rig_sessions import small_type1_car
 from typer.testing import CliRunner
 
 from cli.main import app
@@ -19,46 +20,38 @@ from inerter.solver.refine.command import load_refine_settings, refine
 
 runner = CliRunner()
 
+
+def _exponential_tyre_car():
+    """The small type-1 test car with the Table 5-6-like exponential tyre (the undeclared effect)."""
+    car = small_type1_car()
+    car["car"]["tyre"] = {
+        "model": "exponential",
+        "front": {
+            "a": "171000 N/m",
+            "b": 1250,
+            "k_t0": "195000 N/m",
+            "d": "3850 N*s/m",
+            "n": 45,
+            "c_t0": "200 N*s/m",
+        },
+        "rear": {
+            "a": "178000 N/m",
+            "b": 1200,
+            "k_t0": "185000 N/m",
+            "d": "4100 N*s/m",
+            "n": 50,
+            "c_t0": "350 N*s/m",
+        },
+    }
+    return car
+
+
 CFG = {
     "vehicle": "cli refine car",
     "seed": 9,
     "rates": {"internal": "600 Hz", "export": "60 Hz"},
     "sweep": {"f_start": "1 Hz", "f_end": "22 Hz", "duration": "12 s"},
-    "car": {
-        "sprung_mass": "250 kg",
-        "pitch_inertia": "30.5 kg*m^2",
-        "roll_inertia": "28 kg*m^2",
-        "wheelbase": "1565 mm",
-        "front_weight_distribution": 0.505,
-        "track_front": "1320 mm",
-        "track_rear": "1210 mm",
-        "unsprung_mass": {"front": "14 kg", "rear": "15 kg"},
-        "installation_ratio": {"front": 1.52, "rear": 1.57},
-        "tyre": {
-            "model": "exponential",
-            "front": {
-                "a": "171000 N/m",
-                "b": 1250,
-                "k_t0": "195000 N/m",
-                "d": "3850 N*s/m",
-                "n": 45,
-                "c_t0": "200 N*s/m",
-            },
-            "rear": {
-                "a": "178000 N/m",
-                "b": 1200,
-                "k_t0": "185000 N/m",
-                "d": "4100 N*s/m",
-                "n": 50,
-                "c_t0": "350 N*s/m",
-            },
-        },
-    },
-    "suspension": {
-        "network": "type1",
-        "front": {"k_s": "38 N/mm", "c_s": "1200 N*s/m", "b_s": "8.6 kg"},
-        "rear": {"k_s": "35.5 N/mm", "c_s": "1180 N*s/m", "b_s": "11.5 kg"},
-    },
+    **_exponential_tyre_car(),
     "setups": [{"id": "s1", "inerter": True}],
     "runs": [
         {"setup": "s1", "mode": "heave", "amplitude": "5 mm"},
