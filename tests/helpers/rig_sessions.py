@@ -52,3 +52,25 @@ def small_type1_car():
     import copy
 
     return copy.deepcopy(SMALL_TYPE1_CAR)
+
+
+#: An exponential vertical tyre (eq. 5.7-5.8) with Table 5-8-like values [SI; b in 1/m, n in s/m].
+EXP_TYRE = {
+    "model": "exponential",
+    "front": {
+        "a": "171000 N/m",
+        "b": 1250,
+        "k_t0": "195000 N/m",
+        "d": "3850 N*s/m",
+        "n": 45,
+        "c_t0": "200 N*s/m",
+    },
+    "rear": {
+        "a": "178000 N/m",
+        "b": 1200,
+        "k_t0": "185000 N/m",
+        "d": "4100 N*s/m",
+        "n": 50,
+        "c_t0": "350 N*s/m",
+    },
+}

@@ -6,7 +6,7 @@ import json
 
 import h5py
 import pytest
-from rig_sessions import small_type1_car
+from rig_sessions import EXP_TYRE, small_type1_car
 from typer.testing import CliRunner
 
 from cli.main import app
@@ -24,25 +24,7 @@ runner = CliRunner()
 def _exponential_tyre_car():
     """The small type-1 test car with the Table 5-6-like exponential tyre (the undeclared effect)."""
     car = small_type1_car()
-    car["car"]["tyre"] = {
-        "model": "exponential",
-        "front": {
-            "a": "171000 N/m",
-            "b": 1250,
-            "k_t0": "195000 N/m",
-            "d": "3850 N*s/m",
-            "n": 45,
-            "c_t0": "200 N*s/m",
-        },
-        "rear": {
-            "a": "178000 N/m",
-            "b": 1200,
-            "k_t0": "185000 N/m",
-            "d": "4100 N*s/m",
-            "n": 50,
-            "c_t0": "350 N*s/m",
-        },
-    }
+    car["car"]["tyre"] = copy.deepcopy(EXP_TYRE)
     return car
 
 

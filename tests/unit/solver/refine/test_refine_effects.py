@@ -11,29 +11,11 @@ session with m_u = m_u0 + kappa b_s in the car data.
 import numpy as np
 import pytest
 from refine_sessions import FAST, config, run_refine, truth_name, write_session
+from rig_sessions import EXP_TYRE
 
 from inerter.model.tyres import make_vertical_tyre
 from inerter.solver.refine.kernel import describing_tyre
 
-EXP_TYRE = {
-    "model": "exponential",
-    "front": {
-        "a": "171000 N/m",
-        "b": 1250,
-        "k_t0": "195000 N/m",
-        "d": "3850 N*s/m",
-        "n": 45,
-        "c_t0": "200 N*s/m",
-    },
-    "rear": {
-        "a": "178000 N/m",
-        "b": 1200,
-        "k_t0": "185000 N/m",
-        "d": "4100 N*s/m",
-        "n": 50,
-        "c_t0": "350 N*s/m",
-    },
-}
 SUB_K = 20.0 * (2 * np.pi * 12.0) ** 2  # 20 kg at 12 Hz
 KAPPA = 0.08
 
