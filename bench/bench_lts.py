@@ -156,19 +156,20 @@ def bench_mloa() -> None:
     car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
     ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
     bahrain = load_track(ROOT / "tracks" / "bahrain.yaml")
-    # 40 IPOPT iterations (~2.3 s each at ~23k RK4 steps); the best feasible lap is returned
-    budget = int(os.environ.get("MLOA_BENCH_ITER", "40"))
+    # the default solver (windows: one sweep, up to 100 iterations per window); the whole-lap
+    # IPOPT of session 2 is rerun below with the same wall-clock budget
     g0, w, oref = iso8608("B")
     road = generate(bahrain.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
-    t, res = _mloa_lap(car, bahrain, ride, {"max_iter": budget}, road=road)
+    t, res = _mloa_lap(car, bahrain, ride, {}, road=road)
     mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0 ** 2
     report("mloa: Bahrain-like full lap (ISO B road)", t, 120.0,
            extra=f"lap {res['lap_time_s']:.2f} s, converged {res['converged']}, {res['iterations']} it, "
                  f"{res['n_steps']} steps, within track {res['within_track']}")
     report("mloa: Bahrain-like full lap vs goal", t, 30.0)
     stages = ", ".join(f"{k} {v:.1f} s" for k, v in res["timings_s"].items())
-    per_it = res["timings_s"]["nlp_solve"] / max(res["iterations"], 1)
-    print(f"mloa: stages {stages}; {per_it:.2f} s per iteration")
+    wins = res.get("windows", [])
+    print(f"mloa: stages {stages}; {len(wins)} windows, {sum(w['converged'] for w in wins)} converged, "
+          f"{sum(w['iterations'] for w in wins)} window iterations, {res['n_evaluations']} evaluations")
     print("mloa: session 1 (8 RK4 steps per period, separate f/g simulations, 40 iterations): "
           "560-640 s, ~50k steps, ~10 s per iteration")
     report("mloa: peak memory", mem, 2.0, unit="GB")
@@ -184,7 +185,7 @@ def bench_mloa() -> None:
     report("mloa lap / qss lap (same car, MCP line)", res["lap_time_s"] / qss, 1.0, unit="-",
            extra=f"qss {qss:.2f} s, initial guess {res['initial_guess_lap_time_s']:.2f} s; "
                  "accepted -3 %/+2 %")
-    for solver in ("lbfgsb",):
+    for solver in ("ipopt",):
         t2, r2 = _mloa_lap(car, bahrain, ride, {"max_iter": 100, "solver": solver,
                                                  "time_limit": t}, road=road)
         print(f"mloa: same lap, solver {solver} with the same wall-clock budget: lap "
@@ -192,7 +193,7 @@ def bench_mloa() -> None:
               f"{r2.get('n_evaluations', 0)} evaluations, {t2:.1f} s, converged {r2['converged']}")
     hdf = load_car(ROOT / "configs" / "cars" / "generic_high_downforce.yaml")[0]
     # its lts config (configs/lts/generic_hdf_bahrain_mloa.yaml) leaves 1.5 m for the tracking error
-    t3, r3 = _mloa_lap(hdf, bahrain, None, {"max_iter": budget, "line_clearance": 1.5}, road=road)
+    t3, r3 = _mloa_lap(hdf, bahrain, None, {"line_clearance": 1.5}, road=road)
     q3 = qss_on_mcp(hdf)
     report("mloa: high-downforce car, Bahrain-like lap", t3, 120.0,
            extra=f"lap {r3['lap_time_s']:.2f} s = {r3['lap_time_s'] / q3:.3f} x qss ({q3:.2f} s), "
@@ -210,7 +211,7 @@ def bench_mloa() -> None:
            extra=f"rear {hub['fz_r']:.2f} Hz")
 
     hair = load_track(ROOT / "tracks" / "hairpin.yaml")
-    quick = {"max_iter": int(os.environ.get("MLOA_BENCH_ITER_SMALL", "15"))}
+    quick = {"window_iter": int(os.environ.get("MLOA_BENCH_ITER_SMALL", "100"))}
     _, base = _mloa_lap(car, hair, ride, quick)
     aero = copy.copy(car.aero)
     cl0 = car.aero.cl
@@ -229,8 +230,9 @@ def bench_mloa() -> None:
             "rear", b_s=2 * float(ride.corners["RL"].network.values["b_s"])), None),
     }
     print(f"mloa: hairpin base lap {base['lap_time_s']:.3f} s (converged {base['converged']}); every "
-          f"variant starts from the base lap's decision (warm start) and runs {quick['max_iter']} "
-          "iterations; 'at fixed controls' is the warm start's own lap")
+          f"variant starts from the base lap's decision (warm start) and runs one window sweep "
+          f"(up to {quick['window_iter']} iterations per window); 'at fixed controls' is the warm "
+          "start's own lap")
     from inerter.solver.ocp.mloa import solve_mloa
     hair_mcp = mcp_path(hair, default_lines(hair, st))
     q_base = solve_qss(car, hair_mcp)["lap_time_s"]

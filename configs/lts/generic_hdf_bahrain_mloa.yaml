@@ -2,8 +2,9 @@
 # shipped Bahrain-like circuit over an ISO 8608 class B road, with the car's own suspension
 # (generic_high_downforce_ride.yaml, named by the car's ride:).  No electric boost in the MLOA's
 # powertrain; compare with the QSS of configs/lts/generic_hdf_bahrain_qss.yaml without boost.
-# 20 IPOPT iterations (about 1 minute on 2 cores); a lap that stops at the budget is saved with
-# converged = false and exits 1 (docs/lts.md, "MLOA: state and limits").
+# The NLP is solved corner by corner (solver: windows, about 1 minute on 2 cores); the lap is saved
+# with converged = false and exits 1 unless the sweep converged (docs/lts.md, "MLOA: the window
+# solver").
 car: ../cars/generic_high_downforce.yaml
 track: ../../tracks/bahrain.yaml
 line: min_curvature
@@ -11,7 +12,7 @@ method: mloa
 step: 5 m
 seed: 1
 mloa:
-  max_iter: 20
+  solver: windows
   # room for the closed-loop driver's tracking error inside the track-limit constraint: at 50-60
   # m/s this car's preview driver runs up to ~1.5 m wide of the target line through the fast
   # S-bends (the default 0.5 m left its initial-guess lap off the track at 2.1 km)

@@ -89,8 +89,9 @@ class MloaSettings:
         Sharpness of the smooth max of the track-limit constraint [1/m].
     solver : str
         NLP solver (:data:`mloa_nlp.NLP_SOLVERS`): ``lbfgsb`` (exterior penalty on every
-        node's track-limit excess, bound-constrained L-BFGS-B) or ``ipopt`` (the
-        constrained epigraph form with one smooth-max track constraint).
+        node's track-limit excess, bound-constrained L-BFGS-B), ``ipopt`` (the
+        constrained epigraph form with one smooth-max track constraint) or ``windows``
+        (the same NLP corner by corner, a receding horizon: :mod:`.mloa_windows`).
     max_iter, tol : int, float
         Stopping criteria (Table 6-1: 100, 1e-6).  ``lbfgsb``: converged when the
         penalised cost fell by less than ``tol`` (relative) over the last ``stall_iter``
@@ -147,7 +148,15 @@ class MloaSettings:
         Compile the RK4 step to C (about 4x faster gradients); ``"auto"`` when a C
         compiler is found.
     jit_flags : str
-        C compiler flags of the jit (-O0: fast compilation of the derivative code).
+        C compiler flags of the jit (-O2: the Bahrain-like lap's window sweep takes 80 s
+        against 130 s at -O0; compiling costs ~1 s more).
+    window_solver, window_iter, max_sweeps : str, int, int
+        ``solver: windows`` (:mod:`.mloa_windows`): the NLP solver of each window
+        (``lbfgsb`` or ``ipopt``), its iteration budget, and the number of sweeps over
+        the windows (1: on the Bahrain-like lap a second sweep did not improve the lap; one
+        stopped where a window's new exit state spun the car in the next window from every
+        start tried, another ended 0.2 s slower).
+        ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
     """
 
     f_max: float = 40.0
@@ -167,7 +176,7 @@ class MloaSettings:
     max_iter: int = 100
     time_limit: float = 0.0
     tol: float = 1e-5
-    solver: str = "ipopt"
+    solver: str = "windows"
     gtol: float = 1e-5
     stall_iter: int = 5
     restarts: int = 3
@@ -190,7 +199,10 @@ class MloaSettings:
     offset_limit: float = 2.0
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
-    jit_flags: str = "-O0"
+    jit_flags: str = "-O2"
+    window_solver: str = "lbfgsb"
+    window_iter: int = 100
+    max_sweeps: int = 1
 
     @classmethod
     def from_mapping(cls, data: dict, file: str = "<settings>") -> MloaSettings:
@@ -250,6 +262,9 @@ class MloaSettings:
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),
             jit_flags=node.string("jit_flags", d.jit_flags),
+            window_solver=node.string("window_solver", d.window_solver, choices=["ipopt", "lbfgsb"]),
+            window_iter=node.integer("window_iter", d.window_iter, min=1, max=1000),
+            max_sweeps=node.integer("max_sweeps", d.max_sweeps, min=1, max=20),
         )
         for name in ("steering", "pedal", "speed_driver"):
             kw[name] = dict(node.raw(name, getattr(d, name)))
@@ -448,8 +463,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   reference_speed=reference, timings_s=timings, solver=st.solver,
                   start_speed_change=float(y_sol[p + m]), n_evaluations=int(rep.get("n_eval", 0)),
                   restarts=int(rep.get("restarts", 0)), started_from=started,
-                  solver_times_s=rep.get("solver_times_s", {}),
-                  warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor,
+                  solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
+                  warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,
                         "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m]})
     if show:
         _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "

@@ -279,11 +279,22 @@ def warm_guess(loop, inp: LapInputs, step_pid, warm: dict):
     pn = inp.pn_scaled_reference(factor)
     pd = inp.pd_numeric(u0, eps)
     sim = step_pid.mapaccum(inp.n_steps)
-    X1 = np.asarray(sim(start_on_line(loop.model, inp, float(factor[0])), pn, pd, inp.h))
-    if not np.all(np.isfinite(X1[:, -1])):
-        raise AnalysisError("the warm start's lap spins", expected="a warm start from a lap of a similar car")
-    x0 = X1[:, -1].copy()
-    x0[IDX["t"]] = 0.0
-    x0[-1] = 0.0
+    x_base = warm.get("x0")
+    x_line = start_on_line(loop.model, inp, float(factor[0]))
+    if x_base is not None and np.shape(x_base) == np.shape(x_line):
+        # the base lap's own flying start (the same state layout: a set-up of the same car);
+        # its controls were optimised from it
+        x0 = np.array(x_base, float)
+    else:
+        X1 = np.asarray(sim(x_line, pn, pd, inp.h))
+        if not np.all(np.isfinite(X1[:, -1])):
+            raise AnalysisError("the warm start's lap spins",
+                                expected="a warm start from a lap of a similar car")
+        x0 = X1[:, -1].copy()
+        x0[IDX["t"]] = 0.0
+        x0[-1] = 0.0
     X = np.asarray(sim(x0, pn, pd, inp.h))
+    if not np.all(np.isfinite(X[:, -1])):
+        raise AnalysisError("the warm start's lap spins",
+                            expected="a warm start from a lap of a similar car")
     return u0, x0, float(X[IDX["t"], -1]), factor, eps

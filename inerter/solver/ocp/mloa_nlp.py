@@ -65,6 +65,11 @@ class LapNlp:
     lb: np.ndarray
     ub: np.ndarray
     n_design: int            # p + m + 1
+    # what a solver needs to rebuild parts of the lap (``solver: windows``)
+    inp: object = None       # LapInputs
+    step: ca.Function | None = None
+    pn: np.ndarray | None = None
+    x_start: np.ndarray | None = None
 
 
 def start_state(x0, sigma0):
@@ -113,7 +118,8 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     y0 = np.concatenate([u0, inp.eps_initial, [0.0]])
     lb = np.concatenate([-u_lim * np.ones(p), np.zeros(m), [-start_range]])
     ub = np.concatenate([u_lim * np.ones(p), np.ones(m), [start_range]])
-    return LapNlp(Y, lap, rms, excess, np.concatenate([h, h]), flying, y0, lb, ub, p + m + 1)
+    return LapNlp(Y, lap, rms, excess, np.concatenate([h, h]), flying, y0, lb, ub, p + m + 1,
+                  inp=inp, step=step, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0))
 
 
 class Recorder:
@@ -356,5 +362,12 @@ class _IpoptCallback(ca.Callback):
         return [0]
 
 
+def solve_windows(nlp: LapNlp, st, task) -> dict:
+    """The lap's NLP window by window (:mod:`.mloa_windows`)."""
+    from inerter.solver.ocp.mloa_windows import solve_windows as solve
+    return solve(nlp, st, task)
+
+
 #: NLP solvers by name: ``f(LapNlp, settings, progress task) -> report``
-NLP_SOLVERS: dict[str, Callable] = {"lbfgsb": solve_lbfgsb, "ipopt": solve_ipopt}
+NLP_SOLVERS: dict[str, Callable] = {"lbfgsb": solve_lbfgsb, "ipopt": solve_ipopt,
+                                    "windows": solve_windows}

@@ -120,12 +120,12 @@ class ClosedLoopCar:
 
     # -- casadi functions --------------------------------------------------
     def step_function(self, pid: bool = False, name: str = "rk4", jit: bool = False,
-                      jit_flags: str = "-O0", jit_dir: str | None = None) -> ca.Function:
+                      jit_flags: str = "-O2", jit_dir: str | None = None) -> ca.Function:
         """``F(x, pn3, pd3, h) -> x_next``: one RK4 step (inputs at start, middle, end).
 
         ``jit`` compiles it (and, on demand, its derivatives) to C with the system
-        compiler (``jit_flags``: -O0 compiles the large derivative functions about 4x
-        faster than -O1 and runs them only ~30 % slower); :func:`jit_available`
+        compiler (``jit_flags``: -O2 runs the lap's simulation and its adjoint about 1.7x
+        faster than -O0, measured on the Bahrain-like lap, for ~1 s more compilation); :func:`jit_available`
         tells whether a compiler is there.  ``jit_dir`` is the directory of the
         generated C sources and shared objects (casadi writes them to the current
         working directory otherwise); it must outlive the Function and its

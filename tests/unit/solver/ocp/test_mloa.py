@@ -10,6 +10,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from lap_tracks import small_oval
 
 from inerter.config import ConfigNode
 from inerter.errors import InputError
@@ -28,7 +29,7 @@ RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
 COARSE = {"f_max": 20.0, "steps_per_cycle": 4.0, "max_iter": 4}
 # the solved lap: the default 40 Hz step (at 20 Hz the closed-loop car is near the RK4 stability
 # bound of its slip dynamics and its initial-guess lap is 24 % slower than the QSS, 6 % at 40 Hz)
-LAP = {"max_iter": 4}
+LAP = {"solver": "ipopt", "max_iter": 4}
 
 
 @pytest.fixture(scope="module")
@@ -39,20 +40,8 @@ def car():
 
 @pytest.fixture(scope="module")
 def small_track():
-    """A 490 m oval: two 150 m straights, two 180 deg corners of 30 m radius, 9 m wide."""
-    from inerter.track.segments import track_from_segments
-    node = ConfigNode({
-        "name": "small oval", "closed": True, "ds": "1 m", "width": "9 m",
-        "start": {"x": "0 m", "y": "0 m", "heading": "0 deg"},
-        "segments": [
-            {"name": "front", "type": "straight", "length": "150 m"},
-            {"name": "east", "type": "arc", "radius": "30 m", "angle": "180 deg", "turn": "left"},
-            {"name": "back", "type": "straight", "length": "150 m"},
-            {"name": "west", "type": "arc", "radius": "30 m", "angle": "180 deg", "turn": "left"},
-        ],
-        "closure": {"adjust": ["back.length", "west.angle"]},
-    }, "small_oval.yaml")
-    return track_from_segments(node)
+    """A 490 m oval (tests/helpers/lap_tracks.py)."""
+    return small_oval()
 
 
 @pytest.fixture(scope="module")
@@ -273,7 +262,8 @@ def test_warm_start_from_a_lap_reproduces_it(lap, car, small_track):
     # the decision of the 4-iteration lap, replayed through a fresh flying start with no
     # iterations: the same controls on the same car give the same lap (the flying start is
     # recomputed, so to a few milliseconds, not bit for bit)
-    again = solve_mloa(car, small_track, {"max_iter": 0}, ride=RIDE, progress=False, warm=lap["warm"])
+    again = solve_mloa(car, small_track, {"solver": "ipopt", "max_iter": 0}, ride=RIDE, progress=False,
+                       warm=lap["warm"])
     assert again["started_from"] == "warm"
     assert again["lap_time_s"] == pytest.approx(lap["lap_time_s"], abs=0.02)
     np.testing.assert_allclose(again["u_tb"], lap["u_tb"], atol=1e-9)

@@ -33,7 +33,7 @@ def _toy(n_nodes: int = 50) -> LapNlp:
                   y0=np.zeros(3), lb=-2 * np.ones(3), ub=2 * np.ones(3), n_design=3)
 
 
-@pytest.mark.parametrize("solver", sorted(NLP_SOLVERS))
+@pytest.mark.parametrize("solver", ["ipopt", "lbfgsb"])    # (windows: test_mloa_windows.py, on a lap)
 def test_solvers_find_the_constrained_optimum_of_a_toy_lap(solver):
     # tol 1e-10: run to the optimum (the default 1e-6 relative cost reduction stops ~1 cm short)
     st = MloaSettings(solver=solver, max_iter=200, q2=0.0, tol=1e-10)

@@ -1,0 +1,287 @@
+"""The MLOA's NLP solved corner by corner: a receding horizon over the lap (``solver: windows``).
+
+The whole-lap NLP (:mod:`.mloa_nlp`) is one single-shooting problem over ~20 000
+RK4 steps: a control point at the first corner moves every state after it, and a
+quasi-Newton solver on ~300 such variables wanders (the track-limit excess moves
+by metres between iterations) and stops at its budget.  But a lap is almost
+separable: what one corner's controls do to the next corners passes through the
+state at the next braking point.  So the same decision vector (control points and
+section weights, eq. 6.36-6.38) and the same cost (eq. 6.40-6.41) are minimised
+window by window, in lap order:
+
+* window ``i`` starts ``before`` the braking point of corner ``i``
+  (:func:`mloa_guess.corner_windows`) and its *horizon* runs to the exit of corner
+  ``i + 1`` (the last one to the finish line);
+* its decisions are every control point and section weight whose first influence
+  on the lap (the first step its interpolation row, its preview or its target line
+  touches) lies inside the horizon; decisions whose first influence lies before
+  the next window's start are *committed* (no later window changes them), the rest
+  are only a warm start for the next window;
+* it is simulated from the state the committed windows before it left (exact: the
+  decisions it does not own do not touch the steps before it), with the track
+  limits at every node of the horizon, the time at the horizon's end as the lap
+  time and the RMS line deviation linearised about the current lap
+  (``d rms = d S / (2 H rms)``, ``S`` the horizon's sum of ``h dev^2`` and ``H`` the
+  lap length), solved by :data:`mloa_nlp.NLP_SOLVERS` (``window_solver``);
+* the next corner's braking zone is inside the horizon, so a window cannot buy exit
+  speed that the next corner then cannot shed.
+
+A *sweep* is one pass over the windows; sweeps repeat (each starting from the last
+one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
+(relative) with every window's NLP converged: a block-coordinate descent on the
+lap's NLP whose blocks are the corners.  A window keeps its start point when its
+solution is not better over its horizon, but a later sweep can still end slower
+(a window's new exit state can leave the next window's old offsets worse off than
+its solve recovers), so the best lap over the sweeps is returned.
+
+Each window is a small NLP (20-70 variables over 0.2-1 km) and costs what a
+whole-lap iteration costs times the horizon's share of the lap, so one sweep of
+~30 window iterations costs about as much as ~30 whole-lap iterations; it gets
+much further (Bahrain-like lap: 132.15 s after one sweep against 133.8 s after 40
+whole-lap IPOPT iterations, docs/lts.md).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import casadi as ca
+import numpy as np
+from scipy import sparse
+
+from inerter.model.vehicle.dynamics import IDX
+from inerter.solver.ocp.mloa_guess import corner_windows
+from inerter.solver.ocp.mloa_inputs import _to_casadi
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, start_state
+
+
+def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
+    """``(a, b, e)`` step ranges of the windows: start ``a``, next window's start ``b``, horizon end ``e``.
+
+    Parameters
+    ----------
+    s, v : arrays (K+1,)
+        Node distances [m] and reference speeds [m/s].
+    n_steps : int
+        K, the number of RK4 steps.
+    """
+    corners = corner_windows(s, v, float(s[-1]))
+    starts = [0] + [k0 for k0, _ in corners[1:]]
+    ends = [k1 for _, k1 in corners]
+    plan = []
+    for i, a in enumerate(starts):
+        b = starts[i + 1] if i + 1 < len(starts) else n_steps
+        e = ends[i + 1] if i + 1 < len(ends) else n_steps
+        plan.append((a, b, max(min(e, n_steps), b)))
+    if not plan:
+        plan = [(0, n_steps, n_steps)]
+    return plan
+
+
+def first_influence(inp, n_design: int) -> np.ndarray:
+    """Index of the first step each decision touches (``n_steps``: none) [-]."""
+    K = inp.n_steps
+    first = np.full(n_design, K)
+    p = inp.n_controls
+    W = inp.target_map[2]
+    maps = list(inp.dec_maps) + [sparse.hstack([sparse.csr_matrix((W.shape[0], p)), W], format="csr")]
+    for M in maps:
+        C = sparse.csc_matrix(M)
+        C.eliminate_zeros()
+        for c in range(min(C.shape[1], n_design)):
+            rows = C.indices[C.indptr[c]:C.indptr[c + 1]]
+            if len(rows):
+                first[c] = min(first[c], int(rows.min()))
+    return first
+
+
+def _affine(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
+    """Rows ``a:e`` of ``M @ y`` with the entries ``D`` of ``y`` replaced by the symbols ``yl``."""
+    Ms = sparse.csr_matrix(M)[a:e]
+    y_fix = np.array(y[:Ms.shape[1]], float)
+    Dm = D[D < Ms.shape[1]]
+    y_fix[Dm] = 0.0
+    const = ca.DM(Ms @ y_fix)
+    if len(Dm) == 0:
+        return const
+    return const + ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
+
+
+class WindowProblem:
+    """One window's NLP (a :class:`LapNlp` over the horizon) and its state trajectory."""
+
+    def __init__(self, nlp: LapNlp, y: np.ndarray, D: np.ndarray, a: int, e: int,
+                 x_a: np.ndarray, rms0: float, sims: dict) -> None:
+        inp = nlp.inp
+        p = inp.n_controls
+        n = e - a
+        yl = ca.MX.sym("yw", len(D))
+        # decisions are ordered (controls, section weights): D's control entries come first
+        PD = ca.vertcat(*[_affine(M, a, e, y, D, yl).T for M in inp.dec_maps])
+        if n not in sims:
+            sims[n] = nlp.step.mapaccum(n)
+        X = sims[n](ca.DM(x_a), ca.DM(nlp.pn[:, a:e]), PD, ca.DM(inp.h[a:e]).T)
+        n_nodes = X[IDX["n"], :].T
+        n_mcp, dn, W = inp.target_map
+        De = D[D >= p] - p
+        w_eps = _affine(W, a, e, y[p:], De, yl[len(D) - len(De):])
+        dev = n_nodes - (ca.DM(n_mcp[a:e]) + ca.DM(dn[a:e]) * w_eps)
+        h = np.asarray(inp.h[a:e], float)
+        H = float(np.sum(inp.h))
+        rms = ca.sum1(ca.DM(h) * dev ** 2) / (2.0 * H * max(rms0, 1e-3))   # d rms = dS / (2 H rms)
+        excess = ca.vertcat(n_nodes - ca.DM(inp.w_left_lim[a:e]), -n_nodes - ca.DM(inp.w_right_lim[a:e]))
+        if e == inp.n_steps:
+            flying = float(nlp.x_start[IDX["u"]]) - X[IDX["u"], -1]
+        else:
+            flying = ca.MX(-1.0)
+        self.nlp = LapNlp(yl, X[IDX["t"], -1], rms, excess, np.concatenate([h, h]), flying,
+                          np.array(y[D], float), nlp.lb[D], nlp.ub[D], len(D))
+        self.states = ca.Function("window_states", [yl], [X])
+        self.D, self.a, self.e = D, a, e
+
+
+def solve_windows(nlp: LapNlp, st, task) -> dict:
+    """Sweeps of window NLPs (module docstring).  Returns the solver report (as :mod:`.mloa_nlp`)."""
+    from inerter.solver.ocp.mloa_nlp import NLP_SOLVERS
+
+    inp = nlp.inp
+    p, m = inp.n_controls, inp.n_sections
+    n_dec = p + m
+    F = ca.Function("lap_eval", [nlp.y], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
+                                          ca.mmax(nlp.excess), nlp.flying])
+
+    def evaluate(y):
+        return tuple(float(v) for v in F(y))
+
+    rec = Recorder(evaluate, task)
+    y = np.array(nlp.y0, float)
+    vals = evaluate(y)
+    rec.record(y, vals)
+    plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
+    first = first_influence(inp, n_dec)
+    local = NLP_SOLVERS[st.window_solver]
+    t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
+    sims: dict = {}
+    log, n_eval, status, success = [], 0, "", False
+    cost = vals[2]
+    for sweep in range(int(st.max_sweeps)):
+        x = np.array(nlp.x_start, float)
+        rms0 = vals[1]
+        all_ok = True
+        for i, (a, b, e) in enumerate(plan):
+            D = np.flatnonzero((first >= a) & (first < e))
+            remaining = t_end - time.perf_counter()
+            if remaining <= 0:
+                status = "time limit reached"
+                break
+            if len(D):
+                prob = _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p)
+                if prob is None:
+                    status = (f"sweep {sweep + 1}: the car spins in window {i + 1} "
+                              f"({inp.nodes[a]:.0f}-{inp.nodes[b]:.0f} m) from every start tried")
+                    break
+                D = prob.D
+                sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
+                                             time_limit=0.0 if not np.isfinite(remaining) else remaining)
+                label = f"mloa sweep {sweep + 1} window {i + 1}/{len(plan)}"
+                rep = local(prob.nlp, sub_st, _Sub(task, label))
+                n_eval += int(rep.get("n_eval", 0)) or rep["recorder"].iterations
+                y_w = np.asarray(rep["y"] if rep["y"] is not None else prob.nlp.y0, float)
+                before = _window_cost(rep, prob.nlp.y0, st)
+                after = _window_cost(rep, y_w, st)
+                better = after <= before or not _feasible(rep, prob.nlp.y0)
+                if not (np.isfinite(after) and better and _feasible(rep, y_w)):
+                    y_w, after = prob.nlp.y0, before          # keep the window's start point
+                ok = bool(rep["success"])
+                all_ok &= ok
+                y[D] = y_w
+                X = np.asarray(prob.states(y_w))
+                log.append({"sweep": sweep + 1, "window": i + 1, "s_start_m": float(inp.nodes[a]),
+                            "s_end_m": float(inp.nodes[e]), "n_decisions": int(len(D)),
+                            "iterations": int(rep["recorder"].iterations), "converged": ok,
+                            "cost_change": float(after - before)})
+            else:
+                X = np.asarray(nlp.step.mapaccum(e - a)(x, nlp.pn[:, a:e],
+                                                         inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e],
+                                                         inp.h[a:e]))
+            if a < b < inp.n_steps:
+                x = X[:, b - a - 1]
+        else:
+            new = evaluate(y)
+            rec.record(y, new)
+            gain = cost - new[2]
+            cost, vals = new[2], new
+            if all_ok and gain <= st.tol * max(abs(cost), 1.0):
+                success = True
+                status = (f"converged: every window's NLP converged and sweep {sweep + 1} lowered the "
+                          f"cost by {gain:.2e} (<= {st.tol:g} relative)")
+                break
+            status = f"{sweep + 1} sweeps: the last lowered the cost by {gain:.3g}"
+            continue
+        break
+    y_best = rec.best[1] if rec.best is not None else y
+    out = {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
+           "evaluate": evaluate, "n_eval": n_eval, "windows": log}
+    return out
+
+
+#: a horizon cut short where the car spins ends this far before the spin [m]
+SPIN_BACKOFF = 50.0
+
+
+def _spin_step(prob: WindowProblem) -> int | None:
+    """First step of the window's horizon (from ``a``) whose state is not finite, or None."""
+    X = np.asarray(prob.states(prob.nlp.y0))
+    bad = np.flatnonzero(~np.isfinite(X).all(axis=0))
+    return None if len(bad) == 0 else int(bad[0])
+
+
+def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
+    """The window's problem from a start point whose lap is finite, or None.
+
+    Later sweeps move a window's start state (the windows before it changed); its old
+    pedal offsets may then spin the car beyond the part the previous window checked.
+    The horizon is then cut ``SPIN_BACKOFF`` before the spin (the next window sees that
+    corner again), else the offsets are reset to the speed tracker's (0).
+    """
+    inp = nlp.inp
+    for reset in (False, True):
+        y_try = y.copy()
+        D = np.flatnonzero((first >= a) & (first < e))
+        if reset:
+            y_try[D[D < p]] = 0.0
+        prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, sims)
+        k = _spin_step(prob)
+        if k is None:
+            return prob
+        e_cut = int(np.searchsorted(inp.nodes, inp.nodes[a + k] - SPIN_BACKOFF))
+        if e_cut > b:
+            D = np.flatnonzero((first >= a) & (first < e_cut))
+            prob = WindowProblem(nlp, y_try, D, a, e_cut, x, rms0, sims)
+            if _spin_step(prob) is None:
+                return prob
+    return None
+
+
+def _window_cost(rep: dict, y: np.ndarray, st) -> float:
+    lap, rms, cost, exc, fly = rep["evaluate"](y)
+    return cost
+
+
+def _feasible(rep: dict, y: np.ndarray) -> bool:
+    lap, rms, cost, exc, fly = rep["evaluate"](y)
+    return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
+
+
+class _Sub:
+    """Progress of a window's solve on the lap's bar: a description, no advance."""
+
+    def __init__(self, task, prefix: str) -> None:
+        self.task, self.prefix = task, prefix
+
+    def advance(self, n=1, description: str = "") -> None:
+        self.task.advance(0, description=f"{self.prefix}: {description}")
+
+
+__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem", "start_state"]

@@ -1,0 +1,97 @@
+"""The MLOA's window-by-window NLP (``solver: windows``): its plan, the decisions each window
+owns, and a solved lap on a small oval against the whole-lap solver and the QSS."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lap_tracks import small_oval
+
+from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
+from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
+from inerter.solver.ocp.mloa_sim import ClosedLoopCar
+from inerter.solver.ocp.mloa_vehicle import model_from_car
+from inerter.solver.ocp.mloa_windows import first_influence, window_plan
+
+REPO = Path(__file__).resolve().parents[4]
+CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
+RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
+
+
+@pytest.fixture(scope="module")
+def car():
+    from inerter.model.vehicle.car import load_car
+    return load_car(CAR)[0]
+
+
+@pytest.fixture(scope="module")
+def oval():
+    """A 490 m oval (tests/helpers/lap_tracks.py)."""
+    return small_oval()
+
+
+def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
+    s = np.linspace(0.0, 3000.0, 3001)
+    # three corners: speed dips at 500, 1500 and 2500 m
+    v = 60.0 - sum(30.0 * np.exp(-((s - c) / 60.0) ** 2) for c in (500.0, 1500.0, 2500.0))
+    plan = window_plan(s, v, len(s) - 1)
+    assert len(plan) == 3
+    assert plan[0][0] == 0 and plan[-1][1] == len(s) - 1 and plan[-1][2] == len(s) - 1
+    apexes = (500.0, 1500.0, 2500.0)
+    for i, (a, b, e) in enumerate(plan):
+        assert a < b <= e
+        if i + 1 < len(plan):
+            assert plan[i + 1][0] == b            # the windows tile the lap
+            assert s[e] > apexes[i + 1]           # the next corner's braking zone is inside
+
+
+def test_first_influence_is_the_first_step_a_decision_moves(car, oval):
+    st = MloaSettings(f_max=20.0)
+    loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
+    inp = build_inputs(loop, oval, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
+    n = inp.n_controls + inp.n_sections
+    first = first_influence(inp, n)
+    y0 = np.concatenate([np.zeros(inp.n_controls), inp.eps_initial])
+    base = inp.pd_numeric(y0[:inp.n_controls], y0[inp.n_controls:])
+    n_mcp, dn, W = inp.target_map
+    for c in list(range(0, inp.n_controls, 5)) + list(range(inp.n_controls, n)):
+        y = y0.copy()
+        y[c] += 0.1
+        moved = np.flatnonzero(np.any(inp.pd_numeric(y[:inp.n_controls], y[inp.n_controls:]) != base, axis=0)
+                               | (W @ (y - y0)[inp.n_controls:] != 0))
+        assert len(moved) and moved[0] == first[c], c
+
+
+@pytest.fixture(scope="module")
+def lap(car, oval):
+    return solve_mloa(car, oval, {"solver": "windows", "window_iter": 15, "max_sweeps": 3},
+                      ride=RIDE, progress=False)
+
+
+def test_window_solver_converges_within_the_band_of_the_qss_and_within_track(lap, car, oval):
+    from inerter.solver.ocp.qss import solve_qss
+    qss = solve_qss(car, mcp_path(oval, default_lines(oval, MloaSettings())))["lap_time_s"]
+    # the QSS on the minimum-curvature line: 16.74 s; issue #5 accepts -3 %/+2 %
+    assert 0.97 * qss < lap["lap_time_s"] < 1.02 * qss, (lap["lap_time_s"], qss)
+    assert lap["within_track"]
+    assert lap["lap_time_s"] < lap["initial_guess_lap_time_s"]
+    assert lap["solver"] == "windows" and lap["windows"]
+    # the lap returned is the best feasible one of the sweeps (a later sweep can end slower)
+    feasible = [h["cost"] for h in lap["iterations_log"] if h["feasible"]]
+    assert lap["cost"] == pytest.approx(min(feasible), abs=1e-9)
+    assert len(lap["iterations_log"]) >= 2          # the start and at least one sweep
+    if lap["converged"]:
+        assert "converged" in lap["message"]
+
+
+def test_window_solver_lap_is_the_lap_of_its_decision(lap, car, oval):
+    # the windows' stitched trajectory is the lap: replaying the decision from its flying start
+    # (a warm start with no iterations) gives the same time (1e-9 s: the same steps, in one map
+    # instead of window by window).  (L-BFGS-B with no iterations returns its start exactly;
+    # IPOPT would first push offsets that sit on their bounds inside them)
+    again = solve_mloa(car, oval, {"solver": "lbfgsb", "max_iter": 0}, ride=RIDE, progress=False,
+                       warm=lap["warm"])
+    assert again["started_from"] == "warm"
+    assert again["lap_time_s"] == pytest.approx(lap["lap_time_s"], abs=1e-9)
