@@ -349,7 +349,8 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         run); the reference speed itself is this car's own (its QSS sees downforce and mass,
         not dampers).  Laps of several set-ups warm-started from one base lap differ by what
         the set-up changes, not by where each search and solve happened to stop.  A car that
-        spins on the base lap's controls falls back to its own search.
+        spins on the base lap's controls (``solver: windows``: whose lap the solver cannot bring
+        back within the track) falls back to its own search.
 
     Returns
     -------
@@ -420,7 +421,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     started = "initial guess"
     if warm is not None:
         try:
-            u0, x0, t_pid, factor, eps0 = warm_guess(loop, inp, step_pid, warm)
+            u0, x0, t_pid, factor, eps0 = warm_guess(loop, inp, step_pid, warm,
+                                                     allow_spin=st.solver == "windows")
             inp.eps_initial = eps0
             started = "warm"
         except AnalysisError as exc:     # this car spins on the base lap's controls: search afresh
@@ -452,7 +454,14 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     converged = bool(rep["success"])
     if y_sol is None:
         y_sol = nlp.y0
-    _, _, _, exc, fly = rep["evaluate"](y_sol)
+    lap_end, _, _, exc, fly = rep["evaluate"](y_sol)
+    if started == "warm" and not (np.isfinite(lap_end) and exc <= 1e-3):
+        # the solver could not bring the base lap's controls back within the track on this
+        # car (or the car still spins): search afresh
+        if show:
+            _progress.log(f"mloa: the warm start stays off the track ({status}); searching an initial "
+                          "guess instead")
+        return _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, None)
     if not (exc <= 1e-3 and fly <= FLYING_TOL):
         converged = False
     x_start = start_state(x0, float(y_sol[p + m]))

@@ -256,12 +256,16 @@ def initial_guess(loop, inp: LapInputs, step_pid, step, st):
     return backoff_guess(loop, inp, step_pid, step, st, factor=factor)
 
 
-def warm_guess(loop, inp: LapInputs, step_pid, warm: dict):
+def warm_guess(loop, inp: LapInputs, step_pid, warm: dict, allow_spin: bool = False):
     """Start from an earlier lap's decision (``solve_mloa(..., warm=...)``).
 
     The factor on the reference speed and the control points are interpolated onto this
     lap's nodes and control grid (periodic in distance); the line weights are reused when
     the sections agree.  One PID lap from the line gives the flying start.
+
+    ``allow_spin``: a lap that spins on the base lap's controls is still returned (its time
+    NaN) for a solver that repairs it (``solver: windows`` restarts a window where the car
+    spins from the speed tracker's pedal); otherwise it is an AnalysisError.
 
     Returns ``(u0, x0, t_pid, factor, eps)``.
     """
@@ -295,6 +299,8 @@ def warm_guess(loop, inp: LapInputs, step_pid, warm: dict):
         x0[-1] = 0.0
     X = np.asarray(sim(x0, pn, pd, inp.h))
     if not np.all(np.isfinite(X[:, -1])):
+        if allow_spin:
+            return u0, x0, float("nan"), factor, eps
         raise AnalysisError("the warm start's lap spins",
                             expected="a warm start from a lap of a similar car")
     return u0, x0, float(X[IDX["t"], -1]), factor, eps

@@ -167,7 +167,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     cost = vals[2]
     for sweep in range(int(st.max_sweeps)):
         x = np.array(nlp.x_start, float)
-        rms0 = vals[1]
+        rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
         all_ok = True
         for i, (a, b, e) in enumerate(plan):
             D = np.flatnonzero((first >= a) & (first < e))
