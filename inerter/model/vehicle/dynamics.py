@@ -361,6 +361,14 @@ class SingleTrackModel:
             cap_f, cap_r = caps(fz0f + lift_f - transfer, fz0r + lift_r + transfer, fyw_f, fy_r)
             if cap_f is not None:
                 w = self.torque_smoothing
+                if getattr(self.parts, "keep_bias", False):
+                    # the driver eases the pedal until the first axle is at its threshold: the
+                    # brake bias is kept (as in the QSS envelope), the other axle keeps a reserve
+                    tf1, tr1 = self.parts.brake_torques(1.0)
+                    tf1, tr1 = ca.fmax(tf1, 1e-6), ca.fmax(tr1, 1e-6)
+                    b_cap = _smooth_min(cap_f / tf1, cap_r / tr1, w / (tf1 + tr1))
+                    brake = ca.fmax(_smooth_min(brake, b_cap, w / (tf1 + tr1)), 0.0)
+                    t_bf, t_br = self.parts.brake_torques(brake)
                 t_bf = _smooth_min(t_bf, cap_f, w)
                 # rear: the net of engine (drive or engine braking) and brake torque is capped both
                 # ways (traction control, no locking on the overrun); the engine side takes the cut

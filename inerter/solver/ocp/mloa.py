@@ -110,6 +110,11 @@ class MloaSettings:
         (quasi-static loads, friction envelope): no locked wheels, no power-on spins
         (:meth:`mloa_vehicle.CarParts.torque_caps`); 0 turns the caps off (every pedal
         command reaches the wheels, as in eq. 6.4).
+    brake_limit : str
+        How the threshold limits braking: ``axle`` (each axle's brake torque capped on its
+        own: ideal braking, both axles at the threshold together) or ``bias`` (the pedal is
+        eased until the first axle reaches its cap: the brake bias is kept, as in the QSS
+        envelope, and the other axle keeps a reserve).
     start_range : float
         Bound on the relative change of the start speed (a decision: the flying lap
         starts as fast as it can end); 0 keeps the initial guess's start.
@@ -185,6 +190,7 @@ class MloaSettings:
     penalty_width: float = 0.02
     start_range: float = 0.0
     threshold: float = 0.95
+    brake_limit: str = "bias"
     lateral_acc: float = 25.0
     v_max: float = 90.0
     steering: dict = field(default_factory=lambda: {"model": "preview"})
@@ -250,6 +256,7 @@ class MloaSettings:
             penalty_width=node.quantity("penalty_width", "m", d.penalty_width, min=1e-4, max=1.0),
             start_range=node.quantity("start_range", "1", d.start_range, min=0.0, max=0.9),
             threshold=node.quantity("threshold", "1", d.threshold, min=0.0, max=1.5),
+            brake_limit=node.string("brake_limit", d.brake_limit, choices=["axle", "bias"]),
             lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0),
             v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
             min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
@@ -384,7 +391,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         from inerter.solver.ocp.mloa_vehicle import model_from_car
         model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
                                residualise_above=st.residualise_above,
-                               threshold=st.threshold if st.threshold > 0 else None)
+                               threshold=st.threshold if st.threshold > 0 else None,
+                               keep_bias=st.brake_limit == "bias")
     steering, pedal, speed_driver = _drivers(st)
     loop = ClosedLoopCar(model, steering, pedal, speed_driver)
 

@@ -68,10 +68,12 @@ def vertical_tyre_function(model: str, params: dict, n_tyres: float = 2.0):
 class CarParts:
     """The lap car's force submodels behind the ``dynamics.VehicleParts`` protocol."""
 
-    def __init__(self, car, min_relaxation: float, threshold: float | None = None) -> None:
+    def __init__(self, car, min_relaxation: float, threshold: float | None = None,
+                 keep_bias: bool = False) -> None:
         self.car = car
         self.min_relaxation = float(min_relaxation)
         self.threshold = None if threshold is None else float(threshold)
+        self.keep_bias = bool(keep_bias)
         self._tyres = {"front": car.tyre_front, "rear": car.tyre_rear}
         if car.drive != "rear":
             raise InputError(f"drive {car.drive!r}", field="powertrain.drive",
@@ -211,7 +213,8 @@ def _axle_suspension(ride, axle: str, lam_cut: float) -> AxleSuspension:
 
 
 def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia: float | None = None,
-                   residualise_above: float = 2513.0, threshold: float | None = None) -> SingleTrackModel:
+                   residualise_above: float = 2513.0, threshold: float | None = None,
+                   keep_bias: bool = False) -> SingleTrackModel:
     """The 9-DOF single-track model of ``car`` with the suspension of ``ride``.
 
     Parameters
@@ -232,6 +235,10 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
         Brake and drive torques are capped at this fraction of what the tyres can
         transmit (:meth:`CarParts.torque_caps`): a driver at the threshold, who neither
         locks a wheel nor spins the rear ones; ``None``: no cap.
+    keep_bias : bool
+        With a threshold: the brake pedal is eased until the first axle reaches its cap,
+        so the brake bias is kept (the QSS envelope's braking); False caps each axle on its
+        own (ideal braking: both axles at the threshold together).
     """
     ride = load_ride(ride if ride is not None else getattr(car, "ride", None))
     if ride is None:
@@ -262,4 +269,4 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
                       ride_height_r=0.0 if rh is None else float(rh.rear))
     return SingleTrackModel(chassis, _axle_suspension(ride, "front", residualise_above),
                             _axle_suspension(ride, "rear", residualise_above),
-                            CarParts(car, min_relaxation, threshold))
+                            CarParts(car, min_relaxation, threshold, keep_bias))

@@ -200,6 +200,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                 log.append({"sweep": sweep + 1, "window": i + 1, "s_start_m": float(inp.nodes[a]),
                             "s_end_m": float(inp.nodes[e]), "n_decisions": int(len(D)),
                             "iterations": int(rep["recorder"].iterations), "converged": ok,
+                            "status": str(rep["return_status"]),
                             "cost_change": float(after - before)})
             else:
                 X = np.asarray(nlp.step.mapaccum(e - a)(x, nlp.pn[:, a:e],

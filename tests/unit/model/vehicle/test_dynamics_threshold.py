@@ -18,13 +18,16 @@ CAR = ROOT / "configs" / "cars" / "generic_formula.yaml"
 RIDE = ROOT / "configs" / "cars" / "thesis_test_car.yaml"
 
 
-def _run(threshold, pedal: float, v0: float, seconds: float = 1.5, dt: float = 2e-3) -> np.ndarray:
-    """Straight-line run at constant pedal (time-domain RK4 with a small step): state history."""
+def _run(threshold, pedal: float, v0: float, seconds: float = 1.5, dt: float = 2e-3,
+         keep_bias: bool = False, torques: list | None = None) -> np.ndarray:
+    """Straight-line run at constant pedal (time-domain RK4 with a small step): state history
+    (``torques``: appends the brake torques (front, rear) at every step)."""
     car = load_car(CAR)[0]
-    model = model_from_car(car, RIDE, threshold=threshold)
+    model = model_from_car(car, RIDE, threshold=threshold, keep_bias=keep_bias)
     x = ca.SX.sym("x", model.n_states)
-    xdot, _ = model.time_derivative(x, 0.0, pedal, ca.DM.zeros(5))
+    xdot, o = model.time_derivative(x, 0.0, pedal, ca.DM.zeros(5))
     f = ca.Function("f", [x], [xdot])
+    g = ca.Function("g", [x], [o["t_bf"], o["t_br"]])
     xs = static_state(model, v0)
     out = [xs]
     for _ in range(int(seconds / dt)):
@@ -34,6 +37,8 @@ def _run(threshold, pedal: float, v0: float, seconds: float = 1.5, dt: float = 2
         k4 = np.asarray(f(xs + dt * k3)).ravel()
         xs = xs + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         out.append(xs)
+        if torques is not None:
+            torques.append([float(v) for v in g(xs)])
         if xs[IDX["u"]] < 8.0:
             break
     return np.array(out)
@@ -63,3 +68,26 @@ def test_full_throttle_at_the_threshold_does_not_spin_the_rear(threshold):
     X = _run(threshold, 1.0, 10.0, seconds=1.0)
     assert X[:, IDX["kappa_r"]].max() < 0.2
     assert X[-1, IDX["u"]] > 10.0 + 0.8 * 9.81 * 0.5   # it accelerates (> 0.8 g over the run)
+
+
+def test_bias_keeping_threshold_brakes_in_the_bias_ratio_and_keeps_a_reserve():
+    # brake_limit "bias": the pedal is eased until the first axle reaches its cap, so the front /
+    # rear brake torques stay in the bias ratio (0.68 / 0.32 for this car) and brake less hard
+    # than per-axle caps (which brake both axles at the threshold: ideal distribution)
+    tq_bias, tq_axle = [], []
+    Xb = _run(0.95, -1.0, 30.0, seconds=1.0, keep_bias=True, torques=tq_bias)
+    Xa = _run(0.95, -1.0, 30.0, seconds=1.0, torques=tq_axle)
+    tb = np.array(tq_bias)
+    bias = load_car(CAR)[0].brakes.bias
+    # (to 1 %: the per-axle caps still act after the pedal limit, smoothed over 20 N m on
+    # torques of ~1-2 kN m; measured 0.3 %)
+    np.testing.assert_allclose(tb[:, 0] / (tb[:, 0] + tb[:, 1]), bias, rtol=1e-2)
+    ta = np.array(tq_axle)
+    share_axle = ta[:, 0] / (ta[:, 0] + ta[:, 1])
+    assert np.max(np.abs(share_axle - bias)) > 0.03, share_axle[[0, -1]]
+    assert np.all(Xb[:, IDX["omega_f"]] > 0) and np.all(Xb[:, IDX["omega_r"]] > 0)
+    i1 = len(Xb) - 1
+    dv_bias = Xb[0, IDX["u"]] - Xb[i1, IDX["u"]]
+    dv_axle = Xa[0, IDX["u"]] - Xa[i1, IDX["u"]]
+    assert dv_bias < dv_axle                      # ideal braking is harder
+    assert dv_bias > 0.8 * dv_axle and dv_bias / 1.0 > 1.0 * 9.81   # but not much (> 1 g)
