@@ -249,10 +249,42 @@ def bench_mloa() -> None:
               f"converged {v['converged']})")
 
 
+def bench_mloa_circuits() -> None:
+    """MLOA of the generic formula car on circuits of the racetrack database (none of them a
+    fixture of the tests): its lap against the QSS on the same MCP line, or why it failed."""
+    from inerter.errors import InerterError
+    from inerter.parameters.car import CarParameters
+    from inerter.solver.ocp.mloa import MloaSettings
+    from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
+    from inerter.track.io import load_track
+    from inerter.track.road import generate, iso8608
+
+    tracks = LINES.parent / "tracks"
+    if not tracks.is_dir():
+        print("mloa circuits: ../shared absent, skipped")
+        return
+    car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
+    ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    g0, w, oref = iso8608("B")
+    for name in ("Spielberg", "Norisring"):
+        trk = load_track(tracks / f"{name}.csv")
+        road = generate(trk.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
+        q = solve_qss(car, mcp_path(trk, default_lines(trk, MloaSettings())))["lap_time_s"]
+        try:
+            t, r = _mloa_lap(car, trk, ride, {}, road=road)
+        except InerterError as exc:
+            print(f"mloa circuits: {name}: failed ({exc}); qss {q:.2f} s")
+            continue
+        print(f"mloa circuits: {name}: lap {r['lap_time_s']:.2f} s = {r['lap_time_s'] / q:.3f} x qss "
+              f"({q:.2f} s), guess {r['initial_guess_lap_time_s']:.2f} s, within track "
+              f"{r['within_track']}, converged {r['converged']}, {t:.1f} s")
+
+
 def main() -> None:
     bench_qss()
     bench_qss_ride()
     bench_mloa()
+    bench_mloa_circuits()
 
 
 if __name__ == "__main__":

@@ -114,7 +114,9 @@ class MloaSettings:
         How the threshold limits braking: ``axle`` (each axle's brake torque capped on its
         own: ideal braking, both axles at the threshold together) or ``bias`` (the pedal is
         eased until the first axle reaches its cap: the brake bias is kept, as in the QSS
-        envelope, and the other axle keeps a reserve).
+        envelope, and the other axle keeps a reserve).  ``bias`` is 0.2-0.5 s faster on the
+        Bahrain-like lap but its laps of near-identical set-ups scatter by 0.3 s on the
+        hairpin track (``axle``: 6 ms), so ``axle`` stays the default (docs/lts.md).
     start_range : float
         Bound on the relative change of the start speed (a decision: the flying lap
         starts as fast as it can end); 0 keeps the initial guess's start.
@@ -190,7 +192,7 @@ class MloaSettings:
     penalty_width: float = 0.02
     start_range: float = 0.0
     threshold: float = 0.95
-    brake_limit: str = "bias"
+    brake_limit: str = "axle"
     lateral_acc: float = 25.0
     v_max: float = 90.0
     steering: dict = field(default_factory=lambda: {"model": "preview"})

@@ -188,6 +188,14 @@ def test_settings_validate_keys_units_and_ranges():
         MloaSettings.from_mapping({"steps": 3})
     with pytest.raises(InputError, match="preview"):
         _drivers(MloaSettings(steering={"model": "nonexistent"}))
+    st = MloaSettings.from_config(ConfigNode({"solver": "windows", "window_iter": 20, "max_sweeps": 2,
+                                              "brake_limit": "bias"}, "lts.yaml", "mloa"))
+    assert (st.solver, st.window_iter, st.max_sweeps, st.brake_limit) == ("windows", 20, 2, "bias")
+    for bad, field in (({"brake_limit": "ideal"}, "brake_limit"), ({"window_solver": "windows"},
+                                                                   "window_solver"),
+                       ({"max_sweeps": 0}, "max_sweeps")):
+        with pytest.raises(InputError, match=field):
+            MloaSettings.from_config(ConfigNode(bad, "lts.yaml", "mloa"))
 
 
 def test_car_adapter_needs_a_suspension_and_residualises_fast_modes(car):
