@@ -34,11 +34,11 @@ solution is not better over its horizon, but a later sweep can still end slower
 (a window's new exit state can leave the next window's old offsets worse off than
 its solve recovers), so the best lap over the sweeps is returned.
 
-Each window is a small NLP (20-70 variables over 0.2-1 km) and costs what a
-whole-lap iteration costs times the horizon's share of the lap, so one sweep of
-~30 window iterations costs about as much as ~30 whole-lap iterations; it gets
-much further (Bahrain-like lap: 132.15 s after one sweep against 133.8 s after 40
-whole-lap IPOPT iterations, docs/lts.md).
+Each window is a small NLP (20-70 variables over 0.2-1 km) and an iteration costs
+what a whole-lap iteration costs times the horizon's share of the lap; one sweep
+gets much further than the whole-lap solvers in the same time (Bahrain-like lap:
+131.75 s after one sweep in 90 s, against 133.6 s after 90 whole-lap IPOPT
+iterations in 110 s, docs/lts.md).
 """
 
 from __future__ import annotations
