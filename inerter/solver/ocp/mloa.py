@@ -454,7 +454,9 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     nlp = build_lap_nlp(inp, step, x0, pn_nlp, u0, u_lim, st.start_range)
     solve = NLP_SOLVERS[st.solver]
     bar = _progress.progress if show else _quiet
-    with bar("mloa", total=st.max_iter + 1) as task:
+    # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
+    total = (st.max_sweeps if st.solver == "windows" else st.max_iter) + 1
+    with bar("mloa", total=total) as task:
         timings["nlp_build"] = time.perf_counter() - t_mark
         t_mark = time.perf_counter()
         rep = solve(nlp, st, task)
