@@ -75,6 +75,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
         return x
 
     X, x_fly, k0 = None, None, 0
+    trouble = None    # (s [m], factor there, spun) of the last attempt's first point off the track
     for _ in range(max(st.guess_attempts, 1)):
         pn = inp.pn_scaled_reference(factor)
         if x_fly is None or X is None or k0 == 0:
@@ -89,6 +90,8 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
         k_off = first_off(X)
         off = None if k_off is None else float(s_nodes[k_off + 1])
         lap_ok = bool(np.all(np.isfinite(X)))
+        if off is not None:
+            trouble = (off, float(factor[k_off + 1]), not lap_ok)
         if st.speed_feedback:
             score = (0, 0.0) if off is None else (1, -off)
             if lap_ok and (best is None or score < best[0]):
@@ -121,8 +124,16 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
             if k0 < 1 or not np.all(np.isfinite(X[:, :k0])):
                 X, x_fly, k0 = None, None, 0
     if best is None:
-        raise AnalysisError("no initial guess: the PID run left the track at every reference speed tried",
-                            expected=f"more guess_attempts than {st.guess_attempts} or a lower reference")
+        where = ""
+        if trouble is not None:
+            s_off, f_off, spun = trouble
+            where = (f" (last try: {'spun' if spun else 'off the track'} at s = {s_off:.0f} m with the "
+                     f"reference speed at {f_off:.2f} of the QSS there)")
+        raise AnalysisError("no initial guess: the PID run left the track at every reference speed "
+                            f"tried{where}",
+                            expected=f"more guess_attempts than {st.guess_attempts} or a lower reference "
+                                     "(a reference far below the QSS also leaves the RK4 step's "
+                                     "stability margin, see docs/lts.md)")
     return best[1], best[2], best[3], best[4]
 
 
