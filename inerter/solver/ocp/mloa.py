@@ -155,8 +155,9 @@ class MloaSettings:
         Compile the RK4 step to C (about 4x faster gradients); ``"auto"`` when a C
         compiler is found.
     jit_flags : str
-        C compiler flags of the jit (-O2: the Bahrain-like lap's window sweep takes 80 s
-        against 130 s at -O0; compiling costs ~1 s more).
+        C compiler flags of the jit (optimised code: a 30-iteration window sweep of the
+        Bahrain-like lap took 43 s at -O1 against 74 s at -O0, the same lap; compiling
+        costs ~1 s more).
     window_solver, window_iter, max_sweeps : str, int, int
         ``solver: windows`` (:mod:`.mloa_windows`): the NLP solver of each window
         (``lbfgsb`` or ``ipopt``), its iteration budget, and the number of sweeps over
@@ -426,58 +427,59 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         step_pid, step = loop.step_function(pid=True, name="rk4_pid"), loop.step_function()
 
     timings = {"setup": time.perf_counter() - t_start}
-    # -- initial guess: PID along the reference speed, eq. (6.39) --------------
-    t_mark = time.perf_counter()
-    started = "initial guess"
-    if warm is not None:
-        try:
-            u0, x0, t_pid, factor, eps0 = warm_guess(loop, inp, step_pid, warm,
-                                                     allow_spin=st.solver == "windows")
-            inp.eps_initial = eps0
-            started = "warm"
-        except AnalysisError as exc:     # this car spins on the base lap's controls: search afresh
-            if show:
-                _progress.log(f"mloa: {exc}; searching an initial guess instead")
-            warm = None
-    if warm is None:
-        u0, x0, t_pid, factor = initial_guess(loop, inp, step_pid, step, st)
-
-    timings["initial_guess"] = time.perf_counter() - t_mark
-    t_mark = time.perf_counter()
-    # -- the NLP, eq. (6.42) ----------------------------------------------------
+    eps_default = inp.eps_initial
     p, m = inp.n_controls, inp.n_sections
-    if st.speed_feedback:
-        step, pn_nlp = step_pid, inp.pn_scaled_reference(factor)
-    else:
-        pn_nlp = inp.pn
-    u_lim = st.offset_limit if st.speed_feedback else 1.0
-    nlp = build_lap_nlp(inp, step, x0, pn_nlp, u0, u_lim, st.start_range)
-    solve = NLP_SOLVERS[st.solver]
     bar = _progress.progress if show else _quiet
-    # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
-    total = (st.max_sweeps if st.solver == "windows" else st.max_iter) + 1
-    with bar("mloa", total=total) as task:
-        timings["nlp_build"] = time.perf_counter() - t_mark
+    # a warm start the solver cannot bring back within the track on this car falls back to a
+    # search of its own (second pass); the setup above (inputs, jit) is shared
+    for warm_try in ([warm, None] if warm is not None else [None]):
+        # -- initial guess: PID along the reference speed, eq. (6.39) ----------
         t_mark = time.perf_counter()
-        rep = solve(nlp, st, task)
-    timings["nlp_solve"] = time.perf_counter() - t_mark
-    rec, y_sol = rep["recorder"], rep["y"]
-    status = str(rep["return_status"])
-    converged = bool(rep["success"])
-    if y_sol is None:
-        y_sol = nlp.y0
-    lap_end, _, _, exc, fly = rep["evaluate"](y_sol)
-    if started == "warm" and not (np.isfinite(lap_end) and exc <= 1e-3):
-        # the solver could not bring the base lap's controls back within the track on this
-        # car (or the car still spins): search afresh
-        if show:
-            _progress.log(f"mloa: the warm start stays off the track ({status}); searching an initial "
-                          "guess instead")
-        return _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, None)
+        started = "initial guess"
+        inp.eps_initial = eps_default
+        if warm_try is not None:
+            try:
+                u0, x0, t_pid, factor, eps0 = warm_guess(loop, inp, step_pid, warm_try,
+                                                         allow_spin=st.solver == "windows")
+                inp.eps_initial = eps0
+                started = "warm"
+            except AnalysisError as exc:     # this car spins on the base lap's controls
+                if show:
+                    _progress.log(f"mloa: {exc}; searching an initial guess instead")
+        if started != "warm":
+            u0, x0, t_pid, factor = initial_guess(loop, inp, step_pid, step, st)
+        timings["initial_guess"] = time.perf_counter() - t_mark
+        t_mark = time.perf_counter()
+        # -- the NLP, eq. (6.42) ------------------------------------------------
+        if st.speed_feedback:
+            step_nlp, pn_nlp = step_pid, inp.pn_scaled_reference(factor)
+        else:
+            step_nlp, pn_nlp = step, inp.pn
+        u_lim = st.offset_limit if st.speed_feedback else 1.0
+        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range)
+        # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
+        total = (st.max_sweeps if st.solver == "windows" else st.max_iter) + 1
+        with bar("mloa", total=total) as task:
+            timings["nlp_build"] = time.perf_counter() - t_mark
+            t_mark = time.perf_counter()
+            rep = NLP_SOLVERS[st.solver](nlp, st, task)
+        timings["nlp_solve"] = time.perf_counter() - t_mark
+        rec, y_sol = rep["recorder"], rep["y"]
+        status = str(rep["return_status"])
+        converged = bool(rep["success"])
+        if y_sol is None:
+            y_sol = nlp.y0
+        lap_end, _, _, exc, fly = rep["evaluate"](y_sol)
+        if started == "warm" and not (np.isfinite(lap_end) and exc <= 1e-3):
+            if show:
+                _progress.log(f"mloa: the warm start stays off the track ({status}); searching an "
+                              "initial guess instead")
+            continue
+        break
     if not (exc <= 1e-3 and fly <= FLYING_TOL):
         converged = False
     x_start = start_state(x0, float(y_sol[p + m]))
-    result = _result(loop, inp, x_start, y_sol[:p + m], step, st, pn_nlp, st.speed_feedback)
+    result = _result(loop, inp, x_start, y_sol[:p + m], step_nlp, st, pn_nlp, st.speed_feedback)
     result.update(converged=converged, message=status, iterations=rec.iterations,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
                   initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),

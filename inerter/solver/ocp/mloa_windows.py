@@ -53,7 +53,7 @@ from scipy import sparse
 from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
-from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, start_state
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder
 
 
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
@@ -170,12 +170,11 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
         all_ok = True
         for i, (a, b, e) in enumerate(plan):
-            D = np.flatnonzero((first >= a) & (first < e))
             remaining = t_end - time.perf_counter()
             if remaining <= 0:
                 status = "time limit reached"
                 break
-            if len(D):
+            if np.any((first >= a) & (first < e)):
                 prob = _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p)
                 if prob is None:
                     status = (f"sweep {sweep + 1}: the car spins in window {i + 1} "
@@ -188,10 +187,10 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                 rep = local(prob.nlp, sub_st, _Sub(task, label))
                 n_eval += int(rep.get("n_eval", 0)) or rep["recorder"].iterations
                 y_w = np.asarray(rep["y"] if rep["y"] is not None else prob.nlp.y0, float)
-                before = _window_cost(rep, prob.nlp.y0, st)
-                after = _window_cost(rep, y_w, st)
-                better = after <= before or not _feasible(rep, prob.nlp.y0)
-                if not (np.isfinite(after) and better and _feasible(rep, y_w)):
+                v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
+                before, after = v0[2], vw[2]
+                better = after <= before or not _feasible(v0)
+                if not (better and _feasible(vw)):
                     y_w, after = prob.nlp.y0, before          # keep the window's start point
                 ok = bool(rep["success"])
                 all_ok &= ok
@@ -222,9 +221,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
             continue
         break
     y_best = rec.best[1] if rec.best is not None else y
-    out = {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
-           "evaluate": evaluate, "n_eval": n_eval, "windows": log}
-    return out
+    return {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
+            "evaluate": evaluate, "n_eval": n_eval, "windows": log}
 
 
 #: a horizon cut short where the car spins ends this far before the spin [m]
@@ -265,13 +263,9 @@ def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
     return None
 
 
-def _window_cost(rep: dict, y: np.ndarray, st) -> float:
-    lap, rms, cost, exc, fly = rep["evaluate"](y)
-    return cost
-
-
-def _feasible(rep: dict, y: np.ndarray) -> bool:
-    lap, rms, cost, exc, fly = rep["evaluate"](y)
+def _feasible(values) -> bool:
+    """A window solver's ``evaluate`` values ``(lap, rms, cost, max excess, flying)`` are feasible."""
+    lap, rms, cost, exc, fly = values
     return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
 
 
@@ -285,4 +279,4 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem", "start_state"]
+__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem"]
