@@ -219,14 +219,34 @@ class Gearbox:
         below = omega < self.shift_speed
         return np.where(below.any(axis=-1), np.argmax(below, axis=-1), len(self.ratios) - 1)
 
-    def ratio_at_speed(self, v, radius):
-        """(G_R, e_i) of the gear selected at speed ``v`` (numpy or casadi, piecewise constant)."""
+    def ratio_at_speed(self, v, radius, blend: float = 0.0):
+        """(G_R, e_i) of the gear selected at road speed ``v`` (numpy or casadi).
+
+        Parameters
+        ----------
+        v : float, array or casadi expression
+            Road speed [m/s].
+        radius : float
+            Wheel radius [m].
+        blend : float
+            0: piecewise constant (the gear of :meth:`gear_index`).  > 0: each shift is
+            spread over about ``+-2 blend`` of road speed [m/s] by a tanh weight,
+            ``w = (1 - tanh((v - v_shift) / blend)) / 2`` between the gear below and above,
+            so the ratio (and the wheel torque) is smooth in ``v``: a gradient-based lap
+            optimiser sees no jump in the drive torque at a shift (a real shift is not
+            instantaneous either: 0.3 m/s is ~30 ms of full-throttle acceleration).
+        """
         vs = self.shift_road_speeds(1.0) * radius
         G = self.overall
         g_out, e_out = G[-1] + 0.0 * v, self.mass_factors[-1] + 0.0 * v
         for k in range(len(G) - 2, -1, -1):
-            g_out = ops.if_else(v < vs[k], G[k], g_out)
-            e_out = ops.if_else(v < vs[k], self.mass_factors[k], e_out)
+            if blend > 0.0:
+                w = 0.5 * (1.0 - ops.tanh((v - vs[k]) / blend))
+                g_out = w * G[k] + (1.0 - w) * g_out
+                e_out = w * self.mass_factors[k] + (1.0 - w) * e_out
+            else:
+                g_out = ops.if_else(v < vs[k], G[k], g_out)
+                e_out = ops.if_else(v < vs[k], self.mass_factors[k], e_out)
         return g_out, e_out
 
     def to_dict(self) -> dict:

@@ -165,6 +165,12 @@ class MloaSettings:
         stopped where a window's new exit state spun the car in the next window from every
         start tried, another ended 0.2 s slower).
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
+    shift_blend : float
+        Each gear shift of the lap car is spread over about +-2 ``shift_blend`` of road
+        speed [m/s] (``Gearbox.ratio_at_speed``): with a jump in the drive torque at every
+        shift the lap is discontinuous in the pedal offsets at the 1e-5 scale and L-BFGS-B's
+        line search fails (Bahrain-like lap, window 4: 10 iterations, 151 evaluations, then
+        'ABNORMAL'; with 0.3 m/s it converged in 78).  0 restores the instantaneous shift.
     """
 
     f_max: float = 40.0
@@ -212,6 +218,7 @@ class MloaSettings:
     window_solver: str = "lbfgsb"
     window_iter: int = 100
     max_sweeps: int = 1
+    shift_blend: float = 0.3
 
     @classmethod
     def from_mapping(cls, data: dict, file: str = "<settings>") -> MloaSettings:
@@ -275,6 +282,7 @@ class MloaSettings:
             window_solver=node.string("window_solver", d.window_solver, choices=["ipopt", "lbfgsb"]),
             window_iter=node.integer("window_iter", d.window_iter, min=1, max=1000),
             max_sweeps=node.integer("max_sweeps", d.max_sweeps, min=1, max=20),
+            shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
         )
         for name in ("steering", "pedal", "speed_driver"):
             kw[name] = dict(node.raw(name, getattr(d, name)))
@@ -395,7 +403,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
                                residualise_above=st.residualise_above,
                                threshold=st.threshold if st.threshold > 0 else None,
-                               keep_bias=st.brake_limit == "bias")
+                               keep_bias=st.brake_limit == "bias", shift_blend=st.shift_blend)
     steering, pedal, speed_driver = _drivers(st)
     loop = ClosedLoopCar(model, steering, pedal, speed_driver)
 

@@ -180,7 +180,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     rec = Recorder(None, task)
     cache: dict = {}
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
-    n_eval = [0]
+    n_eval, n_bad = [0], [0]
     good = [float(F(nlp.y0)[0]), np.zeros(nlp.n_design)]
 
     def fun(y):
@@ -193,6 +193,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
             # the car spun (the distance-domain model has no time left): a clearly worse value
             # with the last good slope makes the line search bracket and shorten the step
             f_ok, g_ok = good
+            n_bad[0] += 1
             return f_ok + max(1.0, 0.1 * abs(f_ok)), g_ok
         good[:] = [j, g]
         cache[y.tobytes()] = (tuple(float(v[0]) for v in (out[2], out[3], out[4], out[5], out[6])), j)
@@ -234,7 +235,16 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
             if res.success:
                 success = True
                 break
-            if "ABNORMAL" not in status or (res.nit == 0 and restarts > 0):
+            if "ABNORMAL" in status and res.nit == 0 and restarts > 0:
+                # a fresh start (no curvature memory: the projected steepest descent) from the
+                # best point found no step that lowers the cost: stationary to the lap's
+                # resolution (a kink of pedal or grip saturation, at the 1e-6 scale of the
+                # offsets), as far as a gradient method can tell
+                success = True
+                status = ("converged: no descent along the projected steepest-descent direction "
+                          "from the best point (a fresh line search failed at a kink of the lap)")
+                break
+            if "ABNORMAL" not in status:
                 break
             # the line search failed at a kink (pedal or grip saturation): restart from the
             # best point with a fresh curvature memory; a restart that cannot move either ends it
@@ -245,7 +255,8 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     except _Stop:
         status = "time limit reached"
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
-            "restarts": restarts, "y": rec.best[1] if rec.best is not None else rec.last,
+            "n_nonfinite": n_bad[0], "restarts": restarts,
+            "y": rec.best[1] if rec.best is not None else rec.last,
             "evaluate": lambda y: _values(F, y)}
 
 

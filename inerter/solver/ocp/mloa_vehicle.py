@@ -69,8 +69,9 @@ class CarParts:
     """The lap car's force submodels behind the ``dynamics.VehicleParts`` protocol."""
 
     def __init__(self, car, min_relaxation: float, threshold: float | None = None,
-                 keep_bias: bool = False) -> None:
+                 keep_bias: bool = False, shift_blend: float = 0.0) -> None:
         self.car = car
+        self.shift_blend = float(shift_blend)
         self.min_relaxation = float(min_relaxation)
         self.threshold = None if threshold is None else float(threshold)
         self.keep_bias = bool(keep_bias)
@@ -130,7 +131,7 @@ class CarParts:
 
     def drive_torque(self, throttle, omega_r, speed):
         gb = self.car.gearbox
-        g_r, _ = gb.ratio_at_speed(speed, self.car.tyre_rear.radius)
+        g_r, _ = gb.ratio_at_speed(speed, self.car.tyre_rear.radius, blend=self.shift_blend)
         omega_e = omega_r * g_r                                          # eq. (6.2)
         return self.car.engine.torque(throttle, omega_e) * g_r * gb.efficiency  # eq. (6.3)
 
@@ -214,7 +215,7 @@ def _axle_suspension(ride, axle: str, lam_cut: float) -> AxleSuspension:
 
 def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia: float | None = None,
                    residualise_above: float = 2513.0, threshold: float | None = None,
-                   keep_bias: bool = False) -> SingleTrackModel:
+                   keep_bias: bool = False, shift_blend: float = 0.0) -> SingleTrackModel:
     """The 9-DOF single-track model of ``car`` with the suspension of ``ride``.
 
     Parameters
@@ -239,6 +240,9 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
         With a threshold: the brake pedal is eased until the first axle reaches its cap,
         so the brake bias is kept (the QSS envelope's braking); False caps each axle on its
         own (ideal braking: both axles at the threshold together).
+    shift_blend : float
+        Road-speed width of the smooth gear shift [m/s] (:meth:`Gearbox.ratio_at_speed`;
+        0: the gear jumps at its shift speed).
     """
     ride = load_ride(ride if ride is not None else getattr(car, "ride", None))
     if ride is None:
@@ -269,4 +273,4 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
                       ride_height_r=0.0 if rh is None else float(rh.rear))
     return SingleTrackModel(chassis, _axle_suspension(ride, "front", residualise_above),
                             _axle_suspension(ride, "rear", residualise_above),
-                            CarParts(car, min_relaxation, threshold, keep_bias))
+                            CarParts(car, min_relaxation, threshold, keep_bias, shift_blend))

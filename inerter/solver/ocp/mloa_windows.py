@@ -192,6 +192,10 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                 better = after <= before or not _feasible(v0)
                 if not (better and _feasible(vw)):
                     y_w, after = prob.nlp.y0, before          # keep the window's start point
+                kept = _downstream_check(nlp, y, prob, y_w, x, plan[i + 1][2] if i + 1 < len(plan) else e,
+                                         sims, p, n_dec)
+                if kept:
+                    y_w, after = prob.nlp.y0, before
                 ok = bool(rep["success"])
                 all_ok &= ok
                 y[D] = y_w
@@ -199,7 +203,9 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                 log.append({"sweep": sweep + 1, "window": i + 1, "s_start_m": float(inp.nodes[a]),
                             "s_end_m": float(inp.nodes[e]), "n_decisions": int(len(D)),
                             "iterations": int(rep["recorder"].iterations), "converged": ok,
-                            "status": str(rep["return_status"]),
+                            "status": str(rep["return_status"]) + (
+                                "; kept the start point: the solution spins the car in the next "
+                                "window" if kept else ""),
                             "cost_change": float(after - before)})
             else:
                 X = np.asarray(nlp.step.mapaccum(e - a)(x, nlp.pn[:, a:e],
@@ -261,6 +267,38 @@ def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
             if _spin_step(prob) is None:
                 return prob
     return None
+
+
+def _run_finite(nlp, y, x, a, e, sims, p, n_dec) -> bool:
+    """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
+    n = e - a
+    if n <= 0:
+        return True
+    if n not in sims:
+        sims[n] = nlp.step.mapaccum(n)
+    pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
+    X = np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
+    return bool(np.isfinite(X).all())
+
+
+def _downstream_check(nlp, y, prob, y_w, x, e_next, sims, p, n_dec) -> bool:
+    """True when a window's solution must give way to its start point (the next window's sake).
+
+    The window sees its horizon only; its new exit state can make the next window's current
+    offsets spin the car beyond it (an exit faster than those offsets can shed).  The next
+    window then has no finite start point.  So a solution that spins the car before the next
+    window's horizon end ``e_next`` is replaced by the window's start point when that one does
+    not; when both spin, the solution stays (the next window cuts its horizon or resets).
+    """
+    if e_next <= prob.e or y_w is prob.nlp.y0:
+        return False
+    y_new = y.copy()
+    y_new[prob.D] = y_w
+    if _run_finite(nlp, y_new, x, prob.a, e_next, sims, p, n_dec):
+        return False
+    y_old = y.copy()
+    y_old[prob.D] = prob.nlp.y0
+    return _run_finite(nlp, y_old, x, prob.a, e_next, sims, p, n_dec)
 
 
 def _feasible(values) -> bool:

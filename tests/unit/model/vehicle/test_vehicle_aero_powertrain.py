@@ -143,6 +143,30 @@ def test_gearbox_shift_by_speed_and_casadi():
         Gearbox.from_config(ConfigNode({"ratios": [1, 2], "shift_speed": 100}, "c.yaml", "gearbox"))
 
 
+def test_gearbox_blended_shift_is_smooth_and_the_gear_away_from_its_shift_speeds():
+    gb = Gearbox([3.0, 2.0, 1.0], 2.0, [100.0, 100.0, 120.0], 0.9, [1.2, 1.1, 1.05])
+    r, blend = 0.3, 0.3
+    x = ca.SX.sym("v")
+    f = ca.Function("f", [x], [gb.ratio_at_speed(x, r, blend=blend)[0]])
+    df = ca.Function("df", [x], [ca.jacobian(gb.ratio_at_speed(x, r, blend=blend)[0], x)])
+    # shifts at 5 and 7.5 m/s; 1.5 m/s (5 blends) away, tanh(5) leaves 5e-5 of the other gear
+    for vv, g in ((1.0, 0), (3.5, 0), (6.25, 1), (9.0, 2), (30.0, 2)):
+        assert float(f(vv)) == pytest.approx(gb.overall[g], abs=1e-4 * gb.overall[0])
+    # at a shift speed the ratio is half way between the two gears (the next shift, 8 blends
+    # away, adds ~1e-8 relative)
+    assert float(f(5.0)) == pytest.approx(0.5 * (gb.overall[0] + gb.overall[1]), rel=1e-6)
+    # numpy and casadi agree, and the ratio is continuous: steps of 1 mm/s move it by at most
+    # the slope's bound (gear gap / (2 blend)) x 1e-3, where the instantaneous shift jumps by the gap
+    v = np.arange(4.0, 8.5, 1e-3)
+    g_np = gb.ratio_at_speed(v, r, blend=blend)[0]
+    np.testing.assert_allclose(g_np[::150], [float(f(vv)) for vv in v[::150]], rtol=1e-12)
+    gap = gb.overall[0] - gb.overall[1]
+    assert np.max(np.abs(np.diff(g_np))) <= gap / (2 * blend) * 1e-3 * 1.01
+    assert float(df(5.0)) == pytest.approx(-gap / (2 * blend), rel=1e-6)   # d/dv of (1 - tanh)/2
+    step = gb.ratio_at_speed(v, r)[0]
+    assert np.max(np.abs(np.diff(step))) == pytest.approx(gap)
+
+
 def test_brakes_bias_split_and_rolling():
     b = Brakes(max_torque=3000.0, bias=0.6)
     tf, tr = b.torques(-0.5)  # eq. (6.4)-(6.6)

@@ -121,3 +121,42 @@ def test_window_solver_repairs_or_replaces_a_warm_start_that_spins(lap, car, ova
     res = solve_mloa(car, oval, {"window_iter": 15}, ride=RIDE, progress=False, warm=warm)
     assert np.isfinite(res["lap_time_s"]) and res["within_track"]
     assert res["started_from"] in ("warm", "initial guess")
+
+
+def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_its_start_point():
+    """``_downstream_check`` on a toy lap whose state goes NaN (a spin) where a decision exceeds 1."""
+    import types
+
+    import casadi as ca
+    from scipy import sparse
+
+    from inerter.solver.ocp.mloa_windows import _downstream_check
+
+    K, p = 30, 3
+    x, pn, pd, h = ca.SX.sym("x"), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
+    step = ca.Function("step", [x, pn, pd, h], [x + h * ca.sqrt(1.0 - pd)])
+    rows = np.arange(K)
+    M = sparse.csr_matrix((np.ones(K), (rows, rows // 10)), shape=(K, p))   # control c acts on 10c..10c+9
+    inp = types.SimpleNamespace(h=np.ones(K), pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
+    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)))
+
+    def check(y, y_start, y_w):
+        prob = types.SimpleNamespace(a=0, e=10, D=np.array([0]), nlp=types.SimpleNamespace(y0=y_start))
+        return _downstream_check(nlp, np.array(y, float), prob, np.array(y_w, float), np.zeros(1),
+                                 20, {}, p, p)
+
+    assert not check([0.5, 0.5, 0.5], [0.5], [0.9])     # the solution is finite to the next horizon
+    # control 1 (steps 10-19, the next window) spins the car on its own: both spin, the solution stays
+    assert not check([0.5, 2.0, 0.5], [0.5], [0.9])
+    # the solution spins the car where the start point did not: the start point is kept.  A toy
+    # of a window's exit state that the next window's offsets cannot take: decision 0 here acts
+    # on steps 0-9 only, so make it the one that spins and check only beyond the window's end
+    prob_spin = types.SimpleNamespace(a=0, e=5, D=np.array([0]),
+                                      nlp=types.SimpleNamespace(y0=np.array([0.5])))
+    assert _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, np.array([1.5]), np.zeros(1),
+                             20, {}, p, p)
+    # no next window beyond the horizon, or the start point itself: nothing to check
+    assert not _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, np.array([1.5]), np.zeros(1),
+                                 5, {}, p, p)
+    assert not _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, prob_spin.nlp.y0, np.zeros(1),
+                                 20, {}, p, p)
