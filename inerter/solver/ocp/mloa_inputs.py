@@ -114,6 +114,36 @@ def limited_speed(s: np.ndarray, v: np.ndarray, acc: float, length: float) -> np
     return np.minimum(out[:n], out[n:])
 
 
+def path_stretch(track, s: np.ndarray, margin: float = 0.0) -> np.ndarray:
+    """Largest ratio of the car's path to the centreline distance within the track limits.
+
+    The RK4 steps are centreline distances ``h``; a car at lateral offset ``n`` covers
+    ``(1 - n kappa) h`` of its own path in that step (eq. 6.23), i.e. a time step of
+    ``(1 - n kappa) h / V``.  On the outside of a tight corner this is far from 1 (a 10 m
+    radius hairpin with the CoG 6.8 m outside the centreline: 1.65, which took the RK4
+    step of the pitch/heave mode past its stability limit on Norisring).  The worst case
+    inside the limits is ``1 + max(kappa w_right, -kappa w_left, 0)``.
+
+    Parameters
+    ----------
+    track : Track
+        Centreline curvature ``kappa(s)`` [1/m] and widths ``w_left(s), w_right(s)`` [m].
+    s : array
+        Centreline distances [m].
+    margin : float
+        Distance the CoG keeps from each boundary [m] (``track_margin``).
+
+    Returns
+    -------
+    stretch : array, like ``s``
+        ``>= 1`` [-].
+    """
+    s = np.asarray(s, float)
+    kap = np.asarray(track.curvature(s), float)
+    wl, wr = (np.maximum(np.asarray(w, float) - margin, 0.0) for w in track.widths(s))
+    return 1.0 + np.maximum(np.maximum(kap * wr, -kap * wl), 0.0)
+
+
 @dataclass
 class LapInputs:
     """Everything the RK4 map needs along the lap (see module docstring)."""
@@ -234,7 +264,11 @@ def build_inputs(loop, track, st, *, lines=None, v_ref=None, road=None) -> LapIn
     v_f = _periodic(s_v, v_v, L)
     v_grid = np.linspace(max(float(v_v.min()), 5.0), max(float(v_v.max()), 6.0), 6)
     ds_stab = np.interp(v_v, v_grid, stability_step(model, v_grid, safety=st.stability_safety))
-    nodes = grid.integration_grid(s_v, v_v, L, st.dt, st.ds_min, st.ds_max, ds_cap=ds_stab)
+    # the steps are centreline distances; the car's own path (and time) per step is longer
+    # by up to path_stretch where it may run on the outside of a corner
+    stretch = path_stretch(track, s_v, st.track_margin)
+    nodes = grid.integration_grid(s_v, v_v / stretch, L, st.dt, st.ds_min, st.ds_max,
+                                  ds_cap=ds_stab / stretch)
     h = np.diff(nodes)
     K = len(h)
     sub = np.stack([nodes[:-1], nodes[:-1] + 0.5 * h, nodes[1:]])     # (3, K)
