@@ -41,10 +41,11 @@ def register_lap(name: str):
     return deco
 
 
-def pack_trace(lap_time: float, s, v) -> np.ndarray:
-    """The flat float vector a lap task returns (checkpoint friendly, no pickle)."""
+def pack_trace(lap_time: float, s, v, converged: bool = True) -> np.ndarray:
+    """The flat float vector a lap task returns (checkpoint friendly, no pickle):
+    ``[lap_time, n, s(n), v(n), converged]``."""
     s, v = np.asarray(s, float).ravel(), np.asarray(v, float).ravel()
-    return np.r_[float(lap_time), float(s.size), s, v]
+    return np.r_[float(lap_time), float(s.size), s, v, float(bool(converged))]
 
 
 def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
@@ -53,24 +54,56 @@ def unpack_trace(vec) -> tuple[float, np.ndarray, np.ndarray]:
     return float(vec[0]), vec[2 : 2 + n], vec[2 + n : 2 + 2 * n]
 
 
+def trace_converged(vec) -> bool:
+    """The converged flag of a packed lap (a vector without one, from an older checkpoint: True)."""
+    vec = np.asarray(vec, float)
+    n = int(vec[1])
+    return bool(vec[2 + 2 * n]) if vec.size > 2 + 2 * n else True
+
+
 @register_lap("lts")
 def lts_lap(payload: dict) -> np.ndarray:
     """One lap of the lts stage with the candidate suspension.
 
     The lts stage's own loader and solver (``inerter.solver.ocp.lap.load_lts`` with the candidate
     car parameter set, then ``solve_lap``) drive it round the circuit of the lts config, exactly
-    as ``inerter lts CONFIG --params ... --method ...`` would, without writing files.
+    as ``inerter lts CONFIG --params ... --method ...`` would, without writing files; with
+    ``payload["warm"]`` (:func:`base_warm`) the lap starts from the base lap's solution.  An
+    unconverged lap (the best its solver found within its budget) is returned with its flag.
     """
+    lap = _lts_solve(payload)
+    h = lap.histories
+    return pack_trace(lap.lap_time_s, h["s"], h["v"], lap.converged)
+
+
+def _lts_solve(payload: dict):
+    """The candidate's ``LapResult`` (warm-started from ``payload["warm"]`` when given)."""
     from inerter.parameters.car import CarParameters
     from inerter.solver.ocp.lap import load_lts, solve_lap
 
     car = CarParameters.from_tree(payload["car"])
     st = load_lts(payload["lts_config"], params=car, method=payload["method"], progress=False)
+    st.problem.warm = payload.get("warm")
     lap = solve_lap(st.method, st.problem, st.sectors)
-    if not lap.converged:
-        raise AnalysisError(f"the {payload['method']} lap did not converge")
-    h = lap.histories
-    return pack_trace(lap.lap_time_s, h["s"], h["v"])
+    if not np.isfinite(lap.lap_time_s):
+        raise AnalysisError(f"the {payload['method']} lap has no finite lap time")
+    return lap
+
+
+#: lap methods whose laps of the candidates start from one base lap's solution (``lts.warm_start``)
+WARM_METHODS = ("mloa",)
+
+
+def base_warm(payload: dict) -> dict | None:
+    """The warm start the candidates' laps share: the lap of ``payload`` (the first candidate).
+
+    A minimum-time solver stops in a local optimum near where it started; laps of set-ups
+    solved afresh differ by where each search and solve happened to stop (MLOA, hairpin track:
+    fresh laps of four set-ups within 3 % of each other's damping scatter by ~30 ms), laps
+    warm-started from one base lap by what the set-up changes (a few ms, docs/lts.md).
+    """
+    lap = _lts_solve(payload)
+    return lap.warm
 
 
 def load_decide_config(node: ConfigNode, base: Path) -> dict:
@@ -90,6 +123,7 @@ def load_decide_config(node: ConfigNode, base: Path) -> dict:
 
     cfg["method"] = lts.string("method", "qss", choices=list(METHODS))
     cfg["corner_window"] = lts.quantity("corner_window", "m", 300.0, min=0, strict_min=True)
+    cfg["warm_start"] = lts.boolean("warm_start", True)
     lts.done()
     if cfg["simulator"] == "lts":
         if cfg["lts_config"] is None:
@@ -190,6 +224,10 @@ def run_decide(
                 one = design_batch(lcar, axes_par, X[i][None, :])
                 tree = _single(one).to_tree()
                 payloads.append({"car": tree, "lts_config": cfg["lts_config"], "method": cfg["method"]})
+            warm = _shared_warm(cfg, payloads, name)
+            if warm is not None:
+                for pl in payloads:
+                    pl["warm"] = warm
             key = f"{name}/laps"
             done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(payloads)}
             with progress(f"{name}: {len(payloads)} laps ({cfg['method']})", total=len(payloads)) as task:
@@ -200,16 +238,18 @@ def run_decide(
                     task.advance()
 
                 outs = runner.map(sim, payloads, skip=done, on_result=hook)
-            laps, traces, errors = [], [], []
+            laps, traces, errors, conv = [], [], [], []
             for o in outs:
                 if o.ok:
                     lt, s, v = unpack_trace(o.value)
                     laps.append(lt)
                     traces.append((s, v))
+                    conv.append(trace_converged(o.value))
                 else:
                     laps.append(float("nan"))
                     traces.append(None)
                     errors.append(o.error)
+                    conv.append(None)
             if errors and len(errors) == len(outs) and all(e.startswith("InputError: ") for e in errors):
                 raise InputError(errors[0][len("InputError: ") :].split(" at /")[0])  # a bad lts config
             laps = np.array(laps)
@@ -221,6 +261,8 @@ def run_decide(
                     "variables": dict(zip(d["variables"], map(float, X[i]), strict=False)),
                     "objectives": dict(zip(par["value_names"], map(float, V[i]), strict=False)),
                     "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k]),
+                    # an unconverged lap is the best its solver found (MLOA: its sweep budget)
+                    "converged": conv[k],
                 }
                 for k, i in enumerate(idx)
             ]
@@ -229,6 +271,8 @@ def run_decide(
                 "candidates": cands,
                 "chosen": None if best is None else cands[best],
                 "failed_laps": len(errors),
+                "unconverged_laps": sum(c is False for c in conv),
+                "warm_start": warm is not None,
                 "errors": errors[:3],
                 # max - min over the candidates; ~0 means the lap model does not see the setup
                 "lap_time_spread_s": float(np.ptp(laps[np.isfinite(laps)]))
@@ -303,6 +347,20 @@ def run_decide(
 
         report["plots"] = decision_plots(plot_data, plots)
     return report
+
+
+def _shared_warm(cfg: dict, payloads: list, name: str) -> dict | None:
+    """The base lap's warm start for a layout's candidates, or None (not asked, not a warm method)."""
+    if not (cfg["warm_start"] and cfg["simulator"] == "lts" and cfg["method"] in WARM_METHODS and payloads):
+        return None
+    with progress(f"{name}: base lap ({cfg['method']}) for the warm starts", total=1) as task:
+        try:
+            warm = base_warm(payloads[0])
+        except AnalysisError as exc:
+            log(f"{name}: no base lap ({exc}); each candidate's lap starts afresh")
+            warm = None
+        task.advance()
+    return warm
 
 
 def _table(layouts: dict) -> dict:

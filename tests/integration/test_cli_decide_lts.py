@@ -92,3 +92,55 @@ def test_lts_config_path_is_relative_to_the_decide_config(tmp_path, monkeypatch)
     shipped = repo / "configs" / "lts" / "demo_bahrain_qss_ride.yaml"
     assert Path(cfg["lts_config"]).resolve() == shipped.resolve()
     assert Path(cfg["lts_config"]).exists()
+
+
+def test_decide_mloa_warm_starts_every_candidate_from_one_base_lap_and_keeps_unconverged_laps(
+    setup, tmp_path, monkeypatch
+):
+    """With ``method: mloa`` the first candidate's lap is solved once and its ``warm`` start handed
+    to every candidate's lap (the MLOA itself is replaced by a fake: its lap time grows with the
+    front damping, so the fastest candidate is known); an unconverged lap is kept and flagged."""
+    import inerter.solver.ocp.mloa as mloa
+
+    d, params, lts, dec = setup
+    calls = []
+
+    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None,
+                   warm=None):
+        c_s = float(ride.corners["FL"].network.values["c_s"])
+        calls.append({"c_s": c_s, "warm": warm})
+        s = np.linspace(0.0, track.length, 50)
+        return {"method": "mloa", "lap_time_s": 30.0 + c_s / 1e3, "converged": False, "solve_time_s": 0.1,
+                "s": s, "histories": {"speed": np.full(50, 30.0)}, "iterations": 1,
+                "warm": {"from_c_s": c_s, "x0": np.arange(3.0)}}
+
+    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    cfg = tmp_path / "lts.yaml"
+    cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
+    dm = tmp_path / "d.yaml"
+    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa}}\n")
+    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5"),
+                                   "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    for L in rep["layouts"].values():
+        assert L["warm_start"] and L["unconverged_laps"] == len(L["candidates"]) == 2
+        assert all(c["converged"] is False for c in L["candidates"])
+        best = min(L["candidates"], key=lambda c: c["lap_time_s"])
+        assert L["chosen"]["point"] == best["point"]
+    # per layout: one base lap (no warm start), then each candidate from that base lap's warm start
+    per_layout = len(calls) // len(rep["layouts"])
+    assert per_layout == 3
+    for k in range(0, len(calls), per_layout):
+        base, cands = calls[k], calls[k + 1:k + per_layout]
+        assert base["warm"] is None
+        assert all(c["warm"]["from_c_s"] == base["c_s"] for c in cands)
+        np.testing.assert_array_equal(cands[0]["warm"]["x0"], np.arange(3.0))
+    # lts.warm_start: false solves every candidate afresh
+    dm.write_text(f"candidates: 2\ncluster: maxmin\n"
+                  f"lts: {{config: {cfg}, method: mloa, warm_start: false}}\n")
+    calls.clear()
+    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o2.h5"),
+                                   "--json"])
+    assert res.exit_code == 0, res.output
+    assert all(c["warm"] is None for c in calls) and len(calls) == 2 * len(rep["layouts"])

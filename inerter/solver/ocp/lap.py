@@ -45,6 +45,8 @@ class LapResult:
     ggv: dict | None = None
     info: dict = dataclasses.field(default_factory=dict)
     car: dict | None = None  # the car's summary (LapCar.summary())
+    #: what a warm start of another lap needs (MLOA: its decision and flying start); not written
+    warm: dict | None = None
 
     def report(self) -> dict:
         """The JSON-serialisable summary (the ``--json`` output)."""
@@ -162,6 +164,7 @@ class LapProblem:
     ride: object | None = None  # ride parameters (path or CarParameters) for the suspension
     road: object | None = None
     progress: bool = True
+    warm: dict | None = None  # a warm start (another lap's ``LapResult.warm``; MLOA)
 
 
 def _method_qss(p: LapProblem) -> LapResult:
@@ -206,8 +209,9 @@ def _method_mloa(p: LapProblem) -> LapResult:
     if p.track is None:
         raise InputError("the mloa method needs a track with widths", field="track", expected="a track file")
     ref = solve_qss(p.car, p.line)
+    kw = {} if p.warm is None else {"warm": p.warm}
     res = solve_mloa(
-        p.car, p.track, st, ride=p.ride, road=p.road, progress=p.progress, v_ref=(ref["s"], ref["v"])
+        p.car, p.track, st, ride=p.ride, road=p.road, progress=p.progress, v_ref=(ref["s"], ref["v"]), **kw
     )
     hist = {k: np.asarray(v) for k, v in res.get("histories", {}).items()}
     hist.setdefault("s", np.asarray(res["s"], float))
@@ -232,6 +236,7 @@ def _method_mloa(p: LapProblem) -> LapResult:
         hist,
         line_xy=line_xy,
         info=info,
+        warm=res.get("warm"),
     )
 
 
