@@ -233,15 +233,63 @@ class PidSpeed:
         [s^2/m]; multiplies the reference's rate dV_ref/dt [m/s^2] (0.06 gives full
         pedal for a reference falling at ~17 m/s^2; off by default: on the Bahrain lap
         with an ISO B road it made every initial-guess run diverge).
+    saturation : str
+        ``clip``: ``sat`` is a smooth clip to [-1, 1] (the identity inside, rounded over
+        ``clip_width``), so a command of 1 is full pedal; ``tanh``: ``tanh`` (full pedal only
+        as the command goes to infinity: on a straight where the car cannot reach the
+        reference the integral has to wind up to ~2 for 97 % throttle).
+    clip_width : float
+        Rounding of the ``clip`` saturation [-].
+    anti_windup : bool
+        Conditional integration (:meth:`integral_rate`): the error integral stops growing
+        while the command is beyond the saturation in the error's direction.  Without it
+        the integral winds up wherever the car cannot reach the reference (on the
+        straights the QSS top speed is ~1 m/s above the transient car's): on Norisring it
+        reached 34 m (an integral term of 1.7) by the second hairpin, so the tracker held
+        the throttle into the braking zone and on at the apex.  Off by default, as is
+        ``saturation: clip``: with both on the initial guesses are better (Bahrain-like
+        lap 135.68 s against 135.87 s, oval 17.29 s against 17.37 s) and all 25 circuits of
+        the racetrack database get one (21 without), but the tracker stays in the NLP's loop
+        and 4 whole-lap IPOPT iterations on the oval then ended at 17.22 s instead of
+        16.63 s.
     """
 
     kp: float = 0.6
     ki: float = 0.05
     kd: float = 0.0
+    saturation: str = "tanh"
+    clip_width: float = 0.05
+    anti_windup: bool = False
+
+    def command(self, error, error_integral, error_rate):
+        """The unsaturated command ``K_p e + K_i int e dt + K_d dV_ref/dt`` [-]."""
+        return self.kp * error + self.ki * error_integral + self.kd * error_rate
+
+    def _sat(self, c):
+        if self.saturation == "tanh":
+            return _sat(c, 1.0)
+        w2 = self.clip_width ** 2
+        return 0.5 * (ca.sqrt((c + 1.0) ** 2 + w2) - ca.sqrt((c - 1.0) ** 2 + w2))
 
     def pedal(self, error, error_integral, error_rate):
         """Pedal command in [-1, 1]."""
-        return _sat(self.kp * error + self.ki * error_integral + self.kd * error_rate, 1.0)
+        return self._sat(self.command(error, error_integral, error_rate))
+
+    def integral_rate(self, error, error_integral, error_rate, width: float = 0.1):
+        """Time rate of the error integral [m/s].
+
+        ``e`` while the command is inside [-1, 1] or the error pulls it back; ``e`` times
+        a smooth step falling to 0 (over ``clip_width``) as the command passes the
+        saturation while the error (smooth sign over ``width`` [m/s]) pushes it further.
+        ``anti_windup=False``: ``e``.
+        """
+        if not self.anti_windup:
+            return error
+        c = self.command(error, error_integral, error_rate)
+        w = max(self.clip_width, 1e-3)
+        up = 0.5 * (1.0 + ca.tanh((c - 1.0) / w)) * 0.5 * (1.0 + ca.tanh(error / width))
+        down = 0.5 * (1.0 + ca.tanh((-c - 1.0) / w)) * 0.5 * (1.0 - ca.tanh(error / width))
+        return error * (1.0 - up - down)
 
 
 def curvature_speed(kappa: np.ndarray, lateral_acc: float, v_max: float) -> np.ndarray:

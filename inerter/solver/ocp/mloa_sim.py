@@ -113,8 +113,8 @@ class ClosedLoopCar:
             u_cmd = pd[0]
         u_tbc = self.pedal.pedal(u_cmd, xm[IDX["r"]])
         dxds, out = m.space_derivative(xm, steer, u_tbc, pn[0:5])
-        if pid:
-            dxds = ca.vertcat(dxds, out["f_ts"] * err)
+        if pid:   # the tracker's error integral (in time: F_ts converts d/dt to d/ds)
+            dxds = ca.vertcat(dxds, out["f_ts"] * self.speed_driver.integral_rate(err, x[self.nx], pn[10]))
         out.update(steer=steer, u_tb=u_cmd, pedal=u_tbc, n_target=n_t0)
         return dxds, out
 

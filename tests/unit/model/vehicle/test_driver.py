@@ -95,3 +95,20 @@ def test_registries_name_the_valid_drivers():
     assert isinstance(make_driver(PEDAL_DRIVERS, "yaw-feedback", k_r=0.05), YawFeedbackPedal)
     with pytest.raises(InputError, match="preview"):
         make_driver(STEERING_DRIVERS, "telepathic")
+
+
+def test_pid_saturates_by_a_clip_and_stops_integrating_when_saturated():
+    pid = PidSpeed(kp=0.6, ki=0.05, saturation="clip", anti_windup=True)
+    # clip: identity inside [-1, 1], full pedal at a command of ~1 (tanh would give 0.76)
+    assert float(pid.pedal(0.5, 0.0, 0.0)) == pytest.approx(0.3, abs=1e-3)
+    assert float(pid.pedal(2.0, 0.0, 0.0)) == pytest.approx(1.0, abs=5e-3)
+    assert float(pid.pedal(-10.0, 0.0, 0.0)) == pytest.approx(-1.0, abs=1e-3)
+    assert float(PidSpeed(saturation="tanh").pedal(1.0 / 0.6, 0.0, 0.0)) == pytest.approx(np.tanh(1.0))
+    # unsaturated: the integral integrates the error
+    assert float(pid.integral_rate(0.5, 0.0, 0.0)) == pytest.approx(0.5, rel=1e-3)
+    # full throttle (the car cannot reach the reference): the integral does not wind up ...
+    assert abs(float(pid.integral_rate(1.0, 40.0, 0.0))) < 1e-3
+    # ... but an error that pulls the pedal back unwinds it at the full rate
+    assert float(pid.integral_rate(-1.0, 40.0, 0.0)) == pytest.approx(-1.0, rel=1e-3)
+    assert abs(float(pid.integral_rate(-1.0, -40.0, 0.0))) < 1e-3
+    assert float(PidSpeed().integral_rate(1.0, 40.0, 0.0)) == 1.0     # the default: eq. as printed
