@@ -19,18 +19,25 @@ from inerter.model.vehicle.dynamics import IDX, static_state
 from inerter.solver.ocp.mloa_inputs import LapInputs
 
 
-def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
+def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_floor: float = 0.7):
     """Initial controls from the PID run along the reference speed (eq. 6.39, fig. 6-19).
 
     A first pass from the static state gives the flying start; the flying PID lap is
-    then checked against the track limits.  Where it leaves the track or spins, the
-    reference is lowered by ``1 - guess_backoff`` over the 200 m before and 30 m after
-    the first point off the track, and the lap is re-simulated *from the start of that
-    window* (the states before it do not change), up to ``guess_attempts`` times; a
-    window that reaches the lap's end re-runs the lap from the start.  The best attempt
-    (within the limits, else the one that stays on the track longest) is returned.
-    With ``speed_feedback`` the NLP starts at this very lap (zero pedal offsets);
-    otherwise the PID pedal is fitted on the control grid and replayed open loop.
+    then checked against the track limits.  At the trouble spot (where the lap spins: the
+    start of the excursion that ended in the spin; else its first point off the track)
+    the reference is lowered by ``1 - guess_backoff`` over the 200 m before and 30 m after
+    it, never below ``f_floor`` of the reference (further down the distance step, sized
+    for the reference speed, leaves the RK4 stability margin: ``dt = h / V``), and the lap
+    is re-simulated *from the start of that window* (the states before it do not change),
+    up to ``guess_attempts`` times; a window that reaches the lap's end re-runs the lap
+    from the start.  An excursion that is still there with its window at the floor is one
+    the speed does not cure (a tracking error of the driver): its window gets back the
+    factors it had before the back-off and the excursion is tolerated (the NLP's track
+    limits deal with it); a spin at the floor ends the search.  The best attempt (within
+    the limits, else only tolerated excursions, else the one that stays on the track
+    longest) is returned.  With ``speed_feedback`` the NLP starts at this very lap (zero
+    pedal offsets); otherwise the PID pedal is fitted on the control grid and replayed
+    open loop.
 
     Returns
     -------
@@ -58,15 +65,33 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
     s_nodes = inp.nodes
     L = float(s_nodes[-1])
     factor = np.ones_like(s_nodes) if factor is None else np.array(factor, float)
+    floor = np.minimum(factor, f_floor)        # a factor already below the floor stays where it is
+    tolerated = np.zeros(K, bool)              # X columns of excursions the speed does not cure
+    spots: list[tuple[np.ndarray, np.ndarray]] = []   # (window, factor before its back-off)
     best = None
 
-    def first_off(X):
+    def off_track(X):
         n = X[IDX["n"]]
-        bad = ~np.isfinite(X).all(axis=0)
         with np.errstate(invalid="ignore"):
-            bad |= np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim) > 0.0
-        k = np.flatnonzero(bad)
-        return None if len(k) == 0 else int(k[0])
+            return ~(np.maximum(n - inp.w_left_lim, -n - inp.w_right_lim) <= 0.0)
+
+    def first_trouble(X):
+        """(X column of the trouble spot or None, spun, any excursion at all)."""
+        bad = off_track(X)
+        finite = np.isfinite(X).all(axis=0)
+        k_nan = np.flatnonzero(~finite)
+        if len(k_nan):                          # back to where the excursion that spun began
+            k = int(k_nan[0])
+            while k > 0 and bad[k - 1]:
+                k -= 1
+            return k, True, True
+        k = np.flatnonzero(bad & ~tolerated)
+        return (int(k[0]) if len(k) else None), False, bool(bad.any())
+
+    def score_of(k, spun, any_off):
+        if spun:
+            return None
+        return (0, 0.0) if not any_off else (1, 0.0) if k is None else (2, -float(s_nodes[k + 1]))
 
     def flying_start(X):
         x = X[:, -1].copy()
@@ -75,51 +100,73 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None):
         return x
 
     X, x_fly, k0 = None, None, 0
-    trouble = None    # (s [m], factor there, spun) of the last attempt's first point off the track
+    same = False      # the factors did not change: the last attempt's lap stands
+    trouble = None    # (s [m], factor there, spun) of the last attempt's trouble spot
     for _ in range(max(st.guess_attempts, 1)):
         pn = inp.pn_scaled_reference(factor)
-        if x_fly is None or X is None or k0 == 0:
+        if same:
+            same = False
+        elif x_fly is None or X is None or k0 == 0:
             if x_fly is None:    # a first pass from the static state gives the flying start
                 x1 = start_on_line(model, inp, float(factor[0]))
                 X1 = simulate(x1, pn, pd_line, 0)
                 x_fly = flying_start(X1) if np.all(np.isfinite(X1[:, -1])) else x1
             X = simulate(x_fly, pn, pd_line, 0)
-        else:                    # only the part from the lowered window on changes
+        else:                    # only the part from the changed window on changes
             x_k0 = X[:, k0 - 1]
             X = np.column_stack([X[:, :k0], simulate(x_k0, pn, pd_line, k0)])
-        k_off = first_off(X)
-        off = None if k_off is None else float(s_nodes[k_off + 1])
-        lap_ok = bool(np.all(np.isfinite(X)))
-        if off is not None:
-            trouble = (off, float(factor[k_off + 1]), not lap_ok)
+        k_off, spun, any_off = first_trouble(X)
+        if k_off is not None:
+            trouble = (float(s_nodes[k_off + 1]), float(factor[k_off + 1]), spun)
         if st.speed_feedback:
-            score = (0, 0.0) if off is None else (1, -off)
-            if lap_ok and (best is None or score < best[0]):
+            score = score_of(k_off, spun, any_off)
+            if score is not None and (best is None or score < best[0]):
                 best = (score, np.zeros(inp.n_controls), x_fly.copy(), float(X[IDX["t"], -1]), factor.copy())
-            if off is None:
+            if k_off is None:
                 break
-        elif off is None:       # the PID lap is clean: replay its fitted pedal open loop
+        elif k_off is None:     # the PID lap is clean: replay its fitted pedal open loop
             x0 = x_fly[:model.n_states].copy()
             u0 = inp.controls_from_history(loop, X, loop.speed_driver, factor)
             X_ol = np.asarray(step.mapaccum(K)(x0, inp.pn, inp.pd_numeric(u0, inp.eps_initial), inp.h))
-            k_ol = first_off(X_ol)
-            score = (0, 0.0) if k_ol is None else (1, -float(s_nodes[k_ol + 1]))
+            k_off, spun, any_off = first_trouble(X_ol)
+            score = score_of(k_off, spun, any_off) or (3, 0.0)
             if best is None or score < best[0]:
                 best = (score, u0, x0, float(X[IDX["t"], -1]), factor.copy())
-            if k_ol is None:
+            if k_off is None:
                 break
-            off = float(s_nodes[k_ol + 1])
+        off = float(s_nodes[k_off + 1])
         d = np.mod(off - s_nodes, L)           # distance back from the trouble spot
         window = (d <= 200.0) | (np.mod(s_nodes - off, L) <= 30.0)
-        factor = np.where(window, factor * st.guess_backoff, factor)
+        lowered = np.where(window, np.maximum(factor * st.guess_backoff, floor), factor)
+        if np.all(lowered >= factor):          # the window is at the floor already
+            if spun:
+                break
+            # an excursion the speed does not cure: tolerate it, undo its back-off
+            k_end = k_off
+            bad = off_track(X)
+            while k_end < K and bad[k_end]:
+                k_end += 1
+            tolerated[k_off:k_end] = True
+            for w, f_before in spots:
+                if w[k_off + 1]:
+                    lowered = np.where(w, np.maximum(f_before, factor), factor)
+                    window = w
+                    break
+            if np.array_equal(lowered, factor):
+                same = True                    # nothing to undo: re-check the rest of the lap
+                continue
+        else:
+            if not any(w[k_off + 1] for w, _ in spots):
+                spots.append((window, factor.copy()))
+        factor = lowered
         idx = np.flatnonzero(window)
         wraps = bool(np.any(s_nodes[idx] > L - 300.0) and np.any(s_nodes[idx] < 300.0)) or idx.min() == 0
         if wraps:
-            # the lowered window spans the start line: the flying start changes too
+            # the changed window spans the start line: the flying start changes too
             X, x_fly, k0 = None, None, 0
         else:
             # re-simulate from one node before the window: the step into its first node
-            # already sees the lowered factor there (RK4 samples the step's end)
+            # already sees the new factor there (RK4 samples the step's end)
             k0 = int(idx.min()) - 1
             if k0 < 1 or not np.all(np.isfinite(X[:, :k0])):
                 X, x_fly, k0 = None, None, 0
@@ -180,15 +227,32 @@ def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: f
     return out
 
 
+def ramped_factor(s: np.ndarray, s0: float, f_in: float, f: float, ramp: float) -> np.ndarray:
+    """A window's factor at distances ``s`` [m]: from ``f_in`` at ``s0`` [m] to ``f`` over ``ramp`` [m]."""
+    w = np.clip((np.asarray(s, float) - s0) / max(ramp, 1e-9), 0.0, 1.0)
+    return f_in + (f - f_in) * w
+
+
 def corner_search(loop, inp: LapInputs, step_pid, st, x_fly: np.ndarray, *, f_low: float = 0.7,
-                  f_high: float = 1.0, bisections: int = 5, settle: float = 150.0) -> np.ndarray:
+                  f_high: float = 1.0, bisections: int = 5, settle: float = 150.0,
+                  ramp: float = 30.0, clearance: float = 0.05) -> np.ndarray:
     """Per-corner factors on the reference speed: the highest at which the PID car stays on track.
 
     Corners (:func:`corner_windows`) are taken in lap order.  For each, the stretch
     from its window start to ``settle`` [m] past its window (or to the next window's
     start, whichever is nearer) is simulated from the state the previous corners left;
-    the factor is ``f_high`` if that stretch is clean, else the largest clean one
-    found by ``bisections`` halvings down to ``f_low``.
+    the factor is ``f_high`` if that stretch is clean (``clearance`` [m] inside the
+    limits), else the largest clean one found by ``bisections`` halvings down to
+    ``f_low``.  When no factor tried is clean, it is the highest that does not spin and
+    leaves the track by no more than ``clearance`` beyond the least excess of those tried
+    (an excursion the speed does not cure, e.g. the driver's tracking error in a chicane,
+    is no reason to drive slower), else ``f_low``.
+
+    The factor passes from the one before the window to the window's over ``ramp`` [m]
+    from the window start (the window's lead-in ahead of the braking point, see
+    :func:`corner_windows`): a step there asks for full brake at once, and where a window
+    starts inside the previous corner (adjacent corners) that spun the car at every
+    factor below 1 (Melbourne, turn 3).
 
     Returns
     -------
@@ -197,22 +261,23 @@ def corner_search(loop, inp: LapInputs, step_pid, st, x_fly: np.ndarray, *, f_lo
     """
     K = inp.n_steps
     s = inp.nodes
-    windows = corner_windows(s, inp.v_ref_nodes, float(s[-1]))
+    windows = corner_windows(s, inp.v_ref_nodes, float(s[-1]), before=ramp)
     factor = np.ones_like(s)
     pd_line = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
     sims: dict[int, object] = {}
 
     def run(x, k0, k1, fac):
+        """States over steps k0..k1-1, the largest track-limit excess [m], whether it spun."""
         n = k1 - k0
         if n not in sims:
             sims[n] = step_pid.mapaccum(n)
         pn = inp.pn_scaled_reference(fac)
         X = np.asarray(sims[n](x, pn[:, k0:k1], pd_line[:, k0:k1], inp.h[k0:k1]))
+        spun = not bool(np.all(np.isfinite(X)))
         nn = X[IDX["n"]]
         with np.errstate(invalid="ignore"):
             off = np.maximum(nn - inp.w_left_lim[k0:k1], -nn - inp.w_right_lim[k0:k1])
-        clean = bool(np.all(np.isfinite(X)) and np.all(off <= -0.05))
-        return X, clean
+        return X, (np.inf if spun else float(np.max(off))), spun
 
     x, k_at = np.array(x_fly, float), 0
     for i, (k0, k1) in enumerate(windows):
@@ -227,31 +292,46 @@ def corner_search(loop, inp: LapInputs, step_pid, st, x_fly: np.ndarray, *, f_lo
         if k1 - k0 < 2:
             continue
         if k0 > k_at:                          # the straight before the window, at factor 1
-            Xs, _ = run(x, k_at, k0, factor)
-            if not np.all(np.isfinite(Xs)):
+            Xs, _, spun = run(x, k_at, k0, factor)
+            if spun:
                 break
             x, k_at = Xs[:, -1], k0
+        f_in = float(factor[k0])
+
+        def profile(f, f_in=f_in, k0=k0, k1=k1):
+            return ramped_factor(s[k0 + 1:k1 + 2], float(s[k0]), f_in, f, ramp)
 
         def trial(f, x=x, k0=k0, k1=k1, k_end=k_end):
             fac = factor.copy()
-            fac[k0 + 1:k1 + 1] = f      # node k0 keeps its factor: the steps before are done
+            # node k0 keeps its factor (the steps before are done); node k1 + 1 (the state
+            # handed to the next window) still has the window's
+            fac[k0 + 1:k1 + 2] = profile(f)
             return run(x, k0, k_end, fac)
 
-        Xh, ok = trial(f_high)
-        if ok:
-            best_f, best_X = f_high, Xh
+        tried = {}
+        Xh, exc, spun = tried[f_high] = trial(f_high)
+        if exc <= -clearance:
+            best_f = f_high
         else:
-            lo, hi, best_f, best_X = f_low, f_high, None, None
+            lo, hi, best_f = f_low, f_high, None
             for _ in range(bisections):
                 mid = 0.5 * (lo + hi)
-                Xm, ok = trial(mid)
-                if ok:
-                    lo, best_f, best_X = mid, mid, Xm
+                Xm, exc, spun = tried[mid] = trial(mid)
+                if exc <= -clearance:
+                    lo, best_f = mid, mid
                 else:
                     hi = mid
-            if best_f is None:            # not even f_low: leave it to the back-off check
-                best_f, best_X = f_low, trial(f_low)[0]
-        factor[k0 + 1:k1 + 1] = best_f
+            if best_f is None:
+                if f_low not in tried:
+                    tried[f_low] = trial(f_low)
+                finite = {f: r[1] for f, r in tried.items() if not r[2]}
+                if finite:       # least excess, or a faster try no more than `clearance` worse
+                    least = min(finite.values())
+                    best_f = max(f for f, e in finite.items() if e <= least + clearance)
+                else:            # it spins at every factor: leave it to the back-off check
+                    best_f = f_low
+        best_X = tried[best_f][0]
+        factor[k0 + 1:k1 + 2] = profile(best_f)
         x, k_at = best_X[:, k1 - k0], k1 + 1
         if not np.all(np.isfinite(x)):
             break

@@ -28,3 +28,13 @@ def test_corner_windows_run_from_the_braking_point_to_past_the_apex():
 def test_no_corner_on_a_flat_profile():
     s = np.linspace(0.0, 1000.0, 1001)
     assert corner_windows(s, 50.0 + 0.3 * np.sin(s / 50.0), 1000.0) == []   # ripples below 1 m/s
+
+
+def test_a_window_factor_ramps_in_from_the_factor_before_it():
+    from inerter.solver.ocp.mloa_guess import ramped_factor
+    s = np.array([100.0, 110.0, 115.0, 130.0, 200.0])
+    f = ramped_factor(s, 100.0, 1.0, 0.7, 30.0)
+    # no step at the window start (a step asks for full brake at once, mid-corner it spun the car)
+    np.testing.assert_allclose(f, [1.0, 0.9, 0.85, 0.7, 0.7])
+    # from an adjacent window's factor, up as well as down
+    np.testing.assert_allclose(ramped_factor(s, 100.0, 0.8, 0.95, 30.0)[[0, 2, 4]], [0.8, 0.875, 0.95])
