@@ -246,20 +246,21 @@ class PidSpeed:
         the integral winds up wherever the car cannot reach the reference (on the
         straights the QSS top speed is ~1 m/s above the transient car's): on Norisring it
         reached 34 m (an integral term of 1.7) by the second hairpin, so the tracker held
-        the throttle into the braking zone and on at the apex.  Off by default, as is
-        ``saturation: clip``: with both on the initial guesses are better (Bahrain-like
-        lap 135.68 s against 135.87 s, oval 17.29 s against 17.37 s) and all 25 circuits of
-        the racetrack database get one (21 without), but the tracker stays in the NLP's loop
-        and 4 whole-lap IPOPT iterations on the oval then ended at 17.22 s instead of
-        16.63 s.
+        the throttle into the braking zone and on at the apex.  On by default, as is
+        ``saturation: clip`` (both were off until session 4): with both the initial guesses
+        are better (Bahrain-like lap 135.60 s against 135.79 s, oval 17.29 s against
+        17.37 s), all 25 circuits of the racetrack database get one (21 without), and the
+        window solver's lap of the Bahrain-like circuit is 130.51 s against 132.31 s.  The
+        tracker stays in the NLP's loop: 4 whole-lap IPOPT iterations on the oval ended at
+        17.22 s with it, 16.63 s without (``anti_windup: false, saturation: tanh``).
     """
 
     kp: float = 0.6
     ki: float = 0.05
     kd: float = 0.0
-    saturation: str = "tanh"
+    saturation: str = "clip"
     clip_width: float = 0.05
-    anti_windup: bool = False
+    anti_windup: bool = True
 
     def command(self, error, error_integral, error_rate):
         """The unsaturated command ``K_p e + K_i int e dt + K_d dV_ref/dt`` [-]."""

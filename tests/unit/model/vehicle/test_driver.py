@@ -83,7 +83,7 @@ def test_yaw_feedback_eases_the_pedal_and_never_flips_it():
 
 
 def test_pid_and_curvature_speed():
-    pid = PidSpeed(kp=0.5, ki=0.0)
+    pid = PidSpeed(kp=0.5, ki=0.0, saturation="tanh")
     assert float(pid.pedal(0.2, 0.0, 0.0)) == pytest.approx(np.tanh(0.1), rel=1e-12)
     assert float(pid.pedal(-100.0, 0.0, 0.0)) == pytest.approx(-1.0, abs=1e-9)
     v = curvature_speed(np.array([0.0, 0.01, -0.02]), 20.0, 80.0)
@@ -111,4 +111,6 @@ def test_pid_saturates_by_a_clip_and_stops_integrating_when_saturated():
     # ... but an error that pulls the pedal back unwinds it at the full rate
     assert float(pid.integral_rate(-1.0, 40.0, 0.0)) == pytest.approx(-1.0, rel=1e-3)
     assert abs(float(pid.integral_rate(-1.0, -40.0, 0.0))) < 1e-3
-    assert float(PidSpeed().integral_rate(1.0, 40.0, 0.0)) == 1.0     # the default: eq. as printed
+    # without anti-windup the integral integrates the error whatever the pedal (the pre-session-4 default)
+    assert float(PidSpeed(anti_windup=False).integral_rate(1.0, 40.0, 0.0)) == 1.0
+    assert PidSpeed().anti_windup and PidSpeed().saturation == "clip"

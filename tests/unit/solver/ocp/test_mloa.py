@@ -29,7 +29,11 @@ RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
 COARSE = {"f_max": 20.0, "steps_per_cycle": 4.0, "max_iter": 4}
 # the solved lap: the default 40 Hz step (at 20 Hz the closed-loop car is near the RK4 stability
 # bound of its slip dynamics and its initial-guess lap is 24 % slower than the QSS, 6 % at 40 Hz)
-LAP = {"solver": "ipopt", "max_iter": 4}
+# The session-2 speed tracker (no anti-windup, tanh saturation): these tests check the whole-lap
+# IPOPT in 4 iterations, which reaches 16.63 s with it and 17.22 s with the default tracker (whose
+# initial guess is better, but whose first IPOPT steps are not; the window solver gains with it)
+LAP = {"solver": "ipopt", "max_iter": 4,
+       "speed_driver": {"model": "pid", "kd": "auto", "anti_windup": False, "saturation": "tanh"}}
 
 
 @pytest.fixture(scope="module")
@@ -270,7 +274,7 @@ def test_warm_start_from_a_lap_reproduces_it(lap, car, small_track):
     # the decision of the 4-iteration lap, replayed through a fresh flying start with no
     # iterations: the same controls on the same car give the same lap (the flying start is
     # recomputed, so to a few milliseconds, not bit for bit)
-    again = solve_mloa(car, small_track, {"solver": "ipopt", "max_iter": 0}, ride=RIDE, progress=False,
+    again = solve_mloa(car, small_track, {**LAP, "max_iter": 0}, ride=RIDE, progress=False,
                        warm=lap["warm"])
     assert again["started_from"] == "warm"
     assert again["lap_time_s"] == pytest.approx(lap["lap_time_s"], abs=0.02)

@@ -98,26 +98,28 @@ def test_window_solver_lap_is_the_lap_of_its_decision(lap, car, oval):
 
 
 def test_a_warm_start_that_spins_is_handed_to_the_window_solver_or_refused(car, oval):
-    # the base lap's reference x 1.3 on the oval: the flying-start pass stays on its wheels, the
-    # flying lap spins in the second corner
+    # the base lap's reference x 1.6 on the oval from the base lap's own flying start (a state on
+    # the line at the reference speed): the flying lap spins (with the anti-windup speed tracker
+    # x 1.45 still drives round, x 1.5 spins)
     from inerter.errors import AnalysisError
-    from inerter.solver.ocp.mloa_guess import warm_guess
+    from inerter.solver.ocp.mloa_guess import start_on_line, warm_guess
     from inerter.solver.ocp.mloa_inputs import qss_reference
     st = MloaSettings()
     loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
     lines = default_lines(oval, st)
     inp = build_inputs(loop, oval, st, lines=lines, v_ref=qss_reference(car, oval, lines))
     step_pid = loop.step_function(pid=True)
-    warm = {"v_ref_s": inp.nodes, "factor": np.full(len(inp.nodes), 1.3), "control_s": inp.control_s,
-            "u": np.zeros(inp.n_controls), "eps": inp.eps_initial}
+    warm = {"v_ref_s": inp.nodes, "factor": np.full(len(inp.nodes), 1.6), "control_s": inp.control_s,
+            "u": np.zeros(inp.n_controls), "eps": inp.eps_initial,
+            "x0": start_on_line(loop.model, inp, 1.0)}
     with pytest.raises(AnalysisError, match="spins"):
         warm_guess(loop, inp, step_pid, warm)
     u0, x0, t, factor, eps = warm_guess(loop, inp, step_pid, warm, allow_spin=True)
-    assert np.isnan(t) and np.all(factor == 1.3)
+    assert np.isnan(t) and np.all(factor == 1.6)
 
 
 def test_window_solver_repairs_or_replaces_a_warm_start_that_spins(lap, car, oval):
-    warm = dict(lap["warm"], factor=1.3 * np.asarray(lap["warm"]["factor"]))
+    warm = dict(lap["warm"], factor=1.6 * np.asarray(lap["warm"]["factor"]))
     res = solve_mloa(car, oval, {"window_iter": 15}, ride=RIDE, progress=False, warm=warm)
     assert np.isfinite(res["lap_time_s"]) and res["within_track"]
     assert res["started_from"] in ("warm", "initial guess")
