@@ -249,6 +249,11 @@ def bench_mloa() -> None:
               f"converged {v['converged']})")
 
 
+#: database circuits of ``bench_mloa_circuits`` (``INERTER_BENCH_CIRCUITS``: comma-separated
+#: names, or ``all``): a fast one, a tight one, a twisty one and a long one
+MLOA_CIRCUITS = ("Spielberg", "Norisring", "Monza", "Budapest")
+
+
 def bench_mloa_circuits() -> None:
     """MLOA of the generic formula car on circuits of the racetrack database (none of them a
     fixture of the tests): its lap against the QSS on the same MCP line, or why it failed."""
@@ -266,7 +271,9 @@ def bench_mloa_circuits() -> None:
     car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
     ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
     g0, w, oref = iso8608("B")
-    for name in ("Spielberg", "Norisring"):
+    names = os.environ.get("INERTER_BENCH_CIRCUITS", ",".join(MLOA_CIRCUITS))
+    names = sorted(p.stem for p in tracks.glob("*.csv")) if names == "all" else names.split(",")
+    for name in names:
         trk = load_track(tracks / f"{name}.csv")
         road = generate(trk.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
         q = solve_qss(car, mcp_path(trk, default_lines(trk, MloaSettings())))["lap_time_s"]
