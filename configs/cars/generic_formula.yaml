@@ -10,7 +10,7 @@
 #   [K]  J. Katz, Race Car Aerodynamics, Bentley (1995)
 #   [G]  T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992)
 # "estimate" marks a number no source gives for this car; the basis is stated.
-name: generic high-downforce formula car
+name: generic formula car (thesis chassis)
 source: thesis tables 5-7..5-9 chassis and suspension; public references for tyres, aero, engine
 gravity: 9.81 m/s^2                 # standard gravity
 
