@@ -1,4 +1,4 @@
-# Demo (make demo): QSS lap of the generic high-downforce formula car on the shipped Bahrain-like
+# Demo (make demo): QSS lap of the generic formula car on the shipped Bahrain-like
 # circuit (tracks/bahrain.yaml, thesis Table 6-2), along its minimum-curvature line (MLOA level 1,
 # thesis sec. 6.4.1, planned within the track limits).
 car: ../cars/generic_formula.yaml

@@ -1,4 +1,4 @@
-# QSS lap of the generic high-downforce formula car (configs/cars/generic_formula.yaml) on the
+# QSS lap of the generic formula car (configs/cars/generic_formula.yaml) on the
 # racetrack-database Sakhir (Bahrain) raceline: the quick lap-time estimate and the MLOA's
 # reference speed profile (thesis eq. 6.39 uses a cruder constant-a_y estimate).
 # Needs the shared reference data next to the repository (../shared, not shipped).
