@@ -156,7 +156,7 @@ def bench_mloa() -> None:
     car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
     ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
     bahrain = load_track(ROOT / "tracks" / "bahrain.yaml")
-    # the default solver (windows: one sweep, up to 100 iterations per window); the whole-lap
+    # the default solver (windows: up to 4 sweeps, up to 100 iterations per window); the whole-lap
     # IPOPT of session 2 is rerun below with the same wall-clock budget
     g0, w, oref = iso8608("B")
     road = generate(bahrain.length, g0=g0, waviness=w, omega_ref=oref, seed=1)

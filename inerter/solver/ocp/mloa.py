@@ -160,10 +160,11 @@ class MloaSettings:
         costs ~1 s more).
     window_solver, window_iter, max_sweeps : str, int, int
         ``solver: windows`` (:mod:`.mloa_windows`): the NLP solver of each window
-        (``lbfgsb`` or ``ipopt``), its iteration budget, and the number of sweeps over
-        the windows (1: on the Bahrain-like lap a second sweep did not improve the lap; one
-        stopped where a window's new exit state spun the car in the next window from every
-        start tried, another ended 0.2 s slower).
+        (``lbfgsb`` or ``ipopt``), its iteration budget, and the most sweeps over the
+        windows (the sweeps stop when one lowers the lap's cost by less than ``tol`` with every
+        window's NLP converged; the Bahrain-like lap: 130.51, 130.32, 130.30, 130.30 s,
+        converged after sweep 4; the later sweeps are cheaper: 612, 219, 102, 57 window
+        iterations).
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
     shift_blend : float
         Each gear shift of the lap car is spread over about +-2 ``shift_blend`` of road
@@ -217,7 +218,7 @@ class MloaSettings:
     jit_flags: str = "-O2"
     window_solver: str = "lbfgsb"
     window_iter: int = 100
-    max_sweeps: int = 1
+    max_sweeps: int = 4
     shift_blend: float = 0.3
 
     @classmethod

@@ -37,8 +37,8 @@ its solve recovers), so the best lap over the sweeps is returned.
 Each window is a small NLP (20-70 variables over 0.2-1 km) and an iteration costs
 what a whole-lap iteration costs times the horizon's share of the lap; one sweep
 gets much further than the whole-lap solvers in the same time (Bahrain-like lap:
-131.75 s after one sweep in 90 s, against 133.6 s after 90 whole-lap IPOPT
-iterations in 110 s, docs/lts.md).
+130.51 s after one sweep in ~90 s, against 133.6 s after 88 whole-lap IPOPT
+iterations in the same time; four sweeps converge, 130.30 s, docs/lts.md).
 """
 
 from __future__ import annotations
@@ -170,7 +170,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
         all_ok = True
         for i, (a, b, e) in enumerate(plan):
-            remaining = t_end - time.perf_counter()
+            t_window = time.perf_counter()
+            remaining = t_end - t_window
             if remaining <= 0:
                 status = "time limit reached"
                 break
@@ -206,7 +207,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                             "status": str(rep["return_status"]) + (
                                 "; kept the start point: the solution spins the car in the next "
                                 "window" if kept else ""),
-                            "cost_change": float(after - before)})
+                            "cost_change": float(after - before),
+                            "wall_s": float(time.perf_counter() - t_window)})
             else:
                 X = np.asarray(nlp.step.mapaccum(e - a)(x, nlp.pn[:, a:e],
                                                          inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e],
