@@ -210,9 +210,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                             "cost_change": float(after - before),
                             "wall_s": float(time.perf_counter() - t_window)})
             else:
-                X = np.asarray(nlp.step.mapaccum(e - a)(x, nlp.pn[:, a:e],
-                                                         inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e],
-                                                         inp.h[a:e]))
+                X = _simulate(nlp, y, x, a, e, sims, p, n_dec)
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         else:
@@ -271,16 +269,18 @@ def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
     return None
 
 
-def _run_finite(nlp, y, x, a, e, sims, p, n_dec) -> bool:
-    """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
+def _simulate(nlp, y, x, a, e, sims, p, n_dec) -> np.ndarray:
+    """States after steps ``a..e-1`` of the car driven by decision ``y`` from state ``x`` at ``a``."""
     n = e - a
-    if n <= 0:
-        return True
     if n not in sims:
         sims[n] = nlp.step.mapaccum(n)
     pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
-    X = np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
-    return bool(np.isfinite(X).all())
+    return np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
+
+
+def _run_finite(nlp, y, x, a, e, sims, p, n_dec) -> bool:
+    """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
+    return e <= a or bool(np.isfinite(_simulate(nlp, y, x, a, e, sims, p, n_dec)).all())
 
 
 def _downstream_check(nlp, y, prob, y_w, x, e_next, sims, p, n_dec) -> bool:
