@@ -2,9 +2,9 @@
 # shipped Bahrain-like circuit over an ISO 8608 class B road, with the car's own suspension
 # (generic_high_downforce_ride.yaml, named by the car's ride:).  No electric boost in the MLOA's
 # powertrain; compare with the QSS of configs/lts/generic_hdf_bahrain_qss.yaml without boost.
-# The NLP is solved corner by corner (solver: windows, about 1 minute on 2 cores); the lap is saved
-# with converged = false and exits 1 unless the sweep converged (docs/lts.md, "MLOA: the window
-# solver").
+# The NLP is solved corner by corner (solver: windows, up to four sweeps, about 2.5 minutes on 2
+# cores); the lap is saved with converged = false and exits 1 unless the sweeps converged
+# (docs/lts.md, "MLOA: session 4").
 car: ../cars/generic_high_downforce.yaml
 track: ../../tracks/bahrain.yaml
 line: min_curvature
