@@ -33,10 +33,9 @@ def survey(names: list[str]) -> int:
     from inerter.model.vehicle.car import load_car
     from inerter.parameters.car import CarParameters
     from inerter.solver.ocp import mloa_guess
-    from inerter.solver.ocp.mloa import MloaSettings, _drivers
+    from inerter.solver.ocp.mloa import MloaSettings, _drivers, lap_model
     from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path, qss_reference
     from inerter.solver.ocp.mloa_sim import ClosedLoopCar
-    from inerter.solver.ocp.mloa_vehicle import model_from_car
     from inerter.solver.ocp.qss import solve_qss
     from inerter.track.io import load_track
     from inerter.track.road import generate, iso8608
@@ -44,9 +43,7 @@ def survey(names: list[str]) -> int:
     car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
     ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
     st = MloaSettings()
-    model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
-                           residualise_above=st.residualise_above, threshold=st.threshold,
-                           keep_bias=st.brake_limit == "bias", shift_blend=st.shift_blend)
+    model = lap_model(car, ride, st)
     g0, w, oref = iso8608("B")
     jit_dir = tempfile.mkdtemp(prefix="inerter_survey_jit_")
     print(f"{'circuit':14s} {'L [m]':>6s} {'steps':>6s} {'guess':>5s} {'lap [s]':>8s} {'qss [s]':>8s} "

@@ -392,19 +392,23 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
     return result
 
 
+def lap_model(car, ride, st: MloaSettings) -> SingleTrackModel:
+    """The 9-DOF single-track model :func:`solve_mloa` drives for settings ``st``
+    (:func:`mloa_vehicle.model_from_car` with the settings' relaxation floor, residualisation,
+    threshold driver, brake limit and gear-shift blend)."""
+    from inerter.solver.ocp.mloa_vehicle import model_from_car
+    return model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
+                          residualise_above=st.residualise_above,
+                          threshold=st.threshold if st.threshold > 0 else None,
+                          keep_bias=st.brake_limit == "bias", shift_blend=st.shift_blend)
+
+
 def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, warm=None) -> dict:
     """:func:`solve_mloa` with the jit's files in ``jit_dir``."""
     show = bool(progress)
     t_start = time.perf_counter()
     st = settings if isinstance(settings, MloaSettings) else MloaSettings.from_mapping(settings or {})
-    if isinstance(car, SingleTrackModel):
-        model = car
-    else:
-        from inerter.solver.ocp.mloa_vehicle import model_from_car
-        model = model_from_car(car, ride=ride, min_relaxation=st.min_relaxation,
-                               residualise_above=st.residualise_above,
-                               threshold=st.threshold if st.threshold > 0 else None,
-                               keep_bias=st.brake_limit == "bias", shift_blend=st.shift_blend)
+    model = car if isinstance(car, SingleTrackModel) else lap_model(car, ride, st)
     steering, pedal, speed_driver = _drivers(st)
     loop = ClosedLoopCar(model, steering, pedal, speed_driver)
 

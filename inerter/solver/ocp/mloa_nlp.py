@@ -180,7 +180,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     rec = Recorder(None, task)
     cache: dict = {}
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
-    n_eval, n_bad = [0], [0]
+    n_eval = [0]
     good = [float(F(nlp.y0)[0]), np.zeros(nlp.n_design)]
 
     def fun(y):
@@ -193,7 +193,6 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
             # the car spun (the distance-domain model has no time left): a clearly worse value
             # with the last good slope makes the line search bracket and shorten the step
             f_ok, g_ok = good
-            n_bad[0] += 1
             return f_ok + max(1.0, 0.1 * abs(f_ok)), g_ok
         good[:] = [j, g]
         cache[y.tobytes()] = (tuple(float(v[0]) for v in (out[2], out[3], out[4], out[5], out[6])), j)
@@ -247,7 +246,8 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
             if "ABNORMAL" not in status:
                 break
             # the line search failed at a kink (pedal or grip saturation): restart from the
-            # best point with a fresh curvature memory; a restart that cannot move either ends it
+            # best point with a fresh curvature memory (a restart that cannot move either is the
+            # kink case above)
             restarts += 1
             y = rec.best[1] if rec.best is not None else np.asarray(res.x, float)
             if restarts > st.restarts:
@@ -255,8 +255,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     except _Stop:
         status = "time limit reached"
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
-            "n_nonfinite": n_bad[0], "restarts": restarts,
-            "y": rec.best[1] if rec.best is not None else rec.last,
+            "restarts": restarts, "y": rec.best[1] if rec.best is not None else rec.last,
             "evaluate": lambda y: _values(F, y)}
 
 
