@@ -161,7 +161,9 @@ def bench_mloa() -> None:
     g0, w, oref = iso8608("B")
     road = generate(bahrain.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
     t, res = _mloa_lap(car, bahrain, ride, {}, road=road)
-    mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0 ** 2
+    mem_self = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0 ** 2
+    mem_child = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0 ** 2
+    mem = mem_self + mem_child     # the split sweep's second process runs beside this one
     report("mloa: Bahrain-like full lap (ISO B road)", t, 120.0,
            extra=f"lap {res['lap_time_s']:.2f} s, converged {res['converged']}, {res['iterations']} it, "
                  f"{res['n_steps']} steps, within track {res['within_track']}")
@@ -172,7 +174,8 @@ def bench_mloa() -> None:
           f"{sum(w['iterations'] for w in wins)} window iterations, {res['n_evaluations']} evaluations")
     print("mloa: session 1 (8 RK4 steps per period, separate f/g simulations, 40 iterations): "
           "560-640 s, ~50k steps, ~10 s per iteration")
-    report("mloa: peak memory", mem, 2.0, unit="GB")
+    report("mloa: peak memory", mem, 2.0, unit="GB",
+           extra=f"this process {mem_self:.2f} GB + the largest child {mem_child:.2f} GB")
     st = MloaSettings()
     lines = default_lines(bahrain, st)
 

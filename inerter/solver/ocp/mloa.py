@@ -166,6 +166,14 @@ class MloaSettings:
         converged after sweep 4; the later sweeps are cheaper: 612, 219, 102, 57 window
         iterations).
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
+    split_sweeps : int
+        The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
+        second in a forked process (``mloa_windows._split_sweep``), where a window after a long
+        enough straight balances the halves (else the sweep is not split).  The lap does not
+        depend on where the halves run (no fork: one after the other, the same numbers).  The
+        Bahrain-like lap: 145 s -> 105 s, 130.30 -> 130.33 s, converged after 3 sweeps instead
+        of 4; the high-downforce car is not split; Spielberg and Monza about as fast as
+        unsplit (docs/lts.md).  0: every sweep in lap order in one process.
     shift_blend : float
         Each gear shift of the lap car is spread over about +-2 ``shift_blend`` of road
         speed [m/s] (``Gearbox.ratio_at_speed``): with a jump in the drive torque at every
@@ -219,6 +227,7 @@ class MloaSettings:
     window_solver: str = "lbfgsb"
     window_iter: int = 100
     max_sweeps: int = 4
+    split_sweeps: int = 1
     shift_blend: float = 0.3
 
     @classmethod
@@ -283,6 +292,7 @@ class MloaSettings:
             window_solver=node.string("window_solver", d.window_solver, choices=["ipopt", "lbfgsb"]),
             window_iter=node.integer("window_iter", d.window_iter, min=1, max=1000),
             max_sweeps=node.integer("max_sweeps", d.max_sweeps, min=1, max=20),
+            split_sweeps=node.integer("split_sweeps", d.split_sweeps, min=0, max=20),
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
         )
         for name in ("steering", "pedal", "speed_driver"):
