@@ -269,3 +269,30 @@ def _aside_in_daemon(q):
 
     me = os.getpid()
     q.put("ok" if run_aside(os.getpid)() == me else "ran elsewhere")
+
+
+def test_window_work_is_horizon_steps_times_the_time_lost_to_the_reference():
+    """``window_work`` on a toy lap: the car drives at ``1 + pd`` m/s against a 2 m/s reference."""
+    import types
+
+    import casadi as ca
+    from scipy import sparse
+
+    from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_windows import window_work
+
+    K, nx = 100, len(IDX)
+    x, pn, pd, h = ca.SX.sym("x", nx), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
+    dt = ca.DM.zeros(nx, 1)
+    dt[IDX["t"]] = 1.0
+    step = ca.Function("step", [x, pn, pd, h], [x + dt * h / (1.0 + pd)])
+    M = sparse.csr_matrix(np.ones((K, 1)))                # one decision: the speed offset everywhere
+    inp = types.SimpleNamespace(h=np.ones(K), n_steps=K, nodes=np.arange(K + 1.0),
+                                v_ref_nodes=np.full(K + 1, 2.0),
+                                pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
+    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)), x_start=np.zeros(nx))
+    plan = [(0, 40, 60), (40, 100, 100)]
+    # at 1 m/s the car loses 0.5 s per metre: 60 steps x 30 s, 60 steps x 30 s
+    np.testing.assert_allclose(window_work(nlp, np.array([0.0]), plan, 1, 1), [60 * 30.0, 60 * 30.0])
+    # at the reference speed nothing is lost: the floor, 1 % of the horizon's reference time
+    np.testing.assert_allclose(window_work(nlp, np.array([1.0]), plan, 1, 1), [60 * 0.3, 60 * 0.3])
