@@ -170,7 +170,8 @@ class MloaSettings:
         The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
         second in a forked process (``mloa_windows._split_sweep``), where a window after a long
         enough straight balances the halves (else the sweep is not split).  The lap does not
-        depend on where the halves run (no fork: one after the other, the same numbers).  The
+        depend on where the halves run (no fork: one after the other, the same numbers);
+        ``max_sweeps`` counts the unsplit sweeps (a split one takes about half the time).  The
         Bahrain-like lap: 145 s -> 105 s, 130.30 -> 130.33 s, converged after 3 sweeps instead
         of 4; the high-downforce car is not split; Spielberg and Monza about as fast as
         unsplit (docs/lts.md).  0: every sweep in lap order in one process.
@@ -481,7 +482,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         u_lim = st.offset_limit if st.speed_feedback else 1.0
         nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range)
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
-        total = (st.max_sweeps if st.solver == "windows" else st.max_iter) + 1
+        total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
         with bar("mloa", total=total) as task:
             timings["nlp_build"] = time.perf_counter() - t_mark
             t_mark = time.perf_counter()

@@ -171,10 +171,13 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     straights = straight_time(inp, plan)
     log, n_eval, status, success = [], 0, "", False
     cost = vals[2]
-    for sweep in range(int(st.max_sweeps)):
+    sweep, n_whole = -1, 0        # max_sweeps counts the unsplit sweeps (a split one is ~half a sweep)
+    while n_whole < int(st.max_sweeps):
+        sweep += 1
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
         k = (split_index(window_work(nlp, y, plan, p, n_dec), straights)
              if sweep < st.split_sweeps and np.isfinite(cost) else 0)
+        n_whole += k == 0
         if k > 0:
             out = _split_sweep(ctx, y, k, sweep, rms0, task)
         else:

@@ -232,13 +232,14 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
     # the oval's straights are short (2-3 s from apex to the next window): split it anyway
     monkeypatch.setattr(mw, "SPLIT_MIN_STRAIGHT", 0.0)
     monkeypatch.setattr(mw, "SPLIT_MAX_SHARE", 1.0)
-    settings = {"window_iter": 8, "max_sweeps": 2, "split_sweeps": 1}
+    settings = {"window_iter": 8, "max_sweeps": 1, "split_sweeps": 1}    # max_sweeps: the unsplit ones
     forked = solve_mloa(car, oval, settings, ride=RIDE, progress=False)
     monkeypatch.setattr(mw, "run_aside", lambda fn: fn)
     here = solve_mloa(car, oval, settings, ride=RIDE, progress=False)
     assert forked["lap_time_s"] == here["lap_time_s"]
     split = [w for w in forked["windows"] if w.get("split")]
     assert split and {w["sweep"] for w in split} == {1}            # only the first sweep is split
+    assert {w["sweep"] for w in forked["windows"]} <= {1, 2}         # then one unsplit sweep at most
     assert {w["window"] for w in split} == {w["window"] for w in forked["windows"]}
     assert forked["within_track"]
     # the oval's own rule (short straights): no split
