@@ -1,6 +1,8 @@
 # inerter decide: the thesis settings (section 7.6.1): 10 setups spread over each Pareto front,
 # each driven round the circuit by the MLOA (transient lap with suspension dynamics).
 #   inerter decide configs/decide/thesis.yaml results/pareto.h5 -o results/decision.h5 --workers 2
+# With --workers 2 the laps already fill both cores: an lts config for such runs should set
+# mloa: {split_sweeps: 0} (each MLOA lap's split first sweep only adds work then; docs/lts.md).
 seed: 1
 candidates: 10
 cluster: kmeans
