@@ -233,8 +233,9 @@ def bench_mloa() -> None:
             "rear", b_s=2 * float(ride.corners["RL"].network.values["b_s"])), None),
     }
     print(f"mloa: hairpin base lap {base['lap_time_s']:.3f} s (converged {base['converged']}); every "
-          f"variant starts from the base lap's decision (warm start) and runs one window sweep "
-          f"(up to {quick['window_iter']} iterations per window); 'at fixed controls' is the warm "
+          f"variant starts from the base lap's decision (warm start) and runs up to {st.max_sweeps} "
+          f"window sweeps (up to {quick['window_iter']} iterations per window); 'at fixed controls' "
+          "is the warm "
           "start's own lap")
     from inerter.solver.ocp.mloa import solve_mloa
     hair_mcp = mcp_path(hair, default_lines(hair, st))

@@ -168,7 +168,7 @@ class MloaSettings:
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
     split_sweeps : int
         The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
-        second in a forked process (``mloa_windows._split_sweep``), where a window after a long
+        second in a forked process (:mod:`.mloa_split`), where a window after a long
         enough straight balances the halves (else the sweep is not split).  The lap does not
         depend on where the halves run (no fork: one after the other, the same numbers);
         ``max_sweeps`` counts the unsplit sweeps (a split one takes about half the time).  The

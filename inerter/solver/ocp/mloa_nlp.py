@@ -157,6 +157,15 @@ class Recorder:
 FLYING_WEIGHT, FLYING_WIDTH = 10.0, 0.1
 
 
+def simulate_stretch(nlp, y, x, a, e, sims, p, n_dec) -> np.ndarray:
+    """States after steps ``a..e-1`` of the car driven by decision ``y`` from state ``x`` at ``a``."""
+    n = e - a
+    if n not in sims:
+        sims[n] = nlp.step.mapaccum(n)
+    pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
+    return np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
+
+
 def _softplus(x, width: float):
     """Smooth max(x, 0) [units of x], overflow-free: max(x, 0) + w log(1 + exp(-|x| / w))."""
     return ca.fmax(x, 0.0) + width * ca.log1p(ca.exp(-ca.fabs(x) / width))

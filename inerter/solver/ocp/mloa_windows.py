@@ -36,8 +36,8 @@ its solve recovers), so the best lap over the sweeps is returned.
 
 The first ``split_sweeps`` sweeps use the machine's second core: windows ``0..k-1`` are
 solved here while windows ``k..`` are solved in a forked process from the state the lap had
-at the sweep's start (:func:`_split_sweep`; ``k`` after a long straight, where a stale
-start state is soon forgotten, :func:`split_index`).  The next, unsplit sweep starts from
+at the sweep's start (:mod:`.mloa_split`; ``k`` after a long straight, where a stale
+start state is soon forgotten).  The next, unsplit sweep starts from
 the true merged lap; only an unsplit sweep can declare convergence.
 
 Each window is a small NLP (20-70 variables over 0.2-1 km) and an iteration costs
@@ -59,7 +59,8 @@ from scipy import sparse
 from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
-from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
+from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
 
 
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
@@ -179,7 +180,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
              if sweep < st.split_sweeps and np.isfinite(cost) else 0)
         n_whole += k == 0
         if k > 0:
-            out = _split_sweep(ctx, y, k, sweep, rms0, task)
+            out = split_sweep(ctx, y, k, sweep, rms0, task)
         else:
             out = ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task)
         log += out["log"]
@@ -200,163 +201,6 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     y_best = rec.best[1] if rec.best is not None else y
     return {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
             "evaluate": evaluate, "n_eval": n_eval, "windows": log}
-
-
-#: windows a split sweep's second half solves before the first one it keeps (module docstring)
-SPLIT_OVERLAP = 1
-
-
-#: a split sweep's halves may each take at most this share of the sweep's work
-SPLIT_MAX_SHARE = 0.65
-#: the second half starts after at least this long on the throttle since the last apex [s]
-SPLIT_MIN_STRAIGHT = 5.0
-
-
-def split_index(work: np.ndarray, straight: np.ndarray | None = None, overlap: int | None = None,
-                max_share: float | None = None, min_straight: float | None = None) -> int:
-    """The first window a split sweep's second half keeps, or 0 for no split.
-
-    The second half also solves the ``overlap`` windows before it (and drops them): its work
-    is ``sum(work[k - overlap:])`` against the first half's ``sum(work[:k])``.  Among the
-    windows where neither half has more than ``max_share`` of the work, the one after the
-    longest ``straight`` (the time since the previous corner's apex [s]) is taken, when that
-    is at least ``min_straight``: on the throttle, a difference in the start state dies out
-    (the speed's at ~0.2-0.3 1/s: power and drag; the ride's in a second), so the second
-    half's stale start state costs the next sweep little (:func:`_split_sweep`).  Without
-    ``straight``, the best-balanced window.  The defaults are the module's ``SPLIT_*``.
-    """
-    overlap = SPLIT_OVERLAP if overlap is None else overlap
-    max_share = SPLIT_MAX_SHARE if max_share is None else max_share
-    min_straight = SPLIT_MIN_STRAIGHT if min_straight is None else min_straight
-    work = np.asarray(work, float)
-    n = len(work)
-    ks = np.arange(overlap + 1, n)
-    if len(ks) == 0:
-        return 0
-    c = np.concatenate([[0.0], np.cumsum(work)])
-    first, second = c[ks], c[n] - c[ks - overlap]
-    if straight is None:
-        return int(ks[int(np.argmin(np.abs(first - second)))])
-    ok = np.maximum(first, second) <= max_share * c[n]
-    T = np.where(ok, np.asarray(straight, float)[ks], -np.inf)
-    best = int(np.argmax(T))
-    return int(ks[best]) if T[best] >= min_straight else 0
-
-
-def straight_time(inp, plan) -> np.ndarray:
-    """Reference time from the previous corner's apex to each window's start [s] (0: none before)."""
-    from scipy.signal import find_peaks
-
-    v = np.asarray(inp.v_ref_nodes, float)
-    s = np.asarray(inp.nodes, float)
-    t_ref = np.concatenate([[0.0], np.cumsum(np.diff(s) * 2.0 / (v[1:] + v[:-1]))])
-    apexes, _ = find_peaks(-v, prominence=1.0)     # the corners of mloa_guess.corner_windows
-    out = []
-    for a, _, _ in plan:
-        before = apexes[apexes < a]
-        out.append(float(t_ref[a] - t_ref[before[-1]]) if len(before) else 0.0)
-    return np.array(out)
-
-
-def window_work(nlp, y: np.ndarray, plan, p: int, n_dec: int) -> np.ndarray:
-    """Expected work of each window's solve [steps s]: its horizon's steps times its time to gain.
-
-    An iteration costs about the horizon's steps; the iterations a window needs grow with how
-    far its start lies from its optimum, which the time the lap of ``y`` loses over the horizon
-    against the reference speed profile (the QSS's) measures.  The Bahrain-like lap's first
-    sweep (wall times 18.7, 11.9, 12.9, 12.1 | 15.2, 3.6, 9.8, 0.6, 0.4 s): horizon steps
-    alone split after window 4 (56 s | 30 s), this measure after window 3 (43 s | 42 s).  It is
-    computed from the lap, not from timings, so the split (and the lap) does not depend on the
-    machine.  The floor (1 % of the horizon's reference time) keeps every weight positive.
-    """
-    inp = nlp.inp
-    X = _simulate(nlp, y, np.array(nlp.x_start, float), 0, inp.n_steps, {}, p, n_dec)
-    t = np.concatenate([[float(nlp.x_start[IDX["t"]])], X[IDX["t"]]])
-    v = np.asarray(inp.v_ref_nodes, float)
-    t_ref = np.concatenate([[0.0], np.cumsum(np.diff(inp.nodes) * 2.0 / (v[1:] + v[:-1]))])
-    work = []
-    for a, _, e in plan:
-        ref = t_ref[e] - t_ref[a]
-        gap = (t[e] - t[a]) - ref
-        work.append((e - a) * max(gap, 0.01 * ref) if np.isfinite(gap) else float(e - a))
-    return np.array(work)
-
-
-def _split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> dict:
-    """A sweep whose windows ``k..`` are solved at the same time as windows ``0..k-1``.
-
-    Windows ``0..k-1`` run in this process as usual.  Windows ``k - SPLIT_OVERLAP..`` run at
-    the same time in a second process (:func:`run_aside`), from the state at the first one's
-    start on the lap before the sweep (the first half has not moved it yet); the overlap's
-    windows bring that stale state closer to what the first half will leave at window ``k``,
-    and are then dropped.  Each half commits the decisions whose first influence lies in its
-    own stretch.  The next sweep starts from the true, merged lap; a split sweep cannot
-    declare convergence.
-    """
-    nlp, plan = ctx.nlp, ctx.plan
-    a_k = plan[k][0]
-    j = k - SPLIT_OVERLAP
-    x_j = _simulate(nlp, y, np.array(nlp.x_start, float), 0, plan[j][0], ctx.sims, ctx.p, ctx.n_dec)[:, -1]
-    if not np.all(np.isfinite(x_j)):
-        return ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task)
-    y2 = y.copy()
-
-    def second_half():
-        out = ctx.run(y2, x_j, range(j, len(plan)), sweep, rms0, _NullTask())
-        out["log"] = [w for w in out["log"] if w["window"] > k]      # the overlap's windows: dropped
-        return dict(out, y=y2)
-
-    wait = run_aside(second_half)
-    out1 = ctx.run(y, np.array(nlp.x_start, float), range(k), sweep, rms0, task,
-                   note=f" (windows {k + 1}-{len(plan)} in a second process)")
-    out2 = wait()
-    own = np.flatnonzero(ctx.first >= a_k)      # (a start-speed decision, last in y, is no window's)
-    y[own] = out2["y"][own]
-    for entry in out1["log"] + out2["log"]:
-        entry["split"] = True
-    return {"log": out1["log"] + out2["log"], "n_eval": out1["n_eval"] + out2["n_eval"],
-            "all_ok": out1["all_ok"] and out2["all_ok"], "status": out1["status"] or out2["status"]}
-
-
-def run_aside(fn):
-    """Start ``fn()`` in a forked process; returns ``wait()``, which returns its result.
-
-    Where the platform cannot fork, or the second process fails, ``wait`` runs ``fn`` here:
-    the same numbers, only later (``fn`` must not depend on what this process does
-    meanwhile; it gets a copy of the memory at the fork).
-    """
-    import multiprocessing as mp
-
-    if "fork" not in mp.get_all_start_methods():
-        return fn
-    ctx = mp.get_context("fork")
-    recv, send = ctx.Pipe(duplex=False)
-
-    def target():
-        try:
-            send.send(("ok", fn()))
-        except BaseException as exc:  # noqa: BLE001 - reported to the parent, which re-runs fn
-            send.send(("error", f"{type(exc).__name__}: {exc}"))
-
-    proc = ctx.Process(target=target, daemon=True)
-    try:
-        proc.start()
-    except (AssertionError, OSError):     # a daemonic worker (dask, a pool) may have no children
-        recv.close()
-        send.close()
-        return fn
-    send.close()
-
-    def wait():
-        try:
-            kind, value = recv.recv()
-        except (EOFError, OSError):
-            kind, value = "error", "the second process ended without a result"
-        proc.join()
-        recv.close()
-        return value if kind == "ok" else fn()
-
-    return wait
 
 
 class _Chain:
@@ -415,7 +259,7 @@ class _Chain:
                             "cost_change": float(after - before),
                             "wall_s": float(time.perf_counter() - t_window), "split": False})
             else:
-                X = _simulate(nlp, y, x, a, e, sims, p, n_dec)
+                X = simulate_stretch(nlp, y, x, a, e, sims, p, n_dec)
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
@@ -459,18 +303,9 @@ def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
     return None
 
 
-def _simulate(nlp, y, x, a, e, sims, p, n_dec) -> np.ndarray:
-    """States after steps ``a..e-1`` of the car driven by decision ``y`` from state ``x`` at ``a``."""
-    n = e - a
-    if n not in sims:
-        sims[n] = nlp.step.mapaccum(n)
-    pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
-    return np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
-
-
 def _run_finite(nlp, y, x, a, e, sims, p, n_dec) -> bool:
     """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
-    return e <= a or bool(np.isfinite(_simulate(nlp, y, x, a, e, sims, p, n_dec)).all())
+    return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, sims, p, n_dec)).all())
 
 
 def _downstream_check(nlp, y, prob, y_w, x, e_next, sims, p, n_dec) -> bool:
@@ -499,13 +334,6 @@ def _feasible(values) -> bool:
     return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
 
 
-class _NullTask:
-    """No progress (the second process of a split sweep: the bar belongs to the first)."""
-
-    def advance(self, n=1, description: str = "") -> None:
-        pass
-
-
 class _Sub:
     """Progress of a window's solve on the lap's bar: a description, no advance."""
 
@@ -516,5 +344,4 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem", "split_index",
-           "window_work", "straight_time", "run_aside"]
+__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem"]
