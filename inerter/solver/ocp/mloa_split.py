@@ -60,14 +60,18 @@ def split_index(work: np.ndarray, straight: np.ndarray | None = None, overlap: i
     return int(ks[best]) if T[best] >= min_straight else 0
 
 
+def _reference_time(inp) -> np.ndarray:
+    """Time along the reference speed profile at the nodes [s] (trapezoids in 1/v)."""
+    v = np.asarray(inp.v_ref_nodes, float)
+    return np.concatenate([[0.0], np.cumsum(np.diff(np.asarray(inp.nodes, float)) * 2.0 / (v[1:] + v[:-1]))])
+
+
 def straight_time(inp, plan) -> np.ndarray:
     """Reference time from the previous corner's apex to each window's start [s] (0: none before)."""
     from scipy.signal import find_peaks
 
-    v = np.asarray(inp.v_ref_nodes, float)
-    s = np.asarray(inp.nodes, float)
-    t_ref = np.concatenate([[0.0], np.cumsum(np.diff(s) * 2.0 / (v[1:] + v[:-1]))])
-    apexes, _ = find_peaks(-v, prominence=1.0)     # the corners of mloa_guess.corner_windows
+    t_ref = _reference_time(inp)
+    apexes, _ = find_peaks(-np.asarray(inp.v_ref_nodes, float), prominence=1.0)   # mloa_guess's corners
     out = []
     for a, _, _ in plan:
         before = apexes[apexes < a]
@@ -81,16 +85,16 @@ def window_work(nlp, y: np.ndarray, plan, p: int, n_dec: int) -> np.ndarray:
     An iteration costs about the horizon's steps; the iterations a window needs grow with how
     far its start lies from its optimum, which the time the lap of ``y`` loses over the horizon
     against the reference speed profile (the QSS's) measures.  The Bahrain-like lap's first
-    sweep (wall times 18.7, 11.9, 12.9, 12.1 | 15.2, 3.6, 9.8, 0.6, 0.4 s): horizon steps
-    alone split after window 4 (56 s | 30 s), this measure after window 3 (43 s | 42 s).  It is
-    computed from the lap, not from timings, so the split (and the lap) does not depend on the
-    machine.  The floor (1 % of the horizon's reference time) keeps every weight positive.
+    sweep took 18.7, 11.9, 12.9, 12.1, 15.2, 3.6, 9.8, 0.6 and 0.4 s per window: halves of equal
+    horizon steps would be 56 | 30 s, halves of equal work by this measure 43 | 42 s (no
+    overlap).  It is computed from the lap, not from timings, so the split (and the lap) does
+    not depend on the machine.  The floor (1 % of the horizon's reference time) keeps every
+    weight positive.
     """
     inp = nlp.inp
     X = simulate_stretch(nlp, y, np.array(nlp.x_start, float), 0, inp.n_steps, {}, p, n_dec)
     t = np.concatenate([[float(nlp.x_start[IDX["t"]])], X[IDX["t"]]])
-    v = np.asarray(inp.v_ref_nodes, float)
-    t_ref = np.concatenate([[0.0], np.cumsum(np.diff(inp.nodes) * 2.0 / (v[1:] + v[:-1]))])
+    t_ref = _reference_time(inp)
     work = []
     for a, _, e in plan:
         ref = t_ref[e] - t_ref[a]
