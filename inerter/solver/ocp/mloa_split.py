@@ -112,15 +112,16 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     windows bring that stale state closer to what the first half will leave at window ``k``,
     and are then dropped.  Each half commits the decisions whose first influence lies in its
     own stretch.  The next sweep starts from the true, merged lap; a split sweep cannot
-    declare convergence.
+    declare convergence.  The report has ``split`` True (False: the lap before the sweep spins
+    before the junction, and the sweep ran unsplit).
     """
     nlp, plan = ctx.nlp, ctx.plan
     a_k = plan[k][0]
     j = k - SPLIT_OVERLAP
     x0 = np.array(nlp.x_start, float)
     x_j = simulate_stretch(nlp, y, x0, 0, plan[j][0], ctx.sims, ctx.p, ctx.n_dec)[:, -1]
-    if not np.all(np.isfinite(x_j)):
-        return ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task)
+    if not np.all(np.isfinite(x_j)):     # the lap spins before the junction: an unsplit sweep
+        return ctx.run(y, x0, range(len(plan)), sweep, rms0, task)
     y2 = y.copy()
 
     def second_half():
@@ -129,7 +130,7 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
         return dict(out, y=y2)
 
     wait = run_aside(second_half)
-    out1 = ctx.run(y, np.array(nlp.x_start, float), range(k), sweep, rms0, task,
+    out1 = ctx.run(y, x0, range(k), sweep, rms0, task,
                    note=f" (windows {k + 1}-{len(plan)} in a second process)")
     out2 = wait()
     own = np.flatnonzero(ctx.first >= a_k)      # (a start-speed decision, last in y, is no window's)
@@ -137,7 +138,8 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     for entry in out1["log"] + out2["log"]:
         entry["split"] = True
     return {"log": out1["log"] + out2["log"], "n_eval": out1["n_eval"] + out2["n_eval"],
-            "all_ok": out1["all_ok"] and out2["all_ok"], "status": out1["status"] or out2["status"]}
+            "all_ok": out1["all_ok"] and out2["all_ok"], "status": out1["status"] or out2["status"],
+            "split": True}
 
 
 def run_aside(fn):

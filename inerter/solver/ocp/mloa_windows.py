@@ -178,11 +178,12 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
         k = (split_index(window_work(nlp, y, plan, p, n_dec), straights)
              if sweep < st.split_sweeps and np.isfinite(cost) else 0)
-        n_whole += k == 0
         if k > 0:
             out = split_sweep(ctx, y, k, sweep, rms0, task)
         else:
             out = ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task)
+        split = bool(out.get("split"))
+        n_whole += not split
         log += out["log"]
         n_eval += out["n_eval"]
         if out["status"]:
@@ -192,7 +193,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         rec.record(y, new)
         gain = cost - new[2]
         cost, vals = new[2], new
-        if k == 0 and out["all_ok"] and gain <= st.tol * max(abs(cost), 1.0):
+        if not split and out["all_ok"] and gain <= st.tol * max(abs(cost), 1.0):
             success = True
             status = (f"converged: every window's NLP converged and sweep {sweep + 1} lowered the "
                       f"cost by {gain:.2e} (<= {st.tol:g} relative)")
