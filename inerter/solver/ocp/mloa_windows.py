@@ -32,7 +32,10 @@ one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
 lap's NLP whose blocks are the corners.  A window keeps its start point when its
 solution is not better over its horizon, but a later sweep can still end slower
 (a window's new exit state can leave the next window's old offsets worse off than
-its solve recovers), so the best lap over the sweeps is returned.
+its solve recovers), so the best lap over the sweeps is returned.  A window with no start
+point that does not spin (the windows before it, each checked over its own horizon and the
+next one's, together handed it a state from which every offset tried spins) undoes those
+windows, latest first, instead of ending the solve (:meth:`_Chain._revert`).
 
 The first ``split_sweeps`` sweeps use the machine's second core: windows ``0..k-1`` are
 solved here while windows ``k..`` are solved in a forked process from the state the lap had
@@ -66,6 +69,9 @@ from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_tim
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
     """``(a, b, e)`` step ranges of the windows: start ``a``, next window's start ``b``, horizon end ``e``.
 
+    A window starts ahead of the speed maximum before its corner (``brake_drop=None`` in
+    :func:`mloa_guess.corner_windows`), so the straight's control points are its own.
+
     Parameters
     ----------
     s, v : arrays (K+1,)
@@ -73,7 +79,7 @@ def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, i
     n_steps : int
         K, the number of RK4 steps.
     """
-    corners = corner_windows(s, v, float(s[-1]))
+    corners = corner_windows(s, v, float(s[-1]), brake_drop=None)
     starts = [0] + [k0 for k0, _ in corners[1:]]
     ends = [k1 for _, k1 in corners]
     plan = []
@@ -219,8 +225,10 @@ class _Chain:
                                                 self.n_dec, self.sims)
         inp = nlp.inp
         log, n_eval, all_ok = [], 0, True
+        y_start, x_at = y.copy(), {}
         for i in windows:
             a, b, e = plan[i]
+            x_at[i] = x
             t_window = time.perf_counter()
             remaining = self.t_end - t_window
             if remaining <= 0:
@@ -228,9 +236,19 @@ class _Chain:
             if np.any((first >= a) & (first < e)):
                 prob = _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p)
                 if prob is None:
-                    return {"log": log, "n_eval": n_eval, "all_ok": False,
-                            "status": (f"sweep {sweep + 1}: the car spins in window {i + 1} "
-                                       f"({inp.nodes[a]:.0f}-{inp.nodes[b]:.0f} m) from every start tried")}
+                    back = self._revert(y, y_start, x_at, i, rms0)
+                    if back is None:
+                        return {"log": log, "n_eval": n_eval, "all_ok": False,
+                                "status": (f"sweep {sweep + 1}: the car spins in window {i + 1} "
+                                           f"({inp.nodes[a]:.0f}-{inp.nodes[b]:.0f} m) from every "
+                                           "start tried")}
+                    j, x, prob = back
+                    all_ok = False
+                    for entry in log:
+                        if j <= entry["window"] - 1 < i:
+                            entry["reverted"] = True
+                            entry["status"] += (f"; reverted: window {i + 1} had no start that "
+                                                "does not spin")
                 D = prob.D
                 sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
                                              time_limit=0.0 if not np.isfinite(remaining) else remaining)
@@ -258,12 +276,44 @@ class _Chain:
                                 "; kept the start point: the solution spins the car in the next "
                                 "window" if kept else ""),
                             "cost_change": float(after - before),
-                            "wall_s": float(time.perf_counter() - t_window), "split": False})
+                            "wall_s": float(time.perf_counter() - t_window), "split": False,
+                            "reverted": False})
             else:
                 X = simulate_stretch(nlp, y, x, a, e, sims, p, n_dec)
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
+
+    def _revert(self, y, y_start, x_at, i, rms0):
+        """Undo this run's windows before window ``i``, latest first, until ``i`` has a start point.
+
+        The windows before ``i`` saw their own horizons only: together they can hand window ``i``
+        a start state from which every offset tried spins the car (Spielberg on a smooth road,
+        sweep 1: window 4, 1800 m long).  The decisions from window ``j`` on are set back to
+        their values at this run's start (whose lap was finite) for ``j = i - 1, i - 2, ...``;
+        the first ``j`` after which window ``i`` has a start point wins.  Updates ``y``.
+
+        Returns ``(j, x, prob)``: the first window undone, the state at window ``i``'s start
+        and its problem; None when undoing every window does not help.
+        """
+        nlp, plan, first, p, sims = self.nlp, self.plan, self.first, self.p, self.sims
+        a, b, e = plan[i]
+        for j in sorted((w for w in x_at if w < i), reverse=True):
+            a_j = plan[j][0]
+            cand = y.copy()
+            back = np.flatnonzero(first >= a_j)     # (y's last entry, the start speed, stays)
+            cand[back] = y_start[back]
+            x_i = x_at[j]
+            if a > a_j:
+                X = simulate_stretch(nlp, cand, x_at[j], a_j, a, sims, p, self.n_dec)
+                x_i = X[:, a - a_j - 1]
+            if not np.all(np.isfinite(x_i)):
+                continue
+            prob = _start_problem(nlp, cand, a, b, e, x_i, rms0, sims, first, p)
+            if prob is not None:
+                y[:] = cand
+                return j, x_i, prob
+        return None
 
 
 #: a horizon cut short where the car spins ends this far before the spin [m]

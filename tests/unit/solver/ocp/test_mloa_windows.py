@@ -186,3 +186,39 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
     monkeypatch.undo()
     plain = solve_mloa(car, oval, dict(settings, max_sweeps=1), ride=RIDE, progress=False)
     assert not any(w["split"] for w in plain["windows"])
+
+
+def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch):
+    """``_Chain._revert`` on a toy lap: window 2 has no start point from the state window 1's
+    solution hands it, so window 1 is set back to the run's start (whose lap was fine)."""
+    import types
+
+    import casadi as ca
+    from scipy import sparse
+
+    import inerter.solver.ocp.mloa_windows as mw
+
+    K, p = 30, 3
+    x, pn, pd, h = ca.SX.sym("x"), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
+    step = ca.Function("step", [x, pn, pd, h], [x + h * ca.sqrt(1.0 - pd)])
+    rows = np.arange(K)
+    M = sparse.csr_matrix((np.ones(K), (rows, rows // 10)), shape=(K, p))   # control c acts on 10c..10c+9
+    inp = types.SimpleNamespace(h=np.ones(K), pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
+    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)))
+    plan = [(0, 10, 20), (10, 20, 30), (20, 30, 30)]
+    first = np.array([0, 10, 20])
+    # a window has a start point only when the state handed to it is below 5 (a slow enough exit)
+    monkeypatch.setattr(mw, "_start_problem",
+                        lambda nlp, y, a, b, e, x, *args: "problem" if float(x[0]) < 5.0 else None)
+    chain = mw._Chain(nlp, None, plan, first, p, p, None, np.inf)
+    y_start = np.array([0.9, 0.5, 0.5])          # window 1's exit state: 10 sqrt(0.1) = 3.2
+    y = np.array([0.5, 0.7, 0.5])                # after window 1's solve: 10 sqrt(0.5) = 7.1
+    x_at = {0: np.zeros(1), 1: np.array([10 * np.sqrt(0.5)])}
+    j, x_i, prob = chain._revert(y, y_start, x_at, 1, 1.0)
+    assert (j, prob) == (0, "problem")
+    np.testing.assert_allclose(x_i, [10 * np.sqrt(0.1)], rtol=1e-12)
+    np.testing.assert_array_equal(y, y_start)    # window 1's decisions and the later ones set back
+    # when even the run's start hands window 2 a state it cannot take, there is nothing to undo
+    y = np.array([0.5, 0.7, 0.5])
+    assert chain._revert(y, np.array([0.5, 0.5, 0.5]), x_at, 1, 1.0) is None
+    np.testing.assert_array_equal(y, [0.5, 0.7, 0.5])      # and y is left as it was
