@@ -187,7 +187,12 @@ def bench_mloa() -> None:
     qss = qss_on_mcp(car)
     report("mloa lap / qss lap (same car, MCP line)", res["lap_time_s"] / qss, 1.0, unit="-",
            extra=f"qss {qss:.2f} s, initial guess {res['initial_guess_lap_time_s']:.2f} s; "
-                 "accepted -3 %/+2 %")
+                 "accepted -3 %/+2 %; the MLOA on an ISO B road, the QSS on a smooth one")
+    t_s, r_s = _mloa_lap(car, bahrain, ride, {}, road=None)
+    report("mloa lap / qss lap, both on a smooth road", r_s["lap_time_s"] / qss, 1.0, unit="-",
+           extra=f"lap {r_s['lap_time_s']:.2f} s, converged {r_s['converged']}, within track "
+                 f"{r_s['within_track']}, {t_s:.1f} s; the ISO B road costs "
+                 f"{res['lap_time_s'] - r_s['lap_time_s']:+.2f} s")
     for solver in ("ipopt",):
         t2, r2 = _mloa_lap(car, bahrain, ride, {"max_iter": 100, "solver": solver,
                                                  "time_limit": t}, road=road)
@@ -254,13 +259,16 @@ def bench_mloa() -> None:
 
 
 #: database circuits of ``bench_mloa_circuits`` (``INERTER_BENCH_CIRCUITS``: comma-separated
-#: names, or ``all``): a fast one, a tight one, a twisty one and a long one
+#: names, or ``all``): a fast one, a tight one, a twisty one and a long one.  Their roads
+#: (``INERTER_BENCH_CIRCUIT_ROADS``: comma-separated ``smooth`` or ISO 8608 classes) default to
+#: smooth, the QSS's own road, so that the ratio measures the MLOA and not the road
 MLOA_CIRCUITS = ("Spielberg", "Norisring", "Monza", "Budapest")
 
 
 def bench_mloa_circuits() -> None:
     """MLOA of the generic formula car on circuits of the racetrack database (none of them a
-    fixture of the tests): its lap against the QSS on the same MCP line, or why it failed."""
+    fixture of the tests): its lap against the QSS on the same MCP line and road, or why it
+    failed."""
     from inerter.errors import InerterError
     from inerter.parameters.car import CarParameters
     from inerter.solver.ocp.mloa import MloaSettings
@@ -274,21 +282,26 @@ def bench_mloa_circuits() -> None:
         return
     car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
     ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
-    g0, w, oref = iso8608("B")
     names = os.environ.get("INERTER_BENCH_CIRCUITS", ",".join(MLOA_CIRCUITS))
     names = sorted(p.stem for p in tracks.glob("*.csv")) if names == "all" else names.split(",")
+    roads = os.environ.get("INERTER_BENCH_CIRCUIT_ROADS", "smooth").split(",")
     for name in names:
         trk = load_track(tracks / f"{name}.csv")
-        road = generate(trk.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
         q = solve_qss(car, mcp_path(trk, default_lines(trk, MloaSettings())))["lap_time_s"]
-        try:
-            t, r = _mloa_lap(car, trk, ride, {}, road=road)
-        except InerterError as exc:
-            print(f"mloa circuits: {name}: failed ({exc}); qss {q:.2f} s")
-            continue
-        print(f"mloa circuits: {name}: lap {r['lap_time_s']:.2f} s = {r['lap_time_s'] / q:.3f} x qss "
-              f"({q:.2f} s), guess {r['initial_guess_lap_time_s']:.2f} s, within track "
-              f"{r['within_track']}, converged {r['converged']}, {t:.1f} s")
+        for cls in roads:
+            road = None
+            if cls != "smooth":
+                g0, w, oref = iso8608(cls)
+                road = generate(trk.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
+            label = f"{name} ({cls} road)" if cls == "smooth" else f"{name} (ISO {cls} road)"
+            try:
+                t, r = _mloa_lap(car, trk, ride, {}, road=road)
+            except InerterError as exc:
+                print(f"mloa circuits: {label}: failed ({exc}); qss {q:.2f} s")
+                continue
+            print(f"mloa circuits: {label}: lap {r['lap_time_s']:.2f} s = {r['lap_time_s'] / q:.3f} x "
+                  f"qss ({q:.2f} s), guess {r['initial_guess_lap_time_s']:.2f} s, within track "
+                  f"{r['within_track']}, converged {r['converged']}, {t:.1f} s")
 
 
 def main() -> None:
