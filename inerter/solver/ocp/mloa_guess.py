@@ -194,20 +194,14 @@ def start_on_line(model, inp: LapInputs, factor: float = 1.0) -> np.ndarray:
 
 
 def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: float = 1.0,
-                   before: float = 30.0, after: float = 100.0,
-                   brake_drop: float | None = 0.5) -> list[tuple[int, int]]:
+                   before: float = 30.0, after: float = 100.0) -> list[tuple[int, int]]:
     """Node ranges ``[k0, k1)`` of the corners of a reference speed profile.
 
     A corner is a local minimum of ``v`` with at least ``prominence`` [m/s]; its
-    window runs from ``before`` [m] ahead of the braking point to ``after`` [m] past
-    the minimum (the apex, and the exit where a car on the throttle runs wide), and
-    never into the previous window.  The braking point is the last node between the
-    preceding local maximum and the minimum still within ``brake_drop`` [m/s] of that
-    maximum (before the lap's first maximum: the fastest node so far).  On a
-    power-limited straight the speed is flat to within drag and gear shifts, and its
-    maximum can lie hundreds of metres before the braking zone, where a lowered factor
-    would hold the car slow down the straight (Spielberg, turn 1, 300 m: 1.5 s of the
-    MLOA lap).  Windows are in lap order; the lap is not wrapped (a corner across the
+    window runs from ``before`` [m] ahead of the preceding local maximum (the braking
+    point) to ``after`` [m] past the minimum (the apex, and the exit where a car on
+    the throttle runs wide), and never into the previous
+    window.  Windows are in lap order; the lap is not wrapped (a corner across the
     start line is left to :func:`backoff_guess`).
 
     Parameters
@@ -223,13 +217,7 @@ def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: f
     prev_end = 0
     for k in mins:
         before_max = maxs[maxs < k]
-        if brake_drop is None:       # the preceding maximum itself (the windows' plan)
-            s_brake = s[before_max[-1]] if len(before_max) else max(s[k] - 300.0, 0.0)
-        else:
-            # the preceding maximum; before the lap's first one, the fastest node so far
-            j = int(before_max[-1]) if len(before_max) else int(np.argmax(v[:k + 1]))
-            high = np.nonzero(v[j:k + 1] >= v[j] - brake_drop)[0]
-            s_brake = s[j + int(high[-1])]
+        s_brake = s[before_max[-1]] if len(before_max) else max(s[k] - 300.0, 0.0)
         k0 = max(int(np.searchsorted(s, s_brake - before)), prev_end)
         k1 = min(int(np.searchsorted(s, s[k] + after)), len(s) - 1)
         if k1 - k0 < 2:

@@ -69,9 +69,6 @@ from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_tim
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
     """``(a, b, e)`` step ranges of the windows: start ``a``, next window's start ``b``, horizon end ``e``.
 
-    A window starts ahead of the speed maximum before its corner (``brake_drop=None`` in
-    :func:`mloa_guess.corner_windows`), so the straight's control points are its own.
-
     Parameters
     ----------
     s, v : arrays (K+1,)
@@ -79,7 +76,7 @@ def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, i
     n_steps : int
         K, the number of RK4 steps.
     """
-    corners = corner_windows(s, v, float(s[-1]), brake_drop=None)
+    corners = corner_windows(s, v, float(s[-1]))
     starts = [0] + [k0 for k0, _ in corners[1:]]
     ends = [k1 for _, k1 in corners]
     plan = []

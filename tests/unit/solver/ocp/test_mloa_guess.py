@@ -11,8 +11,7 @@ def test_corner_windows_run_from_the_braking_point_to_past_the_apex():
     # two corners: speed falls from 60 to 20 m/s towards s = 500 m and from 60 to 30 towards 1300 m
     s = np.linspace(0.0, 2000.0, 4001)
     v = 60.0 - 40.0 * np.exp(-((s - 500.0) / 80.0) ** 2) - 30.0 * np.exp(-((s - 1300.0) / 60.0) ** 2)
-    # brake_drop None: the window's plan (it starts at the preceding maximum itself)
-    w = corner_windows(s, v, 2000.0, before=30.0, after=100.0, brake_drop=None)
+    w = corner_windows(s, v, 2000.0, before=30.0, after=100.0)
     assert len(w) == 2
     (a0, b0), (a1, b1) = w
     # each window ends `after` past its apex and starts `before` ahead of the preceding speed
@@ -24,24 +23,6 @@ def test_corner_windows_run_from_the_braking_point_to_past_the_apex():
     assert a1 >= b0 and abs(s[a1] - (s[k_max] - 30.0)) <= 0.5 + max(0.0, s[b0] - (s[k_max] - 30.0))
     # windows do not overlap and are in lap order
     assert a0 < b0 <= a1 < b1
-
-
-def test_the_braking_point_is_where_the_speed_leaves_its_straight_not_the_straights_maximum():
-    # apex 1 at 400 m (30 m/s, from 35 m/s at the line); full throttle to 45.3 m/s at 600 m;
-    # then a power-limited straight that loses 0.3 m/s to 1100 m (drag in a long gear);
-    # braking to apex 2 (25 m/s) at 1200 m; out to 45 m/s at 1400 m
-    s = np.linspace(0.0, 1800.0, 3601)
-    v = np.interp(s, [0.0, 400.0, 600.0, 1100.0, 1200.0, 1400.0, 1800.0],
-                  [35.0, 30.0, 45.3, 45.0, 25.0, 45.0, 45.0])
-    w = corner_windows(s, v, 1800.0, before=30.0, after=100.0, brake_drop=0.5)
-    # the last node within 0.5 m/s of the maximum (45.3 at 600 m): 45 - 20 (s - 1100) / 100 = 44.8
-    assert abs(s[w[1][0]] - (1101.0 - 30.0)) <= 0.5
-    # before the lap's first maximum the fastest node so far stands in for it (35 m/s at the
-    # line, 34.5 at 40 m)
-    assert abs(s[w[0][0]] - (40.0 - 30.0)) <= 0.5
-    # the plan's rule (the maximum itself; 300 m before the first apex) starts both earlier
-    plan = corner_windows(s, v, 1800.0, before=30.0, after=100.0, brake_drop=None)
-    assert s[plan[1][0]] == 600.0 - 30.0 and s[plan[0][0]] == 400.0 - 300.0 - 30.0
 
 
 def test_no_corner_on_a_flat_profile():
