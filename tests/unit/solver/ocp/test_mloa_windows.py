@@ -125,14 +125,13 @@ def test_window_solver_repairs_or_replaces_a_warm_start_that_spins(lap, car, ova
     assert res["started_from"] in ("warm", "initial guess")
 
 
-def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_its_start_point():
-    """``_downstream_check`` on a toy lap whose state goes NaN (a spin) where a decision exceeds 1."""
+def _toy_lap():
+    """A toy lap of 30 unit steps, ``x' = sqrt(1 - pd)``: its state goes NaN (a spin) where a
+    decision exceeds 1; control ``c`` of 3 acts on steps 10c..10c+9.  Returns ``(nlp, p)``."""
     import types
 
     import casadi as ca
     from scipy import sparse
-
-    from inerter.solver.ocp.mloa_windows import _downstream_check
 
     K, p = 30, 3
     x, pn, pd, h = ca.SX.sym("x"), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
@@ -141,6 +140,16 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
     M = sparse.csr_matrix((np.ones(K), (rows, rows // 10)), shape=(K, p))   # control c acts on 10c..10c+9
     inp = types.SimpleNamespace(h=np.ones(K), pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
     nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)))
+    return nlp, p
+
+
+def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_its_start_point():
+    """``_downstream_check`` on a toy lap whose state goes NaN (a spin) where a decision exceeds 1."""
+    import types
+
+    from inerter.solver.ocp.mloa_windows import _downstream_check
+
+    nlp, p = _toy_lap()
 
     def check(y, y_start, y_w):
         prob = types.SimpleNamespace(a=0, e=10, D=np.array([0]), nlp=types.SimpleNamespace(y0=y_start))
@@ -191,20 +200,9 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
 def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch):
     """``_Chain._revert`` on a toy lap: window 2 has no start point from the state window 1's
     solution hands it, so window 1 is set back to the run's start (whose lap was fine)."""
-    import types
-
-    import casadi as ca
-    from scipy import sparse
-
     import inerter.solver.ocp.mloa_windows as mw
 
-    K, p = 30, 3
-    x, pn, pd, h = ca.SX.sym("x"), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
-    step = ca.Function("step", [x, pn, pd, h], [x + h * ca.sqrt(1.0 - pd)])
-    rows = np.arange(K)
-    M = sparse.csr_matrix((np.ones(K), (rows, rows // 10)), shape=(K, p))   # control c acts on 10c..10c+9
-    inp = types.SimpleNamespace(h=np.ones(K), pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
-    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)))
+    nlp, p = _toy_lap()
     plan = [(0, 10, 20), (10, 20, 30), (20, 30, 30)]
     first = np.array([0, 10, 20])
     # a window has a start point only when the state handed to it is below 5 (a slow enough exit)
