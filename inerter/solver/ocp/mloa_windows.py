@@ -285,10 +285,11 @@ class _Chain:
         """Undo this run's windows before window ``i``, latest first, until ``i`` has a start point.
 
         The windows before ``i`` saw their own horizons only: together they can hand window ``i``
-        a start state from which every offset tried spins the car (Spielberg on a smooth road,
-        sweep 1: window 4, 1800 m long).  The decisions from window ``j`` on are set back to
-        their values at this run's start (whose lap was finite) for ``j = i - 1, i - 2, ...``;
-        the first ``j`` after which window ``i`` has a start point wins.  Updates ``y``.
+        a start state from which every offset tried spins the car (Spielberg on a smooth road
+        with a corner search since taken back, sweep 1: window 4, 1800 m long, docs/lts.md).
+        The decisions from window ``j`` on are set back to their values at this run's start
+        (whose lap was finite) for ``j = i - 1, i - 2, ...``; the first ``j`` after which
+        window ``i`` has a start point wins.  Updates ``y``.
 
         Returns ``(j, x, prob)``: the first window undone, the state at window ``i``'s start
         and its problem; None when undoing every window does not help.
