@@ -148,6 +148,14 @@ class MloaSettings:
     offset_limit : float
         Bound on the pedal offsets of the speed-feedback transcription (2: an
         offset can override the tracker's full throttle or brake).
+    slip_limit : float
+        Bound on both axles' transient slip angles in the window NLPs (``solver: windows``)
+        [rad], beside the track limits (10 m of excess per rad beyond it); 0: none.  The sweeps
+        otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
+        model survives and no driver would choose.  0.3 rad (17 deg), smooth roads: Budapest
+        115.51 -> 112.05 s (converged), Bahrain-like (ISO B) 130.33 -> 130.28 s (converged, 152 s
+        instead of 108 s), Norisring 64.09 -> 64.04 s, Spielberg 104.78 (unconverged) ->
+        105.68 s (converged) (docs/lts.md, session 6).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.
@@ -222,6 +230,7 @@ class MloaSettings:
     guess_attempts: int = 40
     speed_feedback: bool = True
     offset_limit: float = 2.0
+    slip_limit: float = 0.0
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
     jit_flags: str = "-O2"
@@ -286,6 +295,7 @@ class MloaSettings:
             contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0),
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
+            slip_limit=node.quantity("slip_limit", "rad", d.slip_limit, min=0.0, max=1.5),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),
@@ -481,6 +491,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
             step_nlp, pn_nlp = step, inp.pn
         u_lim = st.offset_limit if st.speed_feedback else 1.0
         nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range)
+        nlp.slip_limit = st.slip_limit
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
         total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
         with bar("mloa", total=total) as task:

@@ -70,6 +70,7 @@ class LapNlp:
     step: ca.Function | None = None
     pn: np.ndarray | None = None
     x_start: np.ndarray | None = None
+    slip_limit: float = 0.0  # bound on the slip angles in the window NLPs [rad] (0: none)
 
 
 def start_state(x0, sigma0):

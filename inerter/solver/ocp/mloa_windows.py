@@ -118,8 +118,17 @@ def _affine(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
     return const + ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
 
 
+#: metres of track-limit excess per radian of slip angle beyond ``slip_limit`` (the window NLPs'
+#: exterior penalty and feasibility test weigh both alike: 0.1 m per 0.57 deg)
+SLIP_SCALE = 10.0
+
+
 class WindowProblem:
-    """One window's NLP (a :class:`LapNlp` over the horizon) and its state trajectory."""
+    """One window's NLP (a :class:`LapNlp` over the horizon) and its state trajectory.
+
+    Its constraints are the track limits at every node of the horizon and, when the lap's
+    ``slip_limit`` is set, ``|alpha| <= slip_limit`` on both axles' transient slip angles.
+    """
 
     def __init__(self, nlp: LapNlp, y: np.ndarray, D: np.ndarray, a: int, e: int,
                  x_a: np.ndarray, rms0: float, sims: dict) -> None:
@@ -141,11 +150,17 @@ class WindowProblem:
         H = float(np.sum(inp.h))
         rms = ca.sum1(ca.DM(h) * dev ** 2) / (2.0 * H * max(rms0, 1e-3))   # d rms = dS / (2 H rms)
         excess = ca.vertcat(n_nodes - ca.DM(inp.w_left_lim[a:e]), -n_nodes - ca.DM(inp.w_right_lim[a:e]))
+        weights = [h, h]
+        if nlp.slip_limit > 0:      # the slip-angle bound, in metres of track-limit excess
+            for name in ("alpha_f", "alpha_r"):
+                alpha = X[IDX[name], :].T
+                excess = ca.vertcat(excess, SLIP_SCALE * (ca.sqrt(alpha * alpha + 1e-6) - nlp.slip_limit))
+                weights.append(h)
         if e == inp.n_steps:
             flying = float(nlp.x_start[IDX["u"]]) - X[IDX["u"], -1]
         else:
             flying = ca.MX(-1.0)
-        self.nlp = LapNlp(yl, X[IDX["t"], -1], rms, excess, np.concatenate([h, h]), flying,
+        self.nlp = LapNlp(yl, X[IDX["t"], -1], rms, excess, np.concatenate(weights), flying,
                           np.array(y[D], float), nlp.lb[D], nlp.ub[D], len(D))
         self.states = ca.Function("window_states", [yl], [X])
         self.D, self.a, self.e = D, a, e

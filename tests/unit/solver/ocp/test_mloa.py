@@ -184,6 +184,10 @@ def test_gradient_of_the_closed_loop_lap_is_exact(car, small_track):
 def test_settings_validate_keys_units_and_ranges():
     st = MloaSettings.from_config(ConfigNode({"f_max": "30 Hz", "track_margin": "80 cm"}, "lts.yaml", "mloa"))
     assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
+    st = MloaSettings.from_config(ConfigNode({"slip_limit": "17 deg"}, "lts.yaml", "mloa"))
+    assert st.slip_limit == pytest.approx(17.0 * np.pi / 180.0)           # SI inside: rad
+    with pytest.raises(InputError, match="slip_limit"):
+        MloaSettings.from_config(ConfigNode({"slip_limit": -0.1}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="mloa.f_maxx"):
         MloaSettings.from_config(ConfigNode({"f_maxx": 3}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="ds_min"):

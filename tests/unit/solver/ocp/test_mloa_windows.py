@@ -220,3 +220,39 @@ def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch
     y = np.array([0.5, 0.7, 0.5])
     assert chain._revert(y, np.array([0.5, 0.5, 0.5]), x_at, 1, 1.0) is None
     np.testing.assert_array_equal(y, [0.5, 0.7, 0.5])      # and y is left as it was
+
+
+def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car, oval):
+    import casadi as ca
+
+    from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_guess import start_on_line
+    from inerter.solver.ocp.mloa_inputs import qss_reference
+    from inerter.solver.ocp.mloa_nlp import build_lap_nlp
+    from inerter.solver.ocp.mloa_windows import SLIP_SCALE, WindowProblem
+
+    st = MloaSettings(f_max=20.0)
+    loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
+    lines = default_lines(oval, st)
+    inp = build_inputs(loop, oval, st, lines=lines, v_ref=qss_reference(car, oval, lines))
+    x0 = start_on_line(loop.model, inp, 0.9)
+    nlp = build_lap_nlp(inp, loop.step_function(pid=True), x0, inp.pn_scaled_reference(0.9),
+                        np.zeros(inp.n_controls), 2.0, 0.0)
+    e = inp.n_steps // 3                                    # the first corner is inside
+    first = first_influence(inp, inp.n_controls + inp.n_sections)
+    D = np.flatnonzero(first < e)
+    plain = WindowProblem(nlp, nlp.y0, D, 0, e, x0, 1.0, {})
+    nlp.slip_limit = 0.02
+    bound = WindowProblem(nlp, nlp.y0, D, 0, e, x0, 1.0, {})
+    exc = ca.Function("exc", [bound.nlp.y], [bound.nlp.excess])
+    ex_plain = np.asarray(ca.Function("exc", [plain.nlp.y], [plain.nlp.excess])(plain.nlp.y0)).ravel()
+    ex = np.asarray(exc(bound.nlp.y0)).ravel()
+    assert len(ex) == 2 * len(ex_plain) and len(bound.nlp.h2) == len(ex)
+    np.testing.assert_array_equal(ex[:len(ex_plain)], ex_plain)      # the track limits unchanged
+    X = np.asarray(bound.states(bound.nlp.y0))
+    for j, name in enumerate(("alpha_f", "alpha_r")):
+        rows = ex[len(ex_plain) + j * e:len(ex_plain) + (j + 1) * e]
+        # SLIP_SCALE x (|alpha| - limit) at every node, |alpha| smoothed by 1e-3 rad
+        np.testing.assert_allclose(rows, SLIP_SCALE * (np.abs(X[IDX[name]]) - 0.02), atol=SLIP_SCALE * 1e-3)
+    # the corner needs more than 0.02 rad somewhere: the bound binds, the start point is infeasible
+    assert ex[len(ex_plain):].max() > 0
