@@ -490,8 +490,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         else:
             step_nlp, pn_nlp = step, inp.pn
         u_lim = st.offset_limit if st.speed_feedback else 1.0
-        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range)
-        nlp.slip_limit = st.slip_limit
+        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range, st.slip_limit)
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
         total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
         with bar("mloa", total=total) as task:

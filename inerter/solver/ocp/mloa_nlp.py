@@ -85,7 +85,7 @@ def start_state(x0, sigma0):
 
 
 def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np.ndarray,
-                  u_lim: float, start_range: float) -> LapNlp:
+                  u_lim: float, start_range: float, slip_limit: float = 0.0) -> LapNlp:
     """The lap's expressions for RK4 step ``step`` from the flying start ``x0``.
 
     Parameters
@@ -103,6 +103,9 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
         Bound on the control points.
     start_range : float
         Bound on the relative start-speed change ``|sigma_0|`` (0: the start is fixed).
+    slip_limit : float
+        Bound on both axles' slip angles [rad] that the window NLPs add to the track limits
+        (:class:`mloa_windows.WindowProblem`; 0: none).
     """
     p, m = inp.n_controls, inp.n_sections
     Y = ca.MX.sym("y", p + m + 1)
@@ -120,7 +123,8 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     lb = np.concatenate([-u_lim * np.ones(p), np.zeros(m), [-start_range]])
     ub = np.concatenate([u_lim * np.ones(p), np.ones(m), [start_range]])
     return LapNlp(Y, lap, rms, excess, np.concatenate([h, h]), flying, y0, lb, ub, p + m + 1,
-                  inp=inp, step=step, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0))
+                  inp=inp, step=step, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0),
+                  slip_limit=float(slip_limit))
 
 
 class Recorder:

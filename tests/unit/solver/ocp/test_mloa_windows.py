@@ -223,6 +223,8 @@ def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch
 
 
 def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car, oval):
+    import dataclasses
+
     import casadi as ca
 
     from inerter.model.vehicle.dynamics import IDX
@@ -242,8 +244,7 @@ def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car
     first = first_influence(inp, inp.n_controls + inp.n_sections)
     D = np.flatnonzero(first < e)
     plain = WindowProblem(nlp, nlp.y0, D, 0, e, x0, 1.0, {})
-    nlp.slip_limit = 0.02
-    bound = WindowProblem(nlp, nlp.y0, D, 0, e, x0, 1.0, {})
+    bound = WindowProblem(dataclasses.replace(nlp, slip_limit=0.02), nlp.y0, D, 0, e, x0, 1.0, {})
     exc = ca.Function("exc", [bound.nlp.y], [bound.nlp.excess])
     ex_plain = np.asarray(ca.Function("exc", [plain.nlp.y], [plain.nlp.excess])(plain.nlp.y0)).ravel()
     ex = np.asarray(exc(bound.nlp.y0)).ravel()
