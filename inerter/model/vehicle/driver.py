@@ -15,7 +15,7 @@ All functions use casadi operations, so they accept floats and casadi symbols.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import Any
 
 import casadi as ca
@@ -36,11 +36,40 @@ def _register(registry: dict, name: str) -> Callable[[type], type]:
     return deco
 
 
-def make_driver(registry: dict, name: str, **params: Any):
-    """Instantiate the driver ``name`` of ``registry``; an unknown name is an InputError."""
+def check_driver_params(registry: dict, name: str, params: dict) -> None:
+    """Raise an InputError (field: the parameter's name) for an unknown driver, an unknown
+    parameter or a value of the wrong type (the dataclass default's: number, bool, string or
+    sequence of numbers; ``kd: auto`` of the PID is resolved before)."""
     if name not in registry:
-        raise InputError(f"unknown driver {name!r}", field="driver",
+        raise InputError(f"unknown driver {name!r}", field="model",
                          expected="one of " + ", ".join(sorted(registry)))
+    known = {f.name: f.default for f in fields(registry[name])}
+    for key, value in params.items():
+        if key not in known:
+            raise InputError("unknown parameter", field=str(key),
+                             expected=f"one of {', '.join(sorted(known))} (driver {name!r})")
+        d = known[key]
+        if isinstance(d, bool):
+            ok, kind = isinstance(value, bool), "true or false"
+        elif isinstance(d, (int, float)):
+            ok, kind = _is_number(value), "a finite number"
+        elif isinstance(d, tuple):
+            ok = isinstance(value, (list, tuple)) and len(value) > 0 and all(_is_number(v) for v in value)
+            kind = "a list of finite numbers"
+        else:
+            ok, kind = isinstance(value, str), "a string"
+        if not ok:
+            raise InputError(f"{value!r}", field=str(key), expected=kind)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and bool(np.isfinite(v))
+
+
+def make_driver(registry: dict, name: str, **params: Any):
+    """Instantiate the driver ``name`` of ``registry`` (parameters checked by
+    :func:`check_driver_params`)."""
+    check_driver_params(registry, name, params)
     return registry[name](**params)
 
 
@@ -240,6 +269,15 @@ class PidSpeed:
         reference the integral has to wind up to ~2 for 97 % throttle).
     clip_width : float
         Rounding of the ``clip`` saturation [-].
+    offset_speed : float
+        Shift of the tracked reference per unit of the NLP's pedal offset [m/s]: the
+        closed loop tracks ``V_ref + offset_speed * u_offset`` and adds ``u_offset`` to the
+        pedal.  With 0 (eq. 6.39 as printed) the error integral takes a constant offset back
+        within ``~K_p/K_i`` (12 s), and an offset of 1 buys only ``1/K_p`` (1.7 m/s), so the
+        lap cannot be much faster than the guess's reference anywhere.  Default 3 (with the
+        offsets' bound 2: up to 6 m/s above or below the guess's reference) since session 7,
+        with the MLOA's ``slip_limit`` (docs/lts.md, session 7).  No effect on the initial
+        guess (its offsets are 0).
     anti_windup : bool
         Conditional integration (:meth:`integral_rate`): the error integral stops growing
         while the command is beyond the saturation in the error's direction.  Without it
@@ -261,6 +299,11 @@ class PidSpeed:
     saturation: str = "clip"
     clip_width: float = 0.05
     anti_windup: bool = True
+    offset_speed: float = 3.0
+
+    def reference(self, v_ref, offset):
+        """The tracked reference speed [m/s] for the NLP's pedal offset ``offset`` [-]."""
+        return v_ref + self.offset_speed * offset
 
     def command(self, error, error_integral, error_rate):
         """The unsaturated command ``K_p e + K_i int e dt + K_d dV_ref/dt`` [-]."""

@@ -32,6 +32,7 @@ from inerter.model.vehicle.driver import (
     PEDAL_DRIVERS,
     SPEED_DRIVERS,
     STEERING_DRIVERS,
+    check_driver_params,
     make_driver,
 )
 from inerter.model.vehicle.dynamics import IDX, SingleTrackModel
@@ -152,10 +153,8 @@ class MloaSettings:
         Bound on both axles' transient slip angles in the window NLPs (``solver: windows``)
         [rad], beside the track limits (10 m of excess per rad beyond it); 0: none.  The sweeps
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
-        model survives and no driver would choose.  0.3 rad (17 deg), smooth roads: Budapest
-        115.51 -> 112.05 s (converged), Bahrain-like (ISO B) 130.33 -> 130.28 s (converged, 152 s
-        instead of 108 s), Norisring 64.09 -> 64.04 s, Spielberg 104.78 (unconverged) ->
-        105.68 s (converged) (docs/lts.md, session 6).
+        model survives and no driver would choose.  Default 0.3 rad (17 deg) since session 7,
+        together with the speed tracker's ``offset_speed`` 3 m/s (docs/lts.md, sessions 6-7).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.
@@ -230,7 +229,7 @@ class MloaSettings:
     guess_attempts: int = 40
     speed_feedback: bool = True
     offset_limit: float = 2.0
-    slip_limit: float = 0.0
+    slip_limit: float = 0.3
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
     jit_flags: str = "-O2"
@@ -306,8 +305,17 @@ class MloaSettings:
             split_sweeps=node.integer("split_sweeps", d.split_sweeps, min=0, max=20),
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
         )
-        for name in ("steering", "pedal", "speed_driver"):
-            kw[name] = dict(node.raw(name, getattr(d, name)))
+        registries = {"steering": STEERING_DRIVERS, "pedal": PEDAL_DRIVERS, "speed_driver": SPEED_DRIVERS}
+        for name, registry in registries.items():
+            spec = node.raw(name, getattr(d, name))
+            if not isinstance(spec, dict) or "model" not in spec:
+                raise node.error(name, f"{spec!r}", expected="a mapping with a model: key")
+            kw[name] = dict(spec)
+            params = {k: v for k, v in spec.items() if k != "model" and not (k == "kd" and v == "auto")}
+            try:
+                check_driver_params(registry, str(spec["model"]), params)
+            except InputError as exc:
+                raise node.error(f"{name}.{exc.field}", exc.message, expected=exc.expected) from None
         node.done()
         if kw["ds_min"] > kw["ds_max"]:
             raise node.error("ds_min", "larger than ds_max", expected=f"<= {kw['ds_max']:g} m")
@@ -331,9 +339,9 @@ def _auto_kd(inp: LapInputs) -> float:
 
 
 def _drivers(st: MloaSettings, inp: LapInputs | None = None):
-    def build(registry, spec):
+    def build(key, registry, spec):
         spec = dict(spec)
-        name = spec.pop("model")
+        name = spec.pop("model", None)
         if spec.get("kd") == "auto":
             spec["kd"] = 0.0 if inp is None else _auto_kd(inp)
         for k, v in spec.items():
@@ -341,10 +349,10 @@ def _drivers(st: MloaSettings, inp: LapInputs | None = None):
                 spec[k] = tuple(v)
         try:
             return make_driver(registry, name, **spec)
-        except TypeError as exc:
-            raise InputError(str(exc), field=f"mloa.{name}") from None
-    return (build(STEERING_DRIVERS, st.steering), build(PEDAL_DRIVERS, st.pedal),
-            build(SPEED_DRIVERS, st.speed_driver))
+        except InputError as exc:
+            raise InputError(exc.message, field=f"mloa.{key}.{exc.field}", expected=exc.expected) from None
+    return (build("steering", STEERING_DRIVERS, st.steering), build("pedal", PEDAL_DRIVERS, st.pedal),
+            build("speed_driver", SPEED_DRIVERS, st.speed_driver))
 
 
 @contextlib.contextmanager

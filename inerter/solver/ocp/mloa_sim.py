@@ -107,7 +107,8 @@ class ClosedLoopCar:
         xm = x[:self.nx]
         steer, n_t0 = self._driver(xm, pn, pd)
         if pid:   # speed-tracking driver; the decision pedal pd[0] is added to its output
-            err = pn[5] - xm[IDX["u"]]
+            # the decision pedal also shifts the tracked reference (PidSpeed.offset_speed)
+            err = self.speed_driver.reference(pn[5], pd[0]) - xm[IDX["u"]]
             u_cmd = self.speed_driver.pedal(err, x[self.nx], pn[10]) + pd[0]
         else:
             u_cmd = pd[0]

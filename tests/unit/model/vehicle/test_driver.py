@@ -90,6 +90,11 @@ def test_pid_and_curvature_speed():
     np.testing.assert_allclose(v, [80.0, np.sqrt(2000.0), np.sqrt(1000.0)])   # eq. (6.39)
 
 
+def test_pid_reference_moves_with_the_pedal_offset():
+    assert PidSpeed(offset_speed=0.0).reference(20.0, 0.5) == 20.0      # eq. 6.39: V_ref alone
+    assert PidSpeed(offset_speed=3.0).reference(20.0, 0.5) == pytest.approx(21.5, rel=1e-12)
+
+
 def test_registries_name_the_valid_drivers():
     assert isinstance(make_driver(STEERING_DRIVERS, "preview"), PreviewSteering)
     assert isinstance(make_driver(PEDAL_DRIVERS, "yaw-feedback", k_r=0.05), YawFeedbackPedal)

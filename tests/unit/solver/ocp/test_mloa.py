@@ -31,9 +31,12 @@ COARSE = {"f_max": 20.0, "steps_per_cycle": 4.0, "max_iter": 4}
 # bound of its slip dynamics and its initial-guess lap is 24 % slower than the QSS, 6 % at 40 Hz)
 # The session-2 speed tracker (no anti-windup, tanh saturation): these tests check the whole-lap
 # IPOPT in 4 iterations, which reaches 16.63 s with it and 17.22 s with the default tracker (whose
-# initial guess is better, but whose first IPOPT steps are not; the window solver gains with it)
+# initial guess is better, but whose first IPOPT steps are not; the window solver gains with it),
+# and its offsets on the pedal alone (offset_speed 0: with session 7's default 3, 4 whole-lap IPOPT
+# iterations end at 17.29 s, +3.3 %; the default window solver is tested in test_mloa_windows.py)
 LAP = {"solver": "ipopt", "max_iter": 4,
-       "speed_driver": {"model": "pid", "kd": "auto", "anti_windup": False, "saturation": "tanh"}}
+       "speed_driver": {"model": "pid", "kd": "auto", "anti_windup": False, "saturation": "tanh",
+                        "offset_speed": 0.0}}
 
 
 @pytest.fixture(scope="module")
@@ -181,6 +184,29 @@ def test_gradient_of_the_closed_loop_lap_is_exact(car, small_track):
     assert grad[0] < 0   # more throttle at the start is faster
 
 
+def test_pedal_offset_shifts_the_tracked_reference_so_the_integral_keeps_it(car, small_track):
+    # PidSpeed.offset_speed: the closed loop tracks V_ref + offset_speed * u_offset.  A car running
+    # exactly that much above the reference has no speed error, so the integral does not wind
+    # down and take the offset back (it does with offset_speed 0, eq. 6.39 as printed; anti-windup
+    # off, so the rate is the error itself)
+    v_ref, u_off = 20.0, 0.5
+    rates = {}
+    for c in (0.0, 3.0):
+        st = MloaSettings.from_mapping({**COARSE, "speed_driver": {"model": "pid", "offset_speed": c,
+                                                                    "anti_windup": False}})
+        loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
+        inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([v_ref, v_ref])))
+        n_num = inp.pn.shape[0] // 3
+        pd = inp.pd_numeric(np.full(inp.n_controls, u_off), inp.eps_initial)[:loop.layout.n_dec, 0]
+        x = np.append(static_state(loop.model, v_ref + 3.0 * u_off), 0.0)
+        dx, out = loop.rhs(ca.DM(x), ca.DM(inp.pn[:n_num, 0]), ca.DM(pd), True)
+        rates[c] = float(dx[-1]) / float(out["f_ts"])        # d(integral)/dt [m/s] = speed error
+        if c:
+            assert float(out["u_tb"]) == pytest.approx(u_off, abs=1e-9)   # no error: the offset alone
+    assert rates[3.0] == pytest.approx(0.0, abs=1e-12)
+    assert rates[0.0] == pytest.approx(-1.5, rel=1e-9)       # 3 m/s per unit x 0.5 above V_ref
+
+
 def test_settings_validate_keys_units_and_ranges():
     st = MloaSettings.from_config(ConfigNode({"f_max": "30 Hz", "track_margin": "80 cm"}, "lts.yaml", "mloa"))
     assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
@@ -196,6 +222,23 @@ def test_settings_validate_keys_units_and_ranges():
         MloaSettings.from_mapping({"steps": 3})
     with pytest.raises(InputError, match="preview"):
         _drivers(MloaSettings(steering={"model": "nonexistent"}))
+    # driver parameters are checked at load against the driver's own (a unit string where a
+    # number goes, an unknown name), naming the file and the full field
+    bad_unit = r"lts.yaml: mloa.speed_driver.offset_speed: '3 m/s' \(expected a finite"
+    with pytest.raises(InputError, match=bad_unit):
+        MloaSettings.from_config(ConfigNode({"speed_driver": {"model": "pid", "offset_speed": "3 m/s"}},
+                                            "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match="mloa.steering.k_yawx: unknown parameter"):
+        MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "k_yawx": 0.1}},
+                                            "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match="mloa.steering.preview_times"):
+        MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "preview_times": [0.3, "x"]}},
+                                            "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match="mloa.pedal.*model"):
+        MloaSettings.from_config(ConfigNode({"pedal": {"k_r": 0.1}}, "lts.yaml", "mloa"))
+    st = MloaSettings.from_config(ConfigNode({"speed_driver": {"model": "pid", "kd": "auto", "kp": 1}},
+                                             "lts.yaml", "mloa"))
+    assert st.speed_driver["kp"] == 1
     st = MloaSettings.from_config(ConfigNode({"solver": "windows", "window_iter": 20, "max_sweeps": 2,
                                               "brake_limit": "bias"}, "lts.yaml", "mloa"))
     assert (st.solver, st.window_iter, st.max_sweeps, st.brake_limit) == ("windows", 20, 2, "bias")
