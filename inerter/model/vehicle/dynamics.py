@@ -37,6 +37,8 @@ import casadi as ca
 import numpy as np
 
 G = 9.81  # [m/s^2]
+#: smallest ``1 - n kappa_t`` in dt/ds (eq. 6.23; :meth:`SingleTrackModel.time_per_distance`) [-]
+MIN_PATH_FACTOR = 0.05
 
 #: Names of the mechanical states, in order (network states follow them).
 STATE_NAMES: tuple[str, ...] = (
@@ -458,11 +460,16 @@ class SingleTrackModel:
         """dt/ds of a car off the centreline, eq. (6.23).
 
         ``F_ts = (1 - n kappa_t) / (u cos xi - v sin xi)``, guarded below by
-        ``min_speed`` so a spun car gives a large but finite time.
+        ``min_speed`` so a spun car gives a large but finite time, and with ``1 - n kappa_t``
+        at least :data:`MIN_PATH_FACTOR`: a car beyond the centre of the centreline's curvature
+        (``n kappa_t > 1``, far off the track on the inside of a tight corner) would otherwise
+        run the lap's time backwards and look fast (Budapest, 20 m off the track at 2.4 km).
+        Inside the track limits ``1 - n kappa_t >= 1 - w / R`` (0.4 for a 6 m half-width and a
+        10 m radius), so the guard does not act there.
         """
         n, xi, u, v = x[IDX["n"]], x[IDX["xi"]], x[IDX["u"]], x[IDX["v"]]
         vs = u * ca.cos(xi) - v * ca.sin(xi)
-        return (1.0 - n * kappa_t) / ca.fmax(vs, self.min_speed)
+        return ca.fmax(1.0 - n * kappa_t, MIN_PATH_FACTOR) / ca.fmax(vs, self.min_speed)
 
     def space_derivative(self, x, steer, u_tb, inp):
         """dx/ds = F_ts * f(x, u), eq. (6.21); the heading is made track-relative.

@@ -132,6 +132,7 @@ class Recorder:
 
     ``evaluate(y) -> (lap, rms, cost, max_excess, flying)`` in plain floats; an
     iterate is feasible when ``max_excess <= feas_tol`` and ``flying <= speed_tol``.
+    :meth:`choice` is the best feasible iterate, else the one that leaves the track least.
     """
 
     def __init__(self, evaluate: Callable, task, feas_tol: float = 1e-3,
@@ -141,6 +142,7 @@ class Recorder:
         self.feas_tol, self.speed_tol = feas_tol, speed_tol
         self.iterations = 0
         self.best: tuple[float, np.ndarray] | None = None
+        self.least: tuple[float, np.ndarray] | None = None     # (max excess, y) of finite iterates
         self.last: np.ndarray | None = None
         self.history: list[dict] = []
 
@@ -153,9 +155,21 @@ class Recorder:
         merit = cost if merit is None else merit
         if feasible and (self.best is None or merit < self.best[0]):
             self.best = (merit, np.array(y, float))
+        if np.isfinite(cost) and np.isfinite(exc) and (self.least is None or exc < self.least[0]):
+            self.least = (float(exc), np.array(y, float))
         self.last = np.array(y, float)
         self.iterations += 1
         self.task.advance(1, description=f"mloa it {self.iterations}: cost {cost:.4f}, lap {lap:.3f} s")
+
+    def choice(self) -> np.ndarray | None:
+        """The best feasible iterate; without one, the finite iterate with the least track-limit
+        excess (an unconverged lap is reported as the closest to a valid one, not the last
+        tried); else the last."""
+        if self.best is not None:
+            return self.best[1]
+        if self.least is not None:
+            return self.least[1]
+        return self.last
 
 
 #: weight [s/(m/s)^2] and onset width [m/s] of the flying-lap penalty (end speed below start speed)
@@ -269,7 +283,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     except _Stop:
         status = "time limit reached"
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
-            "restarts": restarts, "y": rec.best[1] if rec.best is not None else rec.last,
+            "restarts": restarts, "y": rec.choice(),
             "evaluate": lambda y: _values(F, y)}
 
 
@@ -343,8 +357,8 @@ def solve_ipopt(nlp: LapNlp, st, task) -> dict:
     lap, rms, c, exc, fly = evaluate(y)
     if not (success and exc <= 1e-3 and fly <= FLYING_TOL):
         success = False
-        if rec.best is not None:
-            y = rec.best[1]
+        if rec.choice() is not None:
+            y = rec.choice()
     return {"success": success, "return_status": status, "recorder": rec, "y": y,
             "evaluate": evaluate,
             "solver_times_s": {k[len("t_wall_"):]: float(v) for k, v in stats.items()

@@ -217,7 +217,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
                       f"cost by {gain:.2e} (<= {st.tol:g} relative)")
             break
         status = f"{sweep + 1} sweeps: the last lowered the cost by {gain:.3g}"
-    y_best = rec.best[1] if rec.best is not None else y
+    y_best = rec.choice() if rec.iterations else y
     return {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
             "evaluate": evaluate, "n_eval": n_eval, "windows": log}
 

@@ -183,3 +183,17 @@ def test_stability_step_follows_the_fastest_mode():
     lam = np.abs(np.linalg.eigvals(J)).max()
     assert ds[0] == pytest.approx(0.8 * 2.78 * 10.0 / lam, rel=1e-9)
     assert np.all(ds > 0)
+
+
+def test_time_per_distance_never_runs_backwards():
+    from inerter.model.vehicle.dynamics import MIN_PATH_FACTOR
+    model = SingleTrackModel(CH, spring_axle(K_S[0], K_T[0]), spring_axle(K_S[1], K_T[1]), SimpleParts())
+    x = np.array(static_state(model, 20.0), float)
+    kappa = 0.05                                          # a 20 m radius corner, turning left
+    for n, expected in ((0.0, 1.0 / 20.0), (-5.0, 1.25 / 20.0), (5.0, 0.75 / 20.0)):
+        x[IDX["n"]] = n                                   # eq. (6.23): (1 - n kappa) / u
+        assert float(model.time_per_distance(ca.DM(x), kappa)) == pytest.approx(expected, rel=1e-12)
+    # 30 m to the inside, past the centre of curvature: (1 - n kappa) = -0.5 would make the lap's
+    # time run backwards; the guard keeps it positive (only far off any track: 1 - w/R > 0 inside)
+    x[IDX["n"]] = 30.0
+    assert float(model.time_per_distance(ca.DM(x), kappa)) == pytest.approx(MIN_PATH_FACTOR / 20.0)

@@ -98,3 +98,21 @@ def test_unknown_solver_is_an_input_error():
         MloaSettings.from_config(ConfigNode({"solver": "newton"}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="solver"):
         MloaSettings.from_mapping({"solver": "newton"})
+
+
+def test_recorder_prefers_the_best_feasible_iterate_then_the_least_excess():
+    from inerter.solver.ocp.mloa_nlp import Recorder
+
+    class _Task:
+        def advance(self, *a, **k):
+            pass
+
+    rec = Recorder(lambda y: None, _Task())
+    assert rec.choice() is None
+    rec.record(np.array([1.0]), (100.0, 1.0, 100.5, 0.4, 0.0))     # 0.4 m outside the limits
+    rec.record(np.array([2.0]), (90.0, 1.0, 90.5, 19.5, 0.0))      # faster, but 19.5 m outside
+    rec.record(np.array([3.0]), (np.nan, 1.0, np.nan, np.nan, 0.0))  # spun
+    assert rec.choice()[0] == 1.0                                    # the least excess, not the last
+    rec.record(np.array([4.0]), (101.0, 1.0, 101.5, -0.1, 0.0))    # feasible
+    rec.record(np.array([5.0]), (100.8, 1.0, 101.3, -0.2, 0.0))    # feasible and better
+    assert rec.choice()[0] == 5.0 and rec.best[0] == pytest.approx(101.3)
