@@ -274,8 +274,8 @@ class PidSpeed:
         closed loop tracks ``V_ref + offset_speed * u_offset`` and adds ``u_offset`` to the
         pedal.  With 0 (eq. 6.39 as printed) the error integral takes a constant offset back
         within ``~K_p/K_i`` (12 s), and an offset of 1 buys only ``1/K_p`` (1.7 m/s), so the
-        lap cannot be much faster than the guess's reference anywhere.  Default 3 (with the
-        offsets' bound 2: up to 6 m/s above or below the guess's reference) since session 7,
+        lap cannot be much faster than the guess's reference anywhere.  Default 5 (with the
+        offsets' bound 2: up to 10 m/s above or below the guess's reference) since session 7,
         with the MLOA's ``slip_limit`` (docs/lts.md, session 7).  No effect on the initial
         guess (its offsets are 0).
     anti_windup : bool
@@ -299,7 +299,7 @@ class PidSpeed:
     saturation: str = "clip"
     clip_width: float = 0.05
     anti_windup: bool = True
-    offset_speed: float = 3.0
+    offset_speed: float = 5.0
 
     def reference(self, v_ref, offset):
         """The tracked reference speed [m/s] for the NLP's pedal offset ``offset`` [-]."""

@@ -154,7 +154,7 @@ class MloaSettings:
         [rad], beside the track limits (10 m of excess per rad beyond it); 0: none.  The sweeps
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
         model survives and no driver would choose.  Default 0.3 rad (17 deg) since session 7,
-        together with the speed tracker's ``offset_speed`` 3 m/s (docs/lts.md, sessions 6-7).
+        together with the speed tracker's ``offset_speed`` 5 m/s (docs/lts.md, sessions 6-7).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.

@@ -32,8 +32,8 @@ COARSE = {"f_max": 20.0, "steps_per_cycle": 4.0, "max_iter": 4}
 # The session-2 speed tracker (no anti-windup, tanh saturation): these tests check the whole-lap
 # IPOPT in 4 iterations, which reaches 16.63 s with it and 17.22 s with the default tracker (whose
 # initial guess is better, but whose first IPOPT steps are not; the window solver gains with it),
-# and its offsets on the pedal alone (offset_speed 0: with session 7's default 3, 4 whole-lap IPOPT
-# iterations end at 17.29 s, +3.3 %; the default window solver is tested in test_mloa_windows.py)
+# and its offsets on the pedal alone (offset_speed 0: with 3 m/s, 4 whole-lap IPOPT iterations end
+# at 17.29 s, +3.3 %; the default window solver is tested in test_mloa_windows.py)
 LAP = {"solver": "ipopt", "max_iter": 4,
        "speed_driver": {"model": "pid", "kd": "auto", "anti_windup": False, "saturation": "tanh",
                         "offset_speed": 0.0}}
