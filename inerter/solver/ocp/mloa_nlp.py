@@ -357,8 +357,9 @@ def solve_ipopt(nlp: LapNlp, st, task) -> dict:
     lap, rms, c, exc, fly = evaluate(y)
     if not (success and exc <= 1e-3 and fly <= FLYING_TOL):
         success = False
-        if rec.choice() is not None:
-            y = rec.choice()
+        chosen = rec.choice()
+        if chosen is not None:
+            y = chosen
     return {"success": success, "return_status": status, "recorder": rec, "y": y,
             "evaluate": evaluate,
             "solver_times_s": {k[len("t_wall_"):]: float(v) for k, v in stats.items()
