@@ -119,11 +119,11 @@ def bench_qss_ride() -> None:
 
 
 # -- MLOA (added by the MLOA stage) -------------------------------------------------------------
-def _mloa_lap(car, track, ride, settings, road=None):
+def _mloa_lap(car, track, ride, settings, road=None, warm=None):
     from inerter.solver.ocp.mloa import solve_mloa
 
     t0 = time.perf_counter()
-    res = solve_mloa(car, track, settings, ride=ride, road=road, progress=False)
+    res = solve_mloa(car, track, settings, ride=ride, road=road, progress=False, warm=warm)
     return time.perf_counter() - t0, res
 
 
@@ -137,6 +137,42 @@ def _load_response(res, band):
         f, resp, _ = load_response(h["t"], h[road], h[load])
         out[load] = peak_frequency(f, resp, band)
     return out
+
+
+def _model_modes(car, ride) -> None:
+    """The lap model's own vertical modes and the ride model's at the loaded tyres' tangent."""
+    import dataclasses
+
+    from inerter.model.ride import half_car
+    from inerter.model.ride.statespace import state_space
+    from inerter.model.vehicle.dynamics import vertical_modes
+    from inerter.objectives.model import ride_frfs
+    from inerter.parameters.specs import TyreSpec
+    from inerter.solver.ocp.mloa_vehicle import model_from_car
+
+    lap_model = model_from_car(car, ride)
+    for v in (5.0, 60.0):
+        f, z = vertical_modes(lap_model, v)
+        print(f"mloa: the lap model's vertical modes at {v:.0f} m/s (tyres linearised at static): "
+              + ", ".join(f"{fi:.2f} Hz ({zi:.2f})" for fi, zi in zip(f, z, strict=True)))
+    # under the aero load and on the road the exponential tyre works near its floor k_t0 (its
+    # tangent stiffness 10 mm from static) with the damping of 0.1 m/s (secant), far softer and
+    # less damped than at static
+    corners = {}
+    for name, c in ride.corners.items():
+        t = c.tyre.make()
+        k = float(t.jacobian(0.01, 0.1)[0])
+        lin = TyreSpec("linear", {"k_t": k, "c_t": float(t.damping(0.1))})
+        corners[name] = dataclasses.replace(c, tyre=lin)
+    loaded = ride.replace(corners=corners)
+    A = np.asarray(state_space(half_car(loaded)).A)
+    lam = np.linalg.eigvals(A.reshape(A.shape[-2:]))
+    fn = np.sort(np.abs(lam[lam.imag > 1e-6])) / (2 * np.pi)
+    f = np.linspace(8.0, 30.0, 2201)
+    h = np.abs(ride_frfs(loaded, 2 * np.pi * f)["cpl_front"][0])
+    print("mloa: the ride model with the tyres at that loaded tangent: modes "
+          + ", ".join(f"{x:.2f}" for x in fn)
+          + f" Hz; front contact-patch-load FRF peak {f[np.argmax(h)]:.2f} Hz")
 
 
 def bench_mloa() -> None:
@@ -199,6 +235,18 @@ def bench_mloa() -> None:
         print(f"mloa: same lap, solver {solver} with the same wall-clock budget: lap "
               f"{r2['lap_time_s']:.2f} s ({r2['lap_time_s'] / qss:.3f} x qss), {r2['iterations']} it, "
               f"{r2.get('n_evaluations', 0)} evaluations, {t2:.1f} s, converged {r2['converged']}")
+    # more downforce on the acceptance track, both laps warm-started from the base lap (the base
+    # re-solved from itself is the reference, so the extra sweeps' own change cancels)
+    aero_b = copy.copy(car.aero)
+    cl_b = car.aero.cl
+    aero_b.cl = lambda hf, hr: 1.2 * cl_b(hf, hr)     # downforce only (the map's drag follows the heights)
+    _, r_self = _mloa_lap(car, bahrain, ride, {}, road=road, warm=res["warm"])
+    t_df, r_df = _mloa_lap(car.replace(aero=aero_b), bahrain, ride, {}, road=road, warm=res["warm"])
+    dq_b = qss_on_mcp(car.replace(aero=aero_b)) - qss
+    print(f"mloa: Bahrain-like downforce +20 %: lap {r_df['lap_time_s']:.3f} s, delta "
+          f"{r_df['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself "
+          f"({r_self['lap_time_s']:.3f} s); qss delta {dq_b:+.3f} s; converged {r_df['converged']}, "
+          f"{t_df:.1f} s")
     hdf = load_car(ROOT / "configs" / "cars" / "generic_high_downforce.yaml")[0]
     # its lts config (configs/lts/generic_hdf_bahrain_mloa.yaml) leaves 1.5 m for the tracking error
     t3, r3 = _mloa_lap(hdf, bahrain, None, {"line_clearance": 1.5}, road=road)
@@ -217,6 +265,7 @@ def bench_mloa() -> None:
            extra=f"rear {pk['fz_r']:.2f} Hz")
     report("mloa: hub-mode peak of the tyre load (front)", hub["fz_f"], 15.0, unit="Hz",
            extra=f"rear {hub['fz_r']:.2f} Hz")
+    _model_modes(car, ride)
 
     hair = load_track(ROOT / "tracks" / "hairpin.yaml")
     quick = {"window_iter": int(os.environ.get("MLOA_BENCH_ITER_SMALL", "100"))}
@@ -256,6 +305,9 @@ def bench_mloa() -> None:
         print(f"mloa: hairpin {name:<28s} lap {v['lap_time_s']:.3f} s  delta {d:+.3f} s; at fixed "
               f"controls {d0:+.3f} s; qss delta {dq:+.3f} s ({v['started_from']}, "
               f"converged {v['converged']})")
+    print("mloa: hairpin downforce: this car's map raises C_D as the car sinks; on the hairpin (one "
+          "19 m/s corner, the rest flat out) that drag outweighs the grip in both methods; with C_D "
+          "held at its static value the QSS is faster (tests/unit/solver/ocp/test_qss.py)")
 
 
 #: database circuits of ``bench_mloa_circuits`` (``INERTER_BENCH_CIRCUITS``: comma-separated

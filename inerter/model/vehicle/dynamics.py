@@ -511,6 +511,34 @@ def stability_step(model: SingleTrackModel, speeds, safety: float = 0.8) -> np.n
     return np.asarray(out)
 
 
+#: the vertical block of the state: body pitch and heave, both unsprung masses (network states follow)
+VERTICAL_STATES = ("phi", "q", "z_s", "w", "z_uf", "w_uf", "z_ur", "w_ur")
+
+
+def vertical_modes(model: SingleTrackModel, speed: float) -> tuple[np.ndarray, np.ndarray]:
+    """Damped vertical modes of the car rolling straight at ``speed`` [m/s], lowest first.
+
+    The eigenvalues of the time-domain Jacobian's vertical block (body pitch and heave, the
+    unsprung masses and the suspension-network states) at :func:`static_state`: the tyres
+    linearised at static, the aero map's ride-height stiffness at that speed.
+
+    Returns
+    -------
+    f : array [Hz]
+        Undamped natural frequencies ``|lambda| / 2 pi`` of the oscillatory modes.
+    zeta : array [-]
+        Their damping ratios ``-Re(lambda) / |lambda|``.
+    """
+    x = ca.SX.sym("x", model.n_states)
+    xdot, _ = model.time_derivative(x, 0.0, 0.0, ca.DM.zeros(len(INPUT_NAMES)))
+    J = np.asarray(ca.Function("car_jacobian", [x], [ca.jacobian(xdot, x)])(static_state(model, speed)))
+    vert = [IDX[k] for k in VERTICAL_STATES] + list(range(N_MECH, model.n_states))
+    lam = np.linalg.eigvals(J[np.ix_(vert, vert)])
+    lam = lam[lam.imag > 1e-6]
+    lam = lam[np.argsort(np.abs(lam))]
+    return np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+
+
 def static_state(model: SingleTrackModel, speed: float) -> np.ndarray:
     """State at the static equilibrium rolling straight at ``speed`` [m/s] (perturbations zero)."""
     x = np.zeros(model.n_states)

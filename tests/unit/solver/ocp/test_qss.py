@@ -7,12 +7,13 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from inerter.model.vehicle.aero import ConstantAero
+from inerter.model.vehicle.aero import ConstantAero, RideHeightMapAero
 from inerter.model.vehicle.car import load_car
 from inerter.model.vehicle.envelope import compute_ggv
 from inerter.model.vehicle.powertrain import Brakes, ConstantRolling, PowerCurveEngine
 from inerter.model.vehicle.tyre import FrictionEllipseTyre
 from inerter.solver.ocp.qss import QSSOptions, filter_curvature, qss_histories, solve_qss
+from inerter.track.io import load_track
 
 ROOT = Path(__file__).resolve().parents[4]
 F1 = ROOT / "configs" / "cars" / "f1_shanghai.yaml"
@@ -91,6 +92,33 @@ def test_physical_sanity_downforce_mass_power():
     assert solve_qss(more_p, line)["lap_time_s"] < base
     # braking: a rear-biased fixed distribution is slower than the ideal one
     assert solve_qss(car.replace(brakes=Brakes(bias=0.3)), line)["lap_time_s"] > base
+
+
+def test_ride_height_map_downforce_is_faster_where_the_drag_it_brings_is_paid_back():
+    # generic_formula.yaml's map: C_D rises as the car sinks (0.04 per 10 mm of both ends), and
+    # C_L x 1.2 sinks it further.  On the Bahrain-like lap the grip wins (-1.2 s on the centreline);
+    # on the hairpin circuit (a 19 m/s hairpin, the rest flat out at the 45 m/s top speed) the
+    # drag does (+0.12 s; the MLOA bench sees the same sign).  With C_D held at its static value,
+    # C_L x 1.2 is faster on both: the sign comes from the map's drag, not from the lap solver.
+    # The margins (0.07-1.2 s) are far above the QSS's step noise (ms).
+    car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
+    a = car.aero
+    rh = car.ride_height
+
+    def aero(factor, cd):
+        return RideHeightMapAero(a.area, lambda hf, hr: factor * a.cl(hf, hr), cd, a.balance, rho=a.rho)
+
+    def cd_static(hf, hr):
+        return a.cd(rh.front, rh.rear) + 0.0 * hf
+
+    def lap(track, factor, cd):
+        trk = load_track(ROOT / "tracks" / track)
+        return solve_qss(car.replace(aero=aero(factor, cd)), trk)["lap_time_s"]
+
+    assert lap("bahrain.yaml", 1.2, a.cd) < lap("bahrain.yaml", 1.0, a.cd) - 0.5
+    assert lap("hairpin.yaml", 1.2, a.cd) > lap("hairpin.yaml", 1.0, a.cd) + 0.05
+    for track in ("bahrain.yaml", "hairpin.yaml"):
+        assert lap(track, 1.2, cd_static) < lap(track, 1.0, cd_static) - 0.03
 
 
 def test_step_size_convergence_is_first_order():

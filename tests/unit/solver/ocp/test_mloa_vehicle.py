@@ -1,0 +1,67 @@
+"""The lap model built from a car file (``mloa_vehicle.model_from_car``) against the ride model.
+
+Two code paths turn the same ride parameter set into vertical dynamics: the ride model's half
+car (``inerter.model.ride``, used by rig, estimate and validate) and the 9-DOF lap model's axles
+(``mloa_vehicle``: networks in the wheel frame, installation springs, exponential tyres
+linearised by casadi).  Their damped vertical modes must agree.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from inerter.model.ride import half_car
+from inerter.model.ride.statespace import state_space
+from inerter.model.vehicle.aero import ConstantAero
+from inerter.model.vehicle.car import load_car
+from inerter.model.vehicle.dynamics import vertical_modes
+from inerter.model.vehicle.ride_link import load_ride
+from inerter.solver.ocp.mloa_vehicle import model_from_car
+
+REPO = Path(__file__).resolve().parents[4]
+CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
+RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
+
+
+def _modes(A):
+    lam = np.linalg.eigvals(A)
+    lam = lam[lam.imag > 1e-6]
+    order = np.argsort(np.abs(lam))
+    return np.abs(lam[order]) / (2 * np.pi), -lam[order].real / np.abs(lam[order])
+
+
+@pytest.fixture(scope="module")
+def lap_model():
+    return model_from_car(load_car(CAR)[0], RIDE)
+
+
+def test_lap_model_vertical_modes_equal_the_ride_models_half_car(lap_model):
+    A = np.asarray(state_space(half_car(load_ride(RIDE))).A)
+    f_ride, z_ride = _modes(A.reshape(A.shape[-2:]))
+    # at walking pace the aero terms are ~1e-3 of the springs: the same six damped modes (body
+    # heave and pitch 3.7 and 10.3 Hz, the two hubs 22 and 26 Hz with the tyres linearised at
+    # static, and the two network modes near 39 Hz).  Measured: within 0.4 % in frequency and
+    # 0.01 in damping ratio (the lap model residualises nothing below 400 Hz; the rest is the
+    # aero stiffness at 5 m/s and the wheel-frame conversion's rounding).
+    f_lap, z_lap = vertical_modes(lap_model, 5.0)
+    assert len(f_lap) == len(f_ride) == 6
+    np.testing.assert_allclose(f_lap, f_ride, rtol=0.01)
+    np.testing.assert_allclose(z_lap, z_ride, atol=0.02)
+
+
+def test_aero_stiffness_lowers_the_body_mode_at_speed(lap_model):
+    # generic_formula.yaml's map gives more downforce as the car sinks (a negative heave
+    # stiffness q A dC_L/dh): the body heave mode falls from 3.7 Hz at 5 m/s to about 3 Hz at
+    # 60 m/s (fig. 6-33's ~3 Hz body mode); the hub modes stay within 1 %.
+    f5, _ = vertical_modes(lap_model, 5.0)
+    f60, _ = vertical_modes(lap_model, 60.0)
+    assert f60[0] < f5[0] - 0.5 and 2.5 < f60[0] < 3.3
+    np.testing.assert_allclose(f60[2:4], f5[2:4], rtol=0.01)
+    # the same car with its static-height coefficients held constant: no change with speed
+    car = load_car(CAR)[0]
+    cf, cr, cd = car.aero.areas(car.ride_height.front, car.ride_height.rear)
+    flat = model_from_car(car.replace(aero=ConstantAero(float(cd), float(cf), float(cr))), RIDE)
+    np.testing.assert_allclose(vertical_modes(flat, 60.0)[0], vertical_modes(flat, 5.0)[0], rtol=1e-3)
