@@ -227,11 +227,17 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
         return j, g
 
     merits: list[float] = []
+    seen: dict = {}        # the values of every recorded iterate: the caller's evaluate() reuses them
+
+    def evaluate(y):
+        y = np.asarray(y, float)
+        return seen.get(y.tobytes()) or _values(F, y)
 
     def callback(y):
         y = np.asarray(y, float)
-        vals, j = cache.get(y.tobytes()) or (_values(F, y), float(F(y)[0]))
+        vals, j = cache.get(y.tobytes()) or _values(F, y, with_merit=True)
         rec.record(y, vals, merit=j)
+        seen[y.tobytes()] = vals
         cache.clear()
         merits.append(j)
         if stalled(merits, st.tol, st.stall_iter):
@@ -243,7 +249,9 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
                 "recorder": rec, "n_eval": 1, "restarts": 0, "y": nlp.y0,
                 "evaluate": lambda y: _values(F, y)}
     good[1] = np.asarray(out0[1], float).ravel()
-    rec.record(nlp.y0, _values(F, nlp.y0), merit=float(out0[0]))
+    vals0 = tuple(float(out0[i]) for i in (2, 3, 4, 5, 6))
+    rec.record(nlp.y0, vals0, merit=float(out0[0]))
+    seen[np.asarray(nlp.y0, float).tobytes()] = vals0
     y, status, success, restarts = nlp.y0.copy(), "", False, 0
     bounds = list(zip(nlp.lb, nlp.ub, strict=True))
     budget = int(st.max_iter)
@@ -283,8 +291,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     except _Stop:
         status = "time limit reached"
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
-            "restarts": restarts, "y": rec.choice(),
-            "evaluate": lambda y: _values(F, y)}
+            "restarts": restarts, "y": rec.choice(), "evaluate": evaluate}
 
 
 #: scipy's own relative-reduction test per iteration, left at machine level: a single short
@@ -306,9 +313,11 @@ def stalled(merits: list[float], tol: float, window: int) -> bool:
     return (old - new) <= tol * max(abs(new), 1.0)
 
 
-def _values(F: ca.Function, y) -> tuple[float, ...]:
+def _values(F: ca.Function, y, with_merit: bool = False):
+    """``(lap, rms, cost, max excess, flying)`` at ``y`` (with ``with_merit``: and the merit)."""
     out = F(y)
-    return tuple(float(out[i]) for i in (2, 3, 4, 5, 6))
+    vals = tuple(float(out[i]) for i in (2, 3, 4, 5, 6))
+    return (vals, float(out[0])) if with_merit else vals
 
 
 def solve_ipopt(nlp: LapNlp, st, task) -> dict:
