@@ -15,7 +15,7 @@ All functions use casadi operations, so they accept floats and casadi symbols.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 import casadi as ca
@@ -36,19 +36,27 @@ def _register(registry: dict, name: str) -> Callable[[type], type]:
     return deco
 
 
+#: field metadata of a driver parameter that must be > 0 (a limit, a width, a time; every other
+#: number is a gain or a weight and must be >= 0)
+POSITIVE = {"positive": True}
+
+
 def check_driver_params(registry: dict, name: str, params: dict) -> None:
     """Raise an InputError (field: the parameter's name) for an unknown driver, an unknown
-    parameter or a value of the wrong type (the dataclass default's: number, bool, string or
-    sequence of numbers; ``kd: auto`` of the PID is resolved before)."""
+    parameter, a value of the wrong type (the dataclass default's: number, bool, string or
+    sequence of numbers; ``kd: auto`` of the PID is resolved before), a negative number (or
+    one that is not > 0 where the field's metadata is :data:`POSITIVE`), or a string not
+    among the field's ``choices``."""
     if name not in registry:
         raise InputError(f"unknown driver {name!r}", field="model",
                          expected="one of " + ", ".join(sorted(registry)))
-    known = {f.name: f.default for f in fields(registry[name])}
+    known = {f.name: f for f in fields(registry[name])}
     for key, value in params.items():
         if key not in known:
             raise InputError("unknown parameter", field=str(key),
                              expected=f"one of {', '.join(sorted(known))} (driver {name!r})")
-        d = known[key]
+        meta = known[key].metadata
+        d = known[key].default
         if isinstance(d, bool):
             ok, kind = isinstance(value, bool), "true or false"
         elif isinstance(d, (int, float)):
@@ -60,6 +68,14 @@ def check_driver_params(registry: dict, name: str, params: dict) -> None:
             ok, kind = isinstance(value, str), "a string"
         if not ok:
             raise InputError(f"{value!r}", field=str(key), expected=kind)
+        if isinstance(d, (int, float, tuple)) and not isinstance(d, bool):
+            vals = value if isinstance(d, tuple) else [value]
+            positive = bool(meta.get("positive"))
+            if any(v < 0 or (positive and v == 0) for v in vals):
+                raise InputError(f"{value!r} out of range", field=str(key),
+                                 expected="> 0" if positive else ">= 0")
+        if "choices" in meta and value not in meta["choices"]:
+            raise InputError(f"{value!r}", field=str(key), expected="one of " + ", ".join(meta["choices"]))
 
 
 def _is_number(v) -> bool:
@@ -186,13 +202,13 @@ class PreviewSteering:
         closed loop, which knows the line's curvature; 0: eq. 6.17 as printed).
     """
 
-    preview_times: tuple[float, ...] = (0.3, 0.6, 1.0)
+    preview_times: tuple[float, ...] = field(default=(0.3, 0.6, 1.0), metadata=POSITIVE)
     weights: tuple[float, ...] = (0.4, 0.35, 0.25)
     k_offset: float = 0.0
     k_heading: float = 0.0
-    term_limit: float = 0.25
-    delta_max: float = 0.35
-    lever_min: float = 4.0
+    term_limit: float = field(default=0.25, metadata=POSITIVE)
+    delta_max: float = field(default=0.35, metadata=POSITIVE)
+    lever_min: float = field(default=4.0, metadata=POSITIVE)
     k_yaw: float = 0.0
 
     def levers(self, v_ref: np.ndarray) -> np.ndarray:
@@ -233,7 +249,7 @@ class YawFeedbackPedal:
     """
 
     k_r: float = 0.1
-    smoothing: float = 0.02
+    smoothing: float = field(default=0.02, metadata=POSITIVE)
 
     def pedal(self, u_tb, yaw_rate):
         """Closed-loop pedal in [-1, 1] (positive throttle)."""
@@ -296,8 +312,8 @@ class PidSpeed:
     kp: float = 0.6
     ki: float = 0.05
     kd: float = 0.0
-    saturation: str = "clip"
-    clip_width: float = 0.05
+    saturation: str = field(default="clip", metadata={"choices": ("clip", "tanh")})
+    clip_width: float = field(default=0.05, metadata=POSITIVE)
     anti_windup: bool = True
     offset_speed: float = 5.0
 

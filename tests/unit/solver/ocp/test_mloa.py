@@ -236,6 +236,21 @@ def test_settings_validate_keys_units_and_ranges():
                                             "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="mloa.pedal.*model"):
         MloaSettings.from_config(ConfigNode({"pedal": {"k_r": 0.1}}, "lts.yaml", "mloa"))
+    # and their ranges: gains and weights >= 0, limits, widths and preview times > 0, the
+    # saturation one of its two names
+    for node, match in (({"speed_driver": {"model": "pid", "kp": -0.6}},
+                         r"mloa.speed_driver.kp: .*\(expected >= 0\)"),
+                        ({"speed_driver": {"model": "pid", "saturation": "hard"}},
+                         r"mloa.speed_driver.saturation: 'hard' \(expected one of clip, tanh\)"),
+                        ({"steering": {"model": "preview", "preview_times": [0.3, 0.0]}},
+                         r"mloa.steering.preview_times: .*\(expected > 0\)"),
+                        ({"steering": {"model": "preview", "delta_max": 0}}, r"mloa.steering.delta_max"),
+                        ({"pedal": {"model": "yaw-feedback", "k_r": -0.1}}, r"mloa.pedal.k_r")):
+        with pytest.raises(InputError, match=match):
+            MloaSettings.from_config(ConfigNode(node, "lts.yaml", "mloa"))
+    tanh = {"speed_driver": {"model": "pid", "saturation": "tanh", "ki": 0}}
+    st = MloaSettings.from_config(ConfigNode(tanh, "lts.yaml", "mloa"))
+    assert st.speed_driver["saturation"] == "tanh" and st.speed_driver["ki"] == 0
     st = MloaSettings.from_config(ConfigNode({"speed_driver": {"model": "pid", "kd": "auto", "kp": 1}},
                                              "lts.yaml", "mloa"))
     assert st.speed_driver["kp"] == 1
