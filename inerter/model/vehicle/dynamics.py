@@ -489,6 +489,13 @@ class SingleTrackModel:
         return dxds, o
 
 
+def _time_jacobian(model: SingleTrackModel) -> ca.Function:
+    """``J(x)``: the Jacobian of dx/dt with the steering and the pedal at 0 and a flat straight road."""
+    x = ca.SX.sym("x", model.n_states)
+    xdot, _ = model.time_derivative(x, 0.0, 0.0, ca.DM.zeros(len(INPUT_NAMES)))
+    return ca.Function("car_jacobian", [x], [ca.jacobian(xdot, x)])
+
+
 def stability_step(model: SingleTrackModel, speeds, safety: float = 0.8) -> np.ndarray:
     """Largest stable RK4 distance step [m] at each speed, from the linearised car.
 
@@ -501,9 +508,7 @@ def stability_step(model: SingleTrackModel, speeds, safety: float = 0.8) -> np.n
     speeds : array
         Forward speeds [m/s].
     """
-    x = ca.SX.sym("x", model.n_states)
-    xdot, _ = model.time_derivative(x, 0.0, 0.0, ca.DM.zeros(len(INPUT_NAMES)))
-    jac = ca.Function("car_jacobian", [x], [ca.jacobian(xdot, x)])
+    jac = _time_jacobian(model)
     out = []
     for v in np.atleast_1d(np.asarray(speeds, float)):
         lam = np.abs(np.linalg.eigvals(np.asarray(jac(static_state(model, float(v)))))).max()
@@ -529,9 +534,7 @@ def vertical_modes(model: SingleTrackModel, speed: float) -> tuple[np.ndarray, n
     zeta : array [-]
         Their damping ratios ``-Re(lambda) / |lambda|``.
     """
-    x = ca.SX.sym("x", model.n_states)
-    xdot, _ = model.time_derivative(x, 0.0, 0.0, ca.DM.zeros(len(INPUT_NAMES)))
-    J = np.asarray(ca.Function("car_jacobian", [x], [ca.jacobian(xdot, x)])(static_state(model, speed)))
+    J = np.asarray(_time_jacobian(model)(static_state(model, speed)))
     vert = [IDX[k] for k in VERTICAL_STATES] + list(range(N_MECH, model.n_states))
     lam = np.linalg.eigvals(J[np.ix_(vert, vert)])
     lam = lam[lam.imag > 1e-6]
