@@ -139,6 +139,16 @@ def _load_response(res, band):
     return out
 
 
+def _more_downforce(car, factor: float):
+    """``car`` with its C_L map times ``factor`` (its C_D map unchanged: the drag follows the heights)."""
+    import copy
+
+    aero = copy.copy(car.aero)
+    cl = car.aero.cl
+    aero.cl = lambda hf, hr: factor * cl(hf, hr)
+    return car.replace(aero=aero)
+
+
 def _model_modes(car, ride) -> None:
     """The lap model's own vertical modes and the ride model's at the loaded tyres' tangent."""
     import dataclasses
@@ -180,7 +190,6 @@ def bench_mloa() -> None:
     time against the QSS of the same car on the same line limits (-3 % / +2 %), the body and hub
     modes in the contact-patch load spectrum (fig. 6-33), and the sensitivities decide relies on
     (downforce, mass, road roughness, damping, inertance) on the smaller hairpin track."""
-    import copy
     import resource
 
     from inerter.parameters.car import CarParameters
@@ -237,12 +246,10 @@ def bench_mloa() -> None:
               f"{r2.get('n_evaluations', 0)} evaluations, {t2:.1f} s, converged {r2['converged']}")
     # more downforce on the acceptance track, both laps warm-started from the base lap (the base
     # re-solved from itself is the reference, so the extra sweeps' own change cancels)
-    aero_b = copy.copy(car.aero)
-    cl_b = car.aero.cl
-    aero_b.cl = lambda hf, hr: 1.2 * cl_b(hf, hr)     # downforce only (the map's drag follows the heights)
+    more_cl = _more_downforce(car, 1.2)
     _, r_self = _mloa_lap(car, bahrain, ride, {}, road=road, warm=res["warm"])
-    t_df, r_df = _mloa_lap(car.replace(aero=aero_b), bahrain, ride, {}, road=road, warm=res["warm"])
-    dq_b = qss_on_mcp(car.replace(aero=aero_b)) - qss
+    t_df, r_df = _mloa_lap(more_cl, bahrain, ride, {}, road=road, warm=res["warm"])
+    dq_b = qss_on_mcp(more_cl) - qss
     print(f"mloa: Bahrain-like downforce +20 %: lap {r_df['lap_time_s']:.3f} s, delta "
           f"{r_df['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself "
           f"({r_self['lap_time_s']:.3f} s); qss delta {dq_b:+.3f} s; converged {r_df['converged']}, "
@@ -270,12 +277,9 @@ def bench_mloa() -> None:
     hair = load_track(ROOT / "tracks" / "hairpin.yaml")
     quick = {"window_iter": int(os.environ.get("MLOA_BENCH_ITER_SMALL", "100"))}
     _, base = _mloa_lap(car, hair, ride, quick)
-    aero = copy.copy(car.aero)
-    cl0 = car.aero.cl
-    aero.cl = lambda hf, hr: 1.2 * cl0(hf, hr)        # downforce only (drag unchanged)
     variants = {
         "base, warm from itself": (car, ride, None),
-        "downforce +20 %": (car.replace(aero=aero), ride, None),
+        "downforce +20 %": (_more_downforce(car, 1.2), ride, None),
         "mass +10 %": (car.replace(mass=car.mass * 1.1), ride, None),
         "rough road (ISO C)": (car, ride, generate(hair.length, g0=iso8608("C")[0], waviness=w,
                                                    omega_ref=oref, seed=1)),

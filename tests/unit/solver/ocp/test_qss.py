@@ -111,9 +111,10 @@ def test_ride_height_map_downforce_is_faster_where_the_drag_it_brings_is_paid_ba
     def cd_static(hf, hr):
         return a.cd(rh.front, rh.rear) + 0.0 * hf
 
+    tracks = {name: load_track(ROOT / "tracks" / name) for name in ("bahrain.yaml", "hairpin.yaml")}
+
     def lap(track, factor, cd):
-        trk = load_track(ROOT / "tracks" / track)
-        return solve_qss(car.replace(aero=aero(factor, cd)), trk)["lap_time_s"]
+        return solve_qss(car.replace(aero=aero(factor, cd)), tracks[track])["lap_time_s"]
 
     assert lap("bahrain.yaml", 1.2, a.cd) < lap("bahrain.yaml", 1.0, a.cd) - 0.5
     assert lap("hairpin.yaml", 1.2, a.cd) > lap("hairpin.yaml", 1.0, a.cd) + 0.05
