@@ -132,6 +132,27 @@ def test_bad_inputs_exit_2_with_one_line(cfg, tmp_path, edit, args, match):
     assert not out.exists()  # no partial artefact
 
 
+def test_a_bad_method_setting_is_refused_before_any_work(tmp_path, monkeypatch):
+    # the method's settings are parsed at load, before the car, the track and the planned line
+    import inerter.solver.ocp.lap as lap_mod
+
+    def no_planning(*args, **kwargs):
+        raise AssertionError("the line was planned before the settings were checked")
+
+    monkeypatch.setattr(lap_mod, "planned_line", no_planning)
+    text = (ROOT / "configs" / "lts" / "demo_bahrain_mloa.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("mloa:", "mloa:\n  speed_driver: {model: pid, kp: -0.6}", 1)
+                   .replace("../../tracks/", f"{ROOT / 'tracks'}/")
+                   .replace("../cars/", f"{ROOT / 'configs' / 'cars'}/"))
+    out = tmp_path / "bad.h5"
+    res = CliRunner().invoke(app, ["lts", str(bad), "-o", str(out), "--json"])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and "mloa.speed_driver.kp: -0.6 out of range (expected >= 0)" in lines[0]
+    assert not out.exists()
+
+
 def test_params_of_the_wrong_schema_exit_2(cfg, tmp_path):
     lap = tmp_path / "lap.h5"
     assert CliRunner().invoke(app, ["lts", str(cfg), "-o", str(lap)]).exit_code == 0

@@ -246,6 +246,34 @@ def _method_qss_ride(p: LapProblem) -> LapResult:
     return method_qss_ride(p, LapResult)
 
 
+def _check_qss(node) -> None:
+    from inerter.solver.ocp.qss import QSSOptions
+
+    QSSOptions.from_node(node)
+
+
+def _check_mloa(node) -> None:
+    try:
+        from inerter.solver.ocp.mloa import MloaSettings
+    except ImportError:         # reported by the method itself when it runs
+        return
+    MloaSettings.from_config(node)
+
+
+def _check_qss_ride(node) -> None:
+    from inerter.solver.ocp.qss import QSSOptions
+    from inerter.solver.ocp.qss_ride import RideOptions
+
+    QSSOptions.from_node(node)
+    RideOptions.from_node(node)
+
+
+#: each method's settings parsed by :func:`load_lts`, before the car, the track and any planned
+#: line: a bad key or value is one line (exit 2) before any work; the method parses the same
+#: node again when it runs
+SETTINGS_CHECKS: dict[str, Callable] = {"qss": _check_qss, "mloa": _check_mloa, "qss-ride": _check_qss_ride}
+
+
 #: lap-time methods by name: ``f(LapProblem) -> LapResult``
 METHODS: dict[str, Callable[[LapProblem], LapResult]] = {
     "qss": _method_qss,
@@ -371,6 +399,9 @@ def load_lts(
     sectors = root.quantities("sectors", "m", None, min=0.0)
     seed_v = root.integer("seed", 1) if seed is None else int(seed)
     settings = root.sub(meth, {})
+    if meth in SETTINGS_CHECKS:
+        SETTINGS_CHECKS[meth](settings)
+        settings.done()
     for other in METHODS:
         if other != meth:
             root.raw(other, None)  # settings of the other method may stay in the file
