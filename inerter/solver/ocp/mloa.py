@@ -39,7 +39,7 @@ from inerter.model.vehicle.dynamics import IDX, SingleTrackModel
 from inerter.solver.ocp.mloa_guess import initial_guess, warm_guess
 from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs, default_lines, qss_reference
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS, build_lap_nlp, start_state
-from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar, jit_available
+from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar, StepMaps, jit_available
 
 
 def _jit_option(node, default):
@@ -542,7 +542,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     p = inp.n_controls
     u, eps = y[:p], y[p:]
     pd = inp.pd_numeric(u, eps)
-    X = np.asarray(step.mapaccum(inp.n_steps)(x0, pn, pd, inp.h))
+    X = StepMaps(step)(x0, pn, pd, inp.h)
     X = np.column_stack([x0, X])
     # outputs at the nodes: start-of-step inputs, plus the end of the last step
     G = loop.output_function(pid=pid).map(inp.n_steps + 1)

@@ -17,6 +17,7 @@ from scipy.signal import find_peaks
 from inerter.errors import AnalysisError
 from inerter.model.vehicle.dynamics import IDX, static_state
 from inerter.solver.ocp.mloa_inputs import LapInputs
+from inerter.solver.ocp.mloa_sim import StepMaps
 
 
 def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_floor: float = 0.7):
@@ -52,14 +53,11 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
     """
     model = loop.model
     K = inp.n_steps
-    sims: dict[int, object] = {}
+    maps = StepMaps(step_pid)
 
     def simulate(x, pn, pd, k0):
         """States after steps k0..K-1 from state ``x`` at node k0."""
-        n = K - k0
-        if n not in sims:
-            sims[n] = step_pid.mapaccum(n)
-        return np.asarray(sims[n](x, pn[:, k0:], pd[:, k0:], inp.h[k0:]))
+        return maps(x, pn[:, k0:], pd[:, k0:], inp.h[k0:])
 
     pd_line = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
     s_nodes = inp.nodes
@@ -127,7 +125,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
         elif k_off is None:     # the PID lap is clean: replay its fitted pedal open loop
             x0 = x_fly[:model.n_states].copy()
             u0 = inp.controls_from_history(loop, X, loop.speed_driver, factor)
-            X_ol = np.asarray(step.mapaccum(K)(x0, inp.pn, inp.pd_numeric(u0, inp.eps_initial), inp.h))
+            X_ol = StepMaps(step)(x0, inp.pn, inp.pd_numeric(u0, inp.eps_initial), inp.h)
             k_off, spun, any_off = first_trouble(X_ol)
             score = score_of(k_off, spun, any_off) or (3, 0.0)
             if best is None or score < best[0]:
@@ -264,15 +262,12 @@ def corner_search(loop, inp: LapInputs, step_pid, st, x_fly: np.ndarray, *, f_lo
     windows = corner_windows(s, inp.v_ref_nodes, float(s[-1]), before=ramp)
     factor = np.ones_like(s)
     pd_line = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
-    sims: dict[int, object] = {}
+    maps = StepMaps(step_pid)
 
     def run(x, k0, k1, fac):
         """States over steps k0..k1-1, the largest track-limit excess [m], whether it spun."""
-        n = k1 - k0
-        if n not in sims:
-            sims[n] = step_pid.mapaccum(n)
         pn = inp.pn_scaled_reference(fac)
-        X = np.asarray(sims[n](x, pn[:, k0:k1], pd_line[:, k0:k1], inp.h[k0:k1]))
+        X = maps(x, pn[:, k0:k1], pd_line[:, k0:k1], inp.h[k0:k1])
         spun = not bool(np.all(np.isfinite(X)))
         nn = X[IDX["n"]]
         with np.errstate(invalid="ignore"):
@@ -373,7 +368,7 @@ def warm_guess(loop, inp: LapInputs, step_pid, warm: dict, allow_spin: bool = Fa
         eps = np.array(inp.eps_initial, float)
     pn = inp.pn_scaled_reference(factor)
     pd = inp.pd_numeric(u0, eps)
-    sim = step_pid.mapaccum(inp.n_steps)
+    sim = StepMaps(step_pid)
     x_base = warm.get("x0")
     x_line = start_on_line(loop.model, inp, float(factor[0]))
     if x_base is not None and np.shape(x_base) == np.shape(x_line):

@@ -42,6 +42,7 @@ import casadi as ca
 import numpy as np
 
 from inerter.model.vehicle.dynamics import IDX
+from inerter.solver.ocp.mloa_sim import StepMaps
 
 #: a lap counts as flying when it ends at most this much slower than it started [m/s]
 #: (0.1 m/s at the line changes the lap time by about a millisecond)
@@ -68,9 +69,29 @@ class LapNlp:
     # what a solver needs to rebuild parts of the lap (``solver: windows``)
     inp: object = None       # LapInputs
     step: ca.Function | None = None
+    maps: object = None      # StepMaps of ``step``
     pn: np.ndarray | None = None
     x_start: np.ndarray | None = None
     slip_limit: float = 0.0  # bound on the slip angles in the window NLPs [rad] (0: none)
+    # parameters of the expressions (a window's start state and fixed decisions) and the
+    # solvers' Functions built from them, kept for the next solve with other values
+    p: ca.MX | None = None
+    p_value: ca.DM | np.ndarray | None = None
+    memo: dict | None = None
+
+    def params(self) -> tuple[ca.MX, ca.DM]:
+        """The parameter symbol and its value (empty without parameters)."""
+        if self.p is None:
+            return ca.MX.sym("p", 0), ca.DM.zeros(0)
+        return self.p, ca.DM(self.p_value)
+
+    def function(self, key, build: Callable) -> ca.Function:
+        """``build()`` once per ``key`` for these expressions (every time without a memo)."""
+        if self.memo is None:
+            return build()
+        if key not in self.memo:
+            self.memo[key] = build()
+        return self.memo[key]
 
 
 def start_state(x0, sigma0):
@@ -111,7 +132,8 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     Y = ca.MX.sym("y", p + m + 1)
     PD = inp.pd_symbolic(Y[:p], Y[p:p + m])
     X0 = start_state(x0, Y[p + m])
-    X = step.mapaccum(inp.n_steps)(X0, ca.DM(pn), PD, ca.DM(inp.h).T)
+    maps = StepMaps(step)
+    X = maps(X0, ca.DM(pn), PD, inp.h)
     lap = X[IDX["t"], -1]
     n_nodes = X[IDX["n"], :].T
     dev = n_nodes - inp.target_nodes(Y[p:p + m])
@@ -123,7 +145,7 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     lb = np.concatenate([-u_lim * np.ones(p), np.zeros(m), [-start_range]])
     ub = np.concatenate([u_lim * np.ones(p), np.ones(m), [start_range]])
     return LapNlp(Y, lap, rms, excess, np.concatenate([h, h]), flying, y0, lb, ub, p + m + 1,
-                  inp=inp, step=step, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0),
+                  inp=inp, step=step, maps=maps, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0),
                   slip_limit=float(slip_limit))
 
 
@@ -176,13 +198,10 @@ class Recorder:
 FLYING_WEIGHT, FLYING_WIDTH = 10.0, 0.1
 
 
-def simulate_stretch(nlp, y, x, a, e, sims, p, n_dec) -> np.ndarray:
+def simulate_stretch(nlp, y, x, a, e, p, n_dec) -> np.ndarray:
     """States after steps ``a..e-1`` of the car driven by decision ``y`` from state ``x`` at ``a``."""
-    n = e - a
-    if n not in sims:
-        sims[n] = nlp.step.mapaccum(n)
     pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
-    return np.asarray(sims[n](x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e]))
+    return nlp.maps(x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e])
 
 
 def _softplus(x, width: float):
@@ -198,13 +217,23 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     """Exterior-penalty L-BFGS-B (see module docstring).  Returns the solver report."""
     from scipy.optimize import minimize
 
-    excess = _softplus(nlp.excess + st.penalty_margin, st.penalty_width)
-    pen = st.penalty_weight * ca.sum1(ca.DM(nlp.h2) * excess ** 2)
-    pen_fly = FLYING_WEIGHT * _softplus(nlp.flying, FLYING_WIDTH) ** 2
-    cost = st.q1 * nlp.lap + st.q2 * nlp.rms
-    J = cost + pen + pen_fly
-    F = ca.Function("mloa_cost", [nlp.y], [J, ca.gradient(J, nlp.y), nlp.lap, nlp.rms, cost,
-                                           ca.mmax(nlp.excess), nlp.flying])
+    P, pv = nlp.params()
+
+    def build():
+        excess = _softplus(nlp.excess + st.penalty_margin, st.penalty_width)
+        pen = st.penalty_weight * ca.sum1(ca.DM(nlp.h2) * excess ** 2)
+        pen_fly = FLYING_WEIGHT * _softplus(nlp.flying, FLYING_WIDTH) ** 2
+        cost = st.q1 * nlp.lap + st.q2 * nlp.rms
+        J = cost + pen + pen_fly
+        return ca.Function("mloa_cost", [nlp.y, P], [J, ca.gradient(J, nlp.y), nlp.lap, nlp.rms, cost,
+                                                     ca.mmax(nlp.excess), nlp.flying])
+
+    Fp = nlp.function(("lbfgsb", st.q1, st.q2, st.penalty_margin, st.penalty_width, st.penalty_weight),
+                      build)
+
+    def F(y):
+        return Fp(y, pv)
+
     rec = Recorder(None, task)
     cache: dict = {}
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
@@ -327,10 +356,11 @@ def solve_ipopt(nlp: LapNlp, st, task) -> dict:
     gmax = ca.mmax(gl)
     ks = gmax + ca.log(ca.sum1(ca.exp(st.ks_rho * (gl - gmax)))) / st.ks_rho
     g = ca.vertcat(ks, nlp.flying)
-    ev = ca.Function("lap_eval", [nlp.y], [nlp.lap, nlp.rms, cost, gmax, nlp.flying])
+    P, pv = nlp.params()
+    ev = ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, cost, gmax, nlp.flying])
 
     def evaluate(y):
-        return tuple(float(v) for v in ev(y))
+        return tuple(float(v) for v in ev(y, pv))
 
     # epigraph form: min z s.t. cost(y) <= z.  IPOPT evaluates f, g, grad f and jac g in
     # separate calls, each re-simulating the lap; with the cost among the constraints the
@@ -348,13 +378,13 @@ def solve_ipopt(nlp: LapNlp, st, task) -> dict:
              "nlp_scaling_method": "gradient-based"}
     if st.time_limit > 0:
         ipopt["max_wall_time"] = float(st.time_limit)
-    solver = ca.nlpsol("mloa", "ipopt", {"x": W, "f": Z, "g": ca.vertcat(g, cost - Z)},
+    solver = ca.nlpsol("mloa", "ipopt", {"x": W, "p": P, "f": Z, "g": ca.vertcat(g, cost - Z)},
                        {"ipopt": ipopt, "print_time": False, "iteration_callback": cb,
                         # line-search trials that spin the car evaluate to NaN; IPOPT rejects
                         # them (backtracking) but casadi would print a warning for each one
                         "show_eval_warnings": False, "iteration_callback_ignore_errors": False})
     try:
-        sol = solver(x0=w0, lbx=np.append(nlp.lb, -np.inf), ubx=np.append(nlp.ub, np.inf),
+        sol = solver(x0=w0, p=pv, lbx=np.append(nlp.lb, -np.inf), ubx=np.append(nlp.ub, np.inf),
                      lbg=-np.inf, ubg=0.0)
         y = np.asarray(sol["x"]).ravel()[:nlp.n_design]
         stats = solver.stats()

@@ -24,6 +24,7 @@ import os
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
 
 from inerter.model.vehicle.driver import preview_errors
 from inerter.model.vehicle.dynamics import IDX, SingleTrackModel, rk4_step
@@ -163,3 +164,75 @@ class ClosedLoopCar:
         o["ay"] = o["dv"] + x[IDX["r"]] * x[IDX["u"]]
         vals = [o[k] for k in OUTPUT_NAMES]
         return ca.Function("outputs", [x, pn, pd], [ca.vertcat(*vals)], ["x", "pn", "pd"], ["y"])
+
+
+#: longest power-of-two map :class:`StepMaps` builds: casadi builds an RK4 ``mapaccum`` of up to
+#: 512 steps in ~5 ms, of 1024-8192 steps in ~0.1 s and of 16384 in 1.4 s (generic car, jit)
+MAX_CHUNK = 512
+
+
+class StepMaps:
+    """Any number of RK4 steps of one step Function, chained from a few cached ``mapaccum`` maps.
+
+    A solve simulates stretches of dozens of distinct lengths (the window horizons, the
+    stretches between them, the guess's back-offs); building a ``mapaccum`` for each length
+    cost ~0.2 s each, ~9 s of the Bahrain-like lap (session-8 profile).  A stretch is cut into
+    :data:`MAX_CHUNK`-step chunks and the rest's binary decomposition (largest first), each
+    chunk a map of its own power-of-two length built once.  Numeric stretches are the same
+    numbers as one map of the stretch's length (every step is the same evaluation of ``step``
+    on the same inputs); symbolic ones (MX decisions) are the same expressions, chained.
+    """
+
+    def __init__(self, step: ca.Function) -> None:
+        self.step = step
+        self._maps: dict[int, ca.Function] = {}
+
+    def _map(self, n: int) -> ca.Function:
+        if n not in self._maps:
+            self._maps[n] = self.step.mapaccum(n)
+        return self._maps[n]
+
+    @staticmethod
+    def chunks(n: int) -> list[tuple[int, int]]:
+        """``(start, end)`` step ranges covering ``0..n-1`` (every length a power of two)."""
+        out, i = [], 0
+        while n - i >= MAX_CHUNK:
+            out.append((i, i + MAX_CHUNK))
+            i += MAX_CHUNK
+        size = MAX_CHUNK // 2
+        while i < n:
+            if n - i >= size:
+                out.append((i, i + size))
+                i += size
+            size //= 2
+        return out
+
+    def __call__(self, x, pn, pd, h):
+        """States after each of the steps ``(nx, n)`` from ``x`` with per-step inputs ``pn``, ``pd``, ``h``.
+
+        Parameters
+        ----------
+        x : array (nx,) or casadi
+            Start state.
+        pn, pd : arrays or casadi (rows, n)
+            Numeric and decision inputs of each step.
+        h : array (n,)
+            Steps [m] (numeric).
+
+        Returns
+        -------
+        numpy array when every input is numeric, else a casadi MX.
+        """
+        symbolic = any(isinstance(v, (ca.MX, ca.SX)) for v in (x, pn, pd))
+        h = np.asarray(h, float).ravel()
+        cols = []
+        for i, j in self.chunks(len(h)):
+            hh = ca.DM(h[i:j]).T if symbolic else h[i:j]
+            X = self._map(j - i)(x, pn[:, i:j], pd[:, i:j], hh)
+            if not symbolic:
+                X = np.asarray(X)
+            cols.append(X)
+            x = X[:, -1]
+        if symbolic:
+            return ca.horzcat(*cols)
+        return np.hstack(cols) if cols else np.zeros((self.step.size1_in(0), 0))

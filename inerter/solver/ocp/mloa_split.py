@@ -92,7 +92,7 @@ def window_work(nlp, y: np.ndarray, plan, p: int, n_dec: int) -> np.ndarray:
     weight positive.
     """
     inp = nlp.inp
-    X = simulate_stretch(nlp, y, np.array(nlp.x_start, float), 0, inp.n_steps, {}, p, n_dec)
+    X = simulate_stretch(nlp, y, np.array(nlp.x_start, float), 0, inp.n_steps, p, n_dec)
     t = np.concatenate([[float(nlp.x_start[IDX["t"]])], X[IDX["t"]]])
     t_ref = _reference_time(inp)
     work = []
@@ -119,7 +119,7 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     a_k = plan[k][0]
     j = k - SPLIT_OVERLAP
     x0 = np.array(nlp.x_start, float)
-    x_j = simulate_stretch(nlp, y, x0, 0, plan[j][0], ctx.sims, ctx.p, ctx.n_dec)[:, -1]
+    x_j = simulate_stretch(nlp, y, x0, 0, plan[j][0], ctx.p, ctx.n_dec)[:, -1]
     if not np.all(np.isfinite(x_j)):     # the lap spins before the junction: an unsplit sweep
         return ctx.run(y, x0, range(len(plan)), sweep, rms0, task)
     y2 = y.copy()

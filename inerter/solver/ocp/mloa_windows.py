@@ -106,16 +106,18 @@ def first_influence(inp, n_design: int) -> np.ndarray:
     return first
 
 
-def _affine(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
-    """Rows ``a:e`` of ``M @ y`` with the entries ``D`` of ``y`` replaced by the symbols ``yl``."""
+def _split(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
+    """Rows ``a:e`` of ``M @ y`` as ``(const, linear)``: the entries ``D`` of ``y`` left out of
+    ``const`` [numpy] and ``linear`` their part as an expression of the symbols ``yl`` (None: no
+    entry of ``D`` in ``M``); ``yl`` None gives ``const`` alone."""
     Ms = sparse.csr_matrix(M)[a:e]
     y_fix = np.array(y[:Ms.shape[1]], float)
     Dm = D[D < Ms.shape[1]]
     y_fix[Dm] = 0.0
-    const = ca.DM(Ms @ y_fix)
-    if len(Dm) == 0:
-        return const
-    return const + ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
+    const = Ms @ y_fix
+    if yl is None or len(Dm) == 0:
+        return const, None
+    return const, ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
 
 
 #: metres of track-limit excess per radian of slip angle beyond ``slip_limit`` (the window NLPs'
@@ -123,32 +125,42 @@ def _affine(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
 SLIP_SCALE = 10.0
 
 
-class WindowProblem:
-    """One window's NLP (a :class:`LapNlp` over the horizon) and its state trajectory.
+class WindowTemplate:
+    """One window's NLP as expressions of its decisions and of parameters (built once per window).
 
-    Its constraints are the track limits at every node of the horizon and, when the lap's
-    ``slip_limit`` is set, ``|alpha| <= slip_limit`` on both axles' transient slip angles.
+    The window ``(a, e, D)`` is the same NLP in every sweep but for numbers: the start state
+    ``x_a``, the contributions of the decisions it does not own (``const`` of
+    :func:`_split`) and the RMS linearisation's scale.  Those are the parameter vector ``P``,
+    so its casadi Functions (the window solver's cost and gradient, ``memo``) are built once
+    and reused by every later sweep (the session-8 profile: ~0.4 s per window and sweep for
+    the symbolic gradient alone).  The parameters enter as the constants did before: the
+    numbers are the same.
     """
 
-    def __init__(self, nlp: LapNlp, y: np.ndarray, D: np.ndarray, a: int, e: int,
-                 x_a: np.ndarray, rms0: float, sims: dict) -> None:
+    def __init__(self, nlp: LapNlp, D: np.ndarray, a: int, e: int) -> None:
         inp = nlp.inp
         p = inp.n_controls
         n = e - a
+        y = np.zeros(len(nlp.y0))
         yl = ca.MX.sym("yw", len(D))
+        x_a = ca.MX.sym("x_a", len(nlp.x_start))
         # decisions are ordered (controls, section weights): D's control entries come first
-        PD = ca.vertcat(*[_affine(M, a, e, y, D, yl).T for M in inp.dec_maps])
-        if n not in sims:
-            sims[n] = nlp.step.mapaccum(n)
-        X = sims[n](ca.DM(x_a), ca.DM(nlp.pn[:, a:e]), PD, ca.DM(inp.h[a:e]).T)
+        c_rows = [ca.MX.sym(f"pd{i}", 1, n) for i in range(len(inp.dec_maps))]
+        rows = []
+        for M, c in zip(inp.dec_maps, c_rows, strict=True):
+            lin = _split(M, a, e, y, D, yl)[1]
+            rows.append(c if lin is None else c + lin.T)
+        X = nlp.maps(x_a, ca.DM(nlp.pn[:, a:e]), ca.vertcat(*rows), inp.h[a:e])
         n_nodes = X[IDX["n"], :].T
         n_mcp, dn, W = inp.target_map
         De = D[D >= p] - p
-        w_eps = _affine(W, a, e, y[p:], De, yl[len(D) - len(De):])
+        c_w = ca.MX.sym("w_eps", n)
+        lin = _split(W, a, e, y[p:], De, yl[len(D) - len(De):])[1]
+        w_eps = c_w if lin is None else c_w + lin
         dev = n_nodes - (ca.DM(n_mcp[a:e]) + ca.DM(dn[a:e]) * w_eps)
         h = np.asarray(inp.h[a:e], float)
-        H = float(np.sum(inp.h))
-        rms = ca.sum1(ca.DM(h) * dev ** 2) / (2.0 * H * max(rms0, 1e-3))   # d rms = dS / (2 H rms)
+        scale = ca.MX.sym("rms_scale")
+        rms = ca.sum1(ca.DM(h) * dev ** 2) / scale                # d rms = dS / (2 H rms)
         excess = ca.vertcat(n_nodes - ca.DM(inp.w_left_lim[a:e]), -n_nodes - ca.DM(inp.w_right_lim[a:e]))
         weights = [h, h]
         if nlp.slip_limit > 0:      # the slip-angle bound, in metres of track-limit excess
@@ -160,10 +172,46 @@ class WindowProblem:
             flying = float(nlp.x_start[IDX["u"]]) - X[IDX["u"], -1]
         else:
             flying = ca.MX(-1.0)
-        self.nlp = LapNlp(yl, X[IDX["t"], -1], rms, excess, np.concatenate(weights), flying,
-                          np.array(y[D], float), nlp.lb[D], nlp.ub[D], len(D))
-        self.states = ca.Function("window_states", [yl], [X])
+        self.P = ca.vertcat(x_a, *[c.T for c in c_rows], c_w, scale)
+        self.parts = (yl, X[IDX["t"], -1], rms, excess, np.concatenate(weights), flying)
+        self.states = ca.Function("window_states", [yl, self.P], [X])
+        self.memo: dict = {}
         self.D, self.a, self.e = D, a, e
+
+    def p_value(self, nlp: LapNlp, y: np.ndarray, x_a: np.ndarray, rms0: float) -> np.ndarray:
+        """The parameters for decision ``y`` (entries ``D`` left out), start ``x_a`` and RMS ``rms0``."""
+        inp, D, a, e = nlp.inp, self.D, self.a, self.e
+        p = inp.n_controls
+        consts = [_split(M, a, e, y, D, None)[0] for M in inp.dec_maps]
+        w0 = _split(inp.target_map[2], a, e, y[p:], D[D >= p] - p, None)[0]
+        H = float(np.sum(inp.h))
+        return np.concatenate([np.asarray(x_a, float).ravel(), *consts, w0, [2.0 * H * max(rms0, 1e-3)]])
+
+
+class WindowProblem:
+    """One window's NLP (a :class:`LapNlp` over the horizon) and its state trajectory.
+
+    Its constraints are the track limits at every node of the horizon and, when the lap's
+    ``slip_limit`` is set, ``|alpha| <= slip_limit`` on both axles' transient slip angles.
+    ``cache`` keeps the :class:`WindowTemplate` of each window over the sweeps.
+    """
+
+    def __init__(self, nlp: LapNlp, y: np.ndarray, D: np.ndarray, a: int, e: int,
+                 x_a: np.ndarray, rms0: float, cache: dict) -> None:
+        key = (a, e, D.tobytes())
+        if key not in cache:
+            cache[key] = WindowTemplate(nlp, D, a, e)
+        tpl = cache[key]
+        pv = ca.DM(tpl.p_value(nlp, y, x_a, rms0))     # (a DM: numpy's ~70k entries cost 5 ms a call)
+        yl, lap, rms, excess, h2, flying = tpl.parts
+        self.nlp = LapNlp(yl, lap, rms, excess, h2, flying, np.array(y[D], float), nlp.lb[D], nlp.ub[D],
+                          len(D), p=tpl.P, p_value=pv, memo=tpl.memo)
+        self._tpl, self._pv = tpl, pv
+        self.D, self.a, self.e = D, a, e
+
+    def states(self, y_w) -> ca.DM:
+        """The horizon's states for the window's decisions ``y_w``."""
+        return self._tpl.states(y_w, self._pv)
 
 
 def solve_windows(nlp: LapNlp, st, task) -> dict:
@@ -228,13 +276,13 @@ class _Chain:
     def __init__(self, nlp, st, plan, first, p, n_dec, local, t_end) -> None:
         self.nlp, self.st, self.plan, self.first = nlp, st, plan, first
         self.p, self.n_dec, self.local, self.t_end = p, n_dec, local, t_end
-        self.sims: dict = {}
+        self.cache: dict = {}      # WindowTemplate per window, kept over the sweeps
 
     def run(self, y: np.ndarray, x: np.ndarray, windows, sweep: int, rms0: float, task,
             note: str = "") -> dict:
         """Solve ``windows`` (indices into the plan) in order from state ``x``; updates ``y``."""
-        nlp, st, plan, first, p, n_dec, sims = (self.nlp, self.st, self.plan, self.first, self.p,
-                                                self.n_dec, self.sims)
+        nlp, st, plan, first, p, n_dec, cache = (self.nlp, self.st, self.plan, self.first, self.p,
+                                                 self.n_dec, self.cache)
         inp = nlp.inp
         log, n_eval, all_ok = [], 0, True
         y_start, x_at = y.copy(), {}
@@ -246,7 +294,7 @@ class _Chain:
             if remaining <= 0:
                 return {"log": log, "n_eval": n_eval, "all_ok": False, "status": "time limit reached"}
             if np.any((first >= a) & (first < e)):
-                prob = _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p)
+                prob = _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p)
                 if prob is None:
                     back = self._revert(y, y_start, x_at, i, rms0)
                     if back is None:
@@ -274,7 +322,7 @@ class _Chain:
                 if not (better and _feasible(vw)):
                     y_w, after = prob.nlp.y0, before          # keep the window's start point
                 kept = _downstream_check(nlp, y, prob, y_w, x, plan[i + 1][2] if i + 1 < len(plan) else e,
-                                         sims, p, n_dec)
+                                         p, n_dec)
                 if kept:
                     y_w, after = prob.nlp.y0, before
                 ok = bool(rep["success"])
@@ -291,7 +339,7 @@ class _Chain:
                             "wall_s": float(time.perf_counter() - t_window), "split": False,
                             "reverted": False})
             else:
-                X = simulate_stretch(nlp, y, x, a, e, sims, p, n_dec)
+                X = simulate_stretch(nlp, y, x, a, e, p, n_dec)
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
@@ -309,7 +357,7 @@ class _Chain:
         Returns ``(j, x, prob)``: the first window undone, the state at window ``i``'s start
         and its problem; None when undoing every window does not help.
         """
-        nlp, plan, first, p, sims = self.nlp, self.plan, self.first, self.p, self.sims
+        nlp, plan, first, p, cache = self.nlp, self.plan, self.first, self.p, self.cache
         a, b, e = plan[i]
         for j in sorted((w for w in x_at if w < i), reverse=True):
             a_j = plan[j][0]
@@ -318,11 +366,11 @@ class _Chain:
             cand[back] = y_start[back]
             x_i = x_at[j]
             if a > a_j:
-                X = simulate_stretch(nlp, cand, x_at[j], a_j, a, sims, p, self.n_dec)
+                X = simulate_stretch(nlp, cand, x_at[j], a_j, a, p, self.n_dec)
                 x_i = X[:, a - a_j - 1]
             if not np.all(np.isfinite(x_i)):
                 continue
-            prob = _start_problem(nlp, cand, a, b, e, x_i, rms0, sims, first, p)
+            prob = _start_problem(nlp, cand, a, b, e, x_i, rms0, cache, first, p)
             if prob is not None:
                 y[:] = cand
                 return j, x_i, prob
@@ -340,7 +388,7 @@ def _spin_step(prob: WindowProblem) -> int | None:
     return None if len(bad) == 0 else int(bad[0])
 
 
-def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
+def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p):
     """The window's problem from a start point whose lap is finite, or None.
 
     Later sweeps move a window's start state (the windows before it changed); its old
@@ -354,25 +402,25 @@ def _start_problem(nlp, y, a, b, e, x, rms0, sims, first, p):
         D = np.flatnonzero((first >= a) & (first < e))
         if reset:
             y_try[D[D < p]] = 0.0
-        prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, sims)
+        prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, cache)
         k = _spin_step(prob)
         if k is None:
             return prob
         e_cut = int(np.searchsorted(inp.nodes, inp.nodes[a + k] - SPIN_BACKOFF))
         if e_cut > b:
             D = np.flatnonzero((first >= a) & (first < e_cut))
-            prob = WindowProblem(nlp, y_try, D, a, e_cut, x, rms0, sims)
+            prob = WindowProblem(nlp, y_try, D, a, e_cut, x, rms0, cache)
             if _spin_step(prob) is None:
                 return prob
     return None
 
 
-def _run_finite(nlp, y, x, a, e, sims, p, n_dec) -> bool:
+def _run_finite(nlp, y, x, a, e, p, n_dec) -> bool:
     """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
-    return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, sims, p, n_dec)).all())
+    return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, p, n_dec)).all())
 
 
-def _downstream_check(nlp, y, prob, y_w, x, e_next, sims, p, n_dec) -> bool:
+def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:
     """True when a window's solution must give way to its start point (the next window's sake).
 
     The window sees its horizon only; its new exit state can make the next window's current
@@ -385,11 +433,11 @@ def _downstream_check(nlp, y, prob, y_w, x, e_next, sims, p, n_dec) -> bool:
         return False
     y_new = y.copy()
     y_new[prob.D] = y_w
-    if _run_finite(nlp, y_new, x, prob.a, e_next, sims, p, n_dec):
+    if _run_finite(nlp, y_new, x, prob.a, e_next, p, n_dec):
         return False
     y_old = y.copy()
     y_old[prob.D] = prob.nlp.y0
-    return _run_finite(nlp, y_old, x, prob.a, e_next, sims, p, n_dec)
+    return _run_finite(nlp, y_old, x, prob.a, e_next, p, n_dec)
 
 
 def _feasible(values) -> bool:
@@ -408,4 +456,4 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem"]
+__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem", "WindowTemplate"]

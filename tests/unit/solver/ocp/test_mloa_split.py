@@ -99,6 +99,7 @@ def test_window_work_is_horizon_steps_times_the_time_lost_to_the_reference():
     from scipy import sparse
 
     from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_sim import StepMaps
     from inerter.solver.ocp.mloa_split import window_work
 
     K, nx = 100, len(IDX)
@@ -110,7 +111,8 @@ def test_window_work_is_horizon_steps_times_the_time_lost_to_the_reference():
     inp = types.SimpleNamespace(h=np.ones(K), n_steps=K, nodes=np.arange(K + 1.0),
                                 v_ref_nodes=np.full(K + 1, 2.0),
                                 pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
-    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)), x_start=np.zeros(nx))
+    nlp = types.SimpleNamespace(step=step, maps=StepMaps(step), inp=inp, pn=np.zeros((1, K)),
+                                x_start=np.zeros(nx))
     plan = [(0, 40, 60), (40, 100, 100)]
     # at 1 m/s the car loses 0.5 s per metre: 60 steps x 30 s, 60 steps x 30 s
     np.testing.assert_allclose(window_work(nlp, np.array([0.0]), plan, 1, 1), [60 * 30.0, 60 * 30.0])

@@ -133,13 +133,15 @@ def _toy_lap():
     import casadi as ca
     from scipy import sparse
 
+    from inerter.solver.ocp.mloa_sim import StepMaps
+
     K, p = 30, 3
     x, pn, pd, h = ca.SX.sym("x"), ca.SX.sym("pn"), ca.SX.sym("pd"), ca.SX.sym("h")
     step = ca.Function("step", [x, pn, pd, h], [x + h * ca.sqrt(1.0 - pd)])
     rows = np.arange(K)
     M = sparse.csr_matrix((np.ones(K), (rows, rows // 10)), shape=(K, p))   # control c acts on 10c..10c+9
     inp = types.SimpleNamespace(h=np.ones(K), pd_numeric=lambda u, eps: (M @ np.asarray(u))[None, :])
-    nlp = types.SimpleNamespace(step=step, inp=inp, pn=np.zeros((1, K)))
+    nlp = types.SimpleNamespace(step=step, maps=StepMaps(step), inp=inp, pn=np.zeros((1, K)))
     return nlp, p
 
 
@@ -154,7 +156,7 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
     def check(y, y_start, y_w):
         prob = types.SimpleNamespace(a=0, e=10, D=np.array([0]), nlp=types.SimpleNamespace(y0=y_start))
         return _downstream_check(nlp, np.array(y, float), prob, np.array(y_w, float), np.zeros(1),
-                                 20, {}, p, p)
+                                 20, p, p)
 
     assert not check([0.5, 0.5, 0.5], [0.5], [0.9])     # the solution is finite to the next horizon
     # control 1 (steps 10-19, the next window) spins the car on its own: both spin, the solution stays
@@ -165,12 +167,12 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
     prob_spin = types.SimpleNamespace(a=0, e=5, D=np.array([0]),
                                       nlp=types.SimpleNamespace(y0=np.array([0.5])))
     assert _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, np.array([1.5]), np.zeros(1),
-                             20, {}, p, p)
+                             20, p, p)
     # no next window beyond the horizon, or the start point itself: nothing to check
     assert not _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, np.array([1.5]), np.zeros(1),
-                                 5, {}, p, p)
+                                 5, p, p)
     assert not _downstream_check(nlp, np.array([0.5, 0.5, 0.5]), prob_spin, prob_spin.nlp.y0, np.zeros(1),
-                                 20, {}, p, p)
+                                 20, p, p)
 
 
 def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car, oval, monkeypatch):
@@ -245,9 +247,10 @@ def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car
     D = np.flatnonzero(first < e)
     plain = WindowProblem(nlp, nlp.y0, D, 0, e, x0, 1.0, {})
     bound = WindowProblem(dataclasses.replace(nlp, slip_limit=0.02), nlp.y0, D, 0, e, x0, 1.0, {})
-    exc = ca.Function("exc", [bound.nlp.y], [bound.nlp.excess])
-    ex_plain = np.asarray(ca.Function("exc", [plain.nlp.y], [plain.nlp.excess])(plain.nlp.y0)).ravel()
-    ex = np.asarray(exc(bound.nlp.y0)).ravel()
+    exc = ca.Function("exc", [bound.nlp.y, bound.nlp.p], [bound.nlp.excess])
+    ex_plain = np.asarray(ca.Function("exc", [plain.nlp.y, plain.nlp.p], [plain.nlp.excess])(
+        plain.nlp.y0, plain.nlp.p_value)).ravel()
+    ex = np.asarray(exc(bound.nlp.y0, bound.nlp.p_value)).ravel()
     assert len(ex) == 2 * len(ex_plain) and len(bound.nlp.h2) == len(ex)
     np.testing.assert_array_equal(ex[:len(ex_plain)], ex_plain)      # the track limits unchanged
     X = np.asarray(bound.states(bound.nlp.y0))
