@@ -74,6 +74,9 @@ def check_driver_params(registry: dict, name: str, params: dict) -> None:
             if any(v < 0 or (positive and v == 0) for v in vals):
                 raise InputError(f"{value!r} out of range", field=str(key),
                                  expected="> 0" if positive else ">= 0")
+            if "below" in meta and any(v >= meta["below"] for v in vals):
+                raise InputError(f"{value!r} out of range", field=str(key),
+                                 expected=f">= 0 and < {meta['below']:g}")
         if "choices" in meta and value not in meta["choices"]:
             raise InputError(f"{value!r}", field=str(key), expected="one of " + ", ".join(meta["choices"]))
 
@@ -200,6 +203,14 @@ class PreviewSteering:
         Yaw-rate damping [rad/(rad/s)]: the road-wheel angle is corrected by
         ``-k_yaw (r - u kappa_line)`` about the target line's yaw rate (applied by the
         closed loop, which knows the line's curvature; 0: eq. 6.17 as printed).
+    k_understeer : float
+        Slip compensation [rad/rad], ``0 <= k < 1``: the closed loop adds
+        ``k (alpha_f - alpha_r)`` (the transient slip angles) to the road-wheel angle.  On an
+        arc the car needs ``delta = l kappa + alpha_f - alpha_r``; the preview terms give the
+        kinematic ``l kappa`` at zero error, so without it the understeer part is bought with a
+        path error (about 1.4 m per 0.015 rad at 40 m/s).  It feeds the slip back through the
+        front slip's response to the steer (about 1): below 1 the loop gain stays below 1.
+        0: eq. 6.17 as printed.
     """
 
     preview_times: tuple[float, ...] = field(default=(0.3, 0.6, 1.0), metadata=POSITIVE)
@@ -210,6 +221,7 @@ class PreviewSteering:
     delta_max: float = field(default=0.35, metadata=POSITIVE)
     lever_min: float = field(default=4.0, metadata=POSITIVE)
     k_yaw: float = 0.0
+    k_understeer: float = field(default=0.0, metadata={"below": 1.0})
 
     def levers(self, v_ref: np.ndarray) -> np.ndarray:
         """Preview distances ``(K, P)`` [m] at reference speeds ``v_ref`` [m/s]."""

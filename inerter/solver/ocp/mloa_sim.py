@@ -100,6 +100,9 @@ class ClosedLoopCar:
         if k_yaw:   # yaw-rate damping about the target line's yaw rate u * kappa_line
             r_ref = x[IDX["u"]] * (pn[11] + pn[12] * eps0)
             steer = steer - k_yaw * (x[IDX["r"]] - r_ref)
+        k_us = getattr(self.steering, "k_understeer", 0.0)
+        if k_us:    # the slip angles' part of the steady-state steer (PreviewSteering)
+            steer = steer + k_us * (x[IDX["alpha_f"]] - x[IDX["alpha_r"]])
         return steer, n_t0
 
     def rhs(self, x, pn, pd, pid: bool):

@@ -360,3 +360,33 @@ def test_yaw_damping_corrects_the_steering_about_the_line_yaw_rate(car, small_tr
         x[IDX["r"]] = r
         steer.append(float(np.asarray(G(x, pn, pd)[i]).ravel()[0]))
     assert steer[0] - steer[1] == pytest.approx(0.05 * 0.01, rel=0.05)
+
+
+def test_slip_compensation_adds_the_slip_angle_difference_to_the_steering(car, small_track):
+    # steer(alpha_f, alpha_r) - steer(0, 0) = k (alpha_f - alpha_r): the understeer part of the
+    # steady-state steer (the preview terms give l kappa); without it the closed loop's steer
+    # does not depend on the slip states at all
+    model = model_from_car(car, RIDE)
+    diffs = {}
+    for k in (0.0, 0.5):
+        st = MloaSettings.from_mapping({**COARSE, "steering": {"model": "preview", "k_understeer": k}})
+        loop = ClosedLoopCar(model, *_drivers(st))
+        inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
+        G = loop.output_function()
+        L = loop.layout
+        pn = inp.pn[:L.n_num, 0]
+        pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)[:L.n_dec, 0]
+        i = list(G.name_out()).index("y")
+        steer = []
+        for af, ar in ((0.0, 0.0), (0.02, 0.005)):
+            x = static_state(model, 20.0)
+            x[IDX["alpha_f"]], x[IDX["alpha_r"]] = af, ar
+            steer.append(float(np.asarray(G(x, pn, pd)[i]).ravel()[0]))
+        diffs[k] = steer[1] - steer[0]
+    assert diffs[0.0] == 0.0
+    assert diffs[0.5] == pytest.approx(0.5 * (0.02 - 0.005), rel=1e-9)
+    # a loop gain of 1 or more (the front slip follows the steer about one to one) is refused
+    msg = r"mloa.steering.k_understeer: 1.0 out of range \(expected >= 0 and < 1\)"
+    with pytest.raises(InputError, match=msg):
+        MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "k_understeer": 1.0}},
+                                            "lts.yaml", "mloa"))
