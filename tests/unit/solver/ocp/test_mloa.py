@@ -343,22 +343,29 @@ def test_warm_start_from_a_lap_reproduces_it(lap, car, small_track):
     np.testing.assert_allclose(again["u_tb"], lap["u_tb"], atol=1e-9)
 
 
-def test_yaw_damping_corrects_the_steering_about_the_line_yaw_rate(car, small_track):
-    # steer(r) - steer(r + dr) = k_yaw dr while no saturation acts (small errors, 20 m/s)
-    st = MloaSettings.from_mapping({**COARSE, "steering": {"model": "preview", "k_yaw": 0.05}})
-    model = model_from_car(car, RIDE)
+def _steer_at_20(model, track, steering: dict):
+    """``steer(x)`` [rad]: the closed loop's road-wheel angle at the track's first node, 20 m/s
+    reference, zero offsets, for the steering spec ``steering``."""
+    st = MloaSettings.from_mapping({**COARSE, "steering": steering})
     loop = ClosedLoopCar(model, *_drivers(st))
-    inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
+    inp = build_inputs(loop, track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
     G = loop.output_function()
     L = loop.layout
     pn = inp.pn[:L.n_num, 0]
     pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)[:L.n_dec, 0]
-    x = static_state(model, 20.0)
     i = list(G.name_out()).index("y")
+    return lambda x: float(np.asarray(G(x, pn, pd)[i]).ravel()[0])
+
+
+def test_yaw_damping_corrects_the_steering_about_the_line_yaw_rate(car, small_track):
+    # steer(r) - steer(r + dr) = k_yaw dr while no saturation acts (small errors, 20 m/s)
+    model = model_from_car(car, RIDE)
+    steer_of = _steer_at_20(model, small_track, {"model": "preview", "k_yaw": 0.05})
+    x = static_state(model, 20.0)
     steer = []
     for r in (0.0, 0.01):
         x[IDX["r"]] = r
-        steer.append(float(np.asarray(G(x, pn, pd)[i]).ravel()[0]))
+        steer.append(steer_of(x))
     assert steer[0] - steer[1] == pytest.approx(0.05 * 0.01, rel=0.05)
 
 
@@ -369,19 +376,12 @@ def test_slip_compensation_adds_the_slip_angle_difference_to_the_steering(car, s
     model = model_from_car(car, RIDE)
     diffs = {}
     for k in (0.0, 0.5):
-        st = MloaSettings.from_mapping({**COARSE, "steering": {"model": "preview", "k_understeer": k}})
-        loop = ClosedLoopCar(model, *_drivers(st))
-        inp = build_inputs(loop, small_track, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
-        G = loop.output_function()
-        L = loop.layout
-        pn = inp.pn[:L.n_num, 0]
-        pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)[:L.n_dec, 0]
-        i = list(G.name_out()).index("y")
+        steer_of = _steer_at_20(model, small_track, {"model": "preview", "k_understeer": k})
         steer = []
         for af, ar in ((0.0, 0.0), (0.02, 0.005)):
             x = static_state(model, 20.0)
             x[IDX["alpha_f"]], x[IDX["alpha_r"]] = af, ar
-            steer.append(float(np.asarray(G(x, pn, pd)[i]).ravel()[0]))
+            steer.append(steer_of(x))
         diffs[k] = steer[1] - steer[0]
     assert diffs[0.0] == 0.0
     assert diffs[0.5] == pytest.approx(0.5 * (0.02 - 0.005), rel=1e-9)

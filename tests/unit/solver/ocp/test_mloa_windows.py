@@ -224,16 +224,11 @@ def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch
     np.testing.assert_array_equal(y, [0.5, 0.7, 0.5])      # and y is left as it was
 
 
-def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car, oval):
-    import dataclasses
-
-    import casadi as ca
-
-    from inerter.model.vehicle.dynamics import IDX
+def _oval_nlp(car, oval):
+    """The oval's lap NLP from a flying start at 0.9 x the reference: ``(settings, inputs, x0, nlp)``."""
     from inerter.solver.ocp.mloa_guess import start_on_line
     from inerter.solver.ocp.mloa_inputs import qss_reference
     from inerter.solver.ocp.mloa_nlp import build_lap_nlp
-    from inerter.solver.ocp.mloa_windows import SLIP_SCALE, WindowProblem
 
     st = MloaSettings(f_max=20.0)
     loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
@@ -242,6 +237,18 @@ def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car
     x0 = start_on_line(loop.model, inp, 0.9)
     nlp = build_lap_nlp(inp, loop.step_function(pid=True), x0, inp.pn_scaled_reference(0.9),
                         np.zeros(inp.n_controls), 2.0, 0.0)
+    return st, inp, x0, nlp
+
+
+def test_the_slip_limit_adds_both_axles_slip_angles_to_a_windows_constraints(car, oval):
+    import dataclasses
+
+    import casadi as ca
+
+    from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_windows import SLIP_SCALE, WindowProblem
+
+    st, inp, x0, nlp = _oval_nlp(car, oval)
     e = inp.n_steps // 3                                    # the first corner is inside
     first = first_influence(inp, inp.n_controls + inp.n_sections)
     D = np.flatnonzero(first < e)
@@ -268,18 +275,10 @@ def test_a_windows_nlp_built_once_gives_the_numbers_of_a_fresh_one_for_other_val
     cost, gradient and states are those of a problem built afresh from the same values."""
     import dataclasses
 
-    from inerter.solver.ocp.mloa_guess import start_on_line
-    from inerter.solver.ocp.mloa_inputs import qss_reference
-    from inerter.solver.ocp.mloa_nlp import build_lap_nlp, solve_lbfgsb
+    from inerter.solver.ocp.mloa_nlp import solve_lbfgsb
     from inerter.solver.ocp.mloa_windows import WindowProblem
 
-    st = MloaSettings(f_max=20.0)
-    loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
-    lines = default_lines(oval, st)
-    inp = build_inputs(loop, oval, st, lines=lines, v_ref=qss_reference(car, oval, lines))
-    x0 = start_on_line(loop.model, inp, 0.9)
-    nlp = build_lap_nlp(inp, loop.step_function(pid=True), x0, inp.pn_scaled_reference(0.9),
-                        np.zeros(inp.n_controls), 2.0, 0.0)
+    st, inp, x0, nlp = _oval_nlp(car, oval)
     n_dec = inp.n_controls + inp.n_sections
     first = first_influence(inp, n_dec)
     a, e = inp.n_steps // 3, 2 * inp.n_steps // 3
