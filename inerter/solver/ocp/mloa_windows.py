@@ -106,18 +106,20 @@ def first_influence(inp, n_design: int) -> np.ndarray:
     return first
 
 
-def _split(M, a: int, e: int, y: np.ndarray, D: np.ndarray, yl):
-    """Rows ``a:e`` of ``M @ y`` as ``(const, linear)``: the entries ``D`` of ``y`` left out of
-    ``const`` [numpy] and ``linear`` their part as an expression of the symbols ``yl`` (None: no
-    entry of ``D`` in ``M``); ``yl`` None gives ``const`` alone."""
-    Ms = sparse.csr_matrix(M)[a:e]
+def _fixed_part(Ms, y: np.ndarray, D: np.ndarray) -> np.ndarray:
+    """``Ms @ y`` with the entries ``D`` of ``y`` left out (a window's constant part) [numpy]."""
     y_fix = np.array(y[:Ms.shape[1]], float)
+    y_fix[D[D < Ms.shape[1]]] = 0.0
+    return Ms @ y_fix
+
+
+def _free_part(Ms, D: np.ndarray, yl):
+    """The part of ``Ms @ y`` that the entries ``D`` of ``y`` contribute, as an expression of the
+    symbols ``yl`` (None: no entry of ``D`` in ``Ms``)."""
     Dm = D[D < Ms.shape[1]]
-    y_fix[Dm] = 0.0
-    const = Ms @ y_fix
-    if yl is None or len(Dm) == 0:
-        return const, None
-    return const, ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
+    if len(Dm) == 0:
+        return None
+    return ca.mtimes(_to_casadi(Ms[:, Dm]), yl[:len(Dm)])
 
 
 #: metres of track-limit excess per radian of slip angle beyond ``slip_limit`` (the window NLPs'
@@ -129,8 +131,8 @@ class WindowTemplate:
     """One window's NLP as expressions of its decisions and of parameters (built once per window).
 
     The window ``(a, e, D)`` is the same NLP in every sweep but for numbers: the start state
-    ``x_a``, the contributions of the decisions it does not own (``const`` of
-    :func:`_split`) and the RMS linearisation's scale.  Those are the parameter vector ``P``,
+    ``x_a``, the contributions of the decisions it does not own (:func:`_fixed_part`) and the
+    RMS linearisation's scale.  Those are the parameter vector ``P``,
     so its casadi Functions (the window solver's cost and gradient, ``memo``) are built once
     and reused by every later sweep (the session-8 profile: ~0.4 s per window and sweep for
     the symbolic gradient alone).  The parameters enter as the constants did before: the
@@ -141,21 +143,23 @@ class WindowTemplate:
         inp = nlp.inp
         p = inp.n_controls
         n = e - a
-        y = np.zeros(len(nlp.y0))
         yl = ca.MX.sym("yw", len(D))
         x_a = ca.MX.sym("x_a", len(nlp.x_start))
+        # the horizon's rows of the decision maps (p_value needs them in every sweep)
+        self._maps = [sparse.csr_matrix(M)[a:e] for M in inp.dec_maps]
+        self._target = sparse.csr_matrix(inp.target_map[2])[a:e]
         # decisions are ordered (controls, section weights): D's control entries come first
         c_rows = [ca.MX.sym(f"pd{i}", 1, n) for i in range(len(inp.dec_maps))]
         rows = []
-        for M, c in zip(inp.dec_maps, c_rows, strict=True):
-            lin = _split(M, a, e, y, D, yl)[1]
+        for Ms, c in zip(self._maps, c_rows, strict=True):
+            lin = _free_part(Ms, D, yl)
             rows.append(c if lin is None else c + lin.T)
         X = nlp.maps(x_a, ca.DM(nlp.pn[:, a:e]), ca.vertcat(*rows), inp.h[a:e])
         n_nodes = X[IDX["n"], :].T
-        n_mcp, dn, W = inp.target_map
+        n_mcp, dn, _ = inp.target_map
         De = D[D >= p] - p
         c_w = ca.MX.sym("w_eps", n)
-        lin = _split(W, a, e, y[p:], De, yl[len(D) - len(De):])[1]
+        lin = _free_part(self._target, De, yl[len(D) - len(De):])
         w_eps = c_w if lin is None else c_w + lin
         dev = n_nodes - (ca.DM(n_mcp[a:e]) + ca.DM(dn[a:e]) * w_eps)
         h = np.asarray(inp.h[a:e], float)
@@ -180,10 +184,10 @@ class WindowTemplate:
 
     def p_value(self, nlp: LapNlp, y: np.ndarray, x_a: np.ndarray, rms0: float) -> np.ndarray:
         """The parameters for decision ``y`` (entries ``D`` left out), start ``x_a`` and RMS ``rms0``."""
-        inp, D, a, e = nlp.inp, self.D, self.a, self.e
+        inp, D = nlp.inp, self.D
         p = inp.n_controls
-        consts = [_split(M, a, e, y, D, None)[0] for M in inp.dec_maps]
-        w0 = _split(inp.target_map[2], a, e, y[p:], D[D >= p] - p, None)[0]
+        consts = [_fixed_part(Ms, y, D) for Ms in self._maps]
+        w0 = _fixed_part(self._target, y[p:], D[D >= p] - p)
         H = float(np.sum(inp.h))
         return np.concatenate([np.asarray(x_a, float).ravel(), *consts, w0, [2.0 * H * max(rms0, 1e-3)]])
 
