@@ -120,7 +120,14 @@ class MloaSettings:
         hairpin track (``axle``: 6 ms), so ``axle`` stays the default (docs/lts.md).
     start_range : float
         Bound on the relative change of the start speed (a decision: the flying lap
-        starts as fast as it can end); 0 keeps the initial guess's start.
+        starts as fast as it can end); 0 keeps the initial guess's start.  Whole-lap solvers
+        only (no window owns the start speed).
+    periodic_start : bool
+        ``solver: windows``: the lap starts as it ends (:mod:`.mloa_periodic`): after every
+        sweep the start state is set to the end state, and the last window prices its exit
+        state by the lap time's gradient with respect to the start instead of keeping the
+        flying-lap condition.  False: the initial guess's flying start, fixed, with the end
+        at least as fast.
     time_limit : float
         Wall-clock limit of the NLP solve [s] (0: none); the best lap so far is
         returned, ``converged=False``.
@@ -215,6 +222,7 @@ class MloaSettings:
     penalty_margin: float = 0.02
     penalty_width: float = 0.02
     start_range: float = 0.0
+    periodic_start: bool = True
     threshold: float = 0.95
     brake_limit: str = "axle"
     lateral_acc: float = 25.0
@@ -293,6 +301,7 @@ class MloaSettings:
             stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
             contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0),
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
+            periodic_start=node.boolean("periodic_start", d.periodic_start),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
             slip_limit=node.quantity("slip_limit", "rad", d.slip_limit, min=0.0, max=1.5),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
@@ -498,7 +507,9 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         else:
             step_nlp, pn_nlp = step, inp.pn
         u_lim = st.offset_limit if st.speed_feedback else 1.0
-        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range, st.slip_limit)
+        reset = (IDX["t"], len(x0) - 1) if st.speed_feedback else (IDX["t"],)   # (the PID integral)
+        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range, st.slip_limit,
+                            line_reset=reset)
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
         total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
         with bar("mloa", total=total) as task:
@@ -520,13 +531,14 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         break
     if not (exc <= 1e-3 and fly <= FLYING_TOL):
         converged = False
-    x_start = start_state(x0, float(y_sol[p + m]))
+    x_start = start_state(rep.get("x_start", x0), float(y_sol[p + m]))
     result = _result(loop, inp, x_start, y_sol[:p + m], step_nlp, st, pn_nlp, st.speed_feedback)
     result.update(converged=converged, message=status, iterations=rec.iterations,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
                   initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),
                   reference_speed=reference, timings_s=timings, solver=st.solver,
-                  start_speed_change=float(y_sol[p + m]), n_evaluations=int(rep.get("n_eval", 0)),
+                  start_speed_change=float(x_start[IDX["u"]] / x0[IDX["u"]] - 1.0),
+                  settle_passes=int(rep.get("settle_passes", 0)), n_evaluations=int(rep.get("n_eval", 0)),
                   restarts=int(rep.get("restarts", 0)), started_from=started,
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,

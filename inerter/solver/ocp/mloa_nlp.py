@@ -78,6 +78,8 @@ class LapNlp:
     p: ca.MX | None = None
     p_value: ca.DM | np.ndarray | None = None
     memo: dict | None = None
+    x_end: ca.MX | None = None   # the state at the end of the lap (whole-lap expressions only)
+    line_reset: tuple = ()       # state entries that restart at the line (time, PID integral)
 
     def params(self) -> tuple[ca.MX, ca.DM]:
         """The parameter symbol and its value (empty without parameters)."""
@@ -96,17 +98,20 @@ class LapNlp:
 
 def start_state(x0, sigma0):
     """``x0`` with its speeds (:data:`SPEED_STATES`) scaled by ``1 + sigma0`` (numpy or casadi)."""
-    x0 = np.asarray(x0, float)
-    scale = np.zeros(len(x0))
+    symbolic = isinstance(x0, (ca.MX, ca.SX))
+    if not symbolic:
+        x0 = np.asarray(x0, float)
+    scale = np.zeros(x0.shape[0])
     for name in SPEED_STATES:
         scale[IDX[name]] = 1.0
-    if isinstance(sigma0, (ca.MX, ca.SX)):
-        return ca.DM(x0) * (1 + sigma0 * ca.DM(scale))
+    if symbolic or isinstance(sigma0, (ca.MX, ca.SX)):
+        return (x0 if symbolic else ca.DM(x0)) * (1 + sigma0 * ca.DM(scale))
     return x0 * (1.0 + float(sigma0) * scale)
 
 
 def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np.ndarray,
-                  u_lim: float, start_range: float, slip_limit: float = 0.0) -> LapNlp:
+                  u_lim: float, start_range: float, slip_limit: float = 0.0,
+                  line_reset=None) -> LapNlp:
     """The lap's expressions for RK4 step ``step`` from the flying start ``x0``.
 
     Parameters
@@ -127,11 +132,17 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     slip_limit : float
         Bound on both axles' slip angles [rad] that the window NLPs add to the track limits
         (:class:`mloa_windows.WindowProblem`; 0: none).
+    line_reset : sequence of int, optional
+        State entries that restart at 0 at the line (default: the time; with the speed
+        tracker in the loop also its integral, the last entry): a periodic start
+        (:mod:`.mloa_periodic`) takes the rest from the lap's end.
     """
     p, m = inp.n_controls, inp.n_sections
     Y = ca.MX.sym("y", p + m + 1)
     PD = inp.pd_symbolic(Y[:p], Y[p:p + m])
-    X0 = start_state(x0, Y[p + m])
+    x0 = np.asarray(x0, float)
+    Xs = ca.MX.sym("x_start", len(x0))     # the flying start: a parameter (``solver: windows``
+    X0 = start_state(Xs, Y[p + m])         # moves it with the lap's end, ``periodic_start``)
     maps = StepMaps(step)
     X = maps(X0, ca.DM(pn), PD, inp.h)
     lap = X[IDX["t"], -1]
@@ -145,8 +156,9 @@ def build_lap_nlp(inp, step: ca.Function, x0: np.ndarray, pn: np.ndarray, u0: np
     lb = np.concatenate([-u_lim * np.ones(p), np.zeros(m), [-start_range]])
     ub = np.concatenate([u_lim * np.ones(p), np.ones(m), [start_range]])
     return LapNlp(Y, lap, rms, excess, np.concatenate([h, h]), flying, y0, lb, ub, p + m + 1,
-                  inp=inp, step=step, maps=maps, pn=np.asarray(pn, float), x_start=start_state(x0, 0.0),
-                  slip_limit=float(slip_limit))
+                  inp=inp, step=step, maps=maps, pn=np.asarray(pn, float), x_start=x0.copy(),
+                  slip_limit=float(slip_limit), p=Xs, p_value=ca.DM(x0), memo={}, x_end=X[:, -1],
+                  line_reset=tuple(line_reset) if line_reset is not None else (IDX["t"],))
 
 
 class Recorder:
@@ -166,32 +178,45 @@ class Recorder:
         self.best: tuple[float, np.ndarray] | None = None
         self.least: tuple[float, np.ndarray] | None = None     # (max excess, y) of finite iterates
         self.last: np.ndarray | None = None
+        self._last_tag = None
         self.history: list[dict] = []
 
-    def record(self, y: np.ndarray, values=None, merit: float | None = None) -> None:
-        """Log iterate ``y``; the best feasible one is the lowest ``merit`` (default: the cost)."""
+    def record(self, y: np.ndarray, values=None, merit: float | None = None, tag=None) -> None:
+        """Log iterate ``y``; the best feasible one is the lowest ``merit`` (default: the cost).
+
+        ``tag`` is kept with it and returned by :meth:`choice_tag` (the window sweeps: the lap's
+        start state, which moves with ``periodic_start``)."""
         lap, rms, cost, exc, fly = values if values is not None else self.evaluate(y)
         feasible = bool(np.isfinite(cost) and exc <= self.feas_tol and fly <= self.speed_tol)
         self.history.append({"iteration": self.iterations, "cost": cost, "lap_time_s": lap,
                              "rms_deviation_m": rms, "max_track_excess_m": exc, "feasible": feasible})
         merit = cost if merit is None else merit
+        entry = (np.array(y, float), tag)
         if feasible and (self.best is None or merit < self.best[0]):
-            self.best = (merit, np.array(y, float))
+            self.best = (merit, *entry)
         if np.isfinite(cost) and np.isfinite(exc) and (self.least is None or exc < self.least[0]):
-            self.least = (float(exc), np.array(y, float))
-        self.last = np.array(y, float)
+            self.least = (float(exc), *entry)
+        self.last = entry[0]
+        self._last_tag = tag
         self.iterations += 1
         self.task.advance(1, description=f"mloa it {self.iterations}: cost {cost:.4f}, lap {lap:.3f} s")
+
+    def _chosen(self):
+        if self.best is not None:
+            return self.best[1:]
+        if self.least is not None:
+            return self.least[1:]
+        return self.last, self._last_tag
 
     def choice(self) -> np.ndarray | None:
         """The best feasible iterate; without one, the finite iterate with the least track-limit
         excess (an unconverged lap is reported as the closest to a valid one, not the last
         tried); else the last."""
-        if self.best is not None:
-            return self.best[1]
-        if self.least is not None:
-            return self.least[1]
-        return self.last
+        return self._chosen()[0]
+
+    def choice_tag(self):
+        """The ``tag`` recorded with :meth:`choice` (None: none was given)."""
+        return self._chosen()[1]
 
 
 #: weight [s/(m/s)^2] and onset width [m/s] of the flying-lap penalty (end speed below start speed)

@@ -63,6 +63,7 @@ from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
+from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
 
 
@@ -127,6 +128,51 @@ def _free_part(Ms, D: np.ndarray, yl):
 SLIP_SCALE = 10.0
 
 
+class _Segment:
+    """Steps ``a..e-1`` of a window driven from state ``x_in``: the decision maps' rows there,
+    their parameters (the contributions of the decisions the window does not own) and the
+    states, line deviation and constraint excesses as expressions of the window's decisions
+    ``yl`` (the entries ``D`` of the lap's decision vector)."""
+
+    def __init__(self, nlp: LapNlp, D: np.ndarray, yl, a: int, e: int, x_in) -> None:
+        inp = nlp.inp
+        p = inp.n_controls
+        n = e - a
+        # the rows of the decision maps (p_value needs them in every sweep)
+        self._maps = [sparse.csr_matrix(M)[a:e] for M in inp.dec_maps]
+        self._target = sparse.csr_matrix(inp.target_map[2])[a:e]
+        # decisions are ordered (controls, section weights): D's control entries come first
+        c_rows = [ca.MX.sym(f"pd{i}", 1, n) for i in range(len(inp.dec_maps))]
+        rows = []
+        for Ms, c in zip(self._maps, c_rows, strict=True):
+            lin = _free_part(Ms, D, yl)
+            rows.append(c if lin is None else c + lin.T)
+        X = nlp.maps(x_in, ca.DM(nlp.pn[:, a:e]), ca.vertcat(*rows), inp.h[a:e])
+        n_nodes = X[IDX["n"], :].T
+        n_mcp, dn, _ = inp.target_map
+        De = D[D >= p] - p
+        c_w = ca.MX.sym("w_eps", n)
+        lin = _free_part(self._target, De, yl[len(D) - len(De):])
+        w_eps = c_w if lin is None else c_w + lin
+        dev = n_nodes - (ca.DM(n_mcp[a:e]) + ca.DM(dn[a:e]) * w_eps)
+        h = np.asarray(inp.h[a:e], float)
+        excess = [n_nodes - ca.DM(inp.w_left_lim[a:e]), -n_nodes - ca.DM(inp.w_right_lim[a:e])]
+        if nlp.slip_limit > 0:      # the slip-angle bound, in metres of track-limit excess
+            for name in ("alpha_f", "alpha_r"):
+                alpha = X[IDX[name], :].T
+                excess.append(SLIP_SCALE * (ca.sqrt(alpha * alpha + 1e-6) - nlp.slip_limit))
+        self.X, self.S = X, ca.sum1(ca.DM(h) * dev ** 2)
+        self.excess, self.weights = excess, [h] * len(excess)
+        self.params = [*[c.T for c in c_rows], c_w]
+        self.D, self.p = D, p
+
+    def p_value(self, y: np.ndarray) -> list[np.ndarray]:
+        """The segment's parameter values for decision ``y`` (entries ``D`` left out)."""
+        D, p = self.D, self.p
+        return [*[_fixed_part(Ms, y, D) for Ms in self._maps],
+                _fixed_part(self._target, y[p:], D[D >= p] - p)]
+
+
 class WindowTemplate:
     """One window's NLP as expressions of its decisions and of parameters (built once per window).
 
@@ -137,59 +183,61 @@ class WindowTemplate:
     and reused by every later sweep (the session-8 profile: ~0.4 s per window and sweep for
     the symbolic gradient alone).  The parameters enter as the constants did before: the
     numbers are the same.
+
+    The lap's last window (``e`` the last step) ends at the line.  With ``wrap`` > 0
+    (``periodic_start``, :mod:`.mloa_periodic`) its exit state is the next lap's start: the
+    horizon goes on over the line, from that state with the time and the ``line_reset``
+    entries restarted, through steps ``0..wrap-1`` (the first window's committed stretch, its
+    decisions fixed), whose time, line deviation and limits count too.  Else the end must be
+    at least as fast as the parameter ``u_ref`` (the flying-lap condition).
     """
 
-    def __init__(self, nlp: LapNlp, D: np.ndarray, a: int, e: int) -> None:
+    def __init__(self, nlp: LapNlp, D: np.ndarray, a: int, e: int, wrap: int = 0) -> None:
         inp = nlp.inp
-        p = inp.n_controls
-        n = e - a
         yl = ca.MX.sym("yw", len(D))
         x_a = ca.MX.sym("x_a", len(nlp.x_start))
-        # the horizon's rows of the decision maps (p_value needs them in every sweep)
-        self._maps = [sparse.csr_matrix(M)[a:e] for M in inp.dec_maps]
-        self._target = sparse.csr_matrix(inp.target_map[2])[a:e]
-        # decisions are ordered (controls, section weights): D's control entries come first
-        c_rows = [ca.MX.sym(f"pd{i}", 1, n) for i in range(len(inp.dec_maps))]
-        rows = []
-        for Ms, c in zip(self._maps, c_rows, strict=True):
-            lin = _free_part(Ms, D, yl)
-            rows.append(c if lin is None else c + lin.T)
-        X = nlp.maps(x_a, ca.DM(nlp.pn[:, a:e]), ca.vertcat(*rows), inp.h[a:e])
-        n_nodes = X[IDX["n"], :].T
-        n_mcp, dn, _ = inp.target_map
-        De = D[D >= p] - p
-        c_w = ca.MX.sym("w_eps", n)
-        lin = _free_part(self._target, De, yl[len(D) - len(De):])
-        w_eps = c_w if lin is None else c_w + lin
-        dev = n_nodes - (ca.DM(n_mcp[a:e]) + ca.DM(dn[a:e]) * w_eps)
-        h = np.asarray(inp.h[a:e], float)
+        seg = _Segment(nlp, D, yl, a, e, x_a)
+        X = seg.X
+        lap, S, excess, weights = X[IDX["t"], -1], seg.S, list(seg.excess), list(seg.weights)
         scale = ca.MX.sym("rms_scale")
-        rms = ca.sum1(ca.DM(h) * dev ** 2) / scale                # d rms = dS / (2 H rms)
-        excess = ca.vertcat(n_nodes - ca.DM(inp.w_left_lim[a:e]), -n_nodes - ca.DM(inp.w_right_lim[a:e]))
-        weights = [h, h]
-        if nlp.slip_limit > 0:      # the slip-angle bound, in metres of track-limit excess
-            for name in ("alpha_f", "alpha_r"):
-                alpha = X[IDX[name], :].T
-                excess = ca.vertcat(excess, SLIP_SCALE * (ca.sqrt(alpha * alpha + 1e-6) - nlp.slip_limit))
-                weights.append(h)
-        if e == inp.n_steps:
-            flying = float(nlp.x_start[IDX["u"]]) - X[IDX["u"], -1]
-        else:
-            flying = ca.MX(-1.0)
-        self.P = ca.vertcat(x_a, *[c.T for c in c_rows], c_w, scale)
-        self.parts = (yl, X[IDX["t"], -1], rms, excess, np.concatenate(weights), flying)
+        segments, end = [seg], []
+        wrap = int(wrap) if e == inp.n_steps else 0
+        flying = ca.MX(-1.0)
+        if wrap > 0:               # over the line: the next lap's first stretch
+            mask = np.ones(X.shape[0])
+            mask[list(nlp.line_reset)] = 0.0
+            over = _Segment(nlp, D, yl, 0, wrap, X[:, -1] * ca.DM(mask))
+            lap, S = lap + over.X[IDX["t"], -1], S + over.S
+            excess += over.excess
+            weights += over.weights
+            segments.append(over)
+        elif e == inp.n_steps:     # the flying-lap condition
+            u_ref = ca.MX.sym("u_ref")
+            flying = u_ref - X[IDX["u"], -1]
+            end = [u_ref]
+        rms = S / scale                                            # d rms = dS / (2 H rms)
+        self.P = ca.vertcat(x_a, *seg.params, scale, *[q for g in segments[1:] for q in g.params], *end)
+        self.parts = (yl, lap, rms, ca.vertcat(*excess), np.concatenate(weights), flying)
         self.states = ca.Function("window_states", [yl, self.P], [X])
+        self.lap = ca.Function("window_lap", [yl, self.P], [lap])
         self.memo: dict = {}
-        self.D, self.a, self.e = D, a, e
+        self.D, self.a, self.e, self.wrap = D, a, e, wrap
+        self._segments, self._end = segments, bool(end)
 
-    def p_value(self, nlp: LapNlp, y: np.ndarray, x_a: np.ndarray, rms0: float) -> np.ndarray:
-        """The parameters for decision ``y`` (entries ``D`` left out), start ``x_a`` and RMS ``rms0``."""
-        inp, D = nlp.inp, self.D
-        p = inp.n_controls
-        consts = [_fixed_part(Ms, y, D) for Ms in self._maps]
-        w0 = _fixed_part(self._target, y[p:], D[D >= p] - p)
-        H = float(np.sum(inp.h))
-        return np.concatenate([np.asarray(x_a, float).ravel(), *consts, w0, [2.0 * H * max(rms0, 1e-3)]])
+    def p_value(self, nlp: LapNlp, y: np.ndarray, x_a: np.ndarray, rms0: float,
+                end: EndTerms | None = None) -> np.ndarray:
+        """The parameters for decision ``y`` (entries ``D`` left out), start ``x_a``, RMS ``rms0``
+        and, for the lap's last window, the flying-lap condition's ``end.u_ref`` (default: the
+        lap's start speed)."""
+        H = float(np.sum(nlp.inp.h))
+        first, *others = self._segments
+        parts = [np.asarray(x_a, float).ravel(), *first.p_value(y), [2.0 * H * max(rms0, 1e-3)]]
+        for g in others:
+            parts += g.p_value(y)
+        if self._end:
+            end = end or EndTerms.fixed(nlp.x_start)
+            parts.append([end.u_ref])
+        return np.concatenate(parts)
 
 
 class WindowProblem:
@@ -201,12 +249,13 @@ class WindowProblem:
     """
 
     def __init__(self, nlp: LapNlp, y: np.ndarray, D: np.ndarray, a: int, e: int,
-                 x_a: np.ndarray, rms0: float, cache: dict) -> None:
-        key = (a, e, D.tobytes())
+                 x_a: np.ndarray, rms0: float, cache: dict, end: EndTerms | None = None) -> None:
+        wrap = end.wrap if end is not None else 0
+        key = (a, e, D.tobytes(), wrap)
         if key not in cache:
-            cache[key] = WindowTemplate(nlp, D, a, e)
+            cache[key] = WindowTemplate(nlp, D, a, e, wrap)
         tpl = cache[key]
-        pv = ca.DM(tpl.p_value(nlp, y, x_a, rms0))     # (a DM: numpy's ~70k entries cost 5 ms a call)
+        pv = ca.DM(tpl.p_value(nlp, y, x_a, rms0, end))     # (a DM: numpy's ~70k entries cost 5 ms a call)
         yl, lap, rms, excess, h2, flying = tpl.parts
         self.nlp = LapNlp(yl, lap, rms, excess, h2, flying, np.array(y[D], float), nlp.lb[D], nlp.ub[D],
                           len(D), p=tpl.P, p_value=pv, memo=tpl.memo)
@@ -217,6 +266,14 @@ class WindowProblem:
         """The horizon's states for the window's decisions ``y_w``."""
         return self._tpl.states(y_w, self._pv)
 
+    def wraps(self) -> bool:
+        """True when the horizon goes on over the line (:class:`WindowTemplate`)."""
+        return self._tpl.wrap > 0
+
+    def lap_finite(self) -> bool:
+        """True when the window's time (over the line too) is finite at its start point."""
+        return bool(np.isfinite(float(self._tpl.lap(self.nlp.y0, self._pv))))
+
 
 def solve_windows(nlp: LapNlp, st, task) -> dict:
     """Sweeps of window NLPs (module docstring).  Returns the solver report (as :mod:`.mloa_nlp`)."""
@@ -225,16 +282,20 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     inp = nlp.inp
     p, m = inp.n_controls, inp.n_sections
     n_dec = p + m
-    F = ca.Function("lap_eval", [nlp.y], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
-                                          ca.mmax(nlp.excess), nlp.flying])
+    P, _ = nlp.params()
+    F = ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
+                                             ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+    periodic = PeriodicStart(nlp, F, nlp.line_reset) if st.periodic_start else None
 
     def evaluate(y):
-        return tuple(float(v) for v in F(y))
+        return tuple(float(v) for v in F(y, nlp.params()[1])[:5])
 
     rec = Recorder(evaluate, task)
     y = np.array(nlp.y0, float)
-    vals = evaluate(y)
-    rec.record(y, vals)
+    # periodic: the initial guess's lap from its own end (its decisions stay), then each sweep
+    # from the end of the lap before it
+    vals = periodic.settle(y) if periodic is not None else evaluate(y)
+    rec.record(y, vals, tag=np.array(nlp.x_start, float))
     plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
     first = first_influence(inp, n_dec)
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
@@ -246,6 +307,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     while n_whole < int(st.max_sweeps):
         sweep += 1
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
+        if periodic is not None:
+            ctx.end = periodic.end_terms(plan)
         k = (split_index(window_work(nlp, y, plan, p, n_dec), straights)
              if sweep < st.split_sweeps and np.isfinite(cost) else 0)
         if k > 0:
@@ -259,19 +322,27 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         if out["status"]:
             status = out["status"]
             break
-        new = evaluate(y)
-        rec.record(y, new)
+        new = periodic.values(y) if periodic is not None else evaluate(y)
+        rec.record(y, new, tag=np.array(nlp.x_start, float))
+        if periodic is not None:
+            periodic.carry()
         gain = cost - new[2]
         cost, vals = new[2], new
-        if not split and out["all_ok"] and gain <= st.tol * max(abs(cost), 1.0):
+        periodic_ok = periodic is None or abs(new[4]) <= FLYING_TOL      # (it ends as it started)
+        if not split and out["all_ok"] and periodic_ok and gain <= st.tol * max(abs(cost), 1.0):
             success = True
             status = (f"converged: every window's NLP converged and sweep {sweep + 1} lowered the "
                       f"cost by {gain:.2e} (<= {st.tol:g} relative)")
             break
-        status = f"{sweep + 1} sweeps: the last lowered the cost by {gain:.3g}"
+        status = f"{sweep + 1} sweeps: the last lowered the cost by {gain:.3g}" + (
+            "" if periodic_ok else f" and ended {-new[4]:+.2f} m/s from its start speed")
     y_best = rec.choice() if rec.iterations else y
+    if periodic is not None and rec.choice_tag() is not None:
+        periodic.set(rec.choice_tag())          # (``evaluate`` then values the chosen lap)
     return {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
-            "evaluate": evaluate, "n_eval": n_eval, "windows": log}
+            "evaluate": evaluate, "n_eval": n_eval, "windows": log,
+            "x_start": np.array(nlp.x_start, float),
+            "settle_passes": periodic.passes if periodic is not None else 0}
 
 
 class _Chain:
@@ -281,6 +352,7 @@ class _Chain:
         self.nlp, self.st, self.plan, self.first = nlp, st, plan, first
         self.p, self.n_dec, self.local, self.t_end = p, n_dec, local, t_end
         self.cache: dict = {}      # WindowTemplate per window, kept over the sweeps
+        self.end: EndTerms | None = None     # the last window's end terms (None: fixed start)
 
     def run(self, y: np.ndarray, x: np.ndarray, windows, sweep: int, rms0: float, task,
             note: str = "") -> dict:
@@ -298,7 +370,7 @@ class _Chain:
             if remaining <= 0:
                 return {"log": log, "n_eval": n_eval, "all_ok": False, "status": "time limit reached"}
             if np.any((first >= a) & (first < e)):
-                prob = _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p)
+                prob = _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, self.end)
                 if prob is None:
                     back = self._revert(y, y_start, x_at, i, rms0)
                     if back is None:
@@ -374,7 +446,7 @@ class _Chain:
                 x_i = X[:, a - a_j - 1]
             if not np.all(np.isfinite(x_i)):
                 continue
-            prob = _start_problem(nlp, cand, a, b, e, x_i, rms0, cache, first, p)
+            prob = _start_problem(nlp, cand, a, b, e, x_i, rms0, cache, first, p, self.end)
             if prob is not None:
                 y[:] = cand
                 return j, x_i, prob
@@ -392,7 +464,7 @@ def _spin_step(prob: WindowProblem) -> int | None:
     return None if len(bad) == 0 else int(bad[0])
 
 
-def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p):
+def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, end=None):
     """The window's problem from a start point whose lap is finite, or None.
 
     Later sweeps move a window's start state (the windows before it changed); its old
@@ -406,14 +478,19 @@ def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p):
         D = np.flatnonzero((first >= a) & (first < e))
         if reset:
             y_try[D[D < p]] = 0.0
-        prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, cache)
+        prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, cache, end)
         k = _spin_step(prob)
         if k is None:
+            if prob.wraps() and not prob.lap_finite():
+                # over the line the next lap's first offsets spin the car from this exit (they
+                # were solved from the lap's start, a limit lap can be that sensitive to it): the
+                # flying-lap condition against the current start instead
+                prob = WindowProblem(nlp, y_try, D, a, e, x, rms0, cache, EndTerms(end.u_ref, 0))
             return prob
         e_cut = int(np.searchsorted(inp.nodes, inp.nodes[a + k] - SPIN_BACKOFF))
         if e_cut > b:
             D = np.flatnonzero((first >= a) & (first < e_cut))
-            prob = WindowProblem(nlp, y_try, D, a, e_cut, x, rms0, cache)
+            prob = WindowProblem(nlp, y_try, D, a, e_cut, x, rms0, cache, end)
             if _spin_step(prob) is None:
                 return prob
     return None

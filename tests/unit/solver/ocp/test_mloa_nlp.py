@@ -116,3 +116,23 @@ def test_recorder_prefers_the_best_feasible_iterate_then_the_least_excess():
     rec.record(np.array([4.0]), (101.0, 1.0, 101.5, -0.1, 0.0))    # feasible
     rec.record(np.array([5.0]), (100.8, 1.0, 101.3, -0.2, 0.0))    # feasible and better
     assert rec.choice()[0] == 5.0 and rec.best[0] == pytest.approx(101.3)
+
+
+def test_recorder_returns_the_tag_recorded_with_its_choice():
+    # the window sweeps tag each lap with its start state (periodic_start moves it)
+    from inerter.solver.ocp.mloa_nlp import Recorder
+
+    class _Task:
+        def advance(self, *a, **k):
+            pass
+
+    rec = Recorder(lambda y: None, _Task())
+    assert rec.choice_tag() is None
+    rec.record(np.array([1.0]), (100.0, 1.0, 100.5, 0.4, 0.0), tag="off")          # infeasible
+    assert rec.choice_tag() == "off"                                # (the least excess so far)
+    rec.record(np.array([2.0]), (99.0, 1.0, 99.5, -0.1, 0.0), tag="best")
+    rec.record(np.array([3.0]), (101.0, 1.0, 101.5, -0.1, 0.0), tag="last")
+    assert rec.choice()[0] == 2.0 and rec.choice_tag() == "best"
+    untagged = Recorder(lambda y: None, _Task())
+    untagged.record(np.array([1.0]), (100.0, 1.0, 100.5, -0.1, 0.0))
+    assert untagged.choice()[0] == 1.0 and untagged.choice_tag() is None
