@@ -210,6 +210,9 @@ class PreviewSteering:
         kinematic ``l kappa`` at zero error, so without it the understeer part is bought with a
         path error (about 1.4 m per 0.015 rad at 40 m/s).  It feeds the slip back through the
         front slip's response to the steer (about 1): below 1 the loop gain stays below 1.
+        Default 0.3 since session 10 (with the periodic flying lap of the window sweeps the
+        database circuits, the Bahrain-like lap and the high-downforce car all land within
+        +2 % of the QSS; at 0 Budapest, Norisring and Monza did not; docs/lts.md session 10).
         0: eq. 6.17 as printed.
     """
 
@@ -221,7 +224,7 @@ class PreviewSteering:
     delta_max: float = field(default=0.35, metadata=POSITIVE)
     lever_min: float = field(default=4.0, metadata=POSITIVE)
     k_yaw: float = 0.0
-    k_understeer: float = field(default=0.0, metadata={"below": 1.0})
+    k_understeer: float = field(default=0.3, metadata={"below": 1.0})
 
     def levers(self, v_ref: np.ndarray) -> np.ndarray:
         """Preview distances ``(K, P)`` [m] at reference speeds ``v_ref`` [m/s]."""

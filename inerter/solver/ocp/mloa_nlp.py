@@ -326,9 +326,24 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
                 break
             if "ABNORMAL" in status and res.nit == 0 and restarts > 0:
                 # a fresh start (no curvature memory: the projected steepest descent) from the
-                # best point found no step that lowers the cost: stationary to the lap's
-                # resolution (a kink of pedal or grip saturation, at the 1e-6 scale of the
-                # offsets), as far as a gradient method can tell
+                # best point found no step that lowers the cost.  Its line search asks for the
+                # Wolfe curvature condition, which a kink (pedal or grip saturation) can deny
+                # every step; a plain backtracking search along the same direction asks only
+                # for a lower cost (:func:`_kick`)
+                kicked = _kick(fun, y, nlp.lb, nlp.ub) if restarts <= st.restarts else None
+                if kicked is not None:
+                    y = kicked
+                    restarts += 1
+                    try:
+                        callback(y)
+                    except StopIteration:
+                        success = True
+                        status = (f"converged: the penalised cost fell by less than {st.tol:g} "
+                                  f"(relative) over the last {st.stall_iter} iterations")
+                        break
+                    continue
+                # stationary to the lap's resolution (at the 1e-6 scale of the offsets), as far
+                # as a gradient method can tell
                 success = True
                 status = ("converged: no descent along the projected steepest-descent direction "
                           "from the best point (a fresh line search failed at a kink of the lap)")
@@ -346,6 +361,35 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
         status = "time limit reached"
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
             "restarts": restarts, "y": rec.choice(), "evaluate": evaluate}
+
+
+#: the backtracking steps of :func:`_kick`: the largest moves a decision by this much [-], each
+#: next one is ``KICK_SHRINK`` times shorter, down to ``KICK_STEPS`` tries
+KICK_FIRST, KICK_SHRINK, KICK_STEPS = 0.1, 0.25, 10
+
+
+def _kick(fun, y: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray | None:
+    """A point that lowers ``fun`` along the projected steepest descent from ``y``, or None.
+
+    ``fun(y) -> (f, grad)``.  Backtracking from a step that moves the largest component by
+    :data:`KICK_FIRST`, shrinking by :data:`KICK_SHRINK`, projected onto the bounds; the first
+    step with a lower value wins (no curvature condition: at a kink of the lap none holds).
+    """
+    f0, g = fun(y)
+    g = np.asarray(g, float).ravel()
+    d = -g
+    d[((y <= lb) & (d < 0)) | ((y >= ub) & (d > 0))] = 0.0      # (bounds that are active)
+    big = float(np.max(np.abs(d))) if len(d) else 0.0
+    if not (np.isfinite(f0) and big > 0):
+        return None
+    t = KICK_FIRST / big
+    for _ in range(KICK_STEPS):
+        trial = np.clip(y + t * d, lb, ub)
+        f, _ = fun(trial)
+        if np.isfinite(f) and f < f0:
+            return trial
+        t *= KICK_SHRINK
+    return None
 
 
 #: scipy's own relative-reduction test per iteration, left at machine level: a single short

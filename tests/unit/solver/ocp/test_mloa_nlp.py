@@ -136,3 +136,24 @@ def test_recorder_returns_the_tag_recorded_with_its_choice():
     untagged = Recorder(lambda y: None, _Task())
     untagged.record(np.array([1.0]), (100.0, 1.0, 100.5, -0.1, 0.0))
     assert untagged.choice()[0] == 1.0 and untagged.choice_tag() is None
+
+
+def test_kick_finds_a_lower_point_along_the_steepest_descent_or_none():
+    # a kink the Wolfe line search cannot pass: f = |y0 - 1| + y1^2 (the window's penalised cost
+    # at a pedal or grip saturation looks like this at the 1e-6 scale)
+    from inerter.solver.ocp.mloa_nlp import _kick
+
+    def fun(y):
+        return abs(y[0] - 1.0) + y[1] ** 2, np.array([np.sign(y[0] - 1.0), 2.0 * y[1]])
+
+    lb, ub = np.full(2, -5.0), np.full(2, 5.0)
+    y = np.array([0.0, 1.0])
+    out = _kick(fun, y, lb, ub)
+    assert out is not None and fun(out)[0] < fun(y)[0]
+    # the first step moves the largest component by 0.1: here it already lowers the value
+    np.testing.assert_allclose(out, y + 0.1 * np.array([1.0, -2.0]) / 2.0)
+    # at the minimum (zero slope there) and where every descent leaves the bounds: nothing
+    assert _kick(fun, np.array([1.0, 0.0]), lb, ub) is None
+    assert _kick(fun, np.array([0.0, 0.0]), np.array([0.0, 0.0]), np.array([0.0, 5.0])) is None
+    # a value that only rises along the direction (a gradient pointing the wrong way): nothing
+    assert _kick(lambda y: (float(-y @ y), y.copy()), np.array([1.0, 0.0]), lb, ub) is None

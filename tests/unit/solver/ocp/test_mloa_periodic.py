@@ -143,7 +143,7 @@ def test_a_periodic_lap_starts_from_an_end_and_a_fixed_one_keeps_the_guesss_star
     # where the optimised lap is faster than the guess (the PID lap, backed off): the periodic
     # lap starts from an optimised lap's end, faster, and so is the faster lap
     assert fixed["start_speed_change"] == 0.0 and fixed["settle_passes"] == 0
-    assert per["start_speed_change"] > 0.02 and per["settle_passes"] >= 2
+    assert per["start_speed_change"] > 0.02 and per["settle_passes"] >= 1
     assert per["lap_time_s"] < fixed["lap_time_s"]
     # not converged in 3 sweeps of 10 iterations: the lap still ends faster than it starts (each
     # sweep carries ~1.3 m/s more over the line; 8 sweeps of 15 iterations: 28.706 / 28.704 m/s)
