@@ -7,7 +7,14 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
+CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
 RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
+
+
+def generic_car():
+    """The generic formula car's lap car (configs/cars/generic_formula.yaml)."""
+    from inerter.model.vehicle.car import load_car
+    return load_car(CAR)[0]
 
 
 def oval_nlp(car, oval, line_reset=None):

@@ -3,12 +3,10 @@ horizon over the line, and a solved oval lap whose start speed is its end speed.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import casadi as ca
 import numpy as np
 import pytest
-from lap_nlps import oval_nlp
+from lap_nlps import RIDE, generic_car, oval_nlp
 from lap_tracks import small_oval
 
 from inerter.model.vehicle.dynamics import IDX
@@ -17,15 +15,10 @@ from inerter.solver.ocp.mloa_nlp import simulate_stretch
 from inerter.solver.ocp.mloa_periodic import SETTLE_TOL, EndTerms, PeriodicStart, line_state
 from inerter.solver.ocp.mloa_windows import WindowProblem, first_influence, window_plan
 
-REPO = Path(__file__).resolve().parents[4]
-CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
-RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
-
 
 @pytest.fixture(scope="module")
 def car():
-    from inerter.model.vehicle.car import load_car
-    return load_car(CAR)[0]
+    return generic_car()
 
 
 @pytest.fixture(scope="module")

@@ -3,11 +3,9 @@ owns, and a solved lap on a small oval against the whole-lap solver and the QSS.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
-from lap_nlps import oval_nlp
+from lap_nlps import RIDE, generic_car, oval_nlp
 from lap_tracks import small_oval
 
 from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
@@ -16,15 +14,10 @@ from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
 from inerter.solver.ocp.mloa_windows import first_influence, window_plan
 
-REPO = Path(__file__).resolve().parents[4]
-CAR = REPO / "configs" / "cars" / "generic_formula.yaml"
-RIDE = REPO / "configs" / "cars" / "thesis_test_car.yaml"
-
 
 @pytest.fixture(scope="module")
 def car():
-    from inerter.model.vehicle.car import load_car
-    return load_car(CAR)[0]
+    return generic_car()
 
 
 @pytest.fixture(scope="module")
