@@ -123,11 +123,12 @@ class MloaSettings:
         starts as fast as it can end); 0 keeps the initial guess's start.  Whole-lap solvers
         only (no window owns the start speed).
     periodic_start : bool
-        ``solver: windows``: the lap starts as it ends (:mod:`.mloa_periodic`): after every
-        sweep the start state is set to the end state, and the last window prices its exit
-        state by the lap time's gradient with respect to the start instead of keeping the
-        flying-lap condition.  False: the initial guess's flying start, fixed, with the end
-        at least as fast.
+        ``solver: windows``: the lap starts as it ends (:mod:`.mloa_periodic`): each sweep
+        starts where the lap of the sweep before it ended, and the last window's horizon goes
+        on over the line through the first window's committed stretch instead of keeping the
+        flying-lap condition; a sweep converges only when its lap ends within ``FLYING_TOL`` of
+        its start speed.  False: the initial guess's flying start, fixed, with the end at least
+        as fast.
     time_limit : float
         Wall-clock limit of the NLP solve [s] (0: none); the best lap so far is
         returned, ``converged=False``.

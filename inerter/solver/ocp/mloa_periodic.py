@@ -8,10 +8,15 @@ guess's, the last window must reach the guess's end speed whatever its line cost
 ``k_understeer`` 0.3: the Parabolica's exit, the lap's last corner, ends 0.6 m past the track
 margin, docs/lts.md session 9).  With ``periodic_start`` (:class:`PeriodicStart`):
 
-* after every sweep the start state is set to the end state (time and the speed tracker's
-  integral reset to 0, as the initial guess's flying start) and the lap is simulated again
-  until the start speed moves by less than :data:`SETTLE_TOL` (a fixed point: the start's
-  influence fades within the first corners; 1-3 passes);
+* each sweep starts where the lap of the sweep before it ended (:meth:`PeriodicStart.carry`:
+  the end state with the time and the speed tracker's integral restarted, as the initial
+  guess's flying start), so its first window is solved again from there; the initial guess's
+  lap, whose decisions stay, is first settled onto its own end (:meth:`PeriodicStart.settle`:
+  simulated again until the start speed moves by less than :data:`SETTLE_TOL`, 1-2 passes).
+  Settling every sweep's lap that way was tried and dropped: a first window solved to the limit
+  can be on the edge of a spin (Monza's first chicane: from the lap's own end, +0.012 m/s and
+  +1.07 m at the line, the car spins at s = 985 m), so the first window must be solved again
+  from the new start;
 * the last window's exit state is the next lap's start, so its horizon goes on over the
   line: from its exit state (time and integral restarted) through the first window's
   committed stretch (to the braking point of the lap's second corner), with the first
@@ -21,8 +26,9 @@ margin, docs/lts.md session 9).  With ``periodic_start`` (:class:`PeriodicStart`
   state, the lap time's gradient with respect to its start, was tried first: on a small oval
   it bought 3.6 m/s of exit speed from which the first corner spun the car.)
 
-Without it (:meth:`EndTerms.fixed`), the start is the initial guess's and the last window keeps
-the condition against it.
+A sweep converges only when its lap ends within ``FLYING_TOL`` of its start speed.  Without it
+(:meth:`EndTerms.fixed`), the start is the initial guess's and the last window keeps the
+condition against it.
 """
 
 from __future__ import annotations

@@ -24,7 +24,9 @@ window by window, in lap order:
   (``d rms = d S / (2 H rms)``, ``S`` the horizon's sum of ``h dev^2`` and ``H`` the
   lap length), solved by :data:`mloa_nlp.NLP_SOLVERS` (``window_solver``);
 * the next corner's braking zone is inside the horizon, so a window cannot buy exit
-  speed that the next corner then cannot shed.
+  speed that the next corner then cannot shed;
+* with ``periodic_start`` (:mod:`.mloa_periodic`) the lap starts as it ends: each sweep
+  starts where the lap before it ended, and the last window's horizon goes on over the line.
 
 A *sweep* is one pass over the windows; sweeps repeat (each starting from the last
 one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
