@@ -175,8 +175,8 @@ class Recorder:
         self.evaluate, self.task = evaluate, task
         self.feas_tol, self.speed_tol = feas_tol, speed_tol
         self.iterations = 0
-        self.best: tuple[float, np.ndarray] | None = None
-        self.least: tuple[float, np.ndarray] | None = None     # (max excess, y) of finite iterates
+        self.best: tuple | None = None      # (merit, y, tag) of the best feasible iterate
+        self.least: tuple | None = None     # (max excess, y, tag) of finite iterates
         self.last: np.ndarray | None = None
         self._last_tag = None
         self.history: list[dict] = []

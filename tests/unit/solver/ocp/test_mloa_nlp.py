@@ -103,10 +103,6 @@ def test_unknown_solver_is_an_input_error():
 def test_recorder_prefers_the_best_feasible_iterate_then_the_least_excess():
     from inerter.solver.ocp.mloa_nlp import Recorder
 
-    class _Task:
-        def advance(self, *a, **k):
-            pass
-
     rec = Recorder(lambda y: None, _Task())
     assert rec.choice() is None
     rec.record(np.array([1.0]), (100.0, 1.0, 100.5, 0.4, 0.0))     # 0.4 m outside the limits
@@ -121,10 +117,6 @@ def test_recorder_prefers_the_best_feasible_iterate_then_the_least_excess():
 def test_recorder_returns_the_tag_recorded_with_its_choice():
     # the window sweeps tag each lap with its start state (periodic_start moves it)
     from inerter.solver.ocp.mloa_nlp import Recorder
-
-    class _Task:
-        def advance(self, *a, **k):
-            pass
 
     rec = Recorder(lambda y: None, _Task())
     assert rec.choice_tag() is None
