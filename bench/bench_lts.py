@@ -139,6 +139,26 @@ def _load_response(res, band):
     return out
 
 
+def _linearised_peaks(car, ride, res, settings=None) -> str:
+    """Where the lap model, linearised at the lap's own states (driver held), puts the load
+    response's peaks: the vertical block against its own wheel's road (the hub mode), with the
+    other axle's road a wheelbase away, and with the slip coupling (the full car), the last being
+    what the lap's H1 estimate measures (``inerter.solver.ocp.lap_linear``)."""
+    from inerter.solver.ocp.lap_linear import lap_load_frf
+    from inerter.solver.ocp.mloa import MloaSettings, lap_model
+
+    model = lap_model(car, ride, MloaSettings(**(settings or {})))
+    f = np.linspace(1.0, 30.0, 291)
+    hub = (f >= 8.0) & (f <= 30.0)
+    parts = []
+    for label, vo, both in (("vertical block, own road", True, False), ("+ other axle's road", True, True),
+                            ("full car, own road", False, False), ("full car, both roads", False, True)):
+        m = lap_load_frf(model, res["histories"], f, both_inputs=both, vertical_only=vo)
+        fh = f[hub][np.argmax(m[hub], axis=0)]
+        parts.append(f"{label} {fh[0]:.1f} / {fh[1]:.1f}")
+    return "; ".join(parts)
+
+
 def _more_downforce(car, factor: float):
     """``car`` with its C_L map times ``factor`` (its C_D map unchanged: the drag follows the heights)."""
     import copy
@@ -266,12 +286,17 @@ def bench_mloa() -> None:
     print(f"mloa: high-downforce car, tyre-load response peaks: body {pk3['fz_f']:.2f} / "
           f"{pk3['fz_r']:.2f} Hz, hub {hub3['fz_f']:.2f} / {hub3['fz_r']:.2f} Hz (front / rear; "
           "fig. 6-33: ~3 and ~15 Hz)")
+    print("mloa: high-downforce car, hub peaks of the lap model linearised at the lap's states (Hz, "
+          "front / rear): " + _linearised_peaks(hdf, None, r3, {"line_clearance": 1.5}))
     pk = _load_response(res, (1.5, 6.0))
     hub = _load_response(res, (8.0, 30.0))
     report("mloa: body-mode peak of the tyre load (front)", pk["fz_f"], 3.0, unit="Hz",
            extra=f"rear {pk['fz_r']:.2f} Hz")
     report("mloa: hub-mode peak of the tyre load (front)", hub["fz_f"], 15.0, unit="Hz",
            extra=f"rear {hub['fz_r']:.2f} Hz")
+    print("mloa: hub peaks of the lap model linearised at the lap's states (Hz, front / rear; "
+          "the first is the hub mode, the last what the lap's H1 sees): "
+          + _linearised_peaks(car, ride, res))
     _model_modes(car, ride)
 
     hair = load_track(ROOT / "tracks" / "hairpin.yaml")

@@ -568,6 +568,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     if pid:
         hist["pid_integral"] = X[-1]
     hist["zr_f"], hist["zr_r"] = pn_nodes[1], pn_nodes[3]     # road under the wheels [m]
+    hist["dzr_f"], hist["dzr_r"] = pn_nodes[2], pn_nodes[4]   # and its slope dz/ds [-]
     hist.update({name: Y[i] for i, name in enumerate(OUTPUT_NAMES)})
     hist.update(inp.extra_histories(loop.model, X, Y))
     lap = float(X[IDX["t"], -1])

@@ -1,0 +1,156 @@
+"""The lap model linearised where the lap drives it: road-to-tyre-load FRFs and vertical modes.
+
+A lap's contact-patch-load response (fig. 6-33, :func:`lap_spectrum.load_response`) is that of
+the car at the states it passes through, not at the static equilibrium: the nonlinear tyre works
+at its own deflection and deflection rate, the tyres carry longitudinal slip (so the load
+variation moves the longitudinal force and, through it, the pitch and the wheel spin), and the
+rear wheels follow the front ones' road a wheelbase later.  These functions linearise the lap
+model's time-domain dynamics (eq. B.12-B.13) at recorded lap states, with the driver's steering
+and pedal held, and give the FRFs each of those effects leaves.  Pure numpy/casadi functions of
+a :class:`~inerter.model.vehicle.dynamics.SingleTrackModel` and a lap's histories.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from inerter.model.vehicle.dynamics import IDX, INPUT_NAMES, N_MECH, VERTICAL_STATES
+
+#: states left out of the linearisation: the elapsed time and the path states (offset and relative
+#: heading), which with the driver held are integrators that feed nothing back
+PATH_STATES = ("t", "n", "xi")
+
+_I_ZF, _I_DZF, _I_ZR, _I_DZR = (INPUT_NAMES.index(k) for k in ("zr_f", "dzr_f", "zr_r", "dzr_r"))
+
+
+def jacobian_function(model) -> ca.Function:
+    """``(x, steer, u_tb, inp) -> (A, B, C, D)``: the lap model's time-domain Jacobians.
+
+    ``A = d xdot / d x``, ``B = d xdot / d inp``, ``C = d Fz / d x``, ``D = d Fz / d inp`` with
+    ``Fz = (fz_f, fz_r)`` the axle contact-patch loads [N] and ``inp`` the exogenous inputs of
+    :data:`~inerter.model.vehicle.dynamics.INPUT_NAMES` (eq. B.12-B.13, exact derivatives by
+    casadi).
+    """
+    x = ca.SX.sym("x", model.n_states)
+    steer, u_tb = ca.SX.sym("steer"), ca.SX.sym("u_tb")
+    inp = ca.SX.sym("inp", len(INPUT_NAMES))
+    xdot, o = model.time_derivative(x, steer, u_tb, inp)
+    y = ca.vertcat(o["fz_f"], o["fz_r"])
+    return ca.Function("lap_jacobians", [x, steer, u_tb, inp],
+                       [ca.jacobian(xdot, x), ca.jacobian(xdot, inp), ca.jacobian(y, x),
+                        ca.jacobian(y, inp)])
+
+
+def kept_states(model, vertical_only: bool = False) -> list[int]:
+    """Indices of the states the linearisation keeps.
+
+    All but :data:`PATH_STATES`; with ``vertical_only`` the vertical block alone (body pitch and
+    heave, both unsprung masses, the suspension-network states), i.e. without the coupling to
+    the planar motion, the wheel spins and the tyre slips.
+    """
+    if vertical_only:
+        return [IDX[k] for k in VERTICAL_STATES] + list(range(N_MECH, model.n_states))
+    drop = {IDX[k] for k in PATH_STATES}
+    return [i for i in range(model.n_states) if i not in drop]
+
+
+def load_frf(jac: tuple, speed: float, freqs, wheelbase: float, keep, *,
+             both_inputs: bool = True) -> np.ndarray:
+    """Contact-patch-load FRF [N/m] of the linearised car per unit road height under its wheel.
+
+    Column 0 is the front axle load per unit front road, column 1 the rear per unit rear road.
+    The road enters as height ``z`` and slope ``dz/ds = i omega z / V`` (the tyre's deflection
+    rate).  With ``both_inputs`` the other axle's road is the same profile a wheelbase away,
+    which an H1 estimate against one wheel's road also sees:
+    ``H_f = H_ff + H_fr exp(-i omega L / V)``, ``H_r = H_rr + H_rf exp(+i omega L / V)``.
+
+    Parameters
+    ----------
+    jac : tuple of arrays
+        ``(A, B, C, D)`` of :func:`jacobian_function` at the linearisation point.
+    speed : float
+        Forward speed ``V`` [m/s] (> 0).
+    freqs : array
+        Frequencies [Hz].
+    wheelbase : float
+        ``L`` [m].
+    keep : list of int
+        States kept (:func:`kept_states`).
+
+    Returns
+    -------
+    array (n_f, 2), complex [N/m]
+    """
+    A, B, C, D = (np.asarray(m, float) for m in jac)
+    A, B, C = A[np.ix_(keep, keep)], B[keep], C[:, keep]
+    n = len(keep)
+    out = np.empty((len(np.atleast_1d(freqs)), 2), complex)
+    for k, f in enumerate(np.atleast_1d(np.asarray(freqs, float))):
+        w = 2.0 * np.pi * f
+        slope = 1j * w / speed
+        # columns: unit road under the front wheels, under the rear wheels
+        bf, br = B[:, _I_ZF] + slope * B[:, _I_DZF], B[:, _I_ZR] + slope * B[:, _I_DZR]
+        df, dr = D[:, _I_ZF] + slope * D[:, _I_DZF], D[:, _I_ZR] + slope * D[:, _I_DZR]
+        X = np.linalg.solve(1j * w * np.eye(n) - A, np.column_stack([bf, br]))
+        H = C @ X + np.column_stack([df, dr])            # (load f/r, input f/r)
+        if both_inputs:
+            delay = np.exp(-1j * w * wheelbase / speed)
+            out[k] = (H[0, 0] + H[0, 1] * delay, H[1, 1] + H[1, 0] / delay)
+        else:
+            out[k] = (H[0, 0], H[1, 1])
+    return out
+
+
+def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
+                 both_inputs: bool = True, vertical_only: bool = False) -> np.ndarray:
+    """Median over a lap's states of the linearised road-to-load FRF magnitude [N/m].
+
+    The car is linearised at up to ``samples`` evenly spaced nodes of the lap's histories (the
+    state names of ``model``, ``steer``, ``pedal`` (the closed loop's throttle/brake) and the
+    road under the wheels ``zr_f``, ``dzr_f``, ``zr_r``, ``dzr_r``), each at its own speed.  The
+    median, not the mean: with the driver held, the car is open-loop unstable at some states (at
+    the grip limit in a corner or under braking), where a linearisation's ``|H|`` can be orders
+    of magnitude off and would rule a mean.
+
+    Parameters
+    ----------
+    model : SingleTrackModel
+        The lap's model.
+    hist : dict
+        The lap's histories (``result["histories"]`` of an MLOA lap).
+    freqs : array
+        Frequencies [Hz].
+    samples : int
+        Number of linearisation points.
+    select : bool array, optional
+        Nodes eligible (e.g. a speed band); all by default.
+    both_inputs, vertical_only : bool
+        As :func:`load_frf` and :func:`kept_states`.
+
+    Returns
+    -------
+    array (n_f, 2) [N/m]
+        Front and rear load.
+    """
+    names = model.state_names()
+    n = len(np.asarray(hist["t"]))
+    idx = np.flatnonzero(np.ones(n, bool) if select is None else np.asarray(select, bool))
+    if idx.size == 0:
+        raise ValueError("no lap node selected")
+    idx = idx[np.unique(np.linspace(0, idx.size - 1, min(int(samples), idx.size)).round().astype(int))]
+    fun = jacobian_function(model)
+    keep = kept_states(model, vertical_only)
+    wb = model.chassis.a + model.chassis.b
+    X = np.vstack([np.asarray(hist[k], float) for k in names])
+    road = np.zeros((len(INPUT_NAMES), n))
+    for k in ("zr_f", "dzr_f", "zr_r", "dzr_r"):
+        road[INPUT_NAMES.index(k)] = np.asarray(hist[k], float)
+    mags = []
+    for i in idx:
+        x = X[:, i]
+        jac = fun(x, float(hist["steer"][i]), float(hist["pedal"][i]), road[:, i])
+        H = load_frf(jac, max(float(x[IDX["u"]]), model.min_speed), freqs, wb, keep,
+                     both_inputs=both_inputs)
+        mags.append(np.abs(H))
+    return np.median(mags, axis=0)

@@ -1,0 +1,92 @@
+"""The lap model linearised at lap states: checked against the ride model's half car (an
+independent implementation of the same suspension) and for the slip coupling it adds."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from inerter.model.vehicle.car import load_car
+from inerter.model.vehicle.dynamics import IDX, static_state
+from inerter.objectives.model import ride_frfs
+from inerter.parameters.car import CarParameters
+from inerter.solver.ocp.lap_linear import jacobian_function, kept_states, lap_load_frf, load_frf
+from inerter.solver.ocp.mloa import MloaSettings, lap_model
+
+ROOT = Path(__file__).resolve().parents[4]
+
+
+@pytest.fixture(scope="module")
+def lap():
+    car = load_car(ROOT / "configs" / "cars" / "generic_formula.yaml")[0]
+    ride = CarParameters.load(ROOT / "configs" / "cars" / "thesis_test_car.yaml")
+    model = lap_model(car, ride, MloaSettings())
+    return model, ride, jacobian_function(model)
+
+
+def test_static_frf_is_the_ride_models_half_car(lap):
+    model, ride, fun = lap
+    f = np.linspace(2.0, 30.0, 57)
+    v = 2.5
+    wb = model.chassis.a + model.chassis.b
+    jac = fun(static_state(model, v), 0.0, 0.0, np.zeros(5))
+    r = ride_frfs(ride, 2 * np.pi * f)
+    hff, hfr = (np.asarray(x).ravel() for x in r["cpl_front"])
+    hrf, hrr = (np.asarray(x).ravel() for x in r["cpl_rear"])
+    delay = np.exp(-2j * np.pi * f * wb / v)
+    for vertical_only in (True, False):
+        keep = kept_states(model, vertical_only)
+        one = load_frf(jac, v, f, wb, keep, both_inputs=False)
+        both = load_frf(jac, v, f, wb, keep, both_inputs=True)
+        # 1 %: the lap model's exponential tyre takes |x| and |v| smoothed over 1e-5 m and
+        # 1e-4 m/s (its derivatives must exist at zero), which makes its static tangent 0.6 %
+        # softer and its damping 0.4 % lower than the ride model's exact law (measured: 0.1-0.3 %
+        # in the FRF); the aero map's ride-height stiffness adds 0.3 % at 2 Hz at 2.5 m/s (it
+        # grows as V^2; the ride model has no aero).  At static, with no slip, the planar states
+        # do not move the loads, so the full and the vertical linearisation agree.
+        np.testing.assert_allclose(one[:, 0], hff, rtol=0.01)
+        np.testing.assert_allclose(one[:, 1], hrr, rtol=0.01)
+        np.testing.assert_allclose(both[:, 0], hff + hfr * delay, rtol=0.01)
+        np.testing.assert_allclose(both[:, 1], hrr + hrf / delay, rtol=0.01)
+
+
+def test_longitudinal_slip_couples_the_loads_and_lowers_the_hub_peak(lap):
+    model, _, fun = lap
+    v = 40.0
+    x = static_state(model, v)
+    c = model.chassis
+    for axle, r in (("f", c.r_wf), ("r", c.r_wr)):     # braking at -5 % slip on both axles
+        x[IDX[f"omega_{axle}"]] = 0.95 * v / r
+        x[IDX[f"kappa_{axle}"]] = -0.05
+        # the tyres where a rough road works them: 10 mm deflection at 0.1 m/s (at rest their
+        # damping, 4 kN s/m, ties the wheels to the road and no hub peak shows below 40 Hz)
+        x[IDX[f"z_u{axle}"]], x[IDX[f"w_u{axle}"]] = -0.01, -0.1
+    jac = fun(x, 0.0, -0.5, np.zeros(5))
+    f = np.linspace(8.0, 40.0, 641)
+    wb = c.a + c.b
+    full = np.abs(load_frf(jac, v, f, wb, kept_states(model), both_inputs=False))
+    vert = np.abs(load_frf(jac, v, f, wb, kept_states(model, True), both_inputs=False))
+    # the vertical block alone is blind to the slip; the full car's longitudinal force follows
+    # the load (dFx/dFz at -5 % slip), which pitches the body and spins the wheels: the peak of
+    # the front load's response moves down (measured 14.75 -> 14.20 Hz; the grid is 0.05 Hz)
+    assert f[np.argmax(full[:, 0])] < f[np.argmax(vert[:, 0])] - 0.3
+    assert not np.allclose(full, vert, rtol=0.01)
+
+
+def test_lap_frf_is_the_median_of_its_linearisations(lap):
+    model, _, fun = lap
+    names = model.state_names()
+    xs = [static_state(model, 20.0), static_state(model, 40.0)]
+    hist = {k: np.array([x[i] for x in xs]) for i, k in enumerate(names)}
+    hist.update(t=np.array([0.0, 1.0]), steer=np.zeros(2), pedal=np.array([0.2, 0.5]),
+                zr_f=np.zeros(2), dzr_f=np.zeros(2), zr_r=np.zeros(2), dzr_r=np.zeros(2))
+    f = np.array([3.0, 12.0, 20.0])
+    wb = model.chassis.a + model.chassis.b
+    keep = kept_states(model)
+    each = [np.abs(load_frf(fun(x, 0.0, p, np.zeros(5)), x[IDX["u"]], f, wb, keep))
+            for x, p in zip(xs, (0.2, 0.5), strict=True)]
+    np.testing.assert_allclose(lap_load_frf(model, hist, f), 0.5 * (each[0] + each[1]), rtol=1e-12)
+    only_fast = lap_load_frf(model, hist, f, select=np.array([False, True]))
+    np.testing.assert_allclose(only_fast, each[1], rtol=1e-12)
+    with pytest.raises(ValueError):
+        lap_load_frf(model, hist, f, select=np.zeros(2, bool))
