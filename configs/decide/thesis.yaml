@@ -1,13 +1,17 @@
 # inerter decide: the thesis settings (section 7.6.1): 10 setups spread over each Pareto front,
-# each driven round the circuit by the MLOA (transient lap with suspension dynamics).
+# each driven round the circuit by the MLOA (transient lap with suspension dynamics) over the
+# ISO 8608 class B road of the lts config, so that dampers and inerters change the lap.
 #   inerter decide configs/decide/thesis.yaml results/pareto.h5 -o results/decision.h5 --workers 2
-# With --workers 2 the laps already fill both cores: an lts config for such runs should set
-# mloa: {split_sweeps: 0} (each MLOA lap's split first sweep only adds work then; docs/lts.md).
+# With --workers 2 the two layouts' chains run side by side and fill both cores: an lts config
+# for such runs should set mloa: {split_sweeps: 0} (each MLOA lap's split first sweep only adds
+# work then; docs/lts.md).
 seed: 1
 candidates: 10
 cluster: kmeans
 lts:
-  config: ../lts/demo_bahrain_qss.yaml        # an lts stage config: car, track (Bahrain in the thesis), settings
+  config: ../lts/demo_bahrain_mloa.yaml       # an lts stage config: car, track (Bahrain in the thesis), road, settings
   method: mloa                    # the fast alternative: qss-ride (QSS on the rough road's expected
                                   # grip and aero, seconds per lap; configs/decide/demo.yaml, docs/lts.md)
+  warm_start: chain               # the candidates' laps along a path through their set-ups, forward
+                                  # and back (or: base, none; docs/optimise.md)
   corner_window: 300 m            # width of the speed-trace window at the most telling corner

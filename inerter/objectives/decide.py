@@ -23,6 +23,7 @@ import numpy as np
 from inerter.artefact import file_sha256, read_artefact, read_tree, write_artefact, write_tree
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import AnalysisError, InputError
+from inerter.objectives.decide_chain import chain_plan, pack_lap, run_chains
 from inerter.objectives.model import design_batch
 from inerter.progress import log, progress
 from inerter.solver.optimiser.checkpoint import Checkpoint, partial_path
@@ -90,8 +91,27 @@ def _lts_solve(payload: dict):
     return lap
 
 
-#: lap methods whose laps of the candidates start from one base lap's solution (``lts.warm_start``)
+#: lap methods whose candidates' laps start from other laps' solutions (``lts.warm_start``)
 WARM_METHODS = ("mloa",)
+#: ``lts.warm_start``: ``chain`` (default; :mod:`inerter.objectives.decide_chain`), ``base`` (every
+#: candidate from the first candidate's lap) or ``none`` (each afresh)
+WARM_STARTS = ("chain", "base", "none")
+
+
+def _warm_mode(cfg: dict) -> str:
+    """How the candidates' laps start: the config's ``warm_start`` for a warm method of the lts
+    simulator, else ``none``."""
+    if cfg["simulator"] == "lts" and cfg["method"] in WARM_METHODS:
+        return cfg["warm_start"]
+    return "none"
+
+
+def lts_chain_lap(payload: dict) -> np.ndarray:
+    """:func:`lts_lap` that also returns the lap's solution, for the next lap of a chain
+    (:func:`inerter.objectives.decide_chain.pack_lap`)."""
+    lap = _lts_solve(payload)
+    h = lap.histories
+    return pack_lap(pack_trace(lap.lap_time_s, h["s"], h["v"], lap.converged), lap.warm)
 
 
 def base_warm(payload: dict) -> dict | None:
@@ -123,7 +143,12 @@ def load_decide_config(node: ConfigNode, base: Path) -> dict:
 
     cfg["method"] = lts.string("method", "qss", choices=list(METHODS))
     cfg["corner_window"] = lts.quantity("corner_window", "m", 300.0, min=0, strict_min=True)
-    cfg["warm_start"] = lts.boolean("warm_start", True)
+    ws = lts.raw("warm_start", "chain")
+    if isinstance(ws, bool):          # the former boolean: true was one base lap, false none
+        ws = "base" if ws else "none"
+    if ws not in WARM_STARTS:
+        raise lts.error("warm_start", f"got {ws!r}", expected="one of " + ", ".join(WARM_STARTS))
+    cfg["warm_start"] = ws
     lts.done()
     if cfg["simulator"] == "lts":
         if cfg["lts_config"] is None:
@@ -207,89 +232,31 @@ def run_decide(
     fp = hashlib.sha256((text + file_sha256(pareto)).encode()).hexdigest()
     ckpt = Checkpoint(partial_path(out), fp, resume=resume)
     sim = LAP_SIMULATORS[cfg["simulator"]]
-    layouts, plot_data = {}, {}
+    prepared = {}
+    for name in names:
+        d = par["layouts"][name]
+        ok = d["ok"]
+        X, V = d["X"][ok], d["values"][ok]
+        if len(X) == 0:
+            raise AnalysisError(f"layout {name!r} has no valid Pareto point")
+        F = V[:, tidx]
+        idx = representatives(F, cfg["candidates"], cfg["cluster"], cfg["seed"])
+        lcar = layout_car(par["car"], d["inerter"])
+        axes_par = [tuple(v.split(".", 1)) for v in d["variables"]]
+        payloads = []
+        for i in idx:
+            one = design_batch(lcar, axes_par, X[i][None, :])
+            tree = _single(one).to_tree()
+            payloads.append({"car": tree, "lts_config": cfg["lts_config"], "method": cfg["method"]})
+        prepared[name] = {"d": d, "X": X, "V": V, "F": F, "idx": idx, "payloads": payloads}
+    mode = _warm_mode(cfg)
     with EvaluationRunner.from_options(workers, scheduler, cfg["retries"]) as runner:
-        for name in names:
-            d = par["layouts"][name]
-            ok = d["ok"]
-            X, V = d["X"][ok], d["values"][ok]
-            if len(X) == 0:
-                raise AnalysisError(f"layout {name!r} has no valid Pareto point")
-            F = V[:, tidx]
-            idx = representatives(F, cfg["candidates"], cfg["cluster"], cfg["seed"])
-            lcar = layout_car(par["car"], d["inerter"])
-            axes_par = [tuple(v.split(".", 1)) for v in d["variables"]]
-            payloads = []
-            for i in idx:
-                one = design_batch(lcar, axes_par, X[i][None, :])
-                tree = _single(one).to_tree()
-                payloads.append({"car": tree, "lts_config": cfg["lts_config"], "method": cfg["method"]})
-            warm = _shared_warm(cfg, payloads, name)
-            if warm is not None:
-                for pl in payloads:
-                    pl["warm"] = warm
-            key = f"{name}/laps"
-            done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(payloads)}
-            with progress(f"{name}: {len(payloads)} laps ({cfg['method']})", total=len(payloads)) as task:
-                task.advance(len(done))
-
-                def hook(o, key=key, task=task):
-                    ckpt.record(key, o)
-                    task.advance()
-
-                outs = runner.map(sim, payloads, skip=done, on_result=hook)
-            laps, traces, errors, conv = [], [], [], []
-            for o in outs:
-                if o.ok:
-                    lt, s, v = unpack_trace(o.value)
-                    laps.append(lt)
-                    traces.append((s, v))
-                    conv.append(trace_converged(o.value))
-                else:
-                    laps.append(float("nan"))
-                    traces.append(None)
-                    errors.append(o.error)
-                    conv.append(None)
-            if errors and len(errors) == len(outs) and all(e.startswith("InputError: ") for e in errors):
-                raise InputError(errors[0][len("InputError: ") :].split(" at /")[0])  # a bad lts config
-            laps = np.array(laps)
-            best = int(np.nanargmin(laps)) if np.isfinite(laps).any() else None
-            cands = [
-                {
-                    "point": k + 1,
-                    "pareto_index": int(i),
-                    "variables": dict(zip(d["variables"], map(float, X[i]), strict=False)),
-                    "objectives": dict(zip(par["value_names"], map(float, V[i]), strict=False)),
-                    "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k]),
-                    # an unconverged lap is the best its solver found (MLOA: its sweep budget)
-                    "converged": conv[k],
-                }
-                for k, i in enumerate(idx)
-            ]
-            layouts[name] = {
-                "inerter": d["inerter"],
-                "candidates": cands,
-                "chosen": None if best is None else cands[best],
-                "failed_laps": len(errors),
-                "unconverged_laps": sum(c is False for c in conv),
-                "warm_start": warm is not None,
-                "errors": errors[:3],
-                # max - min over the candidates; ~0 means the lap model does not see the setup
-                "lap_time_spread_s": float(np.ptp(laps[np.isfinite(laps)]))
-                if np.isfinite(laps).any()
-                else None,
-            }
-            plot_data[name] = {
-                "front_F": F,
-                "cand_F": F[idx],
-                "lap_times": laps,
-                "best": best,
-                "trace": None if best is None else traces[best],
-                "names": par["targets"],
-                "X": X[idx],
-            }
-            if errors:
-                log(f"{name}: {len(errors)} laps failed, e.g. {errors[0]}")
+        _run_laps(runner, ckpt, cfg, mode, prepared, sim)
+    layouts, plot_data = {}, {}
+    for name, prep in prepared.items():
+        layouts[name], plot_data[name] = _layout_report(prep, par, mode)
+        if layouts[name]["failed_laps"]:
+            log(f"{name}: {layouts[name]['failed_laps']} laps failed, e.g. {layouts[name]['errors'][0]}")
     best_t = {n: (l["chosen"]["lap_time_s"] if l["chosen"] else None) for n, l in layouts.items()}
     conv = [n for n in layouts if not layouts[n]["inerter"]]
     iner = [n for n in layouts if layouts[n]["inerter"]]
@@ -349,9 +316,101 @@ def run_decide(
     return report
 
 
+def _run_laps(runner, ckpt, cfg: dict, mode: str, prepared: dict, sim) -> None:
+    """Every layout's candidates' laps (``prepared[name]["outs"]``, and ``"passes"`` for a chain)."""
+    if mode == "chain":
+        total = sum(len(chain_plan(list(range(len(p["payloads"]))))) for p in prepared.values())
+        with progress(f"{len(prepared)} chains of laps ({cfg['method']}, forward and back)",
+                      total=total) as task:
+            chains = run_chains(runner, ckpt, {n: p["payloads"] for n, p in prepared.items()},
+                                {n: p["X"][p["idx"]] for n, p in prepared.items()}, lts_chain_lap,
+                                on_step=task.advance)
+        for name, rows in chains.items():
+            prepared[name]["outs"] = [r["outcome"] for r in rows]
+            prepared[name]["passes"] = [r["passes"] for r in rows]
+    else:
+        for name, prep in prepared.items():
+            payloads = prep["payloads"]
+            warm = _shared_warm(cfg, payloads, name) if mode == "base" else None
+            if warm is not None:
+                payloads = [{**pl, "warm": warm} for pl in payloads]
+            prep["warm"] = warm
+            key = f"{name}/laps"
+            done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(payloads)}
+            with progress(f"{name}: {len(payloads)} laps ({cfg['method']})", total=len(payloads)) as task:
+                task.advance(len(done))
+
+                def hook(o, key=key, task=task):
+                    ckpt.record(key, o)
+                    task.advance()
+
+                prep["outs"] = runner.map(sim, payloads, skip=done, on_result=hook)
+
+
+def _layout_report(prep: dict, par: dict, mode: str) -> tuple[dict, dict]:
+    """A layout's report entry (candidates, the chosen one) and its plot data."""
+    d, X, V, F, idx, outs = prep["d"], prep["X"], prep["V"], prep["F"], prep["idx"], prep["outs"]
+    laps, traces, errors, conv = [], [], [], []
+    for o in outs:
+        if o.ok:
+            lt, s, v = unpack_trace(o.value)
+            laps.append(lt)
+            traces.append((s, v))
+            conv.append(trace_converged(o.value))
+        else:
+            laps.append(float("nan"))
+            traces.append(None)
+            errors.append(o.error)
+            conv.append(None)
+    if errors and len(errors) == len(outs) and all(e.startswith("InputError: ") for e in errors):
+        raise InputError(errors[0][len("InputError: ") :].split(" at /")[0])  # a bad lts config
+    laps = np.array(laps)
+    best = int(np.nanargmin(laps)) if np.isfinite(laps).any() else None
+    cands = [
+        {
+            "point": k + 1,
+            "pareto_index": int(i),
+            "variables": dict(zip(d["variables"], map(float, X[i]), strict=False)),
+            "objectives": dict(zip(par["value_names"], map(float, V[i]), strict=False)),
+            "lap_time_s": None if not np.isfinite(laps[k]) else float(laps[k]),
+            # an unconverged lap is the best its solver found (MLOA: its sweep budget)
+            "converged": conv[k],
+        }
+        for k, i in enumerate(idx)
+    ]
+    if "passes" in prep:     # the chain: each pass's lap (forward first), the faster kept
+        for c, p in zip(cands, prep["passes"], strict=True):
+            c["passes_s"] = p
+    layout = {
+        "inerter": d["inerter"],
+        "candidates": cands,
+        "chosen": None if best is None else cands[best],
+        "failed_laps": len(errors),
+        "unconverged_laps": sum(c is False for c in conv),
+        # how the laps started: "chain" (along the front, forward and back), "base" (all
+        # from the first candidate's lap) or "none" (each afresh)
+        "warm_start": mode if mode != "base" or prep.get("warm") is not None else "none",
+        "errors": errors[:3],
+        # max - min over the candidates; ~0 means the lap model does not see the setup
+        "lap_time_spread_s": float(np.ptp(laps[np.isfinite(laps)]))
+        if np.isfinite(laps).any()
+        else None,
+    }
+    plot = {
+        "front_F": F,
+        "cand_F": F[idx],
+        "lap_times": laps,
+        "best": best,
+        "trace": None if best is None else traces[best],
+        "names": par["targets"],
+        "X": X[idx],
+    }
+    return layout, plot
+
+
 def _shared_warm(cfg: dict, payloads: list, name: str) -> dict | None:
-    """The base lap's warm start for a layout's candidates, or None (not asked, not a warm method)."""
-    if not (cfg["warm_start"] and cfg["simulator"] == "lts" and cfg["method"] in WARM_METHODS and payloads):
+    """The base lap's warm start for a layout's candidates (``warm_start: base``), or None."""
+    if not payloads:
         return None
     with progress(f"{name}: base lap ({cfg['method']}) for the warm starts", total=1) as task:
         try:

@@ -94,12 +94,13 @@ def test_lts_config_path_is_relative_to_the_decide_config(tmp_path, monkeypatch)
     assert Path(cfg["lts_config"]).exists()
 
 
-def test_decide_mloa_warm_starts_every_candidate_from_one_base_lap_and_keeps_unconverged_laps(
+def test_decide_mloa_warm_start_base_starts_every_candidate_from_one_base_lap_and_keeps_unconverged_laps(
     setup, tmp_path, monkeypatch
 ):
-    """With ``method: mloa`` the first candidate's lap is solved once and its ``warm`` start handed
-    to every candidate's lap (the MLOA itself is replaced by a fake: its lap time grows with the
-    front damping, so the fastest candidate is known); an unconverged lap is kept and flagged."""
+    """With ``method: mloa, warm_start: base`` the first candidate's lap is solved once and its
+    ``warm`` start handed to every candidate's lap (the MLOA itself is replaced by a fake: its lap
+    time grows with the front damping, so the fastest candidate is known); an unconverged lap is
+    kept and flagged."""
     import inerter.solver.ocp.mloa as mloa
 
     d, params, lts, dec = setup
@@ -118,13 +119,13 @@ def test_decide_mloa_warm_starts_every_candidate_from_one_base_lap_and_keeps_unc
     cfg = tmp_path / "lts.yaml"
     cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
     dm = tmp_path / "d.yaml"
-    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa}}\n")
+    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa, warm_start: base}}\n")
     res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5"),
                                    "--json"])
     assert res.exit_code == 0, res.output
     rep = json.loads(res.stdout)
     for L in rep["layouts"].values():
-        assert L["warm_start"] and L["unconverged_laps"] == len(L["candidates"]) == 2
+        assert L["warm_start"] == "base" and L["unconverged_laps"] == len(L["candidates"]) == 2
         assert all(c["converged"] is False for c in L["candidates"])
         best = min(L["candidates"], key=lambda c: c["lap_time_s"])
         assert L["chosen"]["point"] == best["point"]
@@ -144,3 +145,50 @@ def test_decide_mloa_warm_starts_every_candidate_from_one_base_lap_and_keeps_unc
                                    "--json"])
     assert res.exit_code == 0, res.output
     assert all(c["warm"] is None for c in calls) and len(calls) == 2 * len(rep["layouts"])
+
+
+def test_decide_mloa_chain_solves_forward_and_back_and_keeps_each_candidates_faster_lap(
+    setup, tmp_path, monkeypatch
+):
+    """The default ``warm_start: chain``: per layout the candidates are solved along a path, the
+    first afresh, the next from its lap, the next afresh too, then the first again from the
+    second's better lap; each keeps its faster lap (the fake MLOA is 2 ms slower started afresh,
+    so the warm laps win), and the solutions travel between the laps intact."""
+    import inerter.solver.ocp.mloa as mloa
+
+    d, params, lts, dec = setup
+    calls = []
+
+    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None,
+                   warm=None):
+        c_s = float(ride.corners["FL"].network.values["c_s"])
+        calls.append({"c_s": c_s, "warm": warm})
+        s = np.linspace(0.0, track.length, 50)
+        return {"method": "mloa", "lap_time_s": 30.0 + c_s / 1e3 + (0.002 if warm is None else 0.0),
+                "converged": True, "solve_time_s": 0.1, "s": s,
+                "histories": {"speed": np.full(50, 30.0)}, "iterations": 1,
+                "warm": {"from_c_s": c_s, "x0": np.arange(3.0) + c_s}}
+
+    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    cfg = tmp_path / "lts.yaml"
+    cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
+    dm = tmp_path / "d.yaml"
+    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa}}\n")
+    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5"),
+                                   "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    n_lay = len(rep["layouts"])
+    assert len(calls) == 4 * n_lay     # 2 forward, the last afresh, 1 back; rounds side by side
+    for j, L in enumerate(rep["layouts"].values()):
+        assert L["warm_start"] == "chain"
+        first, second, fresh, back = (calls[r * n_lay + j] for r in range(4))
+        assert first["warm"] is None and fresh["warm"] is None and fresh["c_s"] == second["c_s"]
+        assert back["c_s"] == first["c_s"] != second["c_s"]
+        assert second["warm"]["from_c_s"] == first["c_s"] and back["warm"]["from_c_s"] == second["c_s"]
+        np.testing.assert_array_equal(back["warm"]["x0"], np.arange(3.0) + second["c_s"])
+        for c in L["candidates"]:
+            c_s = c["variables"]["front.c_s"]
+            assert c["lap_time_s"] == pytest.approx(30.0 + c_s / 1e3, abs=1e-12)
+            passes = [30.002 + c_s / 1e3, 30.0 + c_s / 1e3]
+            assert c["passes_s"] == pytest.approx(passes if c_s == first["c_s"] else passes[::-1], abs=1e-12)

@@ -197,7 +197,7 @@ class DaskBackend(Backend):
                     n_workers=self.workers,
                     threads_per_worker=1,
                     processes=self.processes,
-                    dashboard_address=None,
+                    dashboard_address=":0",   # its HTTP server on a free port, never 8787
                 )
                 if self.processes:
                     kw["env"] = {v: "1" for v in _THREAD_VARS}

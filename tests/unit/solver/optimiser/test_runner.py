@@ -72,7 +72,7 @@ def test_from_options():
 def test_dask_scheduler_address():
     from distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cl:
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cl:
         with EvaluationRunner(scheduler=cl.scheduler_address) as r:
             assert r.backend.name == "dask"
             outs = r.map(square_or_fail, [3.0, -1.0])

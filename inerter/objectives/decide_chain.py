@@ -1,0 +1,174 @@
+"""Candidates' laps by continuation along the Pareto front (``lts.warm_start: chain``).
+
+A minimum-time lap of the MLOA is a local optimum that depends on where its window sweeps start
+(docs/lts.md, session 11: laps of one set-up started from five different solutions spread over
+30 ms on the Bahrain-like lap).  Started from one base lap, every candidate inherits the base's
+progress, and those far from the base pay for the distance: the base candidate is favoured
+(damping x 0.7 and x 1.4 both came out slower than the base x 1.0 by 17 and 41 ms, while
+each of them, solved afresh, was 13 ms faster and 13 ms slower).  Here the candidates are put on
+a path through the design space (nearest neighbours), solved one after the other, each from its
+predecessor's solution (forward), the last one afresh as well, then back again, each from the
+better solution of its successor (backward), and every candidate keeps its faster lap.  Each
+warm lap then starts from a nearby set-up and every candidate is solved twice, from either side
+(the ends afresh and warm), so no candidate is the base, and the laps along the path change by
+what the set-up changes.
+
+Nothing is pickled: a lap's solution travels (and is checkpointed) as a float vector
+(:func:`pack_warm`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from inerter.solver.optimiser.runner import Outcome
+
+
+def pack_warm(warm: dict) -> np.ndarray:
+    """A warm start (name -> float array) as one float vector: for each name (sorted) its
+    length and characters, then its shape's size and the values."""
+    parts = [np.array([float(len(warm))])]
+    for name in sorted(warm):
+        codes = np.array([float(ord(ch)) for ch in name])
+        vals = np.atleast_1d(np.asarray(warm[name], float)).ravel()
+        scalar = np.ndim(warm[name]) == 0
+        parts += [np.array([float(len(codes))]), codes, np.array([float(vals.size), float(scalar)]), vals]
+    return np.concatenate(parts)
+
+
+def unpack_warm(vec) -> dict:
+    """The inverse of :func:`pack_warm`."""
+    vec = np.asarray(vec, float)
+    out, i = {}, 1
+    for _ in range(int(vec[0])):
+        n = int(vec[i])
+        name = "".join(chr(int(c)) for c in vec[i + 1:i + 1 + n])
+        i += 1 + n
+        size, scalar = int(vec[i]), bool(vec[i + 1])
+        vals = vec[i + 2:i + 2 + size].copy()
+        out[name] = float(vals[0]) if scalar else vals
+        i += 2 + size
+    return out
+
+
+def pack_lap(trace: np.ndarray, warm: dict | None) -> np.ndarray:
+    """A chain step's result: ``[len(trace), trace, packed warm]`` (no warm: an empty tail)."""
+    trace = np.asarray(trace, float)
+    tail = pack_warm(warm) if warm else np.zeros(0)
+    return np.concatenate([[float(trace.size)], trace, tail])
+
+
+def unpack_lap(vec) -> tuple[np.ndarray, dict | None]:
+    """The inverse of :func:`pack_lap`: (packed trace, warm or None)."""
+    vec = np.asarray(vec, float)
+    n = int(vec[0])
+    tail = vec[1 + n:]
+    return vec[1:1 + n], (unpack_warm(tail) if tail.size else None)
+
+
+def chain_order(X: np.ndarray) -> list[int]:
+    """A path through the candidates' designs: nearest neighbours, from the one farthest from
+    their centroid (an end of the front).
+
+    The designs ``X`` (n, d) are scaled by each variable's range over the candidates (a variable
+    they share is left out); ties go to the lower index, so the order is deterministic.
+    """
+    X = np.atleast_2d(np.asarray(X, float))
+    n = len(X)
+    if n == 0:
+        return []
+    span = np.ptp(X, axis=0)
+    Z = (X - X.min(axis=0)) / np.where(span > 0, span, 1.0)
+    first = int(np.argmax(np.linalg.norm(Z - Z.mean(axis=0), axis=1)))
+    order, left = [first], set(range(n)) - {first}
+    while left:
+        cand = sorted(left)
+        dist = np.linalg.norm(Z[cand] - Z[order[-1]], axis=1)
+        nxt = cand[int(np.argmin(dist))]
+        order.append(nxt)
+        left.remove(nxt)
+    return order
+
+
+def chain_plan(order: list[int]) -> list[tuple[int, int | None]]:
+    """The steps ``(candidate, start_from)`` of the forward and the backward pass.
+
+    Forward: the first candidate afresh (``None``), each next one from its predecessor's
+    solution.  The last candidate is then solved afresh too: its forward lap carries what the
+    whole path left in the solution (on the Bahrain-like lap, damping x 0.7 -> x 1.4 in four
+    steps: 33 ms slower than its own fresh lap).  Backward: from the second-to-last back to the
+    first, each from its successor's better solution so far.  So each end has a fresh lap and a
+    warm one, each inner candidate two warm ones, from either side.
+    """
+    steps: list[tuple[int, int | None]] = [(order[0], None)] if order else []
+    steps += [(order[k], order[k - 1]) for k in range(1, len(order))]
+    if len(order) > 1:
+        steps.append((order[-1], None))
+    steps += [(order[k], order[k + 1]) for k in range(len(order) - 2, -1, -1)]
+    return steps
+
+
+def run_chains(runner, ckpt, payloads: dict, designs: dict, task, *, on_step=None) -> dict:
+    """Every layout's chain, step by step; the layouts' steps of one round run side by side.
+
+    Parameters
+    ----------
+    runner : EvaluationRunner
+    ckpt : Checkpoint
+        Each step's lap is recorded (batch ``chain/<step>``, index: the layout's position).
+    payloads : dict
+        Layout name -> list of lap payloads (one per candidate, without ``warm``).
+    designs : dict
+        Layout name -> the candidates' designs (n, d), for :func:`chain_order`.
+    task : callable
+        Module-level ``task(payload) -> pack_lap(...)``.
+    on_step : callable, optional
+        Called after each round with the number of laps it ran.
+
+    Returns
+    -------
+    dict
+        Layout name -> list (per candidate) of dicts ``{"outcome": Outcome of its faster lap
+        (value: the packed trace), "passes": [lap time or None per pass, forward first]}``.
+    """
+    names = list(payloads)
+    plans = {n: chain_plan(chain_order(designs[n])) for n in names}
+    best: dict = {n: {} for n in names}      # candidate -> (lap time, trace, warm)
+    passes: dict = {n: {} for n in names}
+    errors: dict = {n: {} for n in names}
+    for j in range(max((len(p) for p in plans.values()), default=0)):
+        active = [n for n in names if j < len(plans[n])]
+        batch = []
+        for n in active:
+            k, src = plans[n][j]
+            pl = dict(payloads[n][k])
+            if src is not None and src in best[n]:
+                pl["warm"] = best[n][src][2]
+            batch.append(pl)
+        key = f"chain/{j}"
+        done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(batch)}
+        outs = runner.map(task, batch, skip=done, on_result=lambda o, key=key: ckpt.record(key, o))
+        for n, o in zip(active, outs, strict=True):
+            k = plans[n][j][0]
+            if not o.ok:
+                passes[n].setdefault(k, []).append(None)
+                errors[n].setdefault(k, o.error)
+                continue
+            trace, warm = unpack_lap(o.value)
+            lap = float(trace[0])          # the packed trace starts with the lap time
+            passes[n].setdefault(k, []).append(lap)
+            if k not in best[n] or lap < best[n][k][0]:
+                best[n][k] = (lap, trace, warm)
+        if on_step is not None:
+            on_step(len(batch))
+    out = {}
+    for n in names:
+        rows = []
+        for k in range(len(payloads[n])):
+            if k in best[n]:
+                o = Outcome(k, True, best[n][k][1], "", 1)
+            else:
+                o = Outcome(k, False, None, errors[n].get(k, "no lap"), 1)
+            rows.append({"outcome": o, "passes": passes[n].get(k, [])})
+        out[n] = rows
+    return out

@@ -1,0 +1,93 @@
+"""The decide stage's chain of laps: the packing round trip, the path, the plan, and a chain run
+with a fake lap whose time depends on where it started."""
+
+import numpy as np
+import pytest
+
+from inerter.objectives.decide import pack_trace
+from inerter.objectives.decide_chain import (
+    chain_order,
+    chain_plan,
+    pack_lap,
+    pack_warm,
+    run_chains,
+    unpack_lap,
+    unpack_warm,
+)
+from inerter.solver.optimiser.checkpoint import Checkpoint
+from inerter.solver.optimiser.runner import EvaluationRunner
+
+
+def test_warm_and_lap_round_trip_exactly():
+    warm = {"u": np.array([0.1, -0.2, 1e-300]), "x0": np.arange(5.0), "factor": 0.93, "e": np.zeros(0)}
+    back = unpack_warm(pack_warm(warm))
+    assert set(back) == set(warm) and back["factor"] == 0.93 and isinstance(back["factor"], float)
+    for k in ("u", "x0", "e"):
+        np.testing.assert_array_equal(back[k], warm[k])
+    trace = pack_trace(12.5, [0.0, 1.0], [3.0, 4.0], converged=False)
+    t2, w2 = unpack_lap(pack_lap(trace, warm))
+    np.testing.assert_array_equal(t2, trace)
+    np.testing.assert_array_equal(w2["u"], warm["u"])
+    assert unpack_lap(pack_lap(trace, None))[1] is None
+
+
+def test_chain_order_walks_a_line_from_one_end():
+    x = np.array([0.3, 0.9, 0.0, 0.6, 1.0, 0.1])
+    X = np.column_stack([x, 7.0 * np.ones_like(x), 100 * x ** 2])   # a shared variable is ignored
+    order = chain_order(X)
+    assert sorted(order) == list(range(6))
+    assert list(x[order]) in (sorted(x), sorted(x)[::-1])
+    assert chain_order(X) == order and chain_order(np.zeros((0, 2))) == []
+
+
+def test_chain_plan_goes_forward_then_back():
+    assert chain_plan([2, 0, 1]) == [(2, None), (0, 2), (1, 0), (1, None), (0, 1), (2, 0)]
+    assert chain_plan([4]) == [(4, None)]
+
+
+def _fake_task(payload):
+    """Lap time = the set-up's own time + a start penalty: 5 ms afresh, else 1 ms per unit of
+    distance to the set-up the start came from (so the best start is the nearest solved one)."""
+    if payload["x"] == 99.0:
+        raise RuntimeError("no lap")
+    warm = payload.get("warm")
+    pen = 0.005 if warm is None else 0.001 * abs(warm["x"] - payload["x"])
+    t = 10.0 + 0.01 * payload["x"] + pen
+    return pack_lap(pack_trace(t, [0.0, 1.0], [1.0, 1.0]), {"x": payload["x"], "u": np.ones(2)})
+
+
+def test_run_chains_keeps_each_candidates_faster_lap_and_resumes(tmp_path):
+    xs = {"a": [3.0, 0.0, 1.0, 2.0], "b": [0.0, 99.0, 1.0]}
+    payloads = {n: [{"x": x} for x in v] for n, v in xs.items()}
+    designs = {n: np.array(v)[:, None] for n, v in xs.items()}
+    ck = Checkpoint(tmp_path / "c.partial", "fp")
+    with EvaluationRunner.from_options(None, None, 0) as runner:
+        rounds = []
+        out = run_chains(runner, ck, payloads, designs, _fake_task, on_step=rounds.append)
+    assert rounds == [2, 2, 2, 2, 2, 2, 1, 1]     # a: 4 + 1 + 3 laps, b: 3 + 1 + 2, side by side
+    a = out["a"]
+    # a's path: 3 (afresh, +5 ms), 2, 1, 0, 0 afresh, then back 1, 2, 3, each from a neighbour 1 apart
+    for k, x in enumerate(xs["a"]):
+        t = float(a[k]["outcome"].value[0])
+        assert a[k]["outcome"].ok and t == pytest.approx(10.0 + 0.01 * x + 0.001)
+    assert a[0]["passes"] == pytest.approx([10.035, 10.031])      # the start, then back from 2
+    assert a[1]["passes"] == pytest.approx([10.001, 10.005])      # the far end: forward, afresh
+    b = out["b"]
+    # b's path starts at 99 (the farthest from the centroid of 0, 99, 1), whose lap fails both
+    # times; 1 then starts afresh, 0 from 1, 0 afresh, and back: 1 from 0
+    assert not b[1]["outcome"].ok and "no lap" in b[1]["outcome"].error and b[1]["passes"] == [None, None]
+    assert b[2]["passes"] == pytest.approx([10.015, 10.011])
+    assert b[0]["passes"] == pytest.approx([10.001, 10.005])
+    # resumed from the checkpoint, nothing runs again and the numbers are the same
+    ck2 = Checkpoint(tmp_path / "c.partial", "fp", resume=True)
+
+    def boom(payload):
+        raise AssertionError("re-ran a recorded lap")
+
+    with EvaluationRunner.from_options(None, None, 0) as runner:
+        again = run_chains(runner, ck2, payloads, designs, boom)
+    for n in xs:
+        for r1, r2 in zip(out[n], again[n], strict=True):
+            assert r1["passes"] == r2["passes"]
+            if r1["outcome"].ok:
+                np.testing.assert_array_equal(r1["outcome"].value, r2["outcome"].value)
