@@ -181,6 +181,13 @@ class MloaSettings:
         converged after sweep 4; the later sweeps are cheaper: 612, 219, 102, 57 window
         iterations).
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
+    polish_iter : int
+        ``solver: windows``: after the sweeps, up to this many iterations of the whole-lap
+        L-BFGS-B from their lap (:mod:`.mloa_polish`; 0: none).  Its lap replaces theirs when it
+        is cheaper, within the track and a flying lap, and then its own stall test says whether
+        the lap converged.  The sweeps stop where every window is stationary, not the lap: on the
+        Bahrain-like lap the whole lap then gained 85 ms in 76 iterations (52 s), and laps of one
+        set-up from different starts came within 5 ms of each other instead of 14 ms.
     split_sweeps : int
         The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
         second in a forked process (:mod:`.mloa_split`), where a window after a long
@@ -247,6 +254,7 @@ class MloaSettings:
     max_sweeps: int = 4
     split_sweeps: int = 1
     shift_blend: float = 0.3
+    polish_iter: int = 150
 
     @classmethod
     def from_mapping(cls, data: dict, file: str = "<settings>") -> MloaSettings:
@@ -314,6 +322,7 @@ class MloaSettings:
             max_sweeps=node.integer("max_sweeps", d.max_sweeps, min=1, max=20),
             split_sweeps=node.integer("split_sweeps", d.split_sweeps, min=0, max=20),
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
+            polish_iter=node.integer("polish_iter", d.polish_iter, min=0, max=10000),
         )
         registries = {"steering": STEERING_DRIVERS, "pedal": PEDAL_DRIVERS, "speed_driver": SPEED_DRIVERS}
         for name, registry in registries.items():
@@ -530,18 +539,51 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                               "initial guess instead")
             continue
         break
+    polish_report = None
+    x_chosen = rep.get("x_start", x0)
+    if st.solver == "windows" and st.polish_iter > 0 and np.isfinite(lap_end):
+        # the whole lap from the sweeps' lap (mloa_polish): the windows stop where each window
+        # is stationary, not the lap
+        from inerter.solver.ocp.mloa_polish import better, polish
+
+        t_mark = time.perf_counter()
+        before = rep["evaluate"](y_sol)
+        prep = polish(nlp, rep, y_sol, st, bar)
+        after = prep["values"]
+        taken = better(before, after, FLYING_TOL)
+        if taken:
+            y_sol, converged = prep["y"], bool(prep["success"])
+            if prep["x_start"] is not None:
+                x_chosen = prep["x_start"]
+            lap_end, exc, fly = after[0], after[3], after[4]
+            status = f"{status}; whole lap: {prep['return_status']}"
+        rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
+                        for h in prep["history"]]
+        polish_report = {"taken": taken, "converged": bool(prep["success"]),
+                         "status": str(prep["return_status"]), "iterations": int(prep["iterations"]),
+                         "n_evaluations": int(prep["n_eval"]), "carries": int(prep["carries"]),
+                         "lap_before_s": float(before[0]), "lap_after_s": float(after[0])}
+        timings["polish"] = time.perf_counter() - t_mark
+        if show:
+            verdict = "taken" if taken else "the sweeps' lap kept"
+            _progress.log(f"mloa: whole lap {before[0]:.3f} -> {after[0]:.3f} s ({verdict}; "
+                          f"{prep['return_status']})")
     if not (exc <= 1e-3 and fly <= FLYING_TOL):
         converged = False
-    x_start = start_state(rep.get("x_start", x0), float(y_sol[p + m]))
+    x_start = start_state(x_chosen, float(y_sol[p + m]))
     result = _result(loop, inp, x_start, y_sol[:p + m], step_nlp, st, pn_nlp, st.speed_feedback)
-    result.update(converged=converged, message=status, iterations=rec.iterations,
+    extra_it = polish_report["iterations"] if polish_report else 0
+    extra_ev = polish_report["n_evaluations"] if polish_report else 0
+    result.update(converged=converged, message=status, iterations=rec.iterations + extra_it,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
                   initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),
                   reference_speed=reference, timings_s=timings, solver=st.solver,
                   start_speed_change=float(x_start[IDX["u"]] / x0[IDX["u"]] - 1.0),
-                  settle_passes=int(rep.get("settle_passes", 0)), n_evaluations=int(rep.get("n_eval", 0)),
+                  settle_passes=int(rep.get("settle_passes", 0)),
+                  n_evaluations=int(rep.get("n_eval", 0)) + extra_ev,
                   restarts=int(rep.get("restarts", 0)), started_from=started,
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
+                  polish=polish_report,
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,
                         "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m]})
     if show:

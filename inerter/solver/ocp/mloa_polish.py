@@ -1,0 +1,107 @@
+"""The whole lap after the window sweeps (``MloaSettings.polish_iter``).
+
+The window sweeps (:mod:`.mloa_windows`) are a block-coordinate descent: each window's NLP moves
+its own decisions with the rest of the lap held.  Where the lap couples its windows (a racing
+line whose exit sets the next corner's entry, a top-speed straight where the line costs nothing
+but leads somewhere), the sweeps stop at a point that is stationary for every window but not for
+the whole lap, and which such point depends on where they started.  On the Bahrain-like lap
+(docs/lts.md, session 11) laps of one set-up from different starts, all converged, spread over
+30 ms; L-BFGS-B on the whole lap from two of them (130.267 and 130.282 s) reached 130.182 and
+130.187 s.  This runs that whole-lap solver (:func:`.mloa_nlp.solve_lbfgsb`) from the sweeps'
+chosen lap and start, with its own iteration budget.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import casadi as ca
+import numpy as np
+
+
+def polish(nlp, rep: dict, y: np.ndarray, st, bar) -> dict:
+    """Whole-lap L-BFGS-B from the window solver's lap ``y`` (report ``rep``).
+
+    With ``periodic_start`` the lap must end as it starts: when a solve leaves the lap ending
+    more than :data:`~.mloa_nlp.FLYING_TOL` away from its start speed (the whole-lap solver holds
+    the start; ending faster costs it nothing), the start is carried to the end
+    (:meth:`.mloa_periodic.PeriodicStart.carry`) and the solve goes on from there, within the
+    one budget.
+
+    Parameters
+    ----------
+    nlp : LapNlp
+        The lap's expressions; its start is a parameter, set to the windows' chosen start
+        (``rep["x_start"]``, the periodic flying start of the lap ``y``).
+    rep : dict
+        The window solver's report.
+    y : array
+        Its chosen decision.
+    st : MloaSettings
+        ``polish_iter`` is the budget; the penalties, ``tol``, ``gtol`` and ``stall_iter`` are
+        the whole-lap solver's.
+    bar : callable
+        The progress-bar factory (``bar(name, total=...)``).
+
+    Returns
+    -------
+    dict
+        ``y`` and ``x_start`` (the lap and its start), ``values`` (``(lap, rms, cost, max excess,
+        flying)``), ``success`` (the last solve's stall test met and, periodic, the lap ending as
+        it starts), ``return_status``, ``iterations`` (= ``len(history)``), ``n_eval``, ``carries``
+        and ``history`` (the solves' iterates, numbered from 0, without their starts).
+    """
+    from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
+    from inerter.solver.ocp.mloa_periodic import PeriodicStart
+
+    whole = dataclasses.replace(nlp, y0=np.array(y, float))
+    x_start = rep.get("x_start")
+    if x_start is not None and nlp.p is not None:
+        whole.x_start = np.array(x_start, float)
+        whole.p_value = ca.DM(whole.x_start)
+    periodic = None
+    if st.periodic_start and nlp.p is not None and nlp.x_end is not None:
+        P, _ = nlp.params()
+        F = ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
+                                                 ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+        periodic = PeriodicStart(whole, F, nlp.line_reset)
+    budget, n_eval, carries, history = int(st.polish_iter), 0, 0, []
+    out: dict = {}
+    best: dict | None = None       # the cheapest flying lap within the track of the solves
+    with bar("mloa: whole lap", total=budget + 1) as task:
+        while budget > 0:
+            sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=0.0)
+            r = NLP_SOLVERS["lbfgsb"](whole, sub, task)
+            # the recorder's first entry is the solve's start (the lap before it)
+            steps = r["recorder"].history[1:]
+            budget, n_eval = budget - max(len(steps), 1), n_eval + int(r.get("n_eval", 0))
+            history += [dict(h, iteration=len(history) + k) for k, h in enumerate(steps)]
+            y_r = np.asarray(r["y"], float)
+            vals = periodic.values(y_r) if periodic is not None else r["evaluate"](y_r)
+            ends_as_starts = periodic is None or abs(vals[4]) <= FLYING_TOL
+            out = {"y": y_r, "x_start": None if whole.x_start is None else np.array(whole.x_start),
+                   "values": vals, "success": bool(r["success"]) and ends_as_starts,
+                   "return_status": str(r["return_status"]) if ends_as_starts else
+                   f"{r['return_status']}; the lap ends {-vals[4]:+.2f} m/s from its start speed"}
+            if better((np.nan, np.nan, np.inf if best is None else best["values"][2]), vals, FLYING_TOL):
+                best = out
+            if ends_as_starts or not np.isfinite(vals[0]) or periodic.carry() == 0.0:
+                break
+            carries += 1
+            whole.y0 = y_r
+    # a carried start can take the lap off the track: the cheapest valid lap of the solves is it
+    if best is not None:
+        out = best
+    out.update(iterations=len(history), n_eval=n_eval, carries=carries, history=history)
+    return out
+
+
+def better(values_before: tuple, values_after: tuple, flying_tol: float) -> bool:
+    """Whether the polished lap replaces the windows' lap: finite, within the track (excess at
+    most 1 mm past the margin), a flying lap, and a lower cost ``q1 T + q2 RMS``.
+
+    ``values_*`` are ``(lap, rms, cost, max excess, flying)`` of the lap evaluators (only the
+    cost of ``values_before`` is read).
+    """
+    lap, _, cost, exc, fly = values_after
+    return bool(np.isfinite(lap) and exc <= 1e-3 and fly <= flying_tol and cost < values_before[2])

@@ -1,0 +1,57 @@
+"""The whole-lap solve after the window sweeps (``polish_iter``): it only ever replaces the
+sweeps' lap by a cheaper flying lap within the track, reports what it did, and a periodic lap it
+calls converged ends as it starts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from lap_nlps import RIDE, generic_car
+from lap_tracks import small_oval
+
+from inerter.solver.ocp.mloa import solve_mloa
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL
+from inerter.solver.ocp.mloa_polish import better
+
+
+@pytest.fixture(scope="module")
+def laps():
+    car, oval = generic_car(), small_oval()
+    quick = {"window_iter": 10, "max_sweeps": 2}
+    return {n: solve_mloa(car, oval, dict(quick, polish_iter=n), ride=RIDE, progress=False)
+            for n in (0, 60)}
+
+
+def test_the_whole_lap_starts_from_the_sweeps_lap_and_only_improves_it(laps):
+    plain, pol = laps[0], laps[60]
+    rep = pol["polish"]
+    assert plain["polish"] is None and "polish" not in plain["timings_s"]
+    # the same sweeps ran first (deterministic): the whole-lap solve started from their lap
+    assert rep["lap_before_s"] == pytest.approx(plain["lap_time_s"], rel=1e-12)
+    assert 0 < rep["iterations"] <= 60 and rep["n_evaluations"] >= rep["iterations"]
+    assert pol["n_evaluations"] == plain["n_evaluations"] + rep["n_evaluations"]
+    assert pol["iterations"] == plain["iterations"] + rep["iterations"]
+    stages = [h.get("stage") for h in pol["iterations_log"]]
+    assert stages.count("whole lap") == rep["iterations"] and "whole lap" not in stages[:plain["iterations"]]
+    cost = {k: r["cost"] for k, r in laps.items()}
+    if rep["taken"]:
+        assert pol["lap_time_s"] == pytest.approx(rep["lap_after_s"], rel=1e-12)
+        assert cost[60] < cost[0]
+    else:
+        assert pol["lap_time_s"] == pytest.approx(plain["lap_time_s"], rel=1e-12)
+    assert pol["within_track"]
+    # the returned decision is its lap: re-simulated from its own start (a warm start at fixed
+    # controls reproduces it)
+    u = pol["histories"]["u"]
+    assert u[-1] >= u[0] - FLYING_TOL
+    if pol["converged"]:
+        assert abs(u[-1] - u[0]) <= FLYING_TOL      # periodic: it ends as it starts
+
+
+def test_better_takes_only_a_cheaper_flying_lap_within_the_track():
+    before = (30.0, 0.5, 30.2, -0.05, -0.3)
+    assert better(before, (29.9, 0.5, 30.1, -0.05, -0.3), FLYING_TOL)
+    assert not better(before, (29.9, 0.5, 30.3, -0.05, -0.3), FLYING_TOL)     # dearer
+    assert not better(before, (29.9, 0.5, 30.1, 0.01, -0.3), FLYING_TOL)      # 1 cm off the track
+    assert not better(before, (29.9, 0.5, 30.1, -0.05, 0.2), FLYING_TOL)      # ends 0.2 m/s slow
+    assert not better(before, (np.nan, 0.5, np.nan, -0.05, -0.3), FLYING_TOL)
