@@ -274,6 +274,19 @@ def bench_mloa() -> None:
           f"{r_df['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself "
           f"({r_self['lap_time_s']:.3f} s); qss delta {dq_b:+.3f} s; converged {r_df['converged']}, "
           f"{t_df:.1f} s")
+    # the set-up sensitivities decide ranks by, on the acceptance lap: warm from the base lap
+    # (as decide's base start; docs/lts.md session 11 measures every start)
+    def scaled(key, k):
+        return ride.with_network_values(
+            "front", **{key: k * float(ride.corners["FL"].network.values[key])}).with_network_values(
+            "rear", **{key: k * float(ride.corners["RL"].network.values[key])})
+
+    for label, r_var in (("damping x 0.7", scaled("c_s", 0.7)), ("damping x 1.4", scaled("c_s", 1.4)),
+                         ("inertance x 2", scaled("b_s", 2.0))):
+        t_v, v = _mloa_lap(car, bahrain, r_var, {}, road=road, warm=res["warm"])
+        print(f"mloa: Bahrain-like {label}: lap {v['lap_time_s']:.3f} s, delta "
+              f"{v['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself; "
+              f"converged {v['converged']}, {t_v:.1f} s")
     hdf = load_car(ROOT / "configs" / "cars" / "generic_high_downforce.yaml")[0]
     # its lts config (configs/lts/generic_hdf_bahrain_mloa.yaml) leaves 1.5 m for the tracking error
     t3, r3 = _mloa_lap(hdf, bahrain, None, {"line_clearance": 1.5}, road=road)
