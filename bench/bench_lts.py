@@ -393,9 +393,12 @@ def bench_mloa_circuits() -> None:
             except InerterError as exc:
                 print(f"mloa circuits: {label}: failed ({exc}); qss {q:.2f} s")
                 continue
+            pol = r.get("polish") or {}
+            whole = (f"; whole lap {pol['lap_before_s']:.2f} -> {pol['lap_after_s']:.2f} s, "
+                     f"{pol['iterations']} it, {pol['status'][:60]}") if pol else ""
             print(f"mloa circuits: {label}: lap {r['lap_time_s']:.2f} s = {r['lap_time_s'] / q:.3f} x "
                   f"qss ({q:.2f} s), guess {r['initial_guess_lap_time_s']:.2f} s, within track "
-                  f"{r['within_track']}, converged {r['converged']}, {t:.1f} s")
+                  f"{r['within_track']}, converged {r['converged']}, {t:.1f} s{whole}")
 
 
 def main() -> None:
