@@ -94,6 +94,35 @@ def test_lts_config_path_is_relative_to_the_decide_config(tmp_path, monkeypatch)
     assert Path(cfg["lts_config"]).exists()
 
 
+def _fake_mloa(monkeypatch, calls, *, converged, fresh_penalty=0.0, shift_x0=False):
+    """Replace the MLOA by a fake whose lap time grows with the front damping (plus
+    ``fresh_penalty`` when started afresh); every call is appended to ``calls``."""
+    import inerter.solver.ocp.mloa as mloa
+
+    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None,
+                   warm=None):
+        c_s = float(ride.corners["FL"].network.values["c_s"])
+        calls.append({"c_s": c_s, "warm": warm})
+        s = np.linspace(0.0, track.length, 50)
+        return {"method": "mloa", "lap_time_s": 30.0 + c_s / 1e3 + (fresh_penalty if warm is None else 0.0),
+                "converged": converged, "solve_time_s": 0.1, "s": s,
+                "histories": {"speed": np.full(50, 30.0)}, "iterations": 1,
+                "warm": {"from_c_s": c_s, "x0": np.arange(3.0) + (c_s if shift_x0 else 0.0)}}
+
+    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+
+
+def _mloa_decide(tmp_path, lts, pareto, lts_extra="", out="o.h5"):
+    """``inerter decide --json`` of 2 candidates by the (fake) MLOA; returns the report."""
+    cfg = tmp_path / "lts.yaml"
+    cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
+    dm = tmp_path / "d.yaml"
+    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa{lts_extra}}}\n")
+    res = CliRunner().invoke(app, ["decide", str(dm), str(pareto), "-o", str(tmp_path / out), "--json"])
+    assert res.exit_code == 0, res.output
+    return json.loads(res.stdout)
+
+
 def test_decide_mloa_warm_start_base_starts_every_candidate_from_one_base_lap_and_keeps_unconverged_laps(
     setup, tmp_path, monkeypatch
 ):
@@ -101,29 +130,10 @@ def test_decide_mloa_warm_start_base_starts_every_candidate_from_one_base_lap_an
     ``warm`` start handed to every candidate's lap (the MLOA itself is replaced by a fake: its lap
     time grows with the front damping, so the fastest candidate is known); an unconverged lap is
     kept and flagged."""
-    import inerter.solver.ocp.mloa as mloa
-
     d, params, lts, dec = setup
     calls = []
-
-    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None,
-                   warm=None):
-        c_s = float(ride.corners["FL"].network.values["c_s"])
-        calls.append({"c_s": c_s, "warm": warm})
-        s = np.linspace(0.0, track.length, 50)
-        return {"method": "mloa", "lap_time_s": 30.0 + c_s / 1e3, "converged": False, "solve_time_s": 0.1,
-                "s": s, "histories": {"speed": np.full(50, 30.0)}, "iterations": 1,
-                "warm": {"from_c_s": c_s, "x0": np.arange(3.0)}}
-
-    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
-    cfg = tmp_path / "lts.yaml"
-    cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
-    dm = tmp_path / "d.yaml"
-    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa, warm_start: base}}\n")
-    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5"),
-                                   "--json"])
-    assert res.exit_code == 0, res.output
-    rep = json.loads(res.stdout)
+    _fake_mloa(monkeypatch, calls, converged=False)
+    rep = _mloa_decide(tmp_path, lts, d / "pareto.h5", ", warm_start: base")
     for L in rep["layouts"].values():
         assert L["warm_start"] == "base" and L["unconverged_laps"] == len(L["candidates"]) == 2
         assert all(c["converged"] is False for c in L["candidates"])
@@ -138,12 +148,8 @@ def test_decide_mloa_warm_start_base_starts_every_candidate_from_one_base_lap_an
         assert all(c["warm"]["from_c_s"] == base["c_s"] for c in cands)
         np.testing.assert_array_equal(cands[0]["warm"]["x0"], np.arange(3.0))
     # lts.warm_start: false solves every candidate afresh
-    dm.write_text(f"candidates: 2\ncluster: maxmin\n"
-                  f"lts: {{config: {cfg}, method: mloa, warm_start: false}}\n")
     calls.clear()
-    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o2.h5"),
-                                   "--json"])
-    assert res.exit_code == 0, res.output
+    rep = _mloa_decide(tmp_path, lts, d / "pareto.h5", ", warm_start: false", out="o2.h5")
     assert all(c["warm"] is None for c in calls) and len(calls) == 2 * len(rep["layouts"])
 
 
@@ -154,30 +160,10 @@ def test_decide_mloa_chain_solves_forward_and_back_and_keeps_each_candidates_fas
     first afresh, the next from its lap, the next afresh too, then the first again from the
     second's better lap; each keeps its faster lap (the fake MLOA is 2 ms slower started afresh,
     so the warm laps win), and the solutions travel between the laps intact."""
-    import inerter.solver.ocp.mloa as mloa
-
     d, params, lts, dec = setup
     calls = []
-
-    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None,
-                   warm=None):
-        c_s = float(ride.corners["FL"].network.values["c_s"])
-        calls.append({"c_s": c_s, "warm": warm})
-        s = np.linspace(0.0, track.length, 50)
-        return {"method": "mloa", "lap_time_s": 30.0 + c_s / 1e3 + (0.002 if warm is None else 0.0),
-                "converged": True, "solve_time_s": 0.1, "s": s,
-                "histories": {"speed": np.full(50, 30.0)}, "iterations": 1,
-                "warm": {"from_c_s": c_s, "x0": np.arange(3.0) + c_s}}
-
-    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
-    cfg = tmp_path / "lts.yaml"
-    cfg.write_text(lts.read_text().replace("method: qss", "method: mloa"))
-    dm = tmp_path / "d.yaml"
-    dm.write_text(f"candidates: 2\ncluster: maxmin\nlts: {{config: {cfg}, method: mloa}}\n")
-    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5"),
-                                   "--json"])
-    assert res.exit_code == 0, res.output
-    rep = json.loads(res.stdout)
+    _fake_mloa(monkeypatch, calls, converged=True, fresh_penalty=0.002, shift_x0=True)
+    rep = _mloa_decide(tmp_path, lts, d / "pareto.h5")
     n_lay = len(rep["layouts"])
     assert len(calls) == 4 * n_lay     # 2 forward, the last afresh, 1 back; rounds side by side
     for j, L in enumerate(rep["layouts"].values()):
