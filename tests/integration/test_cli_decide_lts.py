@@ -178,3 +178,13 @@ def test_decide_mloa_chain_solves_forward_and_back_and_keeps_each_candidates_fas
             assert c["lap_time_s"] == pytest.approx(30.0 + c_s / 1e3, abs=1e-12)
             passes = [30.002 + c_s / 1e3, 30.0 + c_s / 1e3]
             assert c["passes_s"] == pytest.approx(passes if c_s == first["c_s"] else passes[::-1], abs=1e-12)
+
+
+def test_a_bad_warm_start_is_bad_input(setup, tmp_path):
+    d, params, lts, dec = setup
+    cfg = tmp_path / "d.yaml"
+    cfg.write_text(f"lts: {{config: {lts}, method: mloa, warm_start: sideways}}\n")
+    res = CliRunner().invoke(app, ["decide", str(cfg), str(d / "pareto.h5"), "-o", str(tmp_path / "o.h5")])
+    assert res.exit_code == 2 and len(res.stderr.strip().splitlines()) == 1
+    assert "warm_start" in res.stderr and "chain, base, none" in res.stderr
+    assert not (tmp_path / "o.h5").exists()
