@@ -40,12 +40,6 @@ LAP = {"solver": "ipopt", "max_iter": 4,
 
 
 @pytest.fixture(scope="module")
-def car():
-    from inerter.model.vehicle.car import load_car
-    return load_car(CAR)[0]
-
-
-@pytest.fixture(scope="module")
 def small_track():
     """A 490 m oval (tests/helpers/lap_tracks.py)."""
     return small_oval()

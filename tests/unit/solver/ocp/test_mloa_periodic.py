@@ -6,24 +6,13 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
-from lap_nlps import RIDE, generic_car, oval_nlp
-from lap_tracks import small_oval
+from lap_nlps import RIDE, oval_nlp
 
 from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa import solve_mloa
 from inerter.solver.ocp.mloa_nlp import simulate_stretch
 from inerter.solver.ocp.mloa_periodic import SETTLE_TOL, EndTerms, PeriodicStart, line_state
 from inerter.solver.ocp.mloa_windows import WindowProblem, first_influence, window_plan
-
-
-@pytest.fixture(scope="module")
-def car():
-    return generic_car()
-
-
-@pytest.fixture(scope="module")
-def oval():
-    return small_oval()
 
 
 @pytest.fixture(scope="module")

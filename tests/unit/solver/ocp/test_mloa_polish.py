@@ -6,8 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from lap_nlps import RIDE, generic_car
-from lap_tracks import small_oval
+from lap_nlps import RIDE
 
 from inerter.solver.ocp.mloa import solve_mloa
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL
@@ -15,8 +14,7 @@ from inerter.solver.ocp.mloa_polish import better
 
 
 @pytest.fixture(scope="module")
-def laps():
-    car, oval = generic_car(), small_oval()
+def laps(car, oval):
     quick = {"window_iter": 10, "max_sweeps": 2}
     return {n: solve_mloa(car, oval, dict(quick, polish_iter=n), ride=RIDE, progress=False)
             for n in (0, 60)}

@@ -5,25 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from lap_nlps import RIDE, generic_car, oval_nlp
-from lap_tracks import small_oval
+from lap_nlps import RIDE, oval_nlp
 
 from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
 from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
 from inerter.solver.ocp.mloa_windows import first_influence, window_plan
-
-
-@pytest.fixture(scope="module")
-def car():
-    return generic_car()
-
-
-@pytest.fixture(scope="module")
-def oval():
-    """A 490 m oval (tests/helpers/lap_tracks.py)."""
-    return small_oval()
 
 
 def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
