@@ -541,14 +541,16 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         break
     polish_report = None
     x_chosen = rep.get("x_start", x0)
-    if st.solver == "windows" and st.polish_iter > 0 and np.isfinite(lap_end):
+    time_left = st.time_limit - (time.perf_counter() - t_start) if st.time_limit > 0 else 0.0
+    if st.solver == "windows" and st.polish_iter > 0 and np.isfinite(lap_end) and (
+            st.time_limit <= 0 or time_left > 0):
         # the whole lap from the sweeps' lap (mloa_polish): the windows stop where each window
         # is stationary, not the lap
         from inerter.solver.ocp.mloa_polish import better, polish
 
         t_mark = time.perf_counter()
         before = rep["evaluate"](y_sol)
-        prep = polish(nlp, rep, y_sol, st, bar)
+        prep = polish(nlp, rep, y_sol, st, bar, time_left=time_left)
         after = prep["values"]
         taken = better(before, after, FLYING_TOL)
         if taken:

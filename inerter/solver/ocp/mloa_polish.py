@@ -14,12 +14,13 @@ chosen lap and start, with its own iteration budget.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import casadi as ca
 import numpy as np
 
 
-def polish(nlp, rep: dict, y: np.ndarray, st, bar) -> dict:
+def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> dict:
     """Whole-lap L-BFGS-B from the window solver's lap ``y`` (report ``rep``).
 
     With ``periodic_start`` the lap must end as it starts: when a solve leaves the lap ending
@@ -42,6 +43,8 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar) -> dict:
         the whole-lap solver's.
     bar : callable
         The progress-bar factory (``bar(name, total=...)``).
+    time_left : float
+        What is left of the lap's ``time_limit`` [s] (0: no limit); the solves stop there.
 
     Returns
     -------
@@ -66,11 +69,15 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar) -> dict:
                                                  ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
         periodic = PeriodicStart(whole, F, nlp.line_reset)
     budget, n_eval, carries, history = int(st.polish_iter), 0, 0, []
-    out: dict = {}
+    t_end = time.perf_counter() + time_left if time_left > 0 else np.inf
+    out: dict = {"y": np.array(y, float), "values": rep["evaluate"](y), "success": False,
+                 "x_start": None if whole.x_start is None else np.array(whole.x_start),
+                 "return_status": "no time left for the whole lap"}
     best: dict | None = None       # the cheapest flying lap within the track of the solves
     with bar("mloa: whole lap", total=budget + 1) as task:
-        while budget > 0:
-            sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=0.0)
+        while budget > 0 and time.perf_counter() < t_end:
+            left = t_end - time.perf_counter() if np.isfinite(t_end) else 0.0
+            sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=left)
             r = NLP_SOLVERS["lbfgsb"](whole, sub, task)
             # the recorder's first entry is the solve's start (the lap before it)
             steps = r["recorder"].history[1:]

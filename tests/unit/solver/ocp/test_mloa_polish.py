@@ -53,3 +53,10 @@ def test_better_takes_only_a_cheaper_flying_lap_within_the_track():
     assert not better(before, (29.9, 0.5, 30.1, 0.01, -0.3), FLYING_TOL)      # 1 cm off the track
     assert not better(before, (29.9, 0.5, 30.1, -0.05, 0.2), FLYING_TOL)      # ends 0.2 m/s slow
     assert not better(before, (np.nan, 0.5, np.nan, -0.05, -0.3), FLYING_TOL)
+
+
+def test_no_whole_lap_solve_once_the_time_limit_is_spent(car, oval):
+    lap = solve_mloa(car, oval, {"window_iter": 5, "max_sweeps": 1, "time_limit": 1e-3}, ride=RIDE,
+                     progress=False)
+    assert lap["polish"] is None and "polish" not in lap["timings_s"]
+    assert not lap["converged"]
