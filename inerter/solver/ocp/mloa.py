@@ -187,7 +187,8 @@ class MloaSettings:
         is cheaper, within the track and a flying lap, and then its own stall test says whether
         the lap converged.  The sweeps stop where every window is stationary, not the lap: on the
         Bahrain-like lap the whole lap then gained 85 ms in 76 iterations (52 s), and laps of one
-        set-up from different starts came within 5 ms of each other instead of 14 ms.
+        set-up from different starts came within 5 ms of each other instead of 14 ms.  It keeps
+        within what the sweeps left of ``time_limit`` (none once that is spent).
     split_sweeps : int
         The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
         second in a forked process (:mod:`.mloa_split`), where a window after a long
