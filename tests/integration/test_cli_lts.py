@@ -187,6 +187,8 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
             "s": s,
             "histories": {"speed": np.full(50, 40.0), "v": np.full(50, 0.3)},
             "iterations": 7,
+            "polish": {"taken": True, "converged": True, "status": "converged", "iterations": 4,
+                       "n_evaluations": 5, "carries": 0, "lap_before_s": 99.2, "lap_after_s": 99.0},
         }
 
     monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
@@ -201,6 +203,12 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     assert res.exit_code == 0, res.output
     rep = json.loads(res.stdout)
     assert rep["method"] == "mloa" and rep["lap_time_s"] == 99.0 and rep["iterations"] == 7
+    # what the whole-lap solve after the sweeps did, in the --json summary and the artefact
+    assert rep["polish"]["lap_before_s"] == 99.2 and rep["polish"]["taken"] is True
+    import h5py
+
+    with h5py.File(tmp_path / "m.h5", "r") as h5:
+        assert json.loads(h5.attrs["summary"])["polish"] == rep["polish"]
     assert seen["v_ref"][1].min() > 0 and rep["qss_lap_time_s"] > 0  # QSS profile as the reference
     assert seen["car"].name.startswith("F1")
     lap = read_lap(tmp_path / "m.h5")
