@@ -117,10 +117,10 @@ def lts_chain_lap(payload: dict) -> np.ndarray:
 def base_warm(payload: dict) -> dict | None:
     """The warm start the candidates' laps share: the lap of ``payload`` (the first candidate).
 
-    A minimum-time solver stops in a local optimum near where it started; laps of set-ups
-    solved afresh differ by where each search and solve happened to stop (MLOA, hairpin track:
-    fresh laps of four set-ups within 3 % of each other's damping scatter by ~30 ms), laps
-    warm-started from one base lap by what the set-up changes (a few ms, docs/lts.md).
+    ``warm_start: base``.  A minimum-time solver stops in a local optimum near where it
+    started; laps warm-started from one base lap inherit its progress, which favours the base
+    (docs/lts.md session 11; the default ``chain`` in :mod:`.decide_chain` starts each lap from
+    a neighbour instead).
     """
     lap = _lts_solve(payload)
     return lap.warm

@@ -81,6 +81,14 @@ def line_state(x_end: np.ndarray, reset) -> np.ndarray:
     return x
 
 
+def lap_eval_function(nlp, q1: float, q2: float) -> ca.Function:
+    """The whole lap ``(y, x_start) -> (lap, rms, cost, max excess, flying, end state)`` of
+    ``nlp`` (cost ``q1 lap + q2 rms``), the evaluator :class:`PeriodicStart` takes."""
+    P, _ = nlp.params()
+    return ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, q1 * nlp.lap + q2 * nlp.rms,
+                                                ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+
+
 class PeriodicStart:
     """The lap's start state moved with its end (module docstring).
 
@@ -150,4 +158,4 @@ class PeriodicStart:
         return EndTerms(float(self.nlp.x_start[IDX["u"]]), wrap)
 
 
-__all__ = ["EndTerms", "PeriodicStart", "line_state", "SETTLE_TOL", "SETTLE_PASSES"]
+__all__ = ["EndTerms", "PeriodicStart", "lap_eval_function", "line_state", "SETTLE_TOL", "SETTLE_PASSES"]

@@ -55,7 +55,7 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
         and ``history`` (the solves' iterates, numbered from 0, without their starts).
     """
     from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
-    from inerter.solver.ocp.mloa_periodic import PeriodicStart
+    from inerter.solver.ocp.mloa_periodic import PeriodicStart, lap_eval_function
 
     whole = dataclasses.replace(nlp, y0=np.array(y, float))
     x_start = rep.get("x_start")
@@ -64,9 +64,7 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
         whole.p_value = ca.DM(whole.x_start)
     periodic = None
     if st.periodic_start and nlp.p is not None and nlp.x_end is not None:
-        P, _ = nlp.params()
-        F = ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
-                                                 ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+        F = lap_eval_function(nlp, st.q1, st.q2)
         periodic = PeriodicStart(whole, F, nlp.line_reset)
     budget, n_eval, carries, history = int(st.polish_iter), 0, 0, []
     t_end = time.perf_counter() + time_left if time_left > 0 else np.inf

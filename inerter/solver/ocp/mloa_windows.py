@@ -65,7 +65,7 @@ from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
-from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart
+from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
 
 
@@ -285,8 +285,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     p, m = inp.n_controls, inp.n_sections
     n_dec = p + m
     P, _ = nlp.params()
-    F = ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, st.q1 * nlp.lap + st.q2 * nlp.rms,
-                                             ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+    F = lap_eval_function(nlp, st.q1, st.q2)
     periodic = PeriodicStart(nlp, F, nlp.line_reset) if st.periodic_start else None
 
     def evaluate(y):

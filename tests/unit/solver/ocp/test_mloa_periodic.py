@@ -11,7 +11,13 @@ from lap_nlps import RIDE, oval_nlp
 from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa import solve_mloa
 from inerter.solver.ocp.mloa_nlp import simulate_stretch
-from inerter.solver.ocp.mloa_periodic import SETTLE_TOL, EndTerms, PeriodicStart, line_state
+from inerter.solver.ocp.mloa_periodic import (
+    SETTLE_TOL,
+    EndTerms,
+    PeriodicStart,
+    lap_eval_function,
+    line_state,
+)
 from inerter.solver.ocp.mloa_windows import WindowProblem, first_influence, window_plan
 
 
@@ -23,8 +29,7 @@ def setup(car, oval):
 
 
 def _lap_eval(nlp):
-    return ca.Function("lap_eval", [nlp.y, nlp.p], [nlp.lap, nlp.rms, nlp.lap + 0.5 * nlp.rms,
-                                                    ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+    return lap_eval_function(nlp, 1.0, 0.5)
 
 
 def test_line_state_restarts_the_reset_entries_and_keeps_the_rest():
