@@ -310,6 +310,15 @@ def bench_mloa() -> None:
     print("mloa: hub peaks of the lap model linearised at the lap's states (Hz, front / rear; "
           "the first is the hub mode, the last what the lap's H1 sees): "
           + _linearised_peaks(car, ride, res))
+    pz = res["load_modes"]["peaks_hz"]
+
+    def pair(x):
+        return " / ".join("-" if not np.isfinite(v) else f"{v:.1f}" for v in x)
+
+    print(f"mloa: the lap's own report (tyre_load_peaks_hz, {res['timings_s']['load_modes']:.1f} s): "
+          f"linearised hub {pair(pz['linearised']['hub'])}, full car {pair(pz['linearised']['hub_full'])}, "
+          f"body {pair(pz['linearised']['body'])}; spectrum body {pair(pz['spectrum']['body'])}, "
+          f"hub {pair(pz['spectrum']['hub'])} Hz")
     _model_modes(car, ride)
 
     hair = load_track(ROOT / "tracks" / "hairpin.yaml")

@@ -189,6 +189,11 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
             "iterations": 7,
             "polish": {"taken": True, "converged": True, "status": "converged", "iterations": 4,
                        "n_evaluations": 5, "carries": 0, "lap_before_s": 99.2, "lap_after_s": 99.0},
+            "load_modes": {"freq_hz": np.array([10.0, 15.0, 20.0]), "vertical": np.ones((3, 2)),
+                           "full": np.full((3, 2), 2.0),
+                           "peaks_hz": {"linearised": {"body": [np.nan, 3.0], "hub": [15.0, 15.5],
+                                                       "hub_full": [13.0, 13.5]},
+                                        "spectrum": {"body": [3.5, 3.6], "hub": [12.9, 12.8]}}},
         }
 
     monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
@@ -215,6 +220,13 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     # the MLOA's "v" (lateral velocity) is kept as v_lateral; the lap's v is its speed
     assert lap.histories["v"][0] == 40.0 and lap.histories["v_lateral"][0] == 0.3
     assert rep["v_max_kmh"] == pytest.approx(144.0)
+    # the tyre loads' modes (lap_linear.lap_load_modes) in the summary (NaN as null) and the
+    # linearised FRFs in the artefact
+    assert rep["tyre_load_peaks_hz"]["linearised"]["hub"] == [15.0, 15.5]
+    assert rep["tyre_load_peaks_hz"]["linearised"]["body"][0] is None
+    assert lap.info["tyre_load_peaks_hz"]["spectrum"]["hub"] == [12.9, 12.8]
+    np.testing.assert_array_equal(lap.load_frf["full"], np.full((3, 2), 2.0))
+    np.testing.assert_array_equal(lap.load_frf["freq_hz"], [10.0, 15.0, 20.0])
 
 
 def test_params_set_the_quasi_static_heave_rates(cfg, tmp_path):

@@ -10,7 +10,9 @@ Artefact layout (``inerter-lap/1``): root attrs ``summary`` (the report JSON) an
 ``/lap`` attrs (method, lap_time_s, converged, solve_time_s, info as JSON); ``/sectors``
 (``bounds_m``, ``times_s``); ``/histories`` (one dataset per signal on the samples ``s``);
 ``/line`` (``x``, ``y`` of the driven line); ``/ggv`` (``v``, ``frac``, ``ay_max``, ``ax_acc``,
-``ax_brk``; QSS only); ``/car`` (the car summary; tyres, gearbox and brakes as subgroups).
+``ax_brk``; QSS only); ``/load_frf`` (MLOA: ``freq_hz`` and the linearised road-to-load FRF
+magnitudes ``vertical`` and ``full``, (n_f, 2), of ``lap_linear.lap_load_modes``); ``/car`` (the
+car summary; tyres, gearbox and brakes as subgroups).
 """
 
 from __future__ import annotations
@@ -45,6 +47,9 @@ class LapResult:
     ggv: dict | None = None
     info: dict = dataclasses.field(default_factory=dict)
     car: dict | None = None  # the car's summary (LapCar.summary())
+    #: the lap model's road-to-load FRFs linearised at the lap's states (MLOA:
+    #: ``lap_linear.lap_load_modes``: ``freq_hz``, ``vertical`` and ``full``, (n_f, 2) [N/m])
+    load_frf: dict | None = None
     #: what a warm start of another lap needs (MLOA: its decision and flying start); not written
     warm: dict | None = None
 
@@ -112,6 +117,9 @@ def write_lap(
             )
         if result.ggv is not None:
             write_tree(h5.create_group("ggv"), {k: np.asarray(v, float) for k, v in result.ggv.items()})
+        if result.load_frf is not None:
+            write_tree(h5.create_group("load_frf"),
+                       {k: np.asarray(v, float) for k, v in result.load_frf.items()})
         if result.car is not None:
             write_tree(h5.create_group("car"), {k: ("" if v is None else v) for k, v in result.car.items()})
 
@@ -136,6 +144,7 @@ def read_lap(path) -> LapResult:
         line = read_tree(h5["line"]) if "line" in h5 else None
         ggv = read_tree(h5["ggv"]) if "ggv" in h5 else None
         car = read_tree(h5["car"]) if "car" in h5 else None
+        load_frf = read_tree(h5["load_frf"]) if "load_frf" in h5 else None
         info = json.loads(a["info"]) if "info" in a else {}
         return LapResult(
             method=str(a["method"]),
@@ -149,6 +158,7 @@ def read_lap(path) -> LapResult:
             ggv=ggv,
             info=info,
             car=car,
+            load_frf=load_frf,
         )
 
 
@@ -226,6 +236,9 @@ def _method_mloa(p: LapProblem) -> LapResult:
         if res.get(k) is not None
     }
     info["qss_lap_time_s"] = ref["lap_time_s"]
+    modes = res.get("load_modes")
+    if modes is not None:
+        info["tyre_load_peaks_hz"] = modes["peaks_hz"]
     return LapResult(
         "mloa",
         float(res["lap_time_s"]),
@@ -237,6 +250,7 @@ def _method_mloa(p: LapProblem) -> LapResult:
         line_xy=line_xy,
         info=info,
         warm=res.get("warm"),
+        load_frf=None if modes is None else {k: modes[k] for k in ("freq_hz", "vertical", "full")},
     )
 
 

@@ -84,22 +84,19 @@ def load_frf(jac: tuple, speed: float, freqs, wheelbase: float, keep, *,
     """
     A, B, C, D = (np.asarray(m, float) for m in jac)
     A, B, C = A[np.ix_(keep, keep)], B[keep], C[:, keep]
-    n = len(keep)
-    out = np.empty((len(np.atleast_1d(freqs)), 2), complex)
-    for k, f in enumerate(np.atleast_1d(np.asarray(freqs, float))):
-        w = 2.0 * np.pi * f
-        slope = 1j * w / speed
-        # columns: unit road under the front wheels, under the rear wheels
-        bf, br = B[:, _I_ZF] + slope * B[:, _I_DZF], B[:, _I_ZR] + slope * B[:, _I_DZR]
-        df, dr = D[:, _I_ZF] + slope * D[:, _I_DZF], D[:, _I_ZR] + slope * D[:, _I_DZR]
-        X = np.linalg.solve(1j * w * np.eye(n) - A, np.column_stack([bf, br]))
-        H = C @ X + np.column_stack([df, dr])            # (load f/r, input f/r)
-        if both_inputs:
-            delay = np.exp(-1j * w * wheelbase / speed)
-            out[k] = (H[0, 0] + H[0, 1] * delay, H[1, 1] + H[1, 0] / delay)
-        else:
-            out[k] = (H[0, 0], H[1, 1])
-    return out
+    w = 2.0 * np.pi * np.atleast_1d(np.asarray(freqs, float))
+    slope = 1j * w / speed                                   # (n_f,)
+    # inputs per frequency: unit road under the front wheels, under the rear wheels
+    b = np.stack([B[:, _I_ZF][None] + slope[:, None] * B[:, _I_DZF][None],
+                  B[:, _I_ZR][None] + slope[:, None] * B[:, _I_DZR][None]], axis=-1)   # (n_f, n, 2)
+    d = np.stack([D[:, _I_ZF][None] + slope[:, None] * D[:, _I_DZF][None],
+                  D[:, _I_ZR][None] + slope[:, None] * D[:, _I_DZR][None]], axis=-1)   # (n_f, 2, 2)
+    X = np.linalg.solve(1j * w[:, None, None] * np.eye(len(keep))[None] - A[None], b)
+    H = C[None] @ X + d                                      # (n_f, load f/r, input f/r)
+    if not both_inputs:
+        return np.column_stack([H[:, 0, 0], H[:, 1, 1]])
+    delay = np.exp(-1j * w * wheelbase / speed)
+    return np.column_stack([H[:, 0, 0] + H[:, 0, 1] * delay, H[:, 1, 1] + H[:, 1, 0] / delay])
 
 
 def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
@@ -154,3 +151,58 @@ def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
                      both_inputs=both_inputs)
         mags.append(np.abs(H))
     return np.median(mags, axis=0)
+
+
+#: frequency bands [Hz] of the body and the hub mode (fig. 6-33: ~3 and ~15 Hz)
+BODY_BAND, HUB_BAND = (1.0, 8.0), (8.0, 30.0)
+
+
+def lap_load_modes(model, hist: dict, *, freqs=None, samples: int = 100) -> dict:
+    """Body- and hub-mode peaks of a lap's contact-patch loads, two ways (fig. 6-33).
+
+    * ``linearised``: the median FRF of :func:`lap_load_frf` of the vertical block against its
+      own wheel's road (the car's ride modes at the lap's states: tyre deflection, rate, speed);
+      and of the full car against both axles' roads, which is what an H1 against one wheel's
+      road estimates (the rear road is the front's a wheelbase later, and the slip coupling
+      moves the longitudinal force, the pitch and the wheel spin).
+    * ``spectrum``: the H1 of the lap's own histories (:func:`.lap_spectrum.load_response`),
+      when the road has any unevenness.
+
+    Parameters
+    ----------
+    model : SingleTrackModel
+        The lap's model.
+    hist : dict
+        The lap's histories (as :func:`lap_load_frf`; ``t``, ``fz_f``, ``fz_r`` for the spectrum).
+    freqs : array, optional
+        Frequencies of the linearised FRFs [Hz] (default 1-30 Hz, 0.2 Hz apart).
+    samples : int
+        Linearisation points (:func:`lap_load_frf`).
+
+    Returns
+    -------
+    dict
+        ``freq_hz`` and the FRF magnitudes [N/m] ``vertical`` and ``full`` (arrays (n_f, 2), front
+        and rear); ``peaks_hz``: ``{"linearised": {"body", "hub", "hub_full"}, "spectrum": {"body",
+        "hub"}}``, each ``[front, rear]`` (the spectrum's are NaN on a smooth road).
+    """
+    from inerter.solver.ocp.lap_spectrum import load_response, peak_frequency
+
+    f = np.arange(1.0, 30.0 + 1e-9, 0.2) if freqs is None else np.asarray(freqs, float)
+    vert = lap_load_frf(model, hist, f, samples=samples, both_inputs=False, vertical_only=True)
+    full = lap_load_frf(model, hist, f, samples=samples, both_inputs=True, vertical_only=False)
+
+    def peaks(h, band):
+        return [peak_frequency(f, h[:, j], band) for j in (0, 1)]
+
+    spec = {"body": [np.nan, np.nan], "hub": [np.nan, np.nan]}
+    for j, (road, load) in enumerate((("zr_f", "fz_f"), ("zr_r", "fz_r"))):
+        z = np.asarray(hist.get(road, []), float)
+        if z.size and np.ptp(z) > 0 and load in hist:
+            fs, h1, _ = load_response(np.asarray(hist["t"], float), z, np.asarray(hist[load], float))
+            spec["body"][j] = peak_frequency(fs, h1, BODY_BAND)
+            spec["hub"][j] = peak_frequency(fs, h1, HUB_BAND)
+    return {"freq_hz": f, "vertical": vert, "full": full,
+            "peaks_hz": {"linearised": {"body": peaks(vert, BODY_BAND), "hub": peaks(vert, HUB_BAND),
+                                        "hub_full": peaks(full, HUB_BAND)},
+                         "spectrum": spec}}

@@ -19,6 +19,12 @@ def _first(h: dict, *names):
     return None, None
 
 
+def _legend(ax, **kw) -> None:
+    """A legend when the axes have labelled lines (a lap without, e.g., controls has none)."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**kw)
+
+
 def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
     """Write the lap's PNG plots into ``outdir``; returns the files."""
     import matplotlib
@@ -61,7 +67,7 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
         if key in h:
             ax.plot(s[: np.size(h[key])], np.asarray(h[key], float), lw=0.8, label=key)
     ax.set(xlabel="distance [m]", ylabel="control [-]")
-    ax.legend(loc="lower right")
+    _legend(ax, loc="lower right")
     save(fig, "controls.png")
     fig, axs = plt.subplots(2, 1, figsize=(8, 5), sharex=True)  # fig. 6-29, 6-30
     for key in ("h_front", "h_rear", "h_f", "h_r"):
@@ -76,8 +82,7 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
             axs[1].plot(s, np.asarray(h[key], float), lw=0.8, label=key)
     axs[1].set(xlabel="distance [m]", ylabel="C_L A [m^2] / balance [-]")
     for a in axs:
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="lower right")
+        _legend(a, loc="lower right")
     save(fig, "ride_aero.png")
     _, ax_h = _first(h, "ax")
     _, ay_h = _first(h, "ay")
@@ -118,14 +123,23 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
                 _, (fu,) = resample_in_time(t[:n], fz)
                 f, p = welch(fu - fu.mean(), fs=200.0, nperseg=min(2048, len(fu)))
                 axs[1].semilogy(f[1:], p[1:] + 1e-12, lw=0.8, label=k)
+        lin = res.load_frf
+        if lin is not None and shown_response:   # the lap model linearised at the lap's states
+            fl = np.asarray(lin["freq_hz"], float)
+            for key, style, what in (("vertical", "--", "ride modes, own road"),
+                                     ("full", ":", "full car, both roads")):
+                m = np.asarray(lin[key], float)
+                for j, axle in enumerate(("f", "r")):
+                    axs[1].semilogy(fl, m[:, j], style, lw=1.0, color=f"C{4 + 2 * j + (key == 'full')}",
+                                    label=f"linearised fz_{axle}: {what}")
         axs[0].set(xlabel="distance [m]", ylabel="tyre load [N]")
         if shown_response:
             axs[1].set(xlabel="frequency [Hz]", ylabel="|load / road| [N/m]", xlim=(0, 40),
                        title="contact-patch load response to the road (H1, Welch)")
         else:
             axs[1].set(xlabel="frequency [Hz]", ylabel="load PSD [N^2/Hz]", xlim=(0, 40))
-        axs[0].legend(loc="upper right", fontsize=7)
-        axs[1].legend(loc="upper right", fontsize=7)
+        _legend(axs[0], loc="upper right", fontsize=7)
+        _legend(axs[1], loc="upper right", fontsize=7)
         save(fig, "tyre_loads.png")
     slip_keys = [
         k for k in ("alpha_fl", "alpha_rl", "kappa_rl", "alpha_f_ss", "alpha_r_ss", "kappa_r_ss") if k in h
@@ -135,6 +149,6 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
         for k in slip_keys:
             ax.plot(s[: np.size(h[k])], np.asarray(h[k], float), lw=0.7, label=k)
         ax.set(xlabel="distance [m]", ylabel="slip angle [rad] / slip ratio [-]")
-        ax.legend(loc="upper right", fontsize=7)
+        _legend(ax, loc="upper right", fontsize=7)
         save(fig, "slips.png")
     return out

@@ -62,8 +62,18 @@ def load_response(t: np.ndarray, road: np.ndarray, load: np.ndarray, *, fs: floa
 
 
 def peak_frequency(f: np.ndarray, h: np.ndarray, band: tuple[float, float]) -> float:
-    """Frequency [Hz] of the largest finite ``h`` within ``band`` [Hz]."""
-    sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(h)
+    """Frequency [Hz] of the highest peak of ``h`` within ``band`` [Hz].
+
+    A peak is a local maximum on the whole grid (at least as high as both neighbours, finite), so
+    a response still rising at the band's edge has none there: the largest value of a band is not
+    a mode (a load response rises from the body bump towards the hub mode).  NaN when the band
+    holds no peak.
+    """
+    f, h = np.asarray(f, float), np.asarray(h, float)
+    hh = np.where(np.isfinite(h), h, -np.inf)
+    left = np.r_[-np.inf, hh[:-1]]
+    right = np.r_[hh[1:], -np.inf]
+    sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(h) & (hh >= left) & (hh >= right)
     if not np.any(sel):
         return float("nan")
     return float(f[sel][np.argmax(h[sel])])

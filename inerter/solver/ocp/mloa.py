@@ -189,6 +189,15 @@ class MloaSettings:
         Bahrain-like lap the whole lap then gained 85 ms in 76 iterations (52 s), and laps of one
         set-up from different starts came within 5 ms of each other instead of 14 ms.  It keeps
         within what the sweeps left of ``time_limit`` (none once that is spent).
+    sweep_tol : float
+        With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
+        unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
+        on from there (and carries the start while the lap does not end as it starts).  0: the
+        sweeps run to ``tol``.
+    load_modes : bool
+        After the lap, the body- and hub-mode peaks of its tyre loads, from the lap model
+        linearised at 100 of the lap's states and from the lap's own H1 spectrum
+        (:func:`.lap_linear.lap_load_modes`; about 1 s).
     split_sweeps : int
         The first ``split_sweeps`` sweeps are split in two halves solved at the same time, the
         second in a forked process (:mod:`.mloa_split`), where a window after a long
@@ -256,6 +265,8 @@ class MloaSettings:
     split_sweeps: int = 1
     shift_blend: float = 0.3
     polish_iter: int = 150
+    sweep_tol: float = 0.0
+    load_modes: bool = True
 
     @classmethod
     def from_mapping(cls, data: dict, file: str = "<settings>") -> MloaSettings:
@@ -324,6 +335,8 @@ class MloaSettings:
             split_sweeps=node.integer("split_sweeps", d.split_sweeps, min=0, max=20),
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
             polish_iter=node.integer("polish_iter", d.polish_iter, min=0, max=10000),
+            load_modes=node.boolean("load_modes", d.load_modes),
+            sweep_tol=node.quantity("sweep_tol", "1", d.sweep_tol, min=0.0, max=0.1),
         )
         registries = {"steering": STEERING_DRIVERS, "pedal": PEDAL_DRIVERS, "speed_driver": SPEED_DRIVERS}
         for name, registry in registries.items():
@@ -589,6 +602,13 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   polish=polish_report,
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,
                         "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m]})
+    if st.load_modes and np.isfinite(result["lap_time_s"]):
+        # fig. 6-33's body and hub modes at the lap's states (lap_linear.lap_load_modes)
+        from inerter.solver.ocp.lap_linear import lap_load_modes
+
+        t_mark = time.perf_counter()
+        result["load_modes"] = lap_load_modes(model, result["histories"])
+        timings["load_modes"] = time.perf_counter() - t_mark
     if show:
         _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "
             f"{rec.iterations} iterations, {result['solve_time_s']:.1f} s")

@@ -337,6 +337,12 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
             break
         status = f"{sweep + 1} sweeps: the last lowered the cost by {gain:.3g}" + (
             "" if periodic_ok else f" and ended {-new[4]:+.2f} m/s from its start speed")
+        if st.polish_iter > 0 and not split and gain <= st.sweep_tol * max(abs(cost), 1.0):
+            # the whole-lap solve (mloa_polish) takes it from here: it gets the last few ms for
+            # less than another sweep costs; it, not the sweeps, decides "converged" (and carries
+            # the start of a lap that does not end as it starts)
+            status += f" (<= sweep_tol {st.sweep_tol:g} relative: the whole lap goes on)"
+            break
     y_best = rec.choice() if rec.iterations else y
     if periodic is not None and rec.choice_tag() is not None:
         periodic.set(rec.choice_tag())          # (``evaluate`` then values the chosen lap)

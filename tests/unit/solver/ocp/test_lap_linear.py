@@ -90,3 +90,76 @@ def test_lap_frf_is_the_median_of_its_linearisations(lap):
     np.testing.assert_allclose(only_fast, each[1], rtol=1e-12)
     with pytest.raises(ValueError):
         lap_load_frf(model, hist, f, select=np.zeros(2, bool))
+
+
+def _static_hist(model, n, v=30.0, **road):
+    x = static_state(model, v)
+    hist = {k: np.full(n, x[i]) for i, k in enumerate(model.state_names())}
+    hist.update(t=np.arange(n) / 200.0, steer=np.zeros(n), pedal=np.zeros(n),
+                **{k: road.get(k, np.zeros(n)) for k in ("zr_f", "dzr_f", "zr_r", "dzr_r")})
+    return hist
+
+
+def test_load_modes_of_a_static_lap_are_the_ride_models_and_a_smooth_road_has_no_spectrum(lap):
+    from inerter.solver.ocp.lap_linear import BODY_BAND, HUB_BAND, lap_load_modes
+    from inerter.solver.ocp.lap_spectrum import peak_frequency
+
+    model, ride, _ = lap
+    hist = _static_hist(model, 3, v=2.5)
+    hist["fz_f"] = hist["fz_r"] = np.zeros(3)
+    modes = lap_load_modes(model, hist, samples=3)
+    f = modes["freq_hz"]
+    r = ride_frfs(ride, 2 * np.pi * f)
+    own = np.abs(np.column_stack([np.asarray(r["cpl_front"][0]).ravel(),
+                                  np.asarray(r["cpl_rear"][1]).ravel()]))
+    lin = modes["peaks_hz"]["linearised"]
+    for j in (0, 1):
+        # the ride model's half car against its own wheel's road: the same peaks on the 0.2-Hz grid
+        # (the FRFs agree to 1 %, test_static_frf_is_the_ride_models_half_car); at rest the tyres'
+        # damping ties the wheels to the road: the hub peak is high (front 24.6 Hz) and the body
+        # mode is a shoulder, not a peak (NaN in both)
+        assert lin["body"][j] == pytest.approx(peak_frequency(f, own[:, j], BODY_BAND), abs=0.21,
+                                               nan_ok=True)
+        assert lin["hub"][j] == pytest.approx(peak_frequency(f, own[:, j], HUB_BAND), abs=0.21,
+                                              nan_ok=True)
+    assert 20.0 < lin["hub"][0] < 30.0
+    assert modes["vertical"].shape == modes["full"].shape == (len(f), 2)
+    assert all(np.isnan(modes["peaks_hz"]["spectrum"]["hub"]))      # no unevenness, no H1
+    # worked as a rough road works them (10 mm, 0.1 m/s) the tyres let the hub mode show at
+    # fig. 6-33's 15 Hz (the exponential tyre's tangent and damping at that deflection)
+    for a in "fr":
+        hist[f"z_u{a}"], hist[f"w_u{a}"] = hist[f"z_u{a}"] - 0.01, hist[f"w_u{a}"] - 0.1
+    worked = lap_load_modes(model, hist, samples=3)["peaks_hz"]["linearised"]
+    assert worked["hub"] == pytest.approx([15.0, 15.0], abs=0.5)
+
+
+def test_load_modes_spectrum_finds_the_peaks_of_a_known_response(lap):
+    from scipy.signal import freqs, lsim
+
+    from inerter.solver.ocp.lap_linear import BODY_BAND, HUB_BAND, lap_load_modes
+
+    model, _, _ = lap
+    n = 200 * 120                                     # 120 s at 200 Hz
+    z = np.random.default_rng(3).normal(0.0, 1e-4, n)
+    t = np.arange(n) / 200.0
+
+    def resonance(fn, zeta):                          # road -> load, a peak near fn [Hz]
+        w = 2 * np.pi * fn
+        return ([w * w * 1e5], [1.0, 2 * zeta * w, w * w])
+
+    def exact_peak(pair, band):                       # of the sum of the two, on a fine grid
+        ff = np.linspace(*band, 20001)
+        h = sum(freqs(b, a, 2 * np.pi * ff)[1] for b, a in pair)
+        return ff[np.argmax(np.abs(h))]
+
+    front, rear = (resonance(3.0, 0.2), resonance(15.0, 0.1)), (resonance(4.0, 0.2), resonance(17.0, 0.1))
+    hist = _static_hist(model, n, zr_f=z, zr_r=z)
+    hist.update(fz_f=sum(lsim(r, z, t)[1] for r in front), fz_r=sum(lsim(r, z, t)[1] for r in rear))
+    spec = lap_load_modes(model, hist, samples=2)["peaks_hz"]["spectrum"]
+    # Welch at 200 Hz with 2048-sample segments: 0.1-Hz bins, and a noise-free linear response:
+    # the H1 peak is the exact response's to within a bin or two (leakage and the linear
+    # resampling of the histories in time)
+    for j, pair in enumerate((front, rear)):
+        assert spec["body"][j] == pytest.approx(exact_peak(pair, BODY_BAND), abs=0.2)
+        assert spec["hub"][j] == pytest.approx(exact_peak(pair, HUB_BAND), abs=0.2)
+    assert 2.5 < spec["body"][0] < 3.0 and 14.5 < spec["hub"][0] < 15.0

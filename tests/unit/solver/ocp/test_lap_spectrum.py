@@ -41,3 +41,11 @@ def test_response_peaks_at_the_modes_of_a_known_system_from_irregular_samples():
 def test_peak_frequency_is_nan_without_data_in_the_band():
     f = np.linspace(0, 10, 11)
     assert np.isnan(peak_frequency(f, np.full_like(f, np.nan), (2, 4)))
+
+
+def test_a_response_still_rising_at_the_band_edge_has_no_peak_there():
+    f = np.linspace(0.0, 20.0, 201)
+    h = 1.0 + f ** 2 + 50.0 * np.exp(-((f - 3.0) / 0.5) ** 2)     # a body bump on a rising gain
+    assert abs(peak_frequency(f, h, (1.0, 8.0)) - 3.0) < 0.15     # not 8 Hz, the band's largest
+    assert np.isnan(peak_frequency(f, 1.0 + f ** 2, (1.0, 8.0)))   # no bump: no mode
+    assert peak_frequency(f, 1.0 + f ** 2, (1.0, 20.0)) == 20.0    # the grid's own end is a peak

@@ -60,3 +60,16 @@ def test_no_whole_lap_solve_once_the_time_limit_is_spent(car, oval):
                      progress=False)
     assert lap["polish"] is None and "polish" not in lap["timings_s"]
     assert not lap["converged"]
+
+
+def test_sweep_tol_hands_the_lap_to_the_whole_lap_solve_after_one_unsplit_sweep(car, oval, laps):
+    # a sweep_tol no sweep can miss (10 %): the first unsplit sweep ends the sweeps, unconverged,
+    # and the whole-lap solve goes on from its lap
+    lap = solve_mloa(car, oval, {"window_iter": 10, "max_sweeps": 4, "polish_iter": 5,
+                                 "sweep_tol": 0.1}, ride=RIDE, progress=False)
+    unsplit = {w["sweep"] for w in lap["windows"] if not w.get("split")}
+    assert len(unsplit) == 1
+    assert "sweep_tol" in lap["message"] and lap["polish"] is not None
+    assert lap["polish"]["iterations"] <= 5
+    # the default runs the sweeps to tol: more than one unsplit sweep on this oval
+    assert len({w["sweep"] for w in laps[0]["windows"] if not w.get("split")}) == 2

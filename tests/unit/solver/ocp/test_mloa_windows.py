@@ -295,3 +295,14 @@ def test_a_windows_nlp_built_once_gives_the_numbers_of_a_fresh_one_for_other_val
     # and the values moved with the parameters: not the first problem's numbers
     lap_first = solve_lbfgsb(first_prob.nlp, sub, _Task())["evaluate"](first_prob.nlp.y0)[0]
     assert rep_again["evaluate"](again.nlp.y0)[0] != lap_first
+
+
+def test_lap_reports_its_tyre_load_modes(lap):
+    # fig. 6-33 from every lap (lap_linear.lap_load_modes): the lap model linearised at its own
+    # states; a smooth road gives no H1 spectrum (NaN)
+    modes = lap["load_modes"]
+    lin, spec = modes["peaks_hz"]["linearised"], modes["peaks_hz"]["spectrum"]
+    assert all(8.0 <= x <= 30.0 for x in lin["hub"] + lin["hub_full"])
+    assert np.all(np.isnan(spec["hub"])) and np.all(np.isnan(spec["body"]))
+    assert modes["vertical"].shape == (len(modes["freq_hz"]), 2)
+    assert lap["timings_s"]["load_modes"] < 10.0
