@@ -86,8 +86,8 @@ $(RESULTS)/lap_qss.h5: .venv/.stamp $(LTS_CONFIG) configs/cars/generic_formula.y
 
 DEMO_TARGETS += $(RESULTS)/lap_qss.h5
 
-# ---- transient lap (MLOA, thesis sec. 6.4) driven by the estimated ride model, 20-iteration budget
-# (about 1 minute); a lap that stops at the budget exits 1 but is saved (best lap, converged=false) ----
+# ---- transient lap (MLOA, thesis sec. 6.4) driven by the estimated ride model (about 1.5 minutes);
+# a lap that does not converge exits 1 but is saved (best lap, converged=false) ----
 MLOA_CONFIG ?= configs/lts/demo_bahrain_mloa.yaml
 MLOA_PARAMS ?= $(RESULTS)/params.h5
 $(RESULTS)/lap_mloa.h5: .venv/.stamp $(MLOA_CONFIG) $(MLOA_PARAMS) configs/cars/generic_formula.yaml tracks/bahrain.yaml

@@ -61,19 +61,27 @@ def load_response(t: np.ndarray, road: np.ndarray, load: np.ndarray, *, fs: floa
     return f, h, pff
 
 
-def peak_frequency(f: np.ndarray, h: np.ndarray, band: tuple[float, float]) -> float:
-    """Frequency [Hz] of the highest peak of ``h`` within ``band`` [Hz].
+def peak_frequency(f: np.ndarray, h: np.ndarray, band: tuple[float, float], *,
+                   min_prominence: float = 0.1) -> float:
+    """Frequency [Hz] of the most prominent peak of ``h`` within ``band`` [Hz].
 
-    A peak is a local maximum on the whole grid (at least as high as both neighbours, finite), so
-    a response still rising at the band's edge has none there: the largest value of a band is not
-    a mode (a load response rises from the body bump towards the hub mode).  NaN when the band
-    holds no peak.
+    A peak is a local maximum of ``log10 h`` on the whole grid that stands at least
+    ``min_prominence`` above the higher of the two minima that separate it from higher ground
+    (:func:`scipy.signal.find_peaks`; 0.1 = 26 %).  So a response still rising at the band's edge
+    has no mode there (a load response rises from the body bump towards the hub mode), a shoulder
+    is not a mode, and the wiggles of an H1 estimate (a few %) are not either.  NaN when the band
+    holds no such peak.
     """
+    from scipy.signal import find_peaks
+
     f, h = np.asarray(f, float), np.asarray(h, float)
-    hh = np.where(np.isfinite(h), h, -np.inf)
-    left = np.r_[-np.inf, hh[:-1]]
-    right = np.r_[hh[1:], -np.inf]
-    sel = (f >= band[0]) & (f <= band[1]) & np.isfinite(h) & (hh >= left) & (hh >= right)
-    if not np.any(sel):
+    good = np.isfinite(h) & (h > 0)
+    if not np.any(good):
         return float("nan")
-    return float(f[sel][np.argmax(h[sel])])
+    lg = np.where(good, np.log10(np.where(good, h, 1.0)), -np.inf)
+    lg = np.where(good, lg, np.min(lg[good]) - 10.0)      # a gap is a deep valley, not a peak
+    peaks, props = find_peaks(lg, prominence=min_prominence)
+    inside = (f[peaks] >= band[0]) & (f[peaks] <= band[1])
+    if not np.any(inside):
+        return float("nan")
+    return float(f[peaks[inside][np.argmax(props["prominences"][inside])]])

@@ -179,7 +179,9 @@ class MloaSettings:
         windows (the sweeps stop when one lowers the lap's cost by less than ``tol`` with every
         window's NLP converged; the Bahrain-like lap: 130.51, 130.32, 130.30, 130.30 s,
         converged after sweep 4; the later sweeps are cheaper: 612, 219, 102, 57 window
-        iterations).
+        iterations; or by less than ``sweep_tol`` when the whole-lap solve follows).  6 since
+        session 12 (4 before): Norisring's fourth sweep still gained 0.12 s, its fifth 0.004 s;
+        the laps that stop on their gain sooner do not pay for it.
         ``max_iter`` is the budget of the ``ipopt`` and ``lbfgsb`` whole-lap solvers only.
     polish_iter : int
         ``solver: windows``: after the sweeps, up to this many iterations of the whole-lap
@@ -188,12 +190,20 @@ class MloaSettings:
         the lap converged.  The sweeps stop where every window is stationary, not the lap: on the
         Bahrain-like lap the whole lap then gained 85 ms in 76 iterations (52 s), and laps of one
         set-up from different starts came within 5 ms of each other instead of 14 ms.  It keeps
-        within what the sweeps left of ``time_limit`` (none once that is spent).
+        within what the sweeps left of ``time_limit`` (none once that is spent).  250 since
+        session 12 (150 before): Budapest's whole lap was still going down at 150
+        (109.889 -> 109.603 s) and converged at 195 (109.588 s); laps that converge sooner
+        (Bahrain-like: 81) do not pay for it.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
         on from there (and carries the start while the lap does not end as it starts).  0: the
-        sweeps run to ``tol``.
+        sweeps run to ``tol``.  Default 1e-3 (session 12): sweeps that gain less than that are
+        dearer than the whole-lap iterations that replace them.  Bahrain-like lap: its third
+        sweep gained 0.0493 s (3.8e-4), and without it 130.182 -> 130.185 s, converged, about
+        20 s sooner; damping x 0.7 / 1.0 / 1.4 afresh 130.168 / 130.185 / 130.205 s (with the
+        sweeps to ``tol``: 130.164 / 130.182 / 130.205 s).  Of the bench's database circuits it
+        drops one sweep at Monza and Budapest and none at Spielberg and Norisring.
     load_modes : bool
         After the lap, the body- and hub-mode peaks of its tyre loads, from the lap model
         linearised at 100 of the lap's states and from the lap's own H1 spectrum
@@ -261,11 +271,11 @@ class MloaSettings:
     jit_flags: str = "-O2"
     window_solver: str = "lbfgsb"
     window_iter: int = 100
-    max_sweeps: int = 4
+    max_sweeps: int = 6
     split_sweeps: int = 1
     shift_blend: float = 0.3
-    polish_iter: int = 150
-    sweep_tol: float = 0.0
+    polish_iter: int = 250
+    sweep_tol: float = 1e-3
     load_modes: bool = True
 
     @classmethod
@@ -573,6 +583,12 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                 x_chosen = prep["x_start"]
             lap_end, exc, fly = after[0], after[3], after[4]
             status = f"{status}; whole lap: {prep['return_status']}"
+        elif prep["success"] and prep["iterations"] == 0 and (converged or rep.get("handed_over")):
+            # the whole-lap solver's own test finds the sweeps' lap stationary (no descent
+            # from it); when the sweeps, too, stopped on their gain (tol or sweep_tol), not on
+            # max_sweeps or the time, the lap is converged
+            converged = True
+            status = f"{status}; whole lap: stationary at the sweeps' lap ({prep['return_status']})"
         rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
                         for h in prep["history"]]
         polish_report = {"taken": taken, "converged": bool(prep["success"]),

@@ -302,7 +302,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     ctx = _Chain(nlp, st, plan, first, p, n_dec, NLP_SOLVERS[st.window_solver], t_end)
     straights = straight_time(inp, plan)
-    log, n_eval, status, success = [], 0, "", False
+    log, n_eval, status, success, handed_over = [], 0, "", False, False
     cost = vals[2]
     sweep, n_whole = -1, 0        # max_sweeps counts the unsplit sweeps (a split one is ~half a sweep)
     while n_whole < int(st.max_sweeps):
@@ -342,11 +342,13 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
             # less than another sweep costs; it, not the sweeps, decides "converged" (and carries
             # the start of a lap that does not end as it starts)
             status += f" (<= sweep_tol {st.sweep_tol:g} relative: the whole lap goes on)"
+            handed_over = True
             break
     y_best = rec.choice() if rec.iterations else y
     if periodic is not None and rec.choice_tag() is not None:
         periodic.set(rec.choice_tag())          # (``evaluate`` then values the chosen lap)
-    return {"success": success, "return_status": status or "no sweep", "recorder": rec, "y": y_best,
+    return {"success": success, "handed_over": handed_over,
+            "return_status": status or "no sweep", "recorder": rec, "y": y_best,
             "evaluate": evaluate, "n_eval": n_eval, "windows": log,
             "x_start": np.array(nlp.x_start, float),
             "settle_passes": periodic.passes if periodic is not None else 0}

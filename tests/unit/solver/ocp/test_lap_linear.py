@@ -101,8 +101,7 @@ def _static_hist(model, n, v=30.0, **road):
 
 
 def test_load_modes_of_a_static_lap_are_the_ride_models_and_a_smooth_road_has_no_spectrum(lap):
-    from inerter.solver.ocp.lap_linear import BODY_BAND, HUB_BAND, lap_load_modes
-    from inerter.solver.ocp.lap_spectrum import peak_frequency
+    from inerter.solver.ocp.lap_linear import lap_load_modes
 
     model, ride, _ = lap
     hist = _static_hist(model, 3, v=2.5)
@@ -112,17 +111,14 @@ def test_load_modes_of_a_static_lap_are_the_ride_models_and_a_smooth_road_has_no
     r = ride_frfs(ride, 2 * np.pi * f)
     own = np.abs(np.column_stack([np.asarray(r["cpl_front"][0]).ravel(),
                                   np.asarray(r["cpl_rear"][1]).ravel()]))
+    # the vertical block against its own wheel's road is the ride model's half car (to 1 % from
+    # 2 Hz, test_static_frf_is_the_ride_models_half_car; below, the aero map's ride-height
+    # stiffness, which the ride model lacks, adds 1.3 % at 1 Hz); at rest the tyres' damping ties the wheels
+    # to the road: the hub "peak" is a 4 % hump at 24.6 Hz and the body mode a shoulder, neither
+    # a peak (NaN)
+    np.testing.assert_allclose(modes["vertical"][f >= 2.0], own[f >= 2.0], rtol=0.01)
     lin = modes["peaks_hz"]["linearised"]
-    for j in (0, 1):
-        # the ride model's half car against its own wheel's road: the same peaks on the 0.2-Hz grid
-        # (the FRFs agree to 1 %, test_static_frf_is_the_ride_models_half_car); at rest the tyres'
-        # damping ties the wheels to the road: the hub peak is high (front 24.6 Hz) and the body
-        # mode is a shoulder, not a peak (NaN in both)
-        assert lin["body"][j] == pytest.approx(peak_frequency(f, own[:, j], BODY_BAND), abs=0.21,
-                                               nan_ok=True)
-        assert lin["hub"][j] == pytest.approx(peak_frequency(f, own[:, j], HUB_BAND), abs=0.21,
-                                              nan_ok=True)
-    assert 20.0 < lin["hub"][0] < 30.0
+    assert np.all(np.isnan(lin["body"])) and np.all(np.isnan(lin["hub"]))
     assert modes["vertical"].shape == modes["full"].shape == (len(f), 2)
     assert all(np.isnan(modes["peaks_hz"]["spectrum"]["hub"]))      # no unevenness, no H1
     # worked as a rough road works them (10 mm, 0.1 m/s) the tyres let the hub mode show at

@@ -48,4 +48,9 @@ def test_a_response_still_rising_at_the_band_edge_has_no_peak_there():
     h = 1.0 + f ** 2 + 50.0 * np.exp(-((f - 3.0) / 0.5) ** 2)     # a body bump on a rising gain
     assert abs(peak_frequency(f, h, (1.0, 8.0)) - 3.0) < 0.15     # not 8 Hz, the band's largest
     assert np.isnan(peak_frequency(f, 1.0 + f ** 2, (1.0, 8.0)))   # no bump: no mode
-    assert peak_frequency(f, 1.0 + f ** 2, (1.0, 20.0)) == 20.0    # the grid's own end is a peak
+    assert np.isnan(peak_frequency(f, 1.0 + f ** 2, (1.0, 20.0)))  # nor at the grid's end
+    # an H1's wiggles (5 %) on a rising slope are not a mode; a 2x bump over them is
+    wiggly = (1.0 + f ** 2) * (1.0 + 0.05 * np.sin(7.0 * f))
+    assert np.isnan(peak_frequency(f, wiggly, (1.0, 8.0)))
+    bump = wiggly * (1.0 + 3.0 * np.exp(-((f - 4.0) / 0.4) ** 2))
+    assert abs(peak_frequency(f, bump, (1.0, 8.0)) - 4.0) < 0.3

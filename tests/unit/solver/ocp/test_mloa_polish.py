@@ -15,7 +15,7 @@ from inerter.solver.ocp.mloa_polish import better
 
 @pytest.fixture(scope="module")
 def laps(car, oval):
-    quick = {"window_iter": 10, "max_sweeps": 2}
+    quick = {"window_iter": 10, "max_sweeps": 2, "sweep_tol": 0.0}   # the same sweeps in both
     return {n: solve_mloa(car, oval, dict(quick, polish_iter=n), ride=RIDE, progress=False)
             for n in (0, 60)}
 
@@ -71,5 +71,25 @@ def test_sweep_tol_hands_the_lap_to_the_whole_lap_solve_after_one_unsplit_sweep(
     assert len(unsplit) == 1
     assert "sweep_tol" in lap["message"] and lap["polish"] is not None
     assert lap["polish"]["iterations"] <= 5
-    # the default runs the sweeps to tol: more than one unsplit sweep on this oval
+    # with sweep_tol 0 the sweeps run to tol (or max_sweeps): more than one unsplit sweep here
     assert len({w["sweep"] for w in laps[0]["windows"] if not w.get("split")}) == 2
+
+
+@pytest.mark.parametrize("sweep_tol, converged", [(0.1, True), (0.0, False)])
+def test_a_lap_the_whole_lap_solve_finds_stationary_is_converged_if_the_sweeps_stopped_on_their_gain(
+        car, oval, monkeypatch, sweep_tol, converged):
+    # the whole-lap solver finds no descent from the sweeps' lap (Norisring, session 12): the lap is
+    # converged when the sweeps handed it over (sweep_tol), not when they ran out (max_sweeps)
+    import inerter.solver.ocp.mloa_polish as mp
+
+    def stationary(nlp, rep, y, st, bar, time_left=0.0):
+        return {"y": np.array(y, float), "x_start": None, "values": rep["evaluate"](y), "success": True,
+                "return_status": "converged: no descent", "iterations": 0, "n_eval": 1, "carries": 0,
+                "history": []}
+
+    monkeypatch.setattr(mp, "polish", stationary)
+    lap = solve_mloa(car, oval, {"window_iter": 10, "max_sweeps": 1, "split_sweeps": 0,
+                                 "sweep_tol": sweep_tol}, ride=RIDE, progress=False)
+    assert lap["polish"]["taken"] is False
+    assert lap["converged"] is (converged and lap["within_track"])
+    assert ("stationary at the sweeps' lap" in lap["message"]) is converged

@@ -297,12 +297,21 @@ def test_a_windows_nlp_built_once_gives_the_numbers_of_a_fresh_one_for_other_val
     assert rep_again["evaluate"](again.nlp.y0)[0] != lap_first
 
 
-def test_lap_reports_its_tyre_load_modes(lap):
+def test_lap_reports_its_tyre_load_modes(lap, car):
     # fig. 6-33 from every lap (lap_linear.lap_load_modes): the lap model linearised at its own
     # states; a smooth road gives no H1 spectrum (NaN)
+    from inerter.solver.ocp.lap_linear import lap_load_frf
+    from inerter.solver.ocp.mloa import lap_model
+
     modes = lap["load_modes"]
     lin, spec = modes["peaks_hz"]["linearised"], modes["peaks_hz"]["spectrum"]
-    assert all(8.0 <= x <= 30.0 for x in lin["hub"] + lin["hub_full"])
+    f = modes["freq_hz"]
+    model = lap_model(car, RIDE, MloaSettings())
+    np.testing.assert_allclose(modes["vertical"], lap_load_frf(model, lap["histories"], f, samples=100,
+                                                               both_inputs=False, vertical_only=True))
+    np.testing.assert_allclose(modes["full"], lap_load_frf(model, lap["histories"], f, samples=100))
+    # a smooth road hardly works the tyres (their damping at rest flattens the hub mode): a peak,
+    # where there is one, lies in its band
+    assert all(np.isnan(x) or 8.0 <= x <= 30.0 for x in lin["hub"] + lin["hub_full"])
     assert np.all(np.isnan(spec["hub"])) and np.all(np.isnan(spec["body"]))
-    assert modes["vertical"].shape == (len(modes["freq_hz"]), 2)
     assert lap["timings_s"]["load_modes"] < 10.0
