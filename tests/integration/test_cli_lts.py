@@ -282,3 +282,36 @@ def test_qss_ride_json_equals_library_and_sees_the_road(cfg, tmp_path):
                                    "-o", str(tmp_path / "bad.h5")])
     assert res.exit_code == 2 and "tyre_nodes" in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "bad.h5").exists()
+
+
+def test_mloa_on_a_planned_line_takes_its_reference_on_its_own_lines(cfg, tmp_path, monkeypatch):
+    """line: min_curvature with --method mloa: solve_mloa plans its own lines within its own
+    limits and its reference is the QSS on their minimum-curvature line (none is handed in); the
+    reported QSS lap is on that same line (docs/lts.md session 12)."""
+    import inerter.solver.ocp.mloa as mloa
+    from inerter.solver.ocp.mloa import MloaSettings
+    from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
+    from inerter.solver.ocp.qss import solve_qss
+
+    seen = {}
+
+    def fake_solve(car, track, settings, ride=None, road=None, progress=True, *, lines=None, v_ref=None):
+        seen.update(car=car, track=track, lines=lines, v_ref=v_ref)
+        return {"method": "mloa", "lap_time_s": 99.0, "converged": True, "solve_time_s": 1.5,
+                "s": np.linspace(0.0, track.length, 50), "histories": {"speed": np.full(50, 40.0)}}
+
+    monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    _line_csv(tmp_path / "track.csv")
+    txt = (tmp_path / "track.csv").read_text().replace("# x_m,y_m", "# x_m,y_m,w_tr_right_m,w_tr_left_m")
+    lines = [ln + ",6.0,6.0" if not ln.startswith("#") and ln else ln for ln in txt.splitlines()]
+    (tmp_path / "track.csv").write_text("\n".join(lines) + "\n")
+    cfg.write_text(cfg.read_text().replace("line: line.csv", "line: min_curvature") + "track: track.csv\n")
+    res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(tmp_path / "m.h5"), "--method", "mloa",
+                                   "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    assert seen["v_ref"] is None and "min_curvature" in seen["lines"]
+    own = default_lines(seen["track"], MloaSettings())
+    np.testing.assert_allclose(seen["lines"]["min_curvature"], own["min_curvature"])
+    qss = solve_qss(seen["car"], mcp_path(seen["track"], own))["lap_time_s"]
+    assert rep["qss_lap_time_s"] == pytest.approx(qss)

@@ -175,6 +175,7 @@ class LapProblem:
     road: object | None = None
     progress: bool = True
     warm: dict | None = None  # a warm start (another lap's ``LapResult.warm``; MLOA)
+    line_given: bool = False  # the line is a file (``line:``/``--line``), not planned on the track
 
 
 def _method_qss(p: LapProblem) -> LapResult:
@@ -218,11 +219,22 @@ def _method_mloa(p: LapProblem) -> LapResult:
         p.settings.done()
     if p.track is None:
         raise InputError("the mloa method needs a track with widths", field="track", expected="a track file")
-    ref = solve_qss(p.car, p.line)
     kw = {} if p.warm is None else {"warm": p.warm}
-    res = solve_mloa(
-        p.car, p.track, st, ride=p.ride, road=p.road, progress=p.progress, v_ref=(ref["s"], ref["v"]), **kw
-    )
+    if p.line_given:
+        # a given line: the MLOA's reference is the QSS on it (its speeds by the line's distance)
+        ref = solve_qss(p.car, p.line)
+        kw["v_ref"] = (ref["s"], ref["v"])
+    else:
+        # the MLOA plans its own lines within its own limits (track_margin + line_clearance): its
+        # reference and the QSS it is compared with are on its minimum-curvature line, mapped to
+        # the centreline distance, as solve_mloa's own (a level-1 line planned for the QSS uses
+        # more of the track: on the Bahrain-like lap 128.45 s against 129.09 s, and the MLOA
+        # started from that faster reference ended 0.11 s slower, in 1.6x the time; session 12)
+        from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
+
+        kw["lines"] = default_lines(p.track, st)
+        ref = solve_qss(p.car, mcp_path(p.track, kw["lines"]))
+    res = solve_mloa(p.car, p.track, st, ride=p.ride, road=p.road, progress=p.progress, **kw)
     hist = {k: np.asarray(v) for k, v in res.get("histories", {}).items()}
     hist.setdefault("s", np.asarray(res["s"], float))
     if "speed" in hist:  # the lap's speed is "v" here; the MLOA's body-frame lateral velocity is v_lateral
@@ -447,7 +459,7 @@ def load_lts(
         road = profile_from_config(road_node, float((trk or ln).length), seed=seed_v, base_dir=base)
     inputs = [p for p in (car_path, track_path, line_path, params_path) if p is not None]
     return LtsSetup(
-        LapProblem(car_obj, ln, trk, settings, ride, road, progress),
+        LapProblem(car_obj, ln, trk, settings, ride, road, progress, line_given=line_path is not None),
         meth,
         sectors,
         seed_v,
