@@ -228,8 +228,8 @@ def _method_mloa(p: LapProblem) -> LapResult:
         # the MLOA plans its own lines within its own limits (track_margin + line_clearance): its
         # reference and the QSS it is compared with are on its minimum-curvature line, mapped to
         # the centreline distance, as solve_mloa's own (a level-1 line planned for the QSS uses
-        # more of the track: on the Bahrain-like lap 128.45 s against 129.09 s, and the MLOA
-        # started from that faster reference ended 0.11 s slower, in 1.6x the time; session 12)
+        # more of the track: on the Bahrain-like lap 128.45 s against 128.75 s, and the MLOA
+        # started from that faster reference ended 0.18 s slower, in 1.5x the time; session 12)
         from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
 
         kw["lines"] = default_lines(p.track, st)

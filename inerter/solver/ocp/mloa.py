@@ -192,18 +192,17 @@ class MloaSettings:
         set-up from different starts came within 5 ms of each other instead of 14 ms.  It keeps
         within what the sweeps left of ``time_limit`` (none once that is spent).  250 since
         session 12 (150 before): Budapest's whole lap was still going down at 150
-        (109.889 -> 109.603 s) and converged at 195 (109.588 s); laps that converge sooner
-        (Bahrain-like: 81) do not pay for it.
+        (109.889 -> 109.603 s) and, from its third sweep's lap, converged at 195 (109.588 s);
+        laps that converge sooner (Bahrain-like: 76) do not pay for it.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
         on from there (and carries the start while the lap does not end as it starts).  0: the
-        sweeps run to ``tol``.  Default 1e-3 (session 12): sweeps that gain less than that are
-        dearer than the whole-lap iterations that replace them.  Bahrain-like lap: its third
-        sweep gained 0.0493 s (3.8e-4), and without it 130.182 -> 130.185 s, converged, about
-        20 s sooner; damping x 0.7 / 1.0 / 1.4 afresh 130.168 / 130.185 / 130.205 s (with the
-        sweeps to ``tol``: 130.164 / 130.182 / 130.205 s).  Of the bench's database circuits it
-        drops one sweep at Monza and Budapest and none at Spielberg and Norisring.
+        sweeps run to ``tol`` (the default).  Session 12 tried 1e-3: afresh it changed little
+        (Bahrain-like 130.182 -> 130.185 s; the sweeps it drops are the cheap late ones), but
+        warm-started laps (decide's) then left the sweeps after one pass and the whole-lap
+        solve settled near the start: damping x 0.7 / x 1.4 warm from the base lap came out
+        +57 / +29 ms against -21 / +51 ms with the sweeps to ``tol`` (docs/lts.md session 12).
     load_modes : bool
         After the lap, the body- and hub-mode peaks of its tyre loads, from the lap model
         linearised at 100 of the lap's states and from the lap's own H1 spectrum
@@ -275,7 +274,7 @@ class MloaSettings:
     split_sweeps: int = 1
     shift_blend: float = 0.3
     polish_iter: int = 250
-    sweep_tol: float = 1e-3
+    sweep_tol: float = 0.0
     load_modes: bool = True
 
     @classmethod
