@@ -410,7 +410,26 @@ def bench_mloa_circuits() -> None:
                   f"{r['within_track']}, converged {r['converged']}, {t:.1f} s{whole}")
 
 
+def machine_speed() -> float:
+    """Seconds for a fixed workload (a scalar Python loop and small dense solves, one thread
+    each, like the MLOA's step and line searches): the machine's speed at the time of the run.
+    The VM's speed varies between sessions (session 12 measured the same MLOA iterations and
+    evaluations as session 11 in 1.2x the time, and the QSS in 1.6x); compare sessions'
+    timings through this number, not raw."""
+    def work():
+        acc = 0.0
+        for i in range(2_000_000):
+            acc += (i % 7) * 1e-3
+        rng = np.random.default_rng(0)
+        a = rng.standard_normal((60, 60)) + 60.0 * np.eye(60)
+        for _ in range(3000):
+            np.linalg.solve(a, a[:, 0])
+        return acc
+    return timed(work, repeat=3)[0]
+
+
 def main() -> None:
+    print(f"machine: fixed workload {machine_speed():.3f} s (the MLOA timings scale with it)")
     bench_qss()
     bench_qss_ride()
     bench_mloa()
