@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Optional
 
@@ -62,5 +63,15 @@ def lts(
         typer.echo(
             f"converged: {rep['converged']}  solve time {rep['solve_time_s']:.2f} s  -> {rep['output']}"
         )
+        modes = rep.get("tyre_load_peaks_hz")
+        if modes:   # fig. 6-33 (MLOA laps): front / rear, "-" where there is no peak
+
+            def pair(x):
+                return " / ".join("-" if v is None or not math.isfinite(v) else f"{v:.1f}" for v in x)
+
+            lin, spec = modes["linearised"], modes["spectrum"]
+            typer.echo(f"tyre-load modes [Hz, front / rear]: hub {pair(lin['hub'])} (linearised at the "
+                       f"lap's states), {pair(lin['hub_full'])} (full car, both roads); load spectrum: "
+                       f"body {pair(spec['body'])}, hub {pair(spec['hub'])}")
 
     run(body, json_=json_, render=render)

@@ -227,6 +227,9 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     assert lap.info["tyre_load_peaks_hz"]["spectrum"]["hub"] == [12.9, 12.8]
     np.testing.assert_array_equal(lap.load_frf["full"], np.full((3, 2), 2.0))
     np.testing.assert_array_equal(lap.load_frf["freq_hz"], [10.0, 15.0, 20.0])
+    human = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(tmp_path / "m2.h5"), "--method", "mloa"])
+    assert human.exit_code == 0, human.output
+    assert "hub 15.0 / 15.5 (linearised" in human.output and "body 3.5 / 3.6" in human.output
 
 
 def test_params_set_the_quasi_static_heave_rates(cfg, tmp_path):
