@@ -130,6 +130,13 @@ def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
     array (n_f, 2) [N/m]
         Front and rear load.
     """
+    lin = node_jacobians(model, hist, samples=samples, select=select)
+    return _median_frf(model, lin, freqs, both_inputs=both_inputs, vertical_only=vertical_only)
+
+
+def node_jacobians(model, hist: dict, *, samples: int = 200, select=None) -> list[tuple]:
+    """``(jac, speed)`` at up to ``samples`` evenly spaced lap nodes (as :func:`lap_load_frf`):
+    the Jacobians of :func:`jacobian_function` and the forward speed [m/s] at each."""
     names = model.state_names()
     n = len(np.asarray(hist["t"]))
     idx = np.flatnonzero(np.ones(n, bool) if select is None else np.asarray(select, bool))
@@ -137,20 +144,20 @@ def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
         raise ValueError("no lap node selected")
     idx = idx[np.unique(np.linspace(0, idx.size - 1, min(int(samples), idx.size)).round().astype(int))]
     fun = jacobian_function(model)
-    keep = kept_states(model, vertical_only)
-    wb = model.chassis.a + model.chassis.b
     X = np.vstack([np.asarray(hist[k], float) for k in names])
     road = np.zeros((len(INPUT_NAMES), n))
     for k in ("zr_f", "dzr_f", "zr_r", "dzr_r"):
         road[INPUT_NAMES.index(k)] = np.asarray(hist[k], float)
-    mags = []
-    for i in idx:
-        x = X[:, i]
-        jac = fun(x, float(hist["steer"][i]), float(hist["pedal"][i]), road[:, i])
-        H = load_frf(jac, max(float(x[IDX["u"]]), model.min_speed), freqs, wb, keep,
-                     both_inputs=both_inputs)
-        mags.append(np.abs(H))
-    return np.median(mags, axis=0)
+    return [(fun(X[:, i], float(hist["steer"][i]), float(hist["pedal"][i]), road[:, i]),
+             max(float(X[IDX["u"], i]), model.min_speed)) for i in idx]
+
+
+def _median_frf(model, lin: list[tuple], freqs, *, both_inputs: bool, vertical_only: bool):
+    """Median over the linearisations ``lin`` (:func:`node_jacobians`) of ``|load_frf|``."""
+    keep = kept_states(model, vertical_only)
+    wb = model.chassis.a + model.chassis.b
+    return np.median([np.abs(load_frf(jac, v, freqs, wb, keep, both_inputs=both_inputs))
+                      for jac, v in lin], axis=0)
 
 
 #: frequency bands [Hz] of the body and the hub mode (fig. 6-33: ~3 and ~15 Hz)
@@ -189,8 +196,9 @@ def lap_load_modes(model, hist: dict, *, freqs=None, samples: int = 100) -> dict
     from inerter.solver.ocp.lap_spectrum import load_response, peak_frequency
 
     f = np.arange(1.0, 30.0 + 1e-9, 0.2) if freqs is None else np.asarray(freqs, float)
-    vert = lap_load_frf(model, hist, f, samples=samples, both_inputs=False, vertical_only=True)
-    full = lap_load_frf(model, hist, f, samples=samples, both_inputs=True, vertical_only=False)
+    lin = node_jacobians(model, hist, samples=samples)        # once, for both FRFs
+    vert = _median_frf(model, lin, f, both_inputs=False, vertical_only=True)
+    full = _median_frf(model, lin, f, both_inputs=True, vertical_only=False)
 
     def peaks(h, band):
         return [peak_frequency(f, h[:, j], band) for j in (0, 1)]
