@@ -13,8 +13,10 @@ shares the drive torque and the brake balance is applied per axle):
 * ``ax_brk(v, a_y)``: largest deceleration (positive) from the axles' remaining potentials with
   the brake bias (or an ideal distribution), the brake-torque limit, drag and rolling resistance.
 
-Loads depend on a_x, so the a_x limits are fixed points, found by plain iteration on whole arrays
-(a contraction: the load transfer changes the potentials by about mu h/l < 1 per unit a_x).
+Loads depend on a_x, so the a_x limits are fixed points: the acceleration by plain iteration on
+whole arrays (a contraction: the load transfer changes the potentials by about mu h/l < 1 per unit
+a_x), the deceleration as the first failure of its force balance from 0 (its iteration need
+not converge).
 The tables are indexed by the speed and by the lateral fraction ``a_y / ay_max(v)`` in [0, 1].
 """
 
@@ -27,6 +29,8 @@ import numpy as np
 
 from inerter.model.vehicle.loads import aero_state, car_wheel_loads
 
+#: the top of the decelerations searched [m/s^2] (15 g), and the search's step from 0 [m/s^2]
+B_CEILING, B_STEP = 150.0, 1.0
 #: how lateral feasibility is checked while accelerating (see :func:`compute_ggv`)
 LATERAL_CHECKS = ("loaded", "static")
 
@@ -49,6 +53,11 @@ class GGV:
         Maximum deceleration [m/s^2] (positive).
     drive_force : ndarray (nv,)
         Full-throttle tractive force of the powertrain at the wheels [N].
+    ay_brk : ndarray (nv,) or None
+        Lateral limit while braking [m/s^2] (``trail_braking``; >= ``ay_max``), else None.
+    brk_min, brk_max : ndarray (nv, ng) or None
+        Between ``ay_max`` and ``ay_brk`` (``ay = ay_max + g (ay_brk - ay_max)``, ``g`` uniform in
+        [0, 1]): the least and the largest deceleration [m/s^2] at which the car holds ``ay``.
     """
 
     v: np.ndarray
@@ -57,6 +66,9 @@ class GGV:
     ax_acc: np.ndarray
     ax_brk: np.ndarray
     drive_force: np.ndarray
+    ay_brk: np.ndarray | None = None
+    brk_min: np.ndarray | None = None
+    brk_max: np.ndarray | None = None
 
     def _locate(self, v: float, ay: float):
         v0, dv = self.v[0], self.v[1] - self.v[0]
@@ -75,22 +87,61 @@ class GGV:
             (1 - tf) * tab[i + 1, j] + tf * tab[i + 1, j + 1]
         )
 
+    def _bulge(self, v: float, ay: float):
+        """Table position of ``ay`` between ``ay_max(v)`` and ``ay_brk(v)``, or None below ``ay_max``."""
+        if self.ay_brk is None:
+            return None
+        v0, dv = self.v[0], self.v[1] - self.v[0]
+        x = (min(max(v, v0), self.v[-1]) - v0) / dv
+        i = min(int(x), len(self.v) - 2)
+        tv = x - i
+        amax = self.ay_max[i] * (1 - tv) + self.ay_max[i + 1] * tv
+        abrk = self.ay_brk[i] * (1 - tv) + self.ay_brk[i + 1] * tv
+        if abs(ay) <= amax or abrk <= amax * (1 + 1e-9):
+            return None
+        ng = self.brk_min.shape[1]
+        g = min((abs(ay) - amax) / (abrk - amax), 1.0) * (ng - 1)
+        j = min(int(g), ng - 2)
+        return i, tv, j, g - j
+
     def accel(self, v: float, ay: float) -> float:
-        """Max forward acceleration [m/s^2] at speed ``v`` [m/s] and lateral acceleration ``ay`` (scalar)."""
+        """Max forward acceleration [m/s^2] at speed ``v`` [m/s] and lateral acceleration ``ay`` (scalar).
+
+        Above ``ay_max(v)`` (``trail_braking``) it is minus the least deceleration that holds ``ay``.
+        """
+        k = self._bulge(v, ay)
+        if k is not None:
+            return -self._bilin(self.brk_min, *k)
         return self._bilin(self.ax_acc, *self._locate(v, ay))
 
     def decel(self, v: float, ay: float) -> float:
         """Max deceleration [m/s^2] (positive) at speed ``v`` and lateral acceleration ``ay`` (scalar)."""
+        k = self._bulge(v, ay)
+        if k is not None:
+            return self._bilin(self.brk_max, *k)
         return self._bilin(self.ax_brk, *self._locate(v, ay))
+
+    def tables(self) -> dict:
+        """The envelope's arrays by name (an artefact's ``/ggv``): ``v``, ``frac``, ``ay_max``,
+        ``ax_acc``, ``ax_brk`` and, with ``trail_braking``, ``ay_brk``."""
+        out = {"v": self.v, "frac": self.frac, "ay_max": self.ay_max, "ax_acc": self.ax_acc,
+               "ax_brk": self.ax_brk}
+        if self.ay_brk is not None:
+            out["ay_brk"] = self.ay_brk
+        return out
 
     def ay_limit(self, v):
         """Lateral limit [m/s^2] at speeds ``v`` (array, linear interpolation)."""
         return np.interp(v, self.v, self.ay_max)
 
-    def corner_speed(self, kappa: np.ndarray) -> np.ndarray:
-        """Largest speed [m/s] with |kappa| v^2 <= ay_max(v) for each curvature [1/m] (vectorised)."""
+    def corner_speed(self, kappa: np.ndarray, braking: bool = False) -> np.ndarray:
+        """Largest speed [m/s] with |kappa| v^2 <= ay_max(v) for each curvature [1/m] (vectorised).
+
+        ``braking``: against ``ay_brk`` (the limit while braking) where the envelope has it.
+        """
+        limit = self.ay_brk if (braking and self.ay_brk is not None) else self.ay_max
         k = np.abs(np.asarray(kappa, float))[:, None]
-        g = self.ay_max[None, :] - k * self.v[None, :] ** 2  # >= 0 where feasible
+        g = limit[None, :] - k * self.v[None, :] ** 2  # >= 0 where feasible
         bad = g < 0
         first = np.where(bad.any(axis=1), np.argmax(bad, axis=1), len(self.v))
         out = np.empty(len(k))
@@ -131,6 +182,60 @@ def _remaining(fx_pot, fy_pot, fy_req, n):
     return fx_pot * np.maximum(1.0 - u**n, 0.0) ** (1.0 / n)
 
 
+def drive_left(pot, fyf_pot, fyr_pot, fyf, fyr, drive_axles, n_f, n_r):
+    """Longitudinal potential left on the driven axle(s) [N] after their lateral requirements."""
+    left = 0.0
+    if drive_axles[0]:
+        left = left + _remaining(pot["fx"][0] + pot["fx"][1], fyf_pot, fyf, n_f)
+    if drive_axles[1]:
+        left = left + _remaining(pot["fx"][2] + pot["fx"][3], fyr_pot, fyr, n_r)
+    return left
+
+
+def brake_capacity(car, pot, fyf_pot, fyr_pot, fyf, fyr, r_mean, n_f, n_r):
+    """Largest brake force [N] the axles' remaining potentials give with the brake bias (or an
+    ideal distribution) and the brake-torque limit."""
+    br = car.brakes
+    fxp = pot["fx"]
+    fx_f = 2 * np.minimum(fxp[0], fxp[1]) if br.weak_side in ("front", "both") else fxp[0] + fxp[1]
+    fx_r = 2 * np.minimum(fxp[2], fxp[3]) if br.weak_side in ("rear", "both") else fxp[2] + fxp[3]
+    cap_f = _remaining(fx_f, fyf_pot, fyf, n_f)
+    cap_r = _remaining(fx_r, fyr_pot, fyr, n_r)
+    if br.bias is None:
+        fb = cap_f + cap_r
+    else:
+        with np.errstate(divide="ignore"):
+            fb = np.minimum(
+                cap_f / br.bias if br.bias > 0 else np.inf,
+                cap_r / (1 - br.bias) if br.bias < 1 else np.inf,
+            )
+    return np.minimum(fb, br.max_torque / r_mean)
+
+
+def first_failure(holds, shape, step: float, ceiling: float, halvings: int) -> np.ndarray:
+    """Per element of an array of ``shape``, the last ``x >= 0`` before ``holds`` first fails.
+
+    ``holds(idx, x) -> bool array`` is evaluated at flat indices ``idx`` and values ``x``; it
+    must hold at 0.  Steps of ``step`` from 0 up to ``ceiling`` find the first failing step (only
+    the elements still holding are evaluated), then ``halvings`` bisections refine it.
+    """
+    lo = np.zeros(int(np.prod(shape)))
+    active = np.arange(lo.size)
+    x = step
+    while active.size and x <= ceiling:
+        ok = holds(active, np.full(active.size, x))
+        lo[active[ok]] = x
+        active = active[ok]
+        x += step
+    hi = np.where(lo + step <= ceiling, lo + step, lo)
+    every = np.arange(lo.size)
+    for _ in range(halvings):
+        mid = 0.5 * (lo + hi)
+        ok = holds(every, mid)
+        lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+    return lo.reshape(shape)
+
+
 def drive_force(car, v, torque=None):
     """Tractive force at the wheels [N] and mass factor e_i [-] at speeds ``v`` (numpy).
 
@@ -160,6 +265,7 @@ def compute_ggv(
     extra_drive=None,
     lateral_check: str = "loaded",
     grip=None,
+    trail_braking: bool = False,
 ) -> GGV:
     """Compute the g-g-V envelope of ``car``.
 
@@ -186,6 +292,11 @@ def compute_ggv(
         :func:`inerter.model.vehicle.loads.aero_state`) and ``peak_forces(axle, tyre, fz, v) ->
         (Fx_max, Fy_max)`` [N] (``axle`` "front" or "rear").  Default: the car's own
         ``aero_state`` and ``tyre.peak_forces(fz)`` (the plain envelope).
+    trail_braking : bool
+        Also the lateral limit while braking (``ay_brk``, ``brk_min``, ``brk_max``;
+        :mod:`.envelope_braking`): the forward load transfer of a deceleration lifts the axle
+        that limits cornering at a_x = 0, so a car limited by its front axle corners harder while
+        it brakes.  Default off: the envelope of ``ay_max`` at a_x = 0 alone.
 
     Returns
     -------
@@ -216,11 +327,7 @@ def compute_ggv(
         ay = 0.5 * (lo + hi)
         pot, fyf_pot, fyr_pot, res = state(v, 0.0, ay)
         fyf, fyr = m * ay * car.lr / l, m * ay * car.lf / l
-        fx_left = 0.0
-        if drive_axles[0]:
-            fx_left = fx_left + _remaining(pot["fx"][0] + pot["fx"][1], fyf_pot, fyf, n_f)
-        if drive_axles[1]:
-            fx_left = fx_left + _remaining(pot["fx"][2] + pot["fx"][3], fyr_pot, fyr, n_r)
+        fx_left = drive_left(pot, fyf_pot, fyr_pot, fyf, fyr, drive_axles, n_f, n_r)
         ok = (fyf <= fyf_pot) & (fyr <= fyr_pot) & (fx_left >= res)
         lo, hi = np.where(ok, ay, lo), np.where(ok, hi, ay)
     ay_max = lo
@@ -234,11 +341,7 @@ def compute_ggv(
     ax = np.zeros_like(V)
     for _ in range(iterations):
         pot, fyf_pot, fyr_pot, res = state(V, ax, AY)
-        trac = 0.0
-        if drive_axles[0]:
-            trac = trac + _remaining(pot["fx"][0] + pot["fx"][1], fyf_pot, FYF, n_f)
-        if drive_axles[1]:
-            trac = trac + _remaining(pot["fx"][2] + pot["fx"][3], fyr_pot, FYR, n_r)
+        trac = drive_left(pot, fyf_pot, fyr_pot, FYF, FYR, drive_axles, n_f, n_r)
         ax_new = np.minimum((trac - res) / m, (FD - res) / (EI * m))
         ax = ax_new
     pot, fyf_pot, _, _ = state(V, np.maximum(ax, 0.0), AY)
@@ -255,27 +358,31 @@ def compute_ggv(
         ax[bad] = lo_a
     ax_acc = ax
 
-    # -- braking: fixed point on the deceleration b (a_x = -b) ------------------------------------
-    b = np.zeros_like(V)
-    br = car.brakes
-    r_f = car.tyre_front.rolling_radius(V)
-    r_r = car.tyre_rear.rolling_radius(V)
-    for _ in range(iterations):
-        pot, fyf_pot, fyr_pot, res = state(V, -b, AY)
-        fxp = pot["fx"]
-        fx_f = 2 * np.minimum(fxp[0], fxp[1]) if br.weak_side in ("front", "both") else fxp[0] + fxp[1]
-        fx_r = 2 * np.minimum(fxp[2], fxp[3]) if br.weak_side in ("rear", "both") else fxp[2] + fxp[3]
-        cap_f = _remaining(fx_f, fyf_pot, FYF, n_f)
-        cap_r = _remaining(fx_r, fyr_pot, FYR, n_r)
-        if br.bias is None:
-            fb = cap_f + cap_r
-        else:
-            with np.errstate(divide="ignore"):
-                fb = np.minimum(
-                    cap_f / br.bias if br.bias > 0 else np.inf,
-                    cap_r / (1 - br.bias) if br.bias < 1 else np.inf,
-                )
-        r_mean = 0.5 * (r_f + r_r)
-        fb = np.minimum(fb, br.max_torque / r_mean)
-        b = (fb + res) / m
-    return GGV(v=v, frac=frac, ay_max=ay_max, ax_acc=ax_acc, ax_brk=b, drive_force=f_drive)
+    # -- braking: the largest deceleration b (a_x = -b) the axles' remaining potentials give ----
+    # the first b from 0 where m b - R(b) exceeds F_b(b), in steps of B_STEP, then by bisection.
+    # The fixed point b = (F_b(b) + R) / m does not converge everywhere: with a ride-height aero
+    # map it settles into a 2-cycle at half the generic car's table (residuals of 5 kN), and the
+    # force balance can hold again past a gap (the nose dives into more downforce); the
+    # deceleration reached by braking harder from 0 is the first crossing.
+    r_mean = 0.5 * (car.tyre_front.rolling_radius(V) + car.tyre_rear.rolling_radius(V))
+
+    def brakes_hold(idx, bb):
+        vv, ay = V.flat[idx], AY.flat[idx]
+        pot, fyf_pot, fyr_pot, res = state(vv, -bb, ay)
+        cap = brake_capacity(car, pot, fyf_pot, fyr_pot, FYF.flat[idx], FYR.flat[idx],
+                             r_mean.flat[idx], n_f, n_r)
+        return m * bb - res <= cap
+
+    b = first_failure(brakes_hold, V.shape, B_STEP, B_CEILING, 2 * iterations + 6)
+    out = GGV(v=v, frac=frac, ay_max=ay_max, ax_acc=ax_acc, ax_brk=b, drive_force=f_drive)
+    if trail_braking:
+        from inerter.model.vehicle.envelope_braking import braking_lateral
+
+        ay_brk, b_min, b_max, b_hold = braking_lateral(
+            state, car, v, ay_max, b[:, 0], drive_axles, AY, iterations)
+        # the braking table keeps both axles able to corner (the rear unloads as the car brakes);
+        # the band's largest deceleration falls with a_y from its value at ay_max
+        out.ax_brk = np.minimum(b, b_hold)
+        out.ay_brk, out.brk_min = ay_brk, np.minimum(b_min, out.ax_brk[:, -1:])
+        out.brk_max = np.minimum(b_max, out.ax_brk[:, -1:])
+    return out

@@ -53,6 +53,11 @@ class QSSOptions:
         Start speed of an open (point-to-point) line [m/s]; default the cornering limit.
     lateral_check : str
         ``loaded`` or ``static``, see :func:`inerter.model.vehicle.envelope.compute_ggv`.
+    trail_braking : bool
+        Let the car corner above ``ay_max`` while it brakes (the forward load transfer; see
+        :mod:`inerter.model.vehicle.envelope_braking`): the passes are capped by the limit while
+        braking, and above ``ay_max`` the forward pass must brake at least as much as holds the
+        corner.  Default off (the envelope at a_x = 0, as the TUM laptime simulation).
     """
 
     v_max: float = 120.0
@@ -65,6 +70,7 @@ class QSSOptions:
     boost: bool = False
     v_start: float | None = None
     lateral_check: str = "loaded"
+    trail_braking: bool = False
 
     @classmethod
     def from_node(cls, node) -> QSSOptions:
@@ -81,7 +87,14 @@ class QSSOptions:
             boost=node.boolean("boost", d.boost),
             v_start=node.quantity("v_start", "m/s", None, min=0.0),
             lateral_check=node.string("lateral_check", d.lateral_check, choices=LATERAL_CHECKS),
+            trail_braking=node.boolean("trail_braking", d.trail_braking),
         )
+
+
+def envelope_options(opt: QSSOptions) -> dict:
+    """The keyword arguments of :func:`compute_ggv` that ``opt`` sets."""
+    return dict(v_max=opt.v_max, dv=opt.dv, n_frac=opt.n_frac, mu_scale=opt.mu_scale,
+                lateral_check=opt.lateral_check, trail_braking=opt.trail_braking)
 
 
 def filter_curvature(kappa: np.ndarray, ds: float, width: float, closed: bool) -> np.ndarray:
@@ -148,15 +161,17 @@ def speed_profile(
     kappa = np.asarray(kappa, float)
     n = len(kappa)
     vc = np.maximum(ggv.corner_speed(kappa) - corner_margin, ggv.v[0])
+    # the passes' cap: the limit while braking where the envelope has one (trail_braking)
+    vb = np.maximum(ggv.corner_speed(kappa, braking=True) - corner_margin, ggv.v[0])
     if closed:
         i0 = int(np.argmin(vc))
         order = np.roll(np.arange(n), -i0)
-        k, d, c = kappa[order], ds[order], vc[order]
-        k, c = np.append(k, k[0]), np.append(c, c[0])
+        k, d, c, cb = kappa[order], ds[order], vc[order], vb[order]
+        k, c, cb = np.append(k, k[0]), np.append(c, c[0]), np.append(cb, cb[0])
         mask = None if boost_mask is None else np.append(boost_mask[order], False)
     else:
         order = np.arange(n)
-        k, d, c = kappa, ds[:-1] if len(ds) == n else ds, vc
+        k, d, c, cb = kappa, ds[:-1] if len(ds) == n else ds, vc, vb
         mask = boost_mask
     m = len(k)
     # a closed lap is passed twice (the second lap starts with the first one's end state), so a
@@ -164,7 +179,7 @@ def speed_profile(
     reps = 2 if closed else 1
     kk = np.concatenate([k[:-1]] * reps + [k[-1:]]) if closed else k
     dd = np.concatenate([d] * reps) if closed else d
-    cc = np.concatenate([c[:-1]] * reps + [c[-1:]]) if closed else c
+    cc = np.concatenate([cb[:-1]] * reps + [cb[-1:]]) if closed else cb
     mm = None if mask is None else (np.concatenate([mask[:-1]] * reps + [mask[-1:]]) if closed else mask)
     M = len(kk)
     fwd = np.empty(M)
@@ -188,6 +203,7 @@ def speed_profile(
     if closed:  # forward: the second lap; backward: the first (it ran from the far end)
         fwd, bwd = fwd[M - m :], bwd[:m]
     v = np.minimum(fwd, bwd)
+    # cornering where the speed is at or above the a_x = 0 limit (above it: braking to hold it)
     limit = np.where(v >= c - 1e-9, 0, np.where(fwd <= bwd, 1, 2))
     if closed:
         inv = np.argsort(order)
@@ -259,10 +275,7 @@ def solve_qss(car, line, options: QSSOptions | None = None, *, closed: bool | No
     s, kappa, ds, is_closed, length = _line_arrays(line, closed)
     if opt.curvature_filter > 0:
         kappa = filter_curvature(kappa, float(np.median(ds)), opt.curvature_filter, is_closed)
-    env = dict(
-        v_max=opt.v_max, dv=opt.dv, n_frac=opt.n_frac, mu_scale=opt.mu_scale, lateral_check=opt.lateral_check
-    )
-    ggv = compute_ggv(car, **env)
+    ggv = compute_ggv(car, **envelope_options(opt))
     kw = dict(
         closed=is_closed,
         corner_margin=opt.corner_margin,
@@ -274,7 +287,7 @@ def solve_qss(car, line, options: QSSOptions | None = None, *, closed: bool | No
     if opt.boost:
         if car.electric is None:
             raise InputError("boost requested but the car has no powertrain.electric section", field="boost")
-        ggv_b = compute_ggv(car, extra_drive=_boost_force(car), **env)
+        ggv_b = compute_ggv(car, extra_drive=_boost_force(car), **envelope_options(opt))
         prof, boost_used = _boost_iterations(car, ggv, ggv_b, kappa, ds, prof, kw)
     v = prof["v"]
     if not np.all(np.isfinite(v)) or np.any(v <= 0):

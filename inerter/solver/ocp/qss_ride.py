@@ -338,9 +338,7 @@ def solve_qss_ride(car, line, grip: RideGrip | None, options=None) -> dict:
     s, kappa, ds, is_closed, length = qss._line_arrays(line, None)
     if opt.curvature_filter > 0:
         kappa = qss.filter_curvature(kappa, float(np.median(ds)), opt.curvature_filter, is_closed)
-    env = dict(
-        v_max=opt.v_max, dv=opt.dv, n_frac=opt.n_frac, mu_scale=opt.mu_scale, lateral_check=opt.lateral_check
-    )
+    env = qss.envelope_options(opt)
     ggv = compute_ggv(car, grip=grip, **env)
     kw = dict(
         closed=is_closed, corner_margin=opt.corner_margin, v_start=opt.v_start,
@@ -484,6 +482,6 @@ def method_qss_ride(p, result_cls):
         np.array([]),
         np.array([]),
         hist,
-        ggv={"v": g.v, "frac": g.frac, "ay_max": g.ay_max, "ax_acc": g.ax_acc, "ax_brk": g.ax_brk},
+        ggv=g.tables(),
         info=info,
     )

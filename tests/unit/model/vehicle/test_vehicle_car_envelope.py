@@ -6,14 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from lap_cars import simple_car
 
 from inerter.errors import InputError
-from inerter.model.vehicle.aero import ConstantAero
 from inerter.model.vehicle.car import load_car
 from inerter.model.vehicle.envelope import compute_ggv
 from inerter.model.vehicle.loads import car_wheel_loads, wheel_loads
-from inerter.model.vehicle.powertrain import Brakes, ConstantRolling
-from inerter.model.vehicle.tyre import FrictionEllipseTyre
 
 ROOT = Path(__file__).resolve().parents[4]
 CARS = ROOT / "configs" / "cars"
@@ -78,29 +76,16 @@ def test_wheel_loads_balance_forces_and_moments():
     assert (fr - fl) * tf / 2 == pytest.approx(lltd * m * ay * h)
 
 
-def _simple_car(cl_a=0.0, cd_a=0.0, mu=1.5, dmu=0.0, froll=0.0, weak="none", fz0=3000.0):
-    car, _ = load_car(CARS / "f1_shanghai.yaml")
-    tyre = FrictionEllipseTyre(fz0=fz0, mu_x=mu, mu_y=mu, dmu_x_dfz=dmu, dmu_y_dfz=dmu, radius=0.33)
-    bal = car.lr / car.wheelbase  # downforce split like the weight: both axles saturate together
-    return car.replace(
-        tyre_front=tyre,
-        tyre_rear=tyre,
-        aero=ConstantAero(cd_a, bal * cl_a, (1 - bal) * cl_a, 1.2),
-        rolling=ConstantRolling(froll),
-        brakes=Brakes(weak_side=weak),
-    )
-
-
 def test_envelope_closed_forms_without_load_sensitivity():
     g = 9.81
     # no aero, constant mu: ay_max = mu g, pure braking = mu g (ideal distribution)
-    ggv = compute_ggv(_simple_car(), v_max=60.0)
+    ggv = compute_ggv(simple_car(), v_max=60.0)
     np.testing.assert_allclose(ggv.ay_max, 1.5 * g, rtol=1e-6)  # bisection to ~1e-8 relative
     np.testing.assert_allclose(
         ggv.ax_brk[:, 0], 1.5 * g, rtol=1e-9
     )  # fixed point: exact without load sensitivity
     # with downforce (no drag): mu (m g + q ClA) = m ay  ->  ay = mu (g + q ClA / m)
-    car = _simple_car(cl_a=4.0)
+    car = simple_car(cl_a=4.0)
     ggv = compute_ggv(car, v_max=60.0)
     q = 0.5 * 1.2 * ggv.v**2
     np.testing.assert_allclose(ggv.ay_max, 1.5 * (g + q * 4.0 / car.mass), rtol=1e-6)
@@ -114,7 +99,7 @@ def test_envelope_closed_forms_without_load_sensitivity():
 
 def test_envelope_traction_limit_on_the_rear_axle():
     # rear-wheel drive, no aero: a_x = mu Fz_r / m with Fz_r = m (g lf + a_x h)/l  ->  closed form
-    car = _simple_car()
+    car = simple_car()
     ggv = compute_ggv(car, v_max=30.0, iterations=40)
     mu, l = 1.5, car.wheelbase
     ax = mu * 9.81 * car.lf / (l - mu * car.h_cog)
@@ -124,8 +109,8 @@ def test_envelope_traction_limit_on_the_rear_axle():
 
 def test_more_load_sensitivity_means_less_grip():
     # with Fz0 at the load floor, mu = mu0 + dmu (Fz - Fz0) < mu0 for every real load
-    a = compute_ggv(_simple_car(cl_a=4.0, fz0=30.0), v_max=80.0).ay_max
-    b = compute_ggv(_simple_car(cl_a=4.0, dmu=-5e-5, fz0=30.0), v_max=80.0).ay_max
+    a = compute_ggv(simple_car(cl_a=4.0, fz0=30.0), v_max=80.0).ay_max
+    b = compute_ggv(simple_car(cl_a=4.0, dmu=-5e-5, fz0=30.0), v_max=80.0).ay_max
     assert np.all(b < a)
 
 
@@ -140,3 +125,43 @@ def test_generic_car_ride_heights_drop_with_speed():
     # consistency of the fixed point: heights reproduce the downforce that produced them
     df, dr, _ = car.aero.forces(45.0, st["h_front"][1], st["h_rear"][1])
     assert df == pytest.approx(st["down_front"][1], rel=1e-6)
+
+
+def test_braking_limit_is_the_root_of_its_force_balance():
+    # the braking table solves m b - R(b) = F_b(b) (brake capacity at the loads of a_x = -b) at
+    # its first root from 0; the fixed-point iteration it replaced settled into a 2-cycle at
+    # half the generic car's table (63 % low at v = 21 m/s, a_y = 0.94 ay_max; 28 % high at
+    # 46 m/s, 0.24 ay_max), so check it against a scalar root
+    from scipy.optimize import brentq
+
+    from inerter.model.vehicle.envelope import _axle_potentials, _resistance, brake_capacity
+    from inerter.model.vehicle.loads import aero_state
+
+    car, _ = load_car(CARS / "generic_formula.yaml")
+    ggv = compute_ggv(car)
+    m, l = car.mass, car.wheelbase
+    n_f, n_r = car.tyre_front.ellipse_exponent, car.tyre_rear.ellipse_exponent
+    rng = np.random.default_rng(5)
+    points = [(int(np.searchsorted(ggv.v, 21.0)), int(np.argmin(np.abs(ggv.frac - 0.94))))]
+    picks = zip(rng.integers(4, len(ggv.v), 12), rng.integers(0, len(ggv.frac), 12), strict=True)
+    points += [(int(i), int(j)) for i, j in picks]
+
+    def excess(b, v, ay):
+        """Brake capacity minus the brake force m b - R that a deceleration b needs [N]."""
+        fyf, fyr = m * ay * car.lr / l, m * ay * car.lf / l
+        r_mean = 0.5 * (car.tyre_front.rolling_radius(v) + car.tyre_rear.rolling_radius(v))
+        aero = aero_state(car, v, -b)
+        pot = _axle_potentials(car, v, -b, ay, aero, 1.0)
+        fyf_pot, fyr_pot = pot["fy"][0] + pot["fy"][1], pot["fy"][2] + pot["fy"][3]
+        res = _resistance(car, v, pot["fz"], aero["drag"])
+        cap = brake_capacity(car, pot, fyf_pot, fyr_pot, fyf, fyr, r_mean, n_f, n_r)
+        return float(cap - (m * b - res))
+
+    for i, j in points:
+        v, ay = ggv.v[i], ggv.frac[j] * ggv.ay_max[i]
+        # the first root from 0 (harder braking from rest of the pedal): bracket it on a grid
+        grid = np.linspace(0.0, 150.0, 1501)
+        e = np.array([excess(b, v, ay) for b in grid])
+        k = int(np.argmax(e < 0))
+        exact = brentq(excess, grid[k - 1], grid[k], args=(v, ay), xtol=1e-12)
+        assert ggv.ax_brk[i, j] == pytest.approx(exact, rel=1e-7), (v, ay)

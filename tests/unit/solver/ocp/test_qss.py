@@ -187,3 +187,47 @@ def test_raw_xy_points_are_a_line():
     v_c = compute_ggv(car).corner_speed(np.array([1 / R]))[0]
     # spline curvature of 240 points on a circle: relative error ~1e-6; length 2 pi R to 1e-6
     assert res["lap_time_s"] == pytest.approx(2 * math.pi * R / v_c, rel=1e-4)
+
+
+def test_trail_braking_keeps_a_circle_at_its_steady_speed():
+    # on a circle the car never brakes, so the limit while braking (a band above ay_max for this
+    # car) must not lift the lap: the forward pass starts at the band's top and brakes down to
+    # the a_x = 0 limit within the first of its two laps
+    car = f1()
+    R = 60.0
+    line = line_from_kappa(np.full(400, 1 / R), 2 * math.pi * R / 400)
+    ggv = compute_ggv(car, trail_braking=True)
+    k = np.array([1 / R])
+    assert ggv.corner_speed(k, braking=True)[0] > 1.01 * ggv.corner_speed(k)[0]
+    plain = solve_qss(car, line)
+    tb = solve_qss(car, line, QSSOptions(trail_braking=True))
+    # it settles where v^2 / R meets ay_max(v) interpolated linearly in v (the band's edge);
+    # corner_speed interpolates ay_max(v) - v^2 / R instead: 1.1e-5 apart on the 0.5 m/s grid
+    np.testing.assert_allclose(tb["v"], plain["v"], rtol=1e-4)
+    assert np.ptp(tb["v"]) < 1e-9 * tb["v"][0]                   # and stays there
+
+
+def test_trail_braking_enters_corners_faster_and_within_the_band():
+    car = f1()
+    line = stadium(straight=400.0, radius=40.0, ds=2.0)
+    opt = QSSOptions(trail_braking=True)
+    res = solve_qss(car, line, opt)
+    ggv = res["ggv"]
+    v, k = res["v"], res["kappa"]
+    ay = v**2 * np.abs(k)
+    v_c = ggv.corner_speed(np.array([1 / 40.0]))[0]
+    on_arc = k[:-1] > 0
+    assert v[:-1][on_arc].max() > 1.01 * v_c          # above the a_x = 0 limit on the arcs
+    assert v[:-1][on_arc].min() == pytest.approx(v_c, rel=1e-3)
+    above = np.flatnonzero(ay[:-1] > ggv.ay_limit(v[:-1]) * (1 + 1e-9))
+    assert len(above) > 10
+    ds = np.diff(res["s"])
+    for i in above:
+        d = (v[i] ** 2 - v[i + 1] ** 2) / (2 * ds[i])          # the step's deceleration
+        # between the least (forward pass, explicit) and the largest (backward pass, implicit at
+        # the step's far end) deceleration that holds this a_y; 0.05 m/s^2 for that offset
+        assert -ggv.accel(v[i], ay[i]) - 0.05 <= d <= ggv.decel(v[i], ay[i]) + 0.05, (i, v[i], ay[i], d)
+    assert (res["limit"][:-1][above] == 0).all()               # cornering, while it brakes
+    plain = solve_qss(car, line)
+    assert res["lap_time_s"] == pytest.approx(plain["lap_time_s"], rel=0.02)
+    assert res["lap_time_s"] != plain["lap_time_s"]

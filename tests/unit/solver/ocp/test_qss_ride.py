@@ -208,4 +208,9 @@ def test_lap_responds_smoothly_with_the_ride_height_map(setup, parameter, values
         laps.append(qr.solve_qss_ride(c, line, qr.ride_grip(r, rd, 100.0), opt)["lap_time_s"])
     laps = np.array(laps)
     assert np.ptp(laps) > 2e-4
-    assert np.abs(np.diff(laps, 2)).max() < 0.6 * np.ptp(laps)
+    # no jumps, by the cubic-fit check above (a second-difference bound failed the damping
+    # sweep's smooth inner minimum once the braking table was solved exactly: 60.45876 ..
+    # 60.45821 .. 60.45856 s)
+    x = (values - values.mean()) / np.ptp(values)
+    resid = laps - np.polyval(np.polyfit(x, laps, 3), x)
+    assert np.abs(resid).max() < 0.1 * np.ptp(laps)
