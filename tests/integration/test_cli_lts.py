@@ -102,6 +102,20 @@ def test_plots_and_overrides(cfg, tmp_path):
     assert all(Path(p).stat().st_size > 1000 for p in rep["plots"])
 
 
+def test_trail_braking_from_the_config(cfg, tmp_path):
+    # qss.trail_braking: the envelope's limit while braking reaches the artefact, and the lap
+    # (the same car and line) is the library's
+    text = cfg.read_text().replace("curvature_filter: 10 m", "curvature_filter: 10 m, trail_braking: true")
+    cfg.write_text(text)
+    out = tmp_path / "tb.h5"
+    res = CliRunner().invoke(app, ["lts", str(cfg), "-o", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    assert rep["lap_time_s"] == run_lts(cfg, output=tmp_path / "tb2.h5", progress=False)["lap_time_s"]
+    lap = read_lap(out)
+    assert np.all(lap.ggv["ay_brk"] >= lap.ggv["ay_max"]) and np.any(lap.ggv["ay_brk"] > lap.ggv["ay_max"])
+
+
 @pytest.mark.parametrize(
     "edit, args, match",
     [
@@ -116,6 +130,11 @@ def test_plots_and_overrides(cfg, tmp_path):
             "qss.curvature_fltr: unknown key",
         ),
         (lambda t: t.replace("sectors: [1000 m, 2000 m]", "sectors: [2000 m, 1000 m]"), [], "sectors"),
+        (
+            lambda t: t.replace("curvature_filter: 10 m", "curvature_filter: 10 m, trail_braking: maybe"),
+            [],
+            "qss.trail_braking",
+        ),
         (lambda t: t, ["--method", "foo"], "--method: unknown method 'foo'"),
         (lambda t: t, ["--method", "mloa"], "track"),
         (lambda t: t, ["--car", "nocar.yaml"], "nocar.yaml: --car: file not found"),
