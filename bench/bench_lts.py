@@ -83,6 +83,9 @@ def bench_qss() -> None:
     )
     strict = solve_qss(car, sak, QSSOptions(curvature_filter=10.0))
     print(f"qss: F1 Sakhir, front axle checked under load transfer: {strict['lap_time_s']:.2f} s")
+    t, tb = timed(lambda: solve_qss(car, sak, QSSOptions(**{**TUM.__dict__, "trail_braking": True})))
+    report("qss: F1 Sakhir, trail_braking", tb["lap_time_s"], 89.20, "s",
+           f"diff {100 * (tb['lap_time_s'] / 89.20 - 1):+.2f} %, solve {t:.2f} s")
     print(f"{'circuit':<14s} {'length m':>9s} {'lap s':>8s} {'avg km/h':>9s} {'vmax km/h':>10s}")
     for p in sorted(LINES.glob("*.csv")):
         line = load_raceline(p, smoothing_length=0.0, ds=5.0)
@@ -95,6 +98,9 @@ def bench_qss() -> None:
     sak20 = load_raceline(LINES / "Sakhir.csv", ds=5.0)
     t, r = timed(lambda: solve_qss(gen, sak20))
     report("qss: generic formula car, Sakhir (map aero)", t, 1.0, extra=f"lap {r['lap_time_s']:.2f} s")
+    t, tb = timed(lambda: solve_qss(gen, sak20, QSSOptions(trail_braking=True)))
+    report("qss: same, trail_braking", t, 1.0,
+           extra=f"lap {tb['lap_time_s']:.2f} s ({100 * (tb['lap_time_s'] / r['lap_time_s'] - 1):+.2f} %)")
     assert math.isfinite(r["lap_time_s"])
 
 
@@ -250,8 +256,10 @@ def bench_mloa() -> None:
         return solve_qss(c, bahrain_mcp)["lap_time_s"]
 
     qss = qss_on_mcp(car)
+    qss_tb = solve_qss(car, bahrain_mcp, QSSOptions(trail_braking=True))["lap_time_s"]
     report("mloa lap / qss lap (same car, MCP line)", res["lap_time_s"] / qss, 1.0, unit="-",
-           extra=f"qss {qss:.2f} s, initial guess {res['initial_guess_lap_time_s']:.2f} s; "
+           extra=f"qss {qss:.2f} s ({res['lap_time_s'] / qss_tb:.3f} x {qss_tb:.2f} s with "
+                 f"trail_braking), initial guess {res['initial_guess_lap_time_s']:.2f} s; "
                  "accepted -3 %/+2 %; the MLOA on an ISO B road, the QSS on a smooth one")
     t_s, r_s = _mloa_lap(car, bahrain, ride, {}, road=None)
     report("mloa lap / qss lap, both on a smooth road", r_s["lap_time_s"] / qss, 1.0, unit="-",
@@ -390,7 +398,9 @@ def bench_mloa_circuits() -> None:
     roads = os.environ.get("INERTER_BENCH_CIRCUIT_ROADS", "smooth").split(",")
     for name in names:
         trk = load_track(tracks / f"{name}.csv")
-        q = solve_qss(car, mcp_path(trk, default_lines(trk, MloaSettings())))["lap_time_s"]
+        mcp = mcp_path(trk, default_lines(trk, MloaSettings()))
+        q = solve_qss(car, mcp)["lap_time_s"]
+        q_tb = solve_qss(car, mcp, QSSOptions(trail_braking=True))["lap_time_s"]
         for cls in roads:
             road = None
             if cls != "smooth":
@@ -406,7 +416,8 @@ def bench_mloa_circuits() -> None:
             whole = (f"; whole lap {pol['lap_before_s']:.2f} -> {pol['lap_after_s']:.2f} s, "
                      f"{pol['iterations']} it, {pol['status'][:60]}") if pol else ""
             print(f"mloa circuits: {label}: lap {r['lap_time_s']:.2f} s = {r['lap_time_s'] / q:.3f} x "
-                  f"qss ({q:.2f} s), guess {r['initial_guess_lap_time_s']:.2f} s, within track "
+                  f"qss ({q:.2f} s; {r['lap_time_s'] / q_tb:.3f} x {q_tb:.2f} s with trail_braking), "
+                  f"guess {r['initial_guess_lap_time_s']:.2f} s, within track "
                   f"{r['within_track']}, converged {r['converged']}, {t:.1f} s{whole}")
 
 
