@@ -245,7 +245,8 @@ def _method_mloa(p: LapProblem) -> LapResult:
     line_xy = (hist["x"], hist["y"]) if "x" in hist and "y" in hist else None  # the driven trajectory
     info = {
         k: res[k]
-        for k in ("iterations", "message", "cost", "rms_deviation_m", "max_track_excess_m", "polish")
+        for k in ("iterations", "message", "cost", "rms_deviation_m", "max_track_excess_m", "within_track",
+                  "polish")
         if res.get(k) is not None
     }
     info["qss_lap_time_s"] = ref["lap_time_s"]

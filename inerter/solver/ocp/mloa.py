@@ -643,6 +643,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     pd_nodes = np.column_stack([pd[:loop.layout.n_dec, :], pd[-loop.layout.n_dec:, -1]])
     Y = np.asarray(G(X, pn_nodes, pd_nodes))
     n = X[IDX["n"]]
+    # how far the car's side (the CoG + track_margin) goes past the nearer edge [m]; < 0 inside
     excess = np.maximum(n - inp.w_left_lim_all, -n - inp.w_right_lim_all)
     hist = {name: X[i] for i, name in enumerate(loop.model.state_names())}
     if pid:
@@ -655,7 +656,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     rms = float(np.sqrt(np.sum(inp.h * (n[1:] - Y[OUTPUT_NAMES.index("n_target"), 1:]) ** 2)
                         / np.sum(inp.h)))
     return {"method": "mloa", "lap_time_s": lap, "cost": st.q1 * lap + st.q2 * rms,
-            "rms_deviation_m": rms, "max_track_excess_m": float(excess.max() + st.track_margin),
+            "rms_deviation_m": rms, "max_track_excess_m": float(excess.max()),
             "within_track": bool(excess.max() <= 1e-6), "sections": inp.section_bounds.tolist(),
             "eps": eps.tolist(), "control_s": inp.control_s.tolist(), "u_tb": u.tolist(),
             "u_tb_is_offset": bool(pid),

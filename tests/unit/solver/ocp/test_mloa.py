@@ -92,7 +92,9 @@ def test_jit_step_compiles_into_the_given_directory(car, tmp_path, monkeypatch):
 
 def test_lap_improves_on_the_initial_guess_within_track_limits(lap):
     assert lap["method"] == "mloa"
-    assert lap["within_track"] and lap["max_track_excess_m"] <= 1.0 + 1e-9   # margin 1 m
+    # the car's side (CoG + the 1 m margin) inside the edges; the field added the margin again
+    # before session 13 (a lap 5 cm inside reported +0.95 m)
+    assert lap["within_track"] and -3.0 < lap["max_track_excess_m"] <= 1e-6
     assert lap["lap_time_s"] < lap["initial_guess_lap_time_s"]
     # 4 iterations are not a converged lap: reported as such, with the best lap found
     assert lap["converged"] is False and lap["iterations"] >= 1
