@@ -123,11 +123,11 @@ class GGV:
 
     def tables(self) -> dict:
         """The envelope's arrays by name (an artefact's ``/ggv``): ``v``, ``frac``, ``ay_max``,
-        ``ax_acc``, ``ax_brk`` and, with ``trail_braking``, ``ay_brk``."""
+        ``ax_acc``, ``ax_brk`` and, with ``trail_braking``, ``ay_brk``, ``brk_min``, ``brk_max``."""
         out = {"v": self.v, "frac": self.frac, "ay_max": self.ay_max, "ax_acc": self.ax_acc,
                "ax_brk": self.ax_brk}
         if self.ay_brk is not None:
-            out["ay_brk"] = self.ay_brk
+            out.update(ay_brk=self.ay_brk, brk_min=self.brk_min, brk_max=self.brk_max)
         return out
 
     def ay_limit(self, v):

@@ -10,10 +10,10 @@ Artefact layout (``inerter-lap/1``): root attrs ``summary`` (the report JSON) an
 ``/lap`` attrs (method, lap_time_s, converged, solve_time_s, info as JSON); ``/sectors``
 (``bounds_m``, ``times_s``); ``/histories`` (one dataset per signal on the samples ``s``);
 ``/line`` (``x``, ``y`` of the driven line); ``/ggv`` (``v``, ``frac``, ``ay_max``, ``ax_acc``,
-``ax_brk``, and ``ay_brk`` with ``trail_braking``; QSS only); ``/load_frf`` (MLOA: ``freq_hz``
-and the linearised road-to-load FRF magnitudes ``vertical`` and ``full``, (n_f, 2), of
-``lap_linear.lap_load_modes``); ``/car`` (the car summary; tyres, gearbox and brakes as
-subgroups).
+``ax_brk``, and ``ay_brk``, ``brk_min``, ``brk_max`` with ``trail_braking``; QSS only);
+``/load_frf`` (MLOA: ``freq_hz`` and the linearised road-to-load FRF magnitudes ``vertical`` and
+``full``, (n_f, 2), of ``lap_linear.lap_load_modes``); ``/car`` (the car summary; tyres, gearbox
+and brakes as subgroups).
 """
 
 from __future__ import annotations

@@ -91,13 +91,24 @@ def plot_lap(res: LapResult, outdir: Path) -> list[Path]:
         sc = ax.scatter(ay_h / 9.81, ax_h / 9.81, c=v[: len(ax_h)] * 3.6, s=3, cmap="viridis")
         if res.ggv is not None:
             g = res.ggv
-            for vv in np.linspace(g["v"][0] + 10, min(g["v"][-1], v.max()), 4):
+            speeds = np.linspace(g["v"][0] + 10, min(g["v"][-1], v.max()), 4)
+            v_first = speeds[0]
+            for vv in speeds:
                 i = int(np.argmin(np.abs(g["v"] - vv)))
                 ay = g["frac"] * g["ay_max"][i] / 9.81
                 axg = np.r_[g["ax_acc"][i], -g["ax_brk"][i][::-1]] / 9.81
                 for side in (1.0, -1.0):  # the envelope at speed vv
                     ax.plot(side * np.r_[ay, ay[::-1]], axg, "k-", lw=0.5)
+                if "ay_brk" in g and "brk_min" in g:  # trail_braking: the band above ay_max
+                    band = g["ay_max"][i] + np.linspace(0, 1, g["brk_min"].shape[1]) * (
+                        g["ay_brk"][i] - g["ay_max"][i])
+                    loop_ay = np.r_[band, band[::-1]] / 9.81
+                    loop_ax = -np.r_[g["brk_min"][i], g["brk_max"][i][::-1]] / 9.81
+                    for side in (1.0, -1.0):
+                        ax.plot(side * loop_ay, loop_ax, "k--", lw=0.5,
+                                label="while braking" if (side > 0 and vv == v_first) else None)
         fig.colorbar(sc, label="speed [km/h]")
+        _legend(ax, loc="lower right")
         ax.set(xlabel="a_y [g]", ylabel="a_x [g]", title="g-g-V")
         save(fig, "ggv.png")
     keys = [k for k in ("fz_fl", "fz_fr", "fz_rl", "fz_rr", "fz_f", "fz_r") if k in h]

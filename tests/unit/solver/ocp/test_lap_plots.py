@@ -22,7 +22,7 @@ def _lap(load_frf=None, rough=True):
                      np.array([t[-1]]), hist, load_frf=load_frf)
 
 
-def _labels(monkeypatch, res, tmp_path):
+def _labels(monkeypatch, res, tmp_path, name="tyre_loads.png"):
     seen = {}
     orig = matplotlib.figure.Figure.savefig
 
@@ -33,7 +33,7 @@ def _labels(monkeypatch, res, tmp_path):
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", record)
     files = plot_lap(res, tmp_path)
     assert all(p.stat().st_size > 1000 for p in files)
-    return seen["tyre_loads.png"]
+    return seen[name]
 
 
 def test_tyre_load_plot_overlays_the_linearised_frfs(monkeypatch, tmp_path):
@@ -45,3 +45,19 @@ def test_tyre_load_plot_overlays_the_linearised_frfs(monkeypatch, tmp_path):
     assert not any("linearised" in x for x in without)
     smooth = _labels(monkeypatch, _lap(frf, rough=False), tmp_path / "c")   # a load PSD: no FRFs
     assert not any("linearised" in x for x in smooth)
+
+
+def test_ggv_plot_draws_the_band_while_braking(monkeypatch, tmp_path):
+    from lap_cars import simple_car
+
+    from inerter.model.vehicle.envelope import compute_ggv
+
+    g = compute_ggv(simple_car(cl_a=4.0, balance=0.0), v_max=70.0, trail_braking=True)
+    n = 200
+    hist = {"s": np.linspace(0.0, 2000.0, n), "v": np.linspace(20.0, 60.0, n), "t": np.linspace(0.0, 50.0, n),
+            "ax": np.zeros(n), "ay": np.full(n, 10.0)}
+    res = LapResult("qss", 50.0, True, 0.1, np.array([0.0, 2000.0]), np.array([50.0]), hist, ggv=g.tables())
+    assert "while braking" in _labels(monkeypatch, res, tmp_path, "ggv.png")
+    plain = LapResult("qss", 50.0, True, 0.1, np.array([0.0, 2000.0]), np.array([50.0]), hist,
+                      ggv=compute_ggv(simple_car(), v_max=70.0).tables())
+    assert "while braking" not in _labels(monkeypatch, plain, tmp_path / "plain", "ggv.png")
