@@ -29,8 +29,9 @@ import numpy as np
 
 from inerter.model.vehicle.loads import aero_state, car_wheel_loads
 
-#: the top of the decelerations searched [m/s^2] (15 g), and the search's step from 0 [m/s^2]
-B_CEILING, B_STEP = 150.0, 1.0
+#: the top of the decelerations searched [m/s^2] (15 g), the search's step from 0 [m/s^2], and
+#: the last fixed-point step [m/s^2] below which the iteration has settled
+B_CEILING, B_STEP, B_SETTLED = 150.0, 1.0, 1e-4
 #: how lateral feasibility is checked while accelerating (see :func:`compute_ggv`)
 LATERAL_CHECKS = ("loaded", "static")
 
@@ -212,28 +213,28 @@ def brake_capacity(car, pot, fyf_pot, fyr_pot, fyf, fyr, r_mean, n_f, n_r):
     return np.minimum(fb, br.max_torque / r_mean)
 
 
-def first_failure(holds, shape, step: float, ceiling: float, halvings: int) -> np.ndarray:
-    """Per element of an array of ``shape``, the last ``x >= 0`` before ``holds`` first fails.
+def first_failure(holds, idx: np.ndarray, step: float, ceiling: float, halvings: int) -> np.ndarray:
+    """For each flat index in ``idx``, the last ``x >= 0`` before ``holds`` first fails.
 
-    ``holds(idx, x) -> bool array`` is evaluated at flat indices ``idx`` and values ``x``; it
-    must hold at 0.  Steps of ``step`` from 0 up to ``ceiling`` find the first failing step (only
-    the elements still holding are evaluated), then ``halvings`` bisections refine it.
+    ``holds(idx, x) -> bool array`` is evaluated at flat indices and values ``x``; it must hold at
+    0.  Steps of ``step`` from 0 up to ``ceiling`` find the first failing step (only the elements
+    still holding are evaluated), then ``halvings`` bisections refine it.
     """
-    lo = np.zeros(int(np.prod(shape)))
-    active = np.arange(lo.size)
+    idx = np.asarray(idx)
+    lo = np.zeros(idx.size)
+    active = np.arange(idx.size)
     x = step
     while active.size and x <= ceiling:
-        ok = holds(active, np.full(active.size, x))
+        ok = holds(idx[active], np.full(active.size, x))
         lo[active[ok]] = x
         active = active[ok]
         x += step
     hi = np.where(lo + step <= ceiling, lo + step, lo)
-    every = np.arange(lo.size)
     for _ in range(halvings):
         mid = 0.5 * (lo + hi)
-        ok = holds(every, mid)
+        ok = holds(idx, mid)
         lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
-    return lo.reshape(shape)
+    return lo
 
 
 def drive_force(car, v, torque=None):
@@ -359,21 +360,33 @@ def compute_ggv(
     ax_acc = ax
 
     # -- braking: the largest deceleration b (a_x = -b) the axles' remaining potentials give ----
-    # the first b from 0 where m b - R(b) exceeds F_b(b), in steps of B_STEP, then by bisection.
-    # The fixed point b = (F_b(b) + R) / m does not converge everywhere: with a ride-height aero
-    # map it settles into a 2-cycle at half the generic car's table (residuals of 5 kN), and the
-    # force balance can hold again past a gap (the nose dives into more downforce); the
-    # deceleration reached by braking harder from 0 is the first crossing.
+    # the first b from 0 where m b - R(b) exceeds F_b(b).  The fixed point b = (F_b(b) + R) / m
+    # from 0 ends there where it settles (from below, or damped); where it does not (a fixed
+    # brake bias can leave the capacity falling faster with b than m b grows: a 2-cycle, at half
+    # the generic car's table, residuals of 5 kN) the crossing is searched in steps of B_STEP,
+    # then by bisection.  (Past a gap the balance can hold again, the nose diving into more
+    # downforce; braking harder from 0 reaches the first crossing.)
     r_mean = 0.5 * (car.tyre_front.rolling_radius(V) + car.tyre_rear.rolling_radius(V))
 
-    def brakes_hold(idx, bb):
-        vv, ay = V.flat[idx], AY.flat[idx]
-        pot, fyf_pot, fyr_pot, res = state(vv, -bb, ay)
-        cap = brake_capacity(car, pot, fyf_pot, fyr_pot, FYF.flat[idx], FYR.flat[idx],
-                             r_mean.flat[idx], n_f, n_r)
-        return m * bb - res <= cap
+    def balance(idx, bb):
+        """Brake capacity and resistance [N] at flat indices ``idx``, deceleration ``bb``."""
+        pot, fyf_pot, fyr_pot, res = state(V.flat[idx], -bb, AY.flat[idx])
+        return brake_capacity(car, pot, fyf_pot, fyr_pot, FYF.flat[idx], FYR.flat[idx],
+                              r_mean.flat[idx], n_f, n_r), res
 
-    b = first_failure(brakes_hold, V.shape, B_STEP, B_CEILING, 2 * iterations + 6)
+    every = np.arange(V.size)
+    b = np.zeros(V.size)
+    for _ in range(iterations):
+        cap, res = balance(every, b)
+        b_prev, b = b, (cap + res) / m
+    unsettled = np.flatnonzero(np.abs(b - b_prev) > B_SETTLED)
+    if unsettled.size:
+        def holds(idx, bb):
+            cap, res = balance(idx, bb)
+            return m * bb - res <= cap
+
+        b[unsettled] = first_failure(holds, unsettled, B_STEP, B_CEILING, 2 * iterations + 6)
+    b = b.reshape(V.shape)
     out = GGV(v=v, frac=frac, ay_max=ay_max, ax_acc=ax_acc, ax_brk=b, drive_force=f_drive)
     if trail_braking:
         from inerter.model.vehicle.envelope_braking import braking_lateral

@@ -164,4 +164,5 @@ def test_braking_limit_is_the_root_of_its_force_balance():
         e = np.array([excess(b, v, ay) for b in grid])
         k = int(np.argmax(e < 0))
         exact = brentq(excess, grid[k - 1], grid[k], args=(v, ay), xtol=1e-12)
-        assert ggv.ax_brk[i, j] == pytest.approx(exact, rel=1e-7), (v, ay)
+        # the fixed point is kept where its last step was under 1e-4 m/s^2 (B_SETTLED)
+        assert ggv.ax_brk[i, j] == pytest.approx(exact, rel=1e-5, abs=1e-4), (v, ay)
