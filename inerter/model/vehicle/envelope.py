@@ -31,7 +31,7 @@ from inerter.model.vehicle.loads import aero_state, car_wheel_loads
 
 #: the top of the decelerations searched [m/s^2] (15 g), the search's step from 0 [m/s^2], and
 #: the last fixed-point step [m/s^2] below which the iteration has settled
-B_CEILING, B_STEP, B_SETTLED = 150.0, 1.0, 1e-4
+B_CEILING, B_STEP, B_SETTLED = 150.0, 2.0, 1e-4
 #: how lateral feasibility is checked while accelerating (see :func:`compute_ggv`)
 LATERAL_CHECKS = ("loaded", "static")
 
@@ -213,27 +213,43 @@ def brake_capacity(car, pot, fyf_pot, fyr_pot, fyf, fyr, r_mean, n_f, n_r):
     return np.minimum(fb, br.max_torque / r_mean)
 
 
-def first_failure(holds, idx: np.ndarray, step: float, ceiling: float, halvings: int) -> np.ndarray:
-    """For each flat index in ``idx``, the last ``x >= 0`` before ``holds`` first fails.
+def first_failure(excess, idx: np.ndarray, step: float, ceiling: float, refinements: int) -> np.ndarray:
+    """For each flat index in ``idx``, the first root from 0 of ``excess`` (where it turns < 0).
 
-    ``holds(idx, x) -> bool array`` is evaluated at flat indices and values ``x``; it must hold at
-    0.  Steps of ``step`` from 0 up to ``ceiling`` find the first failing step (only the elements
-    still holding are evaluated), then ``halvings`` bisections refine it.
+    ``excess(idx, x) -> array`` is evaluated at flat indices and values ``x``; it must be >= 0 at
+    0.  Steps of ``step`` from 0 up to ``ceiling`` bracket the first sign change (only the elements
+    still >= 0 are evaluated), then up to ``refinements`` Illinois (modified regula falsi) steps
+    narrow it, until the excess left is under 1e-6; the last point where ``excess`` >= 0 is
+    returned.
     """
     idx = np.asarray(idx)
-    lo = np.zeros(idx.size)
+    lo, g_lo = np.zeros(idx.size), excess(idx, np.zeros(idx.size))
+    hi, g_hi = np.full(idx.size, ceiling), np.full(idx.size, -1.0)
     active = np.arange(idx.size)
     x = step
     while active.size and x <= ceiling:
-        ok = holds(idx[active], np.full(active.size, x))
-        lo[active[ok]] = x
+        g = excess(idx[active], np.full(active.size, x))
+        ok = g >= 0.0
+        lo[active[ok]], g_lo[active[ok]] = x, g[ok]
+        hi[active[~ok]], g_hi[active[~ok]] = x, g[~ok]
         active = active[ok]
         x += step
-    hi = np.where(lo + step <= ceiling, lo + step, lo)
-    for _ in range(halvings):
-        mid = 0.5 * (lo + hi)
-        ok = holds(idx, mid)
-        lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+    side = np.zeros(idx.size, int)          # which end moved last (Illinois: halve the other)
+    for _ in range(refinements):
+        open_ = (g_hi < 0.0) & (g_lo > 1e-6) & (hi - lo > 1e-12 * np.maximum(hi, 1.0))
+        if not open_.any():
+            break
+        k = np.flatnonzero(open_)
+        x = lo[k] - g_lo[k] * (hi[k] - lo[k]) / (g_hi[k] - g_lo[k])
+        x = np.clip(x, lo[k] + 1e-3 * (hi[k] - lo[k]), hi[k] - 1e-3 * (hi[k] - lo[k]))
+        g = excess(idx[k], x)
+        up = g >= 0.0
+        # the end that stays keeps half its excess when it stayed last time too (Illinois)
+        g_hi[k[up & (side[k] == 1)]] *= 0.5
+        g_lo[k[~up & (side[k] == -1)]] *= 0.5
+        lo[k[up]], g_lo[k[up]] = x[up], g[up]
+        hi[k[~up]], g_hi[k[~up]] = x[~up], g[~up]
+        side[k] = np.where(up, 1, -1)
     return lo
 
 
@@ -364,7 +380,7 @@ def compute_ggv(
     # from 0 ends there where it settles (from below, or damped); where it does not (a fixed
     # brake bias can leave the capacity falling faster with b than m b grows: a 2-cycle, at half
     # the generic car's table, residuals of 5 kN) the crossing is searched in steps of B_STEP,
-    # then by bisection.  (Past a gap the balance can hold again, the nose diving into more
+    # then by regula falsi.  (Past a gap the balance can hold again, the nose diving into more
     # downforce; braking harder from 0 reaches the first crossing.)
     r_mean = 0.5 * (car.tyre_front.rolling_radius(V) + car.tyre_rear.rolling_radius(V))
 
@@ -381,11 +397,11 @@ def compute_ggv(
         b_prev, b = b, (cap + res) / m
     unsettled = np.flatnonzero(np.abs(b - b_prev) > B_SETTLED)
     if unsettled.size:
-        def holds(idx, bb):
+        def excess(idx, bb):
             cap, res = balance(idx, bb)
-            return m * bb - res <= cap
+            return cap - (m * bb - res)
 
-        b[unsettled] = first_failure(holds, unsettled, B_STEP, B_CEILING, 2 * iterations + 6)
+        b[unsettled] = first_failure(excess, unsettled, B_STEP, B_CEILING, iterations)
     b = b.reshape(V.shape)
     out = GGV(v=v, frac=frac, ay_max=ay_max, ax_acc=ax_acc, ax_brk=b, drive_force=f_drive)
     if trail_braking:
