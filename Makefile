@@ -15,7 +15,7 @@ venv: .venv/.stamp
 	touch $@
 
 test: .venv/.stamp
-	INERTER_NO_PROGRESS=1 MPLBACKEND=Agg $(PY) -m pytest -q -p no:cacheprovider
+	INERTER_NO_PROGRESS=1 MPLBACKEND=Agg $(PY) -m pytest -q -p no:cacheprovider -n 2 --dist loadfile
 
 lint: .venv/.stamp
 	$(PY) -m ruff check inerter cli tests bench
