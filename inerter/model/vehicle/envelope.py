@@ -71,12 +71,15 @@ class GGV:
     brk_min: np.ndarray | None = None
     brk_max: np.ndarray | None = None
 
-    def _locate(self, v: float, ay: float):
+    def _speed(self, v: float):
+        """Grid interval ``i``, fraction ``tv`` and ``ay_max`` at speed ``v`` (clamped to the grid)."""
         v0, dv = self.v[0], self.v[1] - self.v[0]
         x = (min(max(v, v0), self.v[-1]) - v0) / dv
         i = min(int(x), len(self.v) - 2)
         tv = x - i
-        amax = self.ay_max[i] * (1 - tv) + self.ay_max[i + 1] * tv
+        return i, tv, self.ay_max[i] * (1 - tv) + self.ay_max[i + 1] * tv
+
+    def _locate(self, ay: float, i: int, tv: float, amax: float):
         f = min(abs(ay) / amax, 1.0) if amax > 0 else 1.0
         j = min(max(bisect_right(self.frac, f) - 1, 0), len(self.frac) - 2)
         tf = (f - self.frac[j]) / (self.frac[j + 1] - self.frac[j])
@@ -88,17 +91,13 @@ class GGV:
             (1 - tf) * tab[i + 1, j] + tf * tab[i + 1, j + 1]
         )
 
-    def _bulge(self, v: float, ay: float):
-        """Table position of ``ay`` between ``ay_max(v)`` and ``ay_brk(v)``, or None below ``ay_max``."""
-        if self.ay_brk is None:
+    def _bulge(self, ay: float, i: int, tv: float, amax: float):
+        """Table position of ``ay`` between ``ay_max`` and ``ay_brk`` at the speed ``(i, tv)``,
+        or None below ``ay_max``."""
+        if self.ay_brk is None or abs(ay) <= amax:
             return None
-        v0, dv = self.v[0], self.v[1] - self.v[0]
-        x = (min(max(v, v0), self.v[-1]) - v0) / dv
-        i = min(int(x), len(self.v) - 2)
-        tv = x - i
-        amax = self.ay_max[i] * (1 - tv) + self.ay_max[i + 1] * tv
         abrk = self.ay_brk[i] * (1 - tv) + self.ay_brk[i + 1] * tv
-        if abs(ay) <= amax or abrk <= amax * (1 + 1e-9):
+        if abrk <= amax * (1 + 1e-9):
             return None
         ng = self.brk_min.shape[1]
         g = min((abs(ay) - amax) / (abrk - amax), 1.0) * (ng - 1)
@@ -110,17 +109,19 @@ class GGV:
 
         Above ``ay_max(v)`` (``trail_braking``) it is minus the least deceleration that holds ``ay``.
         """
-        k = self._bulge(v, ay)
+        at = self._speed(v)
+        k = self._bulge(ay, *at)
         if k is not None:
             return -self._bilin(self.brk_min, *k)
-        return self._bilin(self.ax_acc, *self._locate(v, ay))
+        return self._bilin(self.ax_acc, *self._locate(ay, *at))
 
     def decel(self, v: float, ay: float) -> float:
         """Max deceleration [m/s^2] (positive) at speed ``v`` and lateral acceleration ``ay`` (scalar)."""
-        k = self._bulge(v, ay)
+        at = self._speed(v)
+        k = self._bulge(ay, *at)
         if k is not None:
             return self._bilin(self.brk_max, *k)
-        return self._bilin(self.ax_brk, *self._locate(v, ay))
+        return self._bilin(self.ax_brk, *self._locate(ay, *at))
 
     def tables(self) -> dict:
         """The envelope's arrays by name (an artefact's ``/ggv``): ``v``, ``frac``, ``ay_max``,

@@ -127,4 +127,5 @@ def test_front_downforce_leaves_no_band():
     ggv = compute_ggv(car, v_max=60.0, trail_braking=True)
     fast = ggv.v > 10.0
     np.testing.assert_allclose(ggv.ay_brk[fast], ggv.ay_max[fast], rtol=1e-8)
-    assert ggv._bulge(30.0, 1.05 * ggv.ay_limit(30.0)) is None
+    a = ggv.ay_limit(30.0)                            # above ay_max: the plain table's edge
+    assert ggv.decel(30.0, 1.05 * a) == ggv.decel(30.0, a) and ggv.accel(30.0, 1.05 * a) == ggv.accel(30.0, a)
