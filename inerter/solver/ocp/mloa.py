@@ -610,7 +610,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),
                   reference_speed=reference, timings_s=timings, solver=st.solver,
                   start_speed_change=float(x_start[IDX["u"]] / x0[IDX["u"]] - 1.0),
-                  settle_passes=int(rep.get("settle_passes", 0)),
+                  settle_passes=int(rep.get("settle_passes", 0)), start_kept=int(rep.get("start_kept", 0)),
                   n_evaluations=int(rep.get("n_eval", 0)) + extra_ev,
                   restarts=int(rep.get("restarts", 0)), started_from=started,
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),

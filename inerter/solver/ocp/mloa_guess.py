@@ -191,6 +191,11 @@ def start_on_line(model, inp: LapInputs, factor: float = 1.0) -> np.ndarray:
     return x
 
 
+#: a braking point without a prominent maximum before it: the last node this close to the
+#: straight's peak speed [m/s]
+PEAK_BAND = 0.1
+
+
 def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: float = 1.0,
                    before: float = 30.0, after: float = 100.0) -> list[tuple[int, int]]:
     """Node ranges ``[k0, k1)`` of the corners of a reference speed profile.
@@ -200,7 +205,13 @@ def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: f
     point) to ``after`` [m] past the minimum (the apex, and the exit where a car on
     the throttle runs wide), and never into the previous
     window.  Windows are in lap order; the lap is not wrapped (a corner across the
-    start line is left to :func:`backoff_guess`).
+    start line is left to :func:`backoff_guess`).  Where no maximum of that prominence
+    precedes the corner (the lap starts on the straight before it, whose speed at the
+    line is within ``prominence`` of its peak), the braking point is the last node before
+    the apex within :data:`PEAK_BAND` of the highest speed since the previous window (it was
+    300 m before the apex: Nuerburgring's first corner then slowed 250 m of the straight
+    before its braking point to the corner's factor, 0.71, 31.7 against 45.2 m/s, and no
+    sweep brought it back, docs/lts.md session 14).
 
     Parameters
     ----------
@@ -215,7 +226,11 @@ def corner_windows(s: np.ndarray, v: np.ndarray, length: float, *, prominence: f
     prev_end = 0
     for k in mins:
         before_max = maxs[maxs < k]
-        s_brake = s[before_max[-1]] if len(before_max) else max(s[k] - 300.0, 0.0)
+        if len(before_max):
+            s_brake = s[before_max[-1]]
+        else:                  # the straight before it starts at the line
+            seg = v[prev_end:k]
+            s_brake = s[prev_end + int(np.flatnonzero(seg >= seg.max() - PEAK_BAND)[-1])]
         k0 = max(int(np.searchsorted(s, s_brake - before)), prev_end)
         k1 = min(int(np.searchsorted(s, s[k] + after)), len(s) - 1)
         if k1 - k0 < 2:

@@ -305,6 +305,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     log, n_eval, status, success, handed_over = [], 0, "", False, False
     cost = vals[2]
     sweep, n_whole = -1, 0        # max_sweeps counts the unsplit sweeps (a split one is ~half a sweep)
+    x_before, start_kept = None, 0   # the start before the last carry; sweeps that went back to it
     while n_whole < int(st.max_sweeps):
         sweep += 1
         rms0 = vals[1] if np.isfinite(vals[1]) else 1.0     # (a warm start that spins: NaN)
@@ -316,6 +317,19 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
             out = split_sweep(ctx, y, k, sweep, rms0, task)
         else:
             out = ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task)
+        if k == 0 and out.get("spun_window") == 0 and periodic is not None and x_before is not None:
+            # the start carried from the last lap's end spins the car in the first window
+            # whatever its offsets (Austin, Nuerburgring: docs/lts.md session 13): this sweep
+            # starts where the last one did (its lap from there was finite), unconverged
+            periodic.set(x_before)
+            ctx.end = periodic.end_terms(plan)
+            log += out["log"]
+            n_eval += out["n_eval"]
+            out = ctx.run(y, np.array(nlp.x_start, float), range(len(plan)), sweep, rms0, task,
+                          note=" (the last start)")
+            out["all_ok"] = False
+            start_kept += 1
+            x_before = None
         split = bool(out.get("split"))
         n_whole += not split
         log += out["log"]
@@ -326,6 +340,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         new = periodic.values(y) if periodic is not None else evaluate(y)
         rec.record(y, new, tag=np.array(nlp.x_start, float))
         if periodic is not None:
+            x_before = np.array(nlp.x_start, float) if np.isfinite(new[2]) else None
             periodic.carry()
         gain = cost - new[2]
         cost, vals = new[2], new
@@ -351,7 +366,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
             "return_status": status or "no sweep", "recorder": rec, "y": y_best,
             "evaluate": evaluate, "n_eval": n_eval, "windows": log,
             "x_start": np.array(nlp.x_start, float),
-            "settle_passes": periodic.passes if periodic is not None else 0}
+            "settle_passes": periodic.passes if periodic is not None else 0,
+            "start_kept": start_kept}
 
 
 class _Chain:
@@ -383,7 +399,7 @@ class _Chain:
                 if prob is None:
                     back = self._revert(y, y_start, x_at, i, rms0)
                     if back is None:
-                        return {"log": log, "n_eval": n_eval, "all_ok": False,
+                        return {"log": log, "n_eval": n_eval, "all_ok": False, "spun_window": i,
                                 "status": (f"sweep {sweep + 1}: the car spins in window {i + 1} "
                                            f"({inp.nodes[a]:.0f}-{inp.nodes[b]:.0f} m) from every "
                                            "start tried")}
@@ -404,7 +420,7 @@ class _Chain:
                 v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
                 before, after = v0[2], vw[2]
                 better = after <= before or not _feasible(v0)
-                if not (better and _feasible(vw)):
+                if not (better and _feasible(vw)) and not _closer(v0, vw):
                     y_w, after = prob.nlp.y0, before          # keep the window's start point
                 kept = _downstream_check(nlp, y, prob, y_w, x, plan[i + 1][2] if i + 1 < len(plan) else e,
                                          p, n_dec)
@@ -534,6 +550,30 @@ def _feasible(values) -> bool:
     """A window solver's ``evaluate`` values ``(lap, rms, cost, max excess, flying)`` are feasible."""
     lap, rms, cost, exc, fly = values
     return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
+
+
+#: a window solution off the track from a start point that is off too is taken when it comes
+#: back by more than this [m] (of excess or of the flying-lap shortfall [m/s])
+CLOSER_TOL = 1e-2
+
+
+def _closer(v0, vw) -> bool:
+    """True when neither the window's start point (values ``v0``) nor its solution (``vw``) is
+    feasible and the solution is nearer: less excess and flying-lap shortfall, one of them by
+    more than :data:`CLOSER_TOL`.
+
+    A start point off the track used to be kept against every solution not wholly within it,
+    so a window whose solver stops short of the limits never moved (Oschersleben, windows 3
+    and 4 through the chicane at 1.9-2.1 km: no change in four sweeps, the lap 1.1-2.4 m
+    off there, and the whole-lap solve then started from the initial guess, docs/lts.md
+    session 14)."""
+    if _feasible(v0) or _feasible(vw) or not np.isfinite(vw[2]):
+        return False
+    if not np.isfinite(v0[2]) or not np.isfinite(v0[3]):
+        return True
+    d_exc = max(v0[3], 1e-3) - max(vw[3], 1e-3)
+    d_fly = max(v0[4], FLYING_TOL) - max(vw[4], FLYING_TOL)
+    return bool(d_exc >= 0.0 and d_fly >= 0.0 and max(d_exc, d_fly) > CLOSER_TOL)
 
 
 class _Sub:

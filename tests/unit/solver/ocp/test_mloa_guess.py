@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from inerter.solver.ocp.mloa_guess import corner_windows
+from inerter.solver.ocp.mloa_guess import PEAK_BAND, corner_windows
 
 
 def test_corner_windows_run_from_the_braking_point_to_past_the_apex():
@@ -17,12 +17,27 @@ def test_corner_windows_run_from_the_braking_point_to_past_the_apex():
     # each window ends `after` past its apex and starts `before` ahead of the preceding speed
     # maximum (the plateau between the corners, where the braking for the second one starts)
     assert s[b0] == np.float64(600.0) and s[b1] == np.float64(1400.0)
-    # no maximum before the first corner (the profile starts on the plateau): 300 m before the apex
-    assert s[a0] == np.float64(500.0 - 300.0 - 30.0)
+    # no prominent maximum before the first corner (the profile starts on the plateau): its
+    # braking point is where the speed has fallen PEAK_BAND below the plateau, 40 exp(-x^2) =
+    # 0.1 at x = sqrt(ln 400) (it was 300 m before the apex, which put the corner's factor on
+    # the straight before it); the last node inside the band is at most one 0.5 m node early
+    s_brake = 500.0 - 80.0 * np.sqrt(np.log(40.0 / PEAK_BAND))
+    assert -0.5 <= s[a0] - (s_brake - 30.0) <= 0.0
     k_max = np.argmax(v[(s > 500) & (s < 1300)]) + np.searchsorted(s, 500.0, side="right")
     assert a1 >= b0 and abs(s[a1] - (s[k_max] - 30.0)) <= 0.5 + max(0.0, s[b0] - (s[k_max] - 30.0))
     # windows do not overlap and are in lap order
     assert a0 < b0 <= a1 < b1
+
+
+def test_the_first_corner_after_the_line_brakes_where_its_straight_ends():
+    # the lap starts on the straight (44.8 m/s at the line, rising to 45.3: less than the 1 m/s
+    # prominence), the corner at 400 m; the straight up to its last 0.1 m/s is no part of it
+    s = np.linspace(0.0, 1000.0, 2001)
+    v = np.minimum(44.8 + 0.5 * s / 330.0, np.sqrt(20.0 ** 2 + 2.0 * 30.0 * np.abs(s - 400.0)))
+    (a0, b0), = corner_windows(s, v, 1000.0, before=30.0, after=100.0)
+    k_b = int(np.flatnonzero((s < 400.0) & (v >= v[s < 400.0].max() - PEAK_BAND))[-1])
+    assert s[k_b] > 300.0                       # on the braking curve, not on the straight
+    assert s[a0] == s[k_b] - 30.0 and s[b0] == 500.0
 
 
 def test_no_corner_on_a_flat_profile():

@@ -172,6 +172,50 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
                                  20, p, p)
 
 
+def test_a_window_off_the_track_takes_a_solution_nearer_to_it():
+    """``_closer``: values ``(lap, rms, cost, max excess, flying shortfall)`` of a window's start
+    point and of its solution, both off the track (a solution wholly within it is the other rule)."""
+    from inerter.solver.ocp.mloa_windows import CLOSER_TOL, _closer
+
+    start = (30.0, 1.0, 30.5, 1.0, 0.0)
+    assert _closer(start, (30.2, 1.0, 30.7, 0.5, 0.0))         # half a metre back, slower: taken
+    # no nearer than the tolerance, or nearer on one count and further on the other: kept
+    assert not _closer(start, (29.0, 1.0, 29.5, 1.0 - 0.5 * CLOSER_TOL, 0.0))
+    assert not _closer(start, (30.0, 1.0, 30.5, 0.5, 0.5))
+    assert not _closer(start, (30.0, 1.0, float("nan"), 0.5, 0.0))     # a solution that spins
+    # a start point within the limits (or a solution within them) is not this rule's business
+    assert not _closer((30.0, 1.0, 30.5, -0.1, 0.0), (29.0, 1.0, 29.5, 0.5, 0.0))
+    assert not _closer(start, (29.0, 1.0, 29.5, -0.1, 0.0))
+    # the flying-lap shortfall counts like the excess (a lap's last window)
+    assert _closer((30.0, 1.0, 30.5, 1.0, 1.0), (30.0, 1.0, 30.5, 1.0, 0.2))
+
+
+def test_a_carried_start_that_spins_the_first_window_falls_back_to_the_last_start(car, oval, monkeypatch):
+    # the first window has a start point only from the lap's first (settled) start: every
+    # start carried from a lap's end "spins" it.  The sweep is then run again from the start the
+    # sweep before it had (whose lap was finite) instead of ending the solve
+    import inerter.solver.ocp.mloa_windows as mw
+
+    real, seen = mw._start_problem, []
+
+    def start_problem(nlp, y, a, b, e, x, *args, **kw):
+        if a == 0:
+            seen.append(np.array(x, float))
+            if not np.allclose(x, seen[0], rtol=0.0, atol=1e-12):
+                return None
+        return real(nlp, y, a, b, e, x, *args, **kw)
+
+    monkeypatch.setattr(mw, "_start_problem", start_problem)
+    settings = {"window_iter": 8, "max_sweeps": 3, "split_sweeps": 0, "polish_iter": 0}
+    res = solve_mloa(car, oval, settings, ride=RIDE, progress=False)
+    assert res["start_kept"] == 2                       # sweeps 2 and 3 went back to the start
+    assert {w["sweep"] for w in res["windows"]} == {1, 2, 3}
+    assert "spins in window 1" not in res["message"]
+    assert not res["converged"] and np.isfinite(res["lap_time_s"])
+    # each sweep's first window was tried from the carried start, then solved from the first
+    assert sum(not np.allclose(x, seen[0], rtol=0.0, atol=1e-12) for x in seen) == 2
+
+
 def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car, oval, monkeypatch):
     # the second half of a split sweep starts from the lap's state before the sweep, so where it
     # runs cannot change a number: forked (the default) and in this process (no fork) agree exactly
