@@ -420,7 +420,7 @@ class _Chain:
                 v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
                 before, after = v0[2], vw[2]
                 better = after <= before or not _feasible(v0)
-                if not (better and _feasible(vw)) and not _closer(v0, vw):
+                if not (better and _feasible(vw)):
                     y_w, after = prob.nlp.y0, before          # keep the window's start point
                 kept = _downstream_check(nlp, y, prob, y_w, x, plan[i + 1][2] if i + 1 < len(plan) else e,
                                          p, n_dec)
@@ -550,30 +550,6 @@ def _feasible(values) -> bool:
     """A window solver's ``evaluate`` values ``(lap, rms, cost, max excess, flying)`` are feasible."""
     lap, rms, cost, exc, fly = values
     return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
-
-
-#: a window solution off the track from a start point that is off too is taken when it comes
-#: back by more than this [m] (of excess or of the flying-lap shortfall [m/s])
-CLOSER_TOL = 1e-2
-
-
-def _closer(v0, vw) -> bool:
-    """True when neither the window's start point (values ``v0``) nor its solution (``vw``) is
-    feasible and the solution is nearer: less excess and flying-lap shortfall, one of them by
-    more than :data:`CLOSER_TOL`.
-
-    A start point off the track used to be kept against every solution not wholly within it,
-    so a window whose solver stops short of the limits never moved (Oschersleben, windows 3
-    and 4 through the chicane at 1.9-2.1 km: no change in four sweeps, the lap 1.1-2.4 m
-    off there, and the whole-lap solve then started from the initial guess, docs/lts.md
-    session 14)."""
-    if _feasible(v0) or _feasible(vw) or not np.isfinite(vw[2]):
-        return False
-    if not np.isfinite(v0[2]) or not np.isfinite(v0[3]):
-        return True
-    d_exc = max(v0[3], 1e-3) - max(vw[3], 1e-3)
-    d_fly = max(v0[4], FLYING_TOL) - max(vw[4], FLYING_TOL)
-    return bool(d_exc >= 0.0 and d_fly >= 0.0 and max(d_exc, d_fly) > CLOSER_TOL)
 
 
 class _Sub:

@@ -172,24 +172,6 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
                                  20, p, p)
 
 
-def test_a_window_off_the_track_takes_a_solution_nearer_to_it():
-    """``_closer``: values ``(lap, rms, cost, max excess, flying shortfall)`` of a window's start
-    point and of its solution, both off the track (a solution wholly within it is the other rule)."""
-    from inerter.solver.ocp.mloa_windows import CLOSER_TOL, _closer
-
-    start = (30.0, 1.0, 30.5, 1.0, 0.0)
-    assert _closer(start, (30.2, 1.0, 30.7, 0.5, 0.0))         # half a metre back, slower: taken
-    # no nearer than the tolerance, or nearer on one count and further on the other: kept
-    assert not _closer(start, (29.0, 1.0, 29.5, 1.0 - 0.5 * CLOSER_TOL, 0.0))
-    assert not _closer(start, (30.0, 1.0, 30.5, 0.5, 0.5))
-    assert not _closer(start, (30.0, 1.0, float("nan"), 0.5, 0.0))     # a solution that spins
-    # a start point within the limits (or a solution within them) is not this rule's business
-    assert not _closer((30.0, 1.0, 30.5, -0.1, 0.0), (29.0, 1.0, 29.5, 0.5, 0.0))
-    assert not _closer(start, (29.0, 1.0, 29.5, -0.1, 0.0))
-    # the flying-lap shortfall counts like the excess (a lap's last window)
-    assert _closer((30.0, 1.0, 30.5, 1.0, 1.0), (30.0, 1.0, 30.5, 1.0, 0.2))
-
-
 def test_a_carried_start_that_spins_the_first_window_falls_back_to_the_last_start(car, oval, monkeypatch):
     # the first window has a start point only from the lap's first (settled) start: every
     # start carried from a lap's end "spins" it.  The sweep is then run again from the start the
