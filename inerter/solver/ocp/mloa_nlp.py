@@ -256,14 +256,24 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     Fp = nlp.function(("lbfgsb", st.q1, st.q2, st.penalty_margin, st.penalty_width, st.penalty_weight),
                       build)
 
+    recent: dict = {}      # the last few points' outputs: scipy asks again for its start and restarts
+
     def F(y):
-        return Fp(y, pv)
+        key = np.asarray(y, float).tobytes()
+        out = recent.get(key)
+        if out is None:
+            out = Fp(y, pv)
+            recent[key] = out
+            while len(recent) > 4:
+                del recent[next(iter(recent))]
+        return out
 
     rec = Recorder(None, task)
     cache: dict = {}
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     n_eval = [0]
-    good = [float(F(nlp.y0)[0]), np.zeros(nlp.n_design)]
+    out0 = F(nlp.y0)       # the start, evaluated once: its value and slope are the first "good" pair
+    good = [float(out0[0]), np.asarray(out0[1], float).ravel()]
 
     def fun(y):
         if time.perf_counter() > t_end:
@@ -297,12 +307,10 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
         if stalled(merits, st.tol, st.stall_iter):
             raise StopIteration
 
-    out0 = F(nlp.y0)
     if not (np.isfinite(float(out0[0])) and np.all(np.isfinite(np.asarray(out0[1], float)))):
         return {"success": False, "return_status": "the initial guess's lap or its gradient is not finite",
                 "recorder": rec, "n_eval": 1, "restarts": 0, "y": nlp.y0,
                 "evaluate": lambda y: _values(F, y)}
-    good[1] = np.asarray(out0[1], float).ravel()
     vals0 = tuple(float(out0[i]) for i in (2, 3, 4, 5, 6))
     rec.record(nlp.y0, vals0, merit=float(out0[0]))
     seen[np.asarray(nlp.y0, float).tobytes()] = vals0
