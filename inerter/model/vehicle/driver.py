@@ -214,6 +214,20 @@ class PreviewSteering:
         database circuits, the Bahrain-like lap and the high-downforce car all land within
         +2 % of the QSS; at 0 Budapest, Norisring and Monza did not; docs/lts.md session 10).
         0: eq. 6.17 as printed.
+    k_integral : float
+        Line holding [rad/(m s)]: a leaky integral of the CoG's offset from the target line,
+        ``z' = e - z / integral_time`` in time, adds ``K_I z`` to the preview terms (saturated at
+        ``integral_limit``).  What the slip compensation leaves of the steady-state
+        steer on a long arc is otherwise bought with a path error; the integral buys it with
+        time instead, and the leak forgets it within a few ``integral_time`` after the arc.
+        One more state in the closed loop (:class:`~inerter.solver.ocp.mloa_sim.ClosedLoopCar`).
+        0 (default): no such state, eq. 6.17 as printed.
+    integral_time : float
+        The leak's time constant [s].
+    integral_limit : float
+        Saturation of the integral's term [rad]: it only has to supply what the slip
+        compensation leaves of the steady-state steer (~0.01-0.03 rad); more authority lets a
+        long slow corner wind it up into a spin.
     """
 
     preview_times: tuple[float, ...] = field(default=(0.3, 0.6, 1.0), metadata=POSITIVE)
@@ -225,6 +239,14 @@ class PreviewSteering:
     lever_min: float = field(default=4.0, metadata=POSITIVE)
     k_yaw: float = 0.0
     k_understeer: float = field(default=0.3, metadata={"below": 1.0})
+    k_integral: float = 0.0
+    integral_time: float = field(default=2.0, metadata=POSITIVE)
+    integral_limit: float = field(default=0.05, metadata=POSITIVE)
+
+    @property
+    def n_states(self) -> int:
+        """States of the driver's own (the line-holding integral when ``k_integral`` > 0)."""
+        return 1 if self.k_integral else 0
 
     def levers(self, v_ref: np.ndarray) -> np.ndarray:
         """Preview distances ``(K, P)`` [m] at reference speeds ``v_ref`` [m/s]."""
@@ -236,10 +258,14 @@ class PreviewSteering:
         w = np.asarray(self.weights, float)
         return w[None, :] * 2.0 * wheelbase / levers ** 2
 
-    def steer(self, e_offset, e_heading, errors: Sequence[Any], gains: Sequence[Any]):
-        """Road-wheel angle [rad] (positive left) from the errors [m, rad], eq. (6.17)."""
+    def steer(self, e_offset, e_heading, errors: Sequence[Any], gains: Sequence[Any], integral=None):
+        """Road-wheel angle [rad] (positive left) from the errors [m, rad], eq. (6.17).
+
+        ``integral`` is the line-holding state ``z`` [m s] (``k_integral``; None: none)."""
         total = _sat(self.k_offset * e_offset, self.term_limit) + _sat(self.k_heading * e_heading,
                                                                         self.term_limit)
+        if integral is not None and self.k_integral:
+            total = total + _sat(self.k_integral * integral, self.integral_limit)
         for e, k in zip(errors, gains, strict=True):
             total = total + _sat(k * e, self.term_limit)
         return -_sat(total, self.delta_max)

@@ -646,6 +646,8 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     # how far the car's side (the CoG + track_margin) goes past the nearer edge [m]; < 0 inside
     excess = np.maximum(n - inp.w_left_lim_all, -n - inp.w_right_lim_all)
     hist = {name: X[i] for i, name in enumerate(loop.model.state_names())}
+    if loop.n_driver:   # the steering's line-holding integral [m s]
+        hist["steer_integral"] = X[loop.n_model]
     if pid:
         hist["pid_integral"] = X[-1]
     hist["zr_f"], hist["zr_r"] = pn_nodes[1], pn_nodes[3]     # road under the wheels [m]

@@ -106,7 +106,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
             same = False
         elif x_fly is None or X is None or k0 == 0:
             if x_fly is None:    # a first pass from the static state gives the flying start
-                x1 = start_on_line(model, inp, float(factor[0]))
+                x1 = start_on_line(model, inp, float(factor[0]), loop.n_driver)
                 X1 = simulate(x1, pn, pd_line, 0)
                 x_fly = flying_start(X1) if np.all(np.isfinite(X1[:, -1])) else x1
             X = simulate(x_fly, pn, pd_line, 0)
@@ -123,7 +123,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
             if k_off is None:
                 break
         elif k_off is None:     # the PID lap is clean: replay its fitted pedal open loop
-            x0 = x_fly[:model.n_states].copy()
+            x0 = x_fly[:loop.nx].copy()
             u0 = inp.controls_from_history(loop, X, loop.speed_driver, factor)
             X_ol = StepMaps(step)(x0, inp.pn, inp.pd_numeric(u0, inp.eps_initial), inp.h)
             k_off, spun, any_off = first_trouble(X_ol)
@@ -182,9 +182,11 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
     return best[1], best[2], best[3], best[4]
 
 
-def start_on_line(model, inp: LapInputs, factor: float = 1.0) -> np.ndarray:
-    """Rolling start at the reference speed, on the initial target line and along it (+ PID state)."""
-    x = np.append(static_state(model, float(inp.v_ref_nodes[0] * factor)), 0.0)
+def start_on_line(model, inp: LapInputs, factor: float = 1.0, n_driver: int = 0) -> np.ndarray:
+    """Rolling start at the reference speed, on the initial target line and along it (+ the
+    driver's ``n_driver`` states and the PID's integral, all 0)."""
+    x = np.concatenate([static_state(model, float(inp.v_ref_nodes[0] * factor)),
+                        np.zeros(n_driver + 1)])
     eps0 = float(inp.eps_initial[0]) if len(inp.eps_initial) else 0.0
     x[IDX["n"]] = inp.pn[6, 0] + inp.pn[7, 0] * eps0          # n_mcp + eps dn at s = 0
     x[IDX["xi"]] = np.arctan(inp.pn[8, 0] + inp.pn[9, 0] * eps0)
@@ -353,7 +355,7 @@ def initial_guess(loop, inp: LapInputs, step_pid, step, st):
 
     Returns ``(u0, x0, t_pid, factor)`` as :func:`backoff_guess`.
     """
-    factor = corner_search(loop, inp, step_pid, st, start_on_line(loop.model, inp))
+    factor = corner_search(loop, inp, step_pid, st, start_on_line(loop.model, inp, n_driver=loop.n_driver))
     return backoff_guess(loop, inp, step_pid, step, st, factor=factor)
 
 
@@ -385,7 +387,7 @@ def warm_guess(loop, inp: LapInputs, step_pid, warm: dict, allow_spin: bool = Fa
     pd = inp.pd_numeric(u0, eps)
     sim = StepMaps(step_pid)
     x_base = warm.get("x0")
-    x_line = start_on_line(loop.model, inp, float(factor[0]))
+    x_line = start_on_line(loop.model, inp, float(factor[0]), loop.n_driver)
     if x_base is not None and np.shape(x_base) == np.shape(x_line):
         # the base lap's own flying start (the same state layout: a set-up of the same car);
         # its controls were optimised from it

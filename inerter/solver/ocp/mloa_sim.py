@@ -78,7 +78,10 @@ class ClosedLoopCar:
         self.pedal = pedal
         self.speed_driver = speed_driver
         self.layout = Layout(len(steering.preview_times))
-        self.nx = model.n_states
+        self.n_model = model.n_states
+        #: the driver's own states (the steering's line-holding integral) follow the car's
+        self.n_driver = int(getattr(steering, "n_states", 0))
+        self.nx = self.n_model + self.n_driver
 
     # -- one sub-point ---------------------------------------------------
     def _driver(self, x, pn, pd):
@@ -95,7 +98,9 @@ class ClosedLoopCar:
             gains.append(pn[b + 5])
             ntar.append(pn[b + 6] + pn[b + 7] * pd[2 + i])
         errs = preview_errors(n, xi, lev, geo, ntar)
-        steer = self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains)
+        z = x[self.n_model] if self.n_driver else None
+        steer = self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains, integral=z) \
+            if self.n_driver else self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains)
         k_yaw = getattr(self.steering, "k_yaw", 0.0)
         if k_yaw:   # yaw-rate damping about the target line's yaw rate u * kappa_line
             r_ref = x[IDX["u"]] * (pn[11] + pn[12] * eps0)
@@ -108,8 +113,8 @@ class ClosedLoopCar:
     def rhs(self, x, pn, pd, pid: bool):
         """dx/ds of the closed loop at one sub-point (PID mode appends the error integral)."""
         m = self.model
-        xm = x[:self.nx]
-        steer, n_t0 = self._driver(xm, pn, pd)
+        xm = x[:self.n_model]
+        steer, n_t0 = self._driver(x, pn, pd)
         if pid:   # speed-tracking driver; the decision pedal pd[0] is added to its output
             # the decision pedal also shifts the tracked reference (PidSpeed.offset_speed)
             err = self.speed_driver.reference(pn[5], pd[0]) - xm[IDX["u"]]
@@ -118,6 +123,10 @@ class ClosedLoopCar:
             u_cmd = pd[0]
         u_tbc = self.pedal.pedal(u_cmd, xm[IDX["r"]])
         dxds, out = m.space_derivative(xm, steer, u_tbc, pn[0:5])
+        if self.n_driver:   # the line-holding integral, leaky (PreviewSteering.k_integral), in time
+            z = x[self.n_model]
+            e = xm[IDX["n"]] - n_t0
+            dxds = ca.vertcat(dxds, out["f_ts"] * (e - z / self.steering.integral_time))
         if pid:   # the tracker's error integral (in time: F_ts converts d/dt to d/ds)
             dxds = ca.vertcat(dxds, out["f_ts"] * self.speed_driver.integral_rate(err, x[self.nx], pn[10]))
         out.update(steer=steer, u_tb=u_cmd, pedal=u_tbc, n_target=n_t0)

@@ -119,3 +119,23 @@ def test_pid_saturates_by_a_clip_and_stops_integrating_when_saturated():
     # without anti-windup the integral integrates the error whatever the pedal (the pre-session-4 default)
     assert float(PidSpeed(anti_windup=False).integral_rate(1.0, 40.0, 0.0)) == 1.0
     assert PidSpeed().anti_windup and PidSpeed().saturation == "clip"
+
+
+def test_line_holding_integral_adds_one_saturated_term():
+    plain = PreviewSteering(term_limit=0.1)
+    held = PreviewSteering(k_integral=0.02, term_limit=0.1, integral_limit=0.05)
+    assert plain.n_states == 0 and held.n_states == 1
+    errs, gains = [0.5, 0.5, 0.5], [0.01, 0.01, 0.01]
+    base = float(held.steer(0.0, 0.0, errs, gains))
+    assert float(plain.steer(0.0, 0.0, errs, gains)) == base
+    # z = 1 m s left of the line: 0.02 rad more towards the right, through the total's tanh
+    d = float(held.steer(0.0, 0.0, errs, gains, integral=1.0))
+    total = 3 * 0.1 * np.tanh(0.005 / 0.1) + 0.05 * np.tanh(0.02 / 0.05)
+    assert d == pytest.approx(-held.delta_max * np.tanh(total / held.delta_max), rel=1e-12)
+    assert d < base
+    # its own term saturates at integral_limit
+    big = float(held.steer(0.0, 0.0, errs, gains, integral=1e6))
+    total = 3 * 0.1 * np.tanh(0.005 / 0.1) + 0.05
+    assert big == pytest.approx(-held.delta_max * np.tanh(total / held.delta_max), rel=1e-9)
+    # without k_integral the state is ignored (no such state in the closed loop)
+    assert float(plain.steer(0.0, 0.0, errs, gains, integral=5.0)) == base

@@ -386,3 +386,16 @@ def test_slip_compensation_adds_the_slip_angle_difference_to_the_steering(car, s
     with pytest.raises(InputError, match=msg):
         MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "k_understeer": 1.0}},
                                             "lts.yaml", "mloa"))
+
+
+def test_a_line_holding_lap_carries_the_integral_through_the_solve(car, small_track):
+    # the whole chain (guess, NLP, periodic start, result) with the extra closed-loop state
+    res = solve_mloa(car, small_track, {**LAP, "solver": "lbfgsb", "max_iter": 2,
+                                        "steering": {"model": "preview", "k_integral": 0.02}},
+                     ride=RIDE, progress=False)
+    z = res["histories"]["steer_integral"]
+    n = res["histories"]["n"]
+    assert z.shape == n.shape and np.all(np.isfinite(z)) and np.isfinite(res["lap_time_s"])
+    assert np.max(np.abs(z)) > 0.01      # [m s]: the oval's arcs leave a path error to integrate
+    assert "steer_integral" not in solve_mloa(car, small_track, {**LAP, "solver": "lbfgsb", "max_iter": 0},
+                                              ride=RIDE, progress=False)["histories"]

@@ -62,3 +62,58 @@ def test_a_symbolic_stretch_has_the_gradient_of_one_map():
     # the same operations, chained: equal to rounding (the adjoint's sums may group differently)
     np.testing.assert_allclose(float(f1), float(f2), rtol=1e-14)
     np.testing.assert_allclose(np.asarray(g1), np.asarray(g2), rtol=1e-12, atol=1e-15)
+
+
+def _oval_pid_lap(car, oval, steering):
+    """The speed tracker's lap of the oval at 0.9 x its reference with ``steering``: states, outputs."""
+    from lap_nlps import RIDE
+
+    from inerter.solver.ocp.mloa import MloaSettings, _drivers
+    from inerter.solver.ocp.mloa_guess import start_on_line
+    from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, qss_reference
+    from inerter.solver.ocp.mloa_sim import ClosedLoopCar
+    from inerter.solver.ocp.mloa_vehicle import model_from_car
+
+    st = MloaSettings(f_max=20.0, steering={"model": "preview", **steering})
+    loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
+    lines = default_lines(oval, st)
+    inp = build_inputs(loop, oval, st, lines=lines, v_ref=qss_reference(car, oval, lines))
+    x0 = start_on_line(loop.model, inp, 0.9, loop.n_driver)
+    pn = inp.pn_scaled_reference(0.9)
+    pd = inp.pd_numeric(np.zeros(inp.n_controls), inp.eps_initial)
+    X = np.column_stack([x0, StepMaps(loop.step_function(pid=True))(x0, pn, pd, inp.h)])
+    n_num, n_dec = loop.layout.n_num, loop.layout.n_dec
+    pn_nodes = np.column_stack([pn[:n_num, :], pn[-n_num:, -1]])
+    pd_nodes = np.column_stack([pd[:n_dec, :], pd[-n_dec:, -1]])
+    Y = np.asarray(loop.output_function(pid=True).map(inp.n_steps + 1)(X, pn_nodes, pd_nodes))
+    return loop, X, Y
+
+
+def test_the_line_holding_integral_is_one_more_state_and_takes_out_the_path_bias(car, oval):
+    from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES
+
+    loop0, X0, Y0 = _oval_pid_lap(car, oval, {})
+    loop1, X1, Y1 = _oval_pid_lap(car, oval, {"k_integral": 0.02, "integral_time": 2.0})
+    assert loop0.n_driver == 0 and loop1.n_driver == 1 and loop1.nx == loop0.nx + 1
+    assert X1.shape[0] == X0.shape[0] + 1          # car, the integral, the tracker's integral
+    it = OUTPUT_NAMES.index("n_target")
+    e0 = X0[IDX["n"]] - Y0[it]
+    e1 = X1[IDX["n"]] - Y1[it]
+    assert np.all(np.isfinite(X1))
+    # the slip compensation leaves the car ~0.45 m outside its line in the oval's arcs at 0.9 x
+    # the QSS speed (a bias over the lap of -0.15 m); with the integral (T = 2 s, about an arc's
+    # duration here) measured -0.08 m and 0.27 m RMS against 0.32 m.  The bounds leave room for
+    # other set-ups but fail if the term is missing or of the wrong sign (which adds error).
+    rms0, rms1 = np.sqrt(np.mean(e0 ** 2)), np.sqrt(np.mean(e1 ** 2))
+    assert abs(np.mean(e0)) > 0.1
+    assert abs(np.mean(e1)) < 0.7 * abs(np.mean(e0))
+    assert rms1 < 0.9 * rms0
+    # the state is the leaky integral of the path error in time, z' = e - z / T: the
+    # trapezoid rule on the nodes (RK4 inside the steps) agrees to a few % of its range
+    z, t = X1[loop1.n_model], X1[IDX["t"]]
+    zt = np.zeros_like(z)
+    for k in range(len(t) - 1):
+        dt = t[k + 1] - t[k]
+        zt[k + 1] = (zt[k] * (1 - dt / 4.0) + 0.5 * dt * (e1[k] + e1[k + 1])) / (1 + dt / 4.0)
+    assert np.max(np.abs(zt - z)) < 0.03 * np.max(np.abs(z))
