@@ -98,9 +98,9 @@ class ClosedLoopCar:
             gains.append(pn[b + 5])
             ntar.append(pn[b + 6] + pn[b + 7] * pd[2 + i])
         errs = preview_errors(n, xi, lev, geo, ntar)
-        z = x[self.n_model] if self.n_driver else None
-        steer = self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains, integral=z) \
-            if self.n_driver else self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains)
+        # the line-holding state, when the steering has one (other steering models need not take it)
+        extra = {"integral": x[self.n_model]} if self.n_driver else {}
+        steer = self.steering.steer(n - n_t0, xi - ca.atan(slope), errs, gains, **extra)
         k_yaw = getattr(self.steering, "k_yaw", 0.0)
         if k_yaw:   # yaw-rate damping about the target line's yaw rate u * kappa_line
             r_ref = x[IDX["u"]] * (pn[11] + pn[12] * eps0)
