@@ -221,7 +221,10 @@ class PreviewSteering:
         steer on a long arc is otherwise bought with a path error; the integral buys it with
         time instead, and the leak forgets it within a few ``integral_time`` after the arc.
         One more state in the closed loop (:class:`~inerter.solver.ocp.mloa_sim.ClosedLoopCar`).
-        0 (default): no such state, eq. 6.17 as printed.
+        0 (default): no such state.  Experimental: it halves the path error but is no lap-time
+        gain over the database circuits (Catalunya faster, YasMarina and Oschersleben much
+        slower, where the target line is not one the car can hold at speed; docs/lts.md
+        session 15).
     integral_time : float
         The leak's time constant [s].
     integral_limit : float
