@@ -172,6 +172,32 @@ def test_a_bad_method_setting_is_refused_before_any_work(tmp_path, monkeypatch):
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    "extra, match",
+    [
+        ([], "f1_shanghai.yaml: ride: the MLOA needs a suspension model"),
+        (["--params", str(ROOT / "configs" / "cars" / "thesis_test_car.yaml")],
+         "f1_shanghai.yaml: mass.yaw_inertia: not given"),
+    ],
+)
+def test_a_car_the_mloa_cannot_drive_is_refused_before_any_work(tmp_path, monkeypatch, extra, match):
+    # the TUM F1 car has neither a suspension nor a yaw inertia (its QSS needs neither): the MLOA
+    # says which file lacks what, before planning a line or computing its QSS reference
+    import inerter.solver.ocp.lap as lap_mod
+
+    def no_planning(*args, **kwargs):
+        raise AssertionError("the line was planned before the car was checked")
+
+    monkeypatch.setattr(lap_mod, "planned_line", no_planning)
+    out = tmp_path / "bad.h5"
+    res = CliRunner().invoke(app, ["lts", str(ROOT / "configs" / "lts" / "demo_bahrain_mloa.yaml"),
+                                   "--car", str(CAR), "-o", str(out), "--json", *extra])
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and match in lines[0] and "Traceback" not in res.output
+    assert not out.exists()
+
+
 def test_params_of_the_wrong_schema_exit_2(cfg, tmp_path):
     lap = tmp_path / "lap.h5"
     assert CliRunner().invoke(app, ["lts", str(cfg), "-o", str(lap)]).exit_code == 0

@@ -374,6 +374,20 @@ class LtsSetup:
     line_label: str
 
 
+def _check_lap_car(car, ride, car_path: Path, params_path: Path | None) -> None:
+    """The MLOA's car and suspension fit together (masses, inertias), checked before any
+    solving; an error names the file it is about (the ride set's fields: --params when given)."""
+    from inerter.solver.ocp.mloa_vehicle import lap_masses, lap_ride
+
+    try:
+        lap_masses(car, lap_ride(car, ride))
+    except InputError as exc:
+        if exc.file is None:
+            about_ride = (exc.field or "").startswith("ride") and params_path is not None
+            exc.file = str(params_path if about_ride else car_path)
+        raise InputError(exc.message, file=exc.file, field=exc.field, expected=exc.expected) from None
+
+
 def load_lts(
     config: str | Path,
     *,
@@ -448,6 +462,11 @@ def load_lts(
     if ride is None:
         ride = car_obj.ride
     trk = load_track(track_path, smoothing_length=smooth, ds=step) if track_path is not None else None
+    if meth == "mloa":
+        if trk is None:
+            raise InputError("the mloa method needs a track with widths", file=cfg_path, field="track",
+                             expected="a track file")
+        _check_lap_car(car_obj, ride, car_path, params_path)
     if planned is not None:
         if trk is None:
             raise root.error("line", f"{planned!r} is planned on a track", expected="a track: file as well")

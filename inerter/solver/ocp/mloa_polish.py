@@ -87,7 +87,8 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
             out = {"y": y_r, "x_start": None if whole.x_start is None else np.array(whole.x_start),
                    "values": vals, "success": bool(r["success"]) and ends_as_starts,
                    "return_status": str(r["return_status"]) if ends_as_starts else
-                   f"{r['return_status']}; the lap ends {-vals[4]:+.2f} m/s from its start speed"}
+                   f"not a flying lap: it ends {-vals[4]:+.2f} m/s from its start speed (tolerance "
+                   f"{FLYING_TOL:g} m/s) after {carries} carried starts; last solve: {r['return_status']}"}
             if better((np.nan, np.nan, np.inf if best is None else best["values"][2]), vals, FLYING_TOL):
                 best = out
             if ends_as_starts or not np.isfinite(vals[0]) or periodic.carry() == 0.0:

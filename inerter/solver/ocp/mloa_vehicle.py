@@ -213,6 +213,42 @@ def _axle_suspension(ride, axle: str, lam_cut: float) -> AxleSuspension:
     return AxleSuspension(A, B, C, D, bd, vertical_tyre_function(tyre.model, dict(tyre.params)))
 
 
+def lap_ride(car, ride=None):
+    """The ride parameter set the lap car drives: ``ride`` (a set or a path), else the car
+    config's ``ride:``; an :class:`InputError` when there is none or it is a batch."""
+    ride = load_ride(ride if ride is not None else getattr(car, "ride", None))
+    if ride is None:
+        raise InputError("the MLOA needs a suspension model", field="ride",
+                         expected="a ride parameter set (--params, or ride: in the car config)")
+    if ride.batch_size is not None:
+        raise InputError("a batch of cars", field="ride", expected="a single car parameter set")
+    return ride
+
+
+def lap_masses(car, ride) -> tuple[float, float, float, float, float]:
+    """Unsprung axle masses, sprung mass [kg], pitch inertia and sprung yaw inertia [kg m^2]
+    of the single-track car: the car config's total mass and inertias less the ride set's
+    unsprung masses at the axles.  :class:`InputError` naming the field when they do not fit
+    (a cheap check, run by ``inerter lts`` before any solving)."""
+    m_uf = sum(float(ride.corners[c].unsprung_mass) for c in ("FL", "FR"))
+    m_ur = sum(float(ride.corners[c].unsprung_mass) for c in ("RL", "RR"))
+    m_s = float(car.mass) - m_uf - m_ur
+    if m_s <= 0:
+        raise InputError(f"unsprung masses {m_uf + m_ur:g} kg exceed the car mass {car.mass:g} kg",
+                         field="ride.corners", expected="unsprung mass below the total mass")
+    i_yy = float(car.pitch_inertia) or float(ride.pitch_inertia)
+    if i_yy <= 0:
+        raise InputError("no pitch inertia", field="mass.pitch_inertia", expected="> 0 kg*m^2")
+    a, b = float(car.lf), float(car.lr)
+    i_zz = float(car.yaw_inertia) - m_uf * a * a - m_ur * b * b
+    if i_zz <= 0:
+        what = ("not given (the MLOA's car yaws)" if float(car.yaw_inertia) == 0.0
+                else f"{float(car.yaw_inertia):g} kg*m^2 is too small for the unsprung masses at the axles")
+        raise InputError(what, field="mass.yaw_inertia",
+                         expected=f"> {m_uf * a * a + m_ur * b * b:g} kg*m^2")
+    return m_uf, m_ur, m_s, i_yy, i_zz
+
+
 def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia: float | None = None,
                    residualise_above: float = 2513.0, threshold: float | None = None,
                    keep_bias: bool = False, shift_blend: float = 0.0) -> SingleTrackModel:
@@ -244,26 +280,9 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
         Road-speed width of the smooth gear shift [m/s] (:meth:`Gearbox.ratio_at_speed`;
         0: the gear jumps at its shift speed).
     """
-    ride = load_ride(ride if ride is not None else getattr(car, "ride", None))
-    if ride is None:
-        raise InputError("the MLOA needs a suspension model", field="ride",
-                         expected="a ride parameter set (--params, or ride: in the car config)")
-    if ride.batch_size is not None:
-        raise InputError("a batch of cars", field="ride", expected="a single car parameter set")
-    m_uf = sum(float(ride.corners[c].unsprung_mass) for c in ("FL", "FR"))
-    m_ur = sum(float(ride.corners[c].unsprung_mass) for c in ("RL", "RR"))
-    m_s = float(car.mass) - m_uf - m_ur
-    if m_s <= 0:
-        raise InputError(f"unsprung masses {m_uf + m_ur:g} kg exceed the car mass {car.mass:g} kg",
-                         field="ride.corners", expected="unsprung mass below the total mass")
-    i_yy = float(car.pitch_inertia) or float(ride.pitch_inertia)
-    if i_yy <= 0:
-        raise InputError("no pitch inertia", field="mass.pitch_inertia", expected="> 0 kg*m^2")
+    ride = lap_ride(car, ride)
+    m_uf, m_ur, m_s, i_yy, i_zz = lap_masses(car, ride)
     a, b = float(car.lf), float(car.lr)
-    i_zz = float(car.yaw_inertia) - m_uf * a * a - m_ur * b * b
-    if i_zz <= 0:
-        raise InputError("yaw inertia too small for the unsprung masses at the axles",
-                         field="mass.yaw_inertia", expected=f"> {m_uf * a * a + m_ur * b * b:g} kg*m^2")
     jw = DEFAULT_WHEEL_INERTIA if wheel_inertia is None else float(wheel_inertia)
     rh = car.ride_height
     chassis = Chassis(m_s=m_s, m_uf=m_uf, m_ur=m_ur, i_yy=i_yy, i_zz=i_zz, a=a, b=b, h_cog=float(car.h_cog),

@@ -65,3 +65,24 @@ def test_aero_stiffness_lowers_the_body_mode_at_speed(lap_model):
     cf, cr, cd = car.aero.areas(car.ride_height.front, car.ride_height.rear)
     flat = model_from_car(car.replace(aero=ConstantAero(float(cd), float(cf), float(cr))), RIDE)
     np.testing.assert_allclose(vertical_modes(flat, 60.0)[0], vertical_modes(flat, 5.0)[0], rtol=1e-3)
+
+
+def test_lap_masses_split_the_car_and_name_what_does_not_fit():
+    import dataclasses
+
+    from inerter.errors import InputError
+    from inerter.solver.ocp.mloa_vehicle import lap_masses
+
+    car, ride = load_car(CAR)[0], load_ride(RIDE)
+    m_uf, m_ur, m_s, i_yy, i_zz = lap_masses(car, ride)
+    corners = {c: float(ride.corners[c].unsprung_mass) for c in ("FL", "FR", "RL", "RR")}
+    assert m_uf == pytest.approx(corners["FL"] + corners["FR"])
+    assert m_s == pytest.approx(car.mass - sum(corners.values()))
+    # the unsprung masses sit at the axles: the sprung body's yaw inertia is what is left
+    assert i_zz == pytest.approx(car.yaw_inertia - m_uf * car.lf**2 - m_ur * car.lr**2)
+    with pytest.raises(InputError, match="mass.yaw_inertia: not given"):
+        lap_masses(dataclasses.replace(car, yaw_inertia=0.0), ride)
+    with pytest.raises(InputError, match=r"mass.yaw_inertia: 1 kg\*m\^2 is too small"):
+        lap_masses(dataclasses.replace(car, yaw_inertia=1.0), ride)
+    with pytest.raises(InputError, match="ride.corners: unsprung masses"):
+        lap_masses(dataclasses.replace(car, mass=10.0), ride)
