@@ -136,6 +136,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
         d = np.mod(off - s_nodes, L)           # distance back from the trouble spot
         window = (d <= 200.0) | (np.mod(s_nodes - off, L) <= 30.0)
         lowered = np.where(window, np.maximum(factor * st.guess_backoff, floor), factor)
+        lowered = np.maximum(brake_not_lift(inp.v_ref_nodes, s_nodes, factor, lowered, d, 200.0), floor)
         if np.all(lowered >= factor):          # the window is at the floor already
             if spun:
                 break
@@ -180,6 +181,60 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
                                      "(a reference far below the QSS also leaves the RK4 step's "
                                      "stability margin, see docs/lts.md)")
     return best[1], best[2], best[3], best[4]
+
+
+def brake_not_lift(v_ref: np.ndarray, s_nodes: np.ndarray, factor: np.ndarray, lowered: np.ndarray,
+                   back: np.ndarray, reach: float) -> np.ndarray:
+    """The back-off's lowered factors with the straight before the braking point given back.
+
+    A back-off lowers the reference over ``reach`` [m] before its trouble spot (``back``: each
+    node's distance back from it [m]).  Where that stretch begins on the straight before the
+    corner, the reference lowered by a factor there makes the tracker lift for the whole of it
+    (F1 car on Sakhir, before turn 4: 59 m/s at part pedal where the reference does 64-70 m/s),
+    and the window NLPs, whose pedal offsets would have to raise the straight and move the
+    braking point together, kept it (the solved lap: 59 m/s there, 1.4 s lost to the QSS over
+    the stretch).  The way to arrive slower is to brake a little earlier: before the braking
+    point (the highest reference speed ahead of the corner's slowest point in the stretch) the
+    speed is the smaller of the old reference and the braking curve back from the lowered speed
+    at that point, at the hardest deceleration of the reference in the stretch.
+
+    Parameters
+    ----------
+    v_ref : array (K+1,)
+        Reference speed at the nodes [m/s].
+    s_nodes : array (K+1,)
+        Node distances [m].
+    factor, lowered : arrays (K+1,)
+        Factors on the reference before and after the back-off.
+    back : array (K+1,)
+        Distance of each node back from the trouble spot [m] (lap-periodic, >= 0).
+    reach : float
+        Length of the lowered stretch before the trouble spot [m].
+
+    Returns
+    -------
+    array (K+1,)
+        The lowered factors, unchanged from the braking point on.
+    """
+    idx = np.flatnonzero(back <= reach)
+    idx = idx[np.argsort(-back[idx], kind="stable")]       # lap order, ending at the trouble spot
+    if len(idx) < 3:
+        return lowered
+    v_old = v_ref[idx] * factor[idx]
+    s = -back[idx]                                          # increasing along the stretch [m]
+    k_b = int(np.argmax(v_old[:int(np.argmin(v_old)) + 1]))     # the braking point
+    if k_b == 0:
+        return lowered
+    ds = np.maximum(np.diff(s), 1e-9)
+    decel = float(np.max(-np.diff(v_old ** 2) / (2.0 * ds)))   # the reference's hardest braking [m/s^2]
+    if decel <= 0.0:
+        return lowered
+    out = np.array(lowered, float)
+    v = v_ref[idx[k_b]] * lowered[idx[k_b]]
+    for j in range(k_b - 1, -1, -1):
+        v = min(float(v_old[j]), float(np.sqrt(v * v + 2.0 * decel * ds[j])))
+        out[idx[j]] = v / v_ref[idx[j]]
+    return out
 
 
 def start_on_line(model, inp: LapInputs, factor: float = 1.0, n_driver: int = 0) -> np.ndarray:

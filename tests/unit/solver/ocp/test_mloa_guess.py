@@ -53,3 +53,40 @@ def test_a_window_factor_ramps_in_from_the_factor_before_it():
     np.testing.assert_allclose(f, [1.0, 0.9, 0.85, 0.7, 0.7])
     # from an adjacent window's factor, up as well as down
     np.testing.assert_allclose(ramped_factor(s, 100.0, 0.8, 0.95, 30.0)[[0, 2, 4]], [0.8, 0.875, 0.95])
+
+
+def test_a_back_off_brakes_earlier_instead_of_lifting_on_the_straight():
+    from inerter.solver.ocp.mloa_guess import brake_not_lift
+
+    # a straight accelerating at 4 m/s^2 to the braking point at 400 m, braking at 30 m/s^2 to
+    # the apex at 30 m/s, then the exit; the trouble spot (off the track) at the apex
+    s = np.arange(0.0, 800.0, 0.5)
+    v_acc = np.sqrt(40.0**2 + 2 * 4.0 * s)
+    s_b = 400.0
+    v_b = np.sqrt(40.0**2 + 2 * 4.0 * s_b)
+    s_apex = s_b + (v_b**2 - 30.0**2) / (2 * 30.0)
+    v_brake = np.sqrt(np.maximum(v_b**2 - 2 * 30.0 * (s - s_b), 30.0**2))
+    v_exit = np.sqrt(30.0**2 + 2 * 4.0 * np.maximum(s - s_apex, 0.0))
+    v_ref = np.where(s <= s_b, v_acc, np.where(s <= s_apex, v_brake, v_exit))
+    factor = np.ones_like(s)
+    back = np.mod(s_apex - s, s[-1] + 0.5)
+    window = (back <= 200.0) | (np.mod(s - s_apex, s[-1] + 0.5) <= 30.0)
+    lowered = np.where(window, 0.93 * factor, factor)
+    out = brake_not_lift(v_ref, s, factor, lowered, back, 200.0)
+    from_b = s >= s_b - 0.25
+    # from the braking point on, the back-off stands; outside the window nothing changes
+    np.testing.assert_array_equal(out[from_b], lowered[from_b])
+    np.testing.assert_array_equal(out[~window], factor[~window])
+    # before it the straight is driven at the old reference, except the few metres of earlier
+    # braking at the reference's own 30 m/s^2: (v_b^2 - (0.93 v_b)^2) / 60 = 9.7 m
+    early = (v_b**2 - (0.93 * v_b) ** 2) / (2 * 30.0)
+    straight = window & (s < s_b - early - 1.0)
+    np.testing.assert_allclose(out[straight], 1.0)
+    k = window & (s < s_b) & (s > s_b - early + 1.0)
+    v_new = out * v_ref
+    np.testing.assert_allclose(v_new[k], np.sqrt((0.93 * v_b) ** 2 + 2 * 30.0 * (s_b - s[k])), rtol=2e-3)
+    assert np.all(v_new[window & (s < s_b)] >= 0.93 * v_ref[window & (s < s_b)] - 1e-9)
+    # a stretch that is braking from its start (no straight in it) keeps the plain back-off
+    back2 = np.mod(s_apex - s, s[-1] + 0.5)
+    short = brake_not_lift(v_ref, s, factor, lowered, back2, 50.0)
+    np.testing.assert_array_equal(short, lowered)
