@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
+import inerter.solver.ocp.lap as lap_mod
 from cli.main import app
 from inerter.artefact import read_artefact
 from inerter.solver.ocp.lap import read_lap, run_lts
@@ -153,7 +154,6 @@ def test_bad_inputs_exit_2_with_one_line(cfg, tmp_path, edit, args, match):
 
 def test_a_bad_method_setting_is_refused_before_any_work(tmp_path, monkeypatch):
     # the method's settings are parsed at load, before the car, the track and the planned line
-    import inerter.solver.ocp.lap as lap_mod
 
     def no_planning(*args, **kwargs):
         raise AssertionError("the line was planned before the settings were checked")
@@ -183,7 +183,6 @@ def test_a_bad_method_setting_is_refused_before_any_work(tmp_path, monkeypatch):
 def test_a_car_the_mloa_cannot_drive_is_refused_before_any_work(tmp_path, monkeypatch, extra, match):
     # the TUM F1 car has neither a suspension nor a yaw inertia (its QSS needs neither): the MLOA
     # says which file lacks what, before planning a line or computing its QSS reference
-    import inerter.solver.ocp.lap as lap_mod
 
     def no_planning(*args, **kwargs):
         raise AssertionError("the line was planned before the car was checked")
@@ -244,6 +243,9 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
         }
 
     monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    # the F1 car has no suspension for a real MLOA: the load-time car check (tested on its own,
+    # test_a_car_the_mloa_cannot_drive_is_refused_before_any_work) is not what this test is about
+    monkeypatch.setattr(lap_mod, "_check_lap_car", lambda *args: None)
     _line_csv(tmp_path / "track.csv")
     txt = (tmp_path / "track.csv").read_text().replace("# x_m,y_m", "# x_m,y_m,w_tr_right_m,w_tr_left_m")
     lines = [ln + ",6.0,6.0" if not ln.startswith("#") and ln else ln for ln in txt.splitlines()]
@@ -352,6 +354,9 @@ def test_mloa_on_a_planned_line_takes_its_reference_on_its_own_lines(cfg, tmp_pa
                 "s": np.linspace(0.0, track.length, 50), "histories": {"speed": np.full(50, 40.0)}}
 
     monkeypatch.setattr(mloa, "solve_mloa", fake_solve)
+    # the F1 car has no suspension for a real MLOA: the load-time car check (tested on its own,
+    # test_a_car_the_mloa_cannot_drive_is_refused_before_any_work) is not what this test is about
+    monkeypatch.setattr(lap_mod, "_check_lap_car", lambda *args: None)
     _line_csv(tmp_path / "track.csv")
     txt = (tmp_path / "track.csv").read_text().replace("# x_m,y_m", "# x_m,y_m,w_tr_right_m,w_tr_left_m")
     lines = [ln + ",6.0,6.0" if not ln.startswith("#") and ln else ln for ln in txt.splitlines()]

@@ -77,7 +77,12 @@ class MloaSettings:
         Length of the weight ramp between sections [m].
     line_clearance : float
         Level-1 lines keep ``track_margin + line_clearance`` from the boundaries [m]:
-        room for the driver's tracking error inside the track-limit constraint.
+        room for the driver's tracking error inside the track-limit constraint.  Default
+        1.0 m since session 16 (0.5 m before): the preview driver runs 1-2 m wide on long
+        arcs at the limit, and with 0.5 m the lap had to back off there (Catalunya,
+        YasMarina, Oschersleben 2.4-2.9 % over the QSS on the same lines; 0.0-1.8 % with
+        1.0 m, and 1.8-2.3 s faster on the first two); where the driver holds its line the
+        narrower line costs 0.2-0.7 s (docs/lts.md, "Session 16").
     eps_initial : float
         Initial racing-line weight of every section (0 = minimum curvature).
     q1 : float
@@ -232,7 +237,7 @@ class MloaSettings:
     spacing_max: float = 80.0
     section_min: float = 150.0
     section_transition: float = 30.0
-    line_clearance: float = 0.5
+    line_clearance: float = 1.0
     eps_initial: float = 0.2
     q1: float = 1.0
     q2: float = 0.5
