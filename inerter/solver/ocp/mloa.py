@@ -82,7 +82,7 @@ class MloaSettings:
         arcs at the limit, and with 0.5 m the lap had to back off there (Catalunya,
         YasMarina, Oschersleben 2.4-2.9 % over the QSS on the same lines; 0.0-1.8 % with
         1.0 m, and 1.8-2.3 s faster on the first two); where the driver holds its line the
-        narrower line costs 0.2-0.7 s (docs/lts.md, "Session 16").
+        narrower line costs 0.2-0.7 s, Austin 1.3 s (docs/lts.md, "Session 16").
     eps_initial : float
         Initial racing-line weight of every section (0 = minimum curvature).
     q1 : float
