@@ -128,7 +128,8 @@ def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
     Returns
     -------
     array (n_f, 2) [N/m]
-        Front and rear load.
+        Front and rear load; NaN when no node is left to linearise about
+        (:func:`node_jacobians`).
     """
     lin = node_jacobians(model, hist, samples=samples, select=select)
     return _median_frf(model, lin, freqs, both_inputs=both_inputs, vertical_only=vertical_only)
@@ -136,28 +137,50 @@ def lap_load_frf(model, hist: dict, freqs, *, samples: int = 200, select=None,
 
 def node_jacobians(model, hist: dict, *, samples: int = 200, select=None) -> list[tuple]:
     """``(jac, speed)`` at up to ``samples`` evenly spaced lap nodes (as :func:`lap_load_frf`):
-    the Jacobians of :func:`jacobian_function` and the forward speed [m/s] at each."""
+    the Jacobians of :func:`jacobian_function` and the forward speed [m/s] at each.
+
+    Nodes whose states, controls or road are not finite (a lap that spun on its way, or a
+    history with gaps) are not linearisation points, nor are points whose Jacobians are not
+    finite; the list may then be shorter than ``samples``, or empty."""
     names = model.state_names()
     n = len(np.asarray(hist["t"]))
-    idx = np.flatnonzero(np.ones(n, bool) if select is None else np.asarray(select, bool))
-    if idx.size == 0:
-        raise ValueError("no lap node selected")
-    idx = idx[np.unique(np.linspace(0, idx.size - 1, min(int(samples), idx.size)).round().astype(int))]
-    fun = jacobian_function(model)
     X = np.vstack([np.asarray(hist[k], float) for k in names])
     road = np.zeros((len(INPUT_NAMES), n))
     for k in ("zr_f", "dzr_f", "zr_r", "dzr_r"):
         road[INPUT_NAMES.index(k)] = np.asarray(hist[k], float)
-    return [(fun(X[:, i], float(hist["steer"][i]), float(hist["pedal"][i]), road[:, i]),
-             max(float(X[IDX["u"], i]), model.min_speed)) for i in idx]
+    steer, pedal = np.asarray(hist["steer"], float), np.asarray(hist["pedal"], float)
+    ok = (np.isfinite(X).all(axis=0) & np.isfinite(road).all(axis=0) & np.isfinite(steer)
+          & np.isfinite(pedal))
+    if select is not None:
+        ok &= np.asarray(select, bool)
+    idx = np.flatnonzero(ok)
+    if idx.size == 0:
+        return []
+    idx = idx[np.unique(np.linspace(0, idx.size - 1, min(int(samples), idx.size)).round().astype(int))]
+    fun = jacobian_function(model)
+    out = []
+    for i in idx:
+        jac = fun(X[:, i], float(steer[i]), float(pedal[i]), road[:, i])
+        if all(np.all(np.isfinite(np.asarray(m, float))) for m in jac):
+            out.append((jac, max(float(X[IDX["u"], i]), model.min_speed)))
+    return out
 
 
 def _median_frf(model, lin: list[tuple], freqs, *, both_inputs: bool, vertical_only: bool):
     """Median over the linearisations ``lin`` (:func:`node_jacobians`) of ``|load_frf|``."""
     keep = kept_states(model, vertical_only)
     wb = model.chassis.a + model.chassis.b
-    return np.median([np.abs(load_frf(jac, v, freqs, wb, keep, both_inputs=both_inputs))
-                      for jac, v in lin], axis=0)
+    frfs = []
+    for jac, v in lin:
+        try:
+            h = np.abs(load_frf(jac, v, freqs, wb, keep, both_inputs=both_inputs))
+        except np.linalg.LinAlgError:      # a pole on the frequency axis: no FRF at this point
+            continue
+        if np.all(np.isfinite(h)):
+            frfs.append(h)
+    if not frfs:                           # nothing to linearise about: no peaks, not a crash
+        return np.full((len(np.atleast_1d(freqs)), 2), np.nan)
+    return np.median(frfs, axis=0)
 
 
 #: frequency bands [Hz] of the body and the hub mode (fig. 6-33: ~3 and ~15 Hz)
@@ -206,8 +229,12 @@ def lap_load_modes(model, hist: dict, *, freqs=None, samples: int = 100) -> dict
     spec = {"body": [np.nan, np.nan], "hub": [np.nan, np.nan]}
     for j, (road, load) in enumerate((("zr_f", "fz_f"), ("zr_r", "fz_r"))):
         z = np.asarray(hist.get(road, []), float)
-        if z.size and np.ptp(z) > 0 and load in hist:
-            fs, h1, _ = load_response(np.asarray(hist["t"], float), z, np.asarray(hist[load], float))
+        t = np.asarray(hist["t"], float)
+        fz = np.asarray(hist.get(load, []), float)
+        finite = z.size and fz.size == z.size and np.all(np.isfinite(z)) and np.all(np.isfinite(fz)) \
+            and np.all(np.isfinite(t))
+        if finite and np.ptp(z) > 0:
+            fs, h1, _ = load_response(t, z, fz)
             spec["body"][j] = peak_frequency(fs, h1, BODY_BAND)
             spec["hub"][j] = peak_frequency(fs, h1, HUB_BAND)
     return {"freq_hz": f, "vertical": vert, "full": full,

@@ -88,8 +88,8 @@ def test_lap_frf_is_the_median_of_its_linearisations(lap):
     np.testing.assert_allclose(lap_load_frf(model, hist, f), 0.5 * (each[0] + each[1]), rtol=1e-12)
     only_fast = lap_load_frf(model, hist, f, select=np.array([False, True]))
     np.testing.assert_allclose(only_fast, each[1], rtol=1e-12)
-    with pytest.raises(ValueError):
-        lap_load_frf(model, hist, f, select=np.zeros(2, bool))
+    # no node to linearise about: no FRF (NaN), as for a lap with no finite node
+    assert np.all(np.isnan(lap_load_frf(model, hist, f, select=np.zeros(2, bool))))
 
 
 def _static_hist(model, n, v=30.0, **road):
@@ -159,3 +159,27 @@ def test_load_modes_spectrum_finds_the_peaks_of_a_known_response(lap):
         assert spec["body"][j] == pytest.approx(exact_peak(pair, BODY_BAND), abs=0.2)
         assert spec["hub"][j] == pytest.approx(exact_peak(pair, HUB_BAND), abs=0.2)
     assert 2.5 < spec["body"][0] < 3.0 and 14.5 < spec["hub"][0] < 15.0
+
+
+def test_load_modes_skip_the_nodes_of_a_lap_that_is_not_finite(lap):
+    # a lap that spun on its way has NaN states at its end (the bench's hairpin variant on an
+    # ISO C road crashed here with "Singular matrix"): those nodes are no linearisation points,
+    # and a lap with none left reports no peaks instead of raising
+    from inerter.solver.ocp.lap_linear import lap_load_modes, node_jacobians
+
+    model, _, _ = lap
+    hist = _static_hist(model, 6, v=2.5)
+    for a in "fr":                                   # worked as a rough road works them
+        hist[f"z_u{a}"], hist[f"w_u{a}"] = hist[f"z_u{a}"] - 0.01, hist[f"w_u{a}"] - 0.1
+    hist["fz_f"] = hist["fz_r"] = np.zeros(6)
+    clean = lap_load_modes(model, hist, samples=6)
+    for k in ("u", "z_s"):
+        hist[k] = hist[k].copy()
+        hist[k][4:] = np.nan
+    assert len(node_jacobians(model, hist, samples=6)) == 4
+    part = lap_load_modes(model, hist, samples=6)
+    np.testing.assert_allclose(part["vertical"], clean["vertical"])
+    assert part["peaks_hz"]["linearised"]["hub"] == pytest.approx([15.0, 15.0], abs=0.5)
+    hist["u"][:] = np.nan
+    none = lap_load_modes(model, hist, samples=6)
+    assert np.all(np.isnan(none["vertical"])) and np.all(np.isnan(none["peaks_hz"]["linearised"]["hub"]))
