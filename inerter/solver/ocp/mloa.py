@@ -561,10 +561,11 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         if y_sol is None:
             y_sol = nlp.y0
         lap_end, _, _, exc, fly = rep["evaluate"](y_sol)
-        if started == "warm" and not (np.isfinite(lap_end) and exc <= 1e-3):
+        spun = not _states_finite(inp, rep.get("x_start", x0), y_sol, step_nlp, pn_nlp, p + m)
+        if started == "warm" and (spun or not (np.isfinite(lap_end) and exc <= 1e-3)):
             if show:
-                _progress.log(f"mloa: the warm start stays off the track ({status}); searching an "
-                              "initial guess instead")
+                why = "spins the car" if spun else "stays off the track"
+                _progress.log(f"mloa: the warm start {why} ({status}); searching an initial guess instead")
             continue
         break
     polish_report = None
@@ -635,6 +636,19 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     return result
 
 
+def _states_finite(inp: LapInputs, x_chosen: np.ndarray, y: np.ndarray, step, pn, n_dec: int) -> bool:
+    """Whether the lap of decision ``y`` from start ``x_chosen`` keeps every state finite.
+
+    The lap evaluators' time and track excess can stay finite after a spin (casadi's ``fmax``
+    passes over NaN, and the time integrates ``1 / max(u, u_min)``): on the hairpin, a lap warm
+    from the base lap on an ISO C road reported 29.93 s with 3699 of its nodes NaN and the car
+    rolling backwards at -12 m/s.  The states are what :func:`_result` reports, so they decide."""
+    p = inp.n_controls
+    x_start = start_state(x_chosen, float(y[n_dec]))
+    X = np.asarray(StepMaps(step)(x_start, pn, inp.pd_numeric(y[:p], y[p:n_dec]), inp.h))
+    return bool(np.all(np.isfinite(X)))
+
+
 def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, step, st, pn, pid) -> dict:
     """Simulate the decision ``y`` and collect lap time, constraints and histories."""
     p = inp.n_controls
@@ -659,7 +673,7 @@ def _result(loop: ClosedLoopCar, inp: LapInputs, x0: np.ndarray, y: np.ndarray, 
     hist["dzr_f"], hist["dzr_r"] = pn_nodes[2], pn_nodes[4]   # and its slope dz/ds [-]
     hist.update({name: Y[i] for i, name in enumerate(OUTPUT_NAMES)})
     hist.update(inp.extra_histories(loop.model, X, Y))
-    lap = float(X[IDX["t"], -1])
+    lap = float(X[IDX["t"], -1]) if np.all(np.isfinite(X)) else float("nan")   # (a spun lap: no lap time)
     rms = float(np.sqrt(np.sum(inp.h * (n[1:] - Y[OUTPUT_NAMES.index("n_target"), 1:]) ** 2)
                         / np.sum(inp.h)))
     return {"method": "mloa", "lap_time_s": lap, "cost": st.q1 * lap + st.q2 * rms,

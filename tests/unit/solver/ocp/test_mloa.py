@@ -399,3 +399,23 @@ def test_a_line_holding_lap_carries_the_integral_through_the_solve(car, small_tr
     assert np.max(np.abs(z)) > 0.01      # [m s]: the oval's arcs leave a path error to integrate
     assert "steer_integral" not in solve_mloa(car, small_track, {**LAP, "solver": "lbfgsb", "max_iter": 0},
                                               ride=RIDE, progress=False)["histories"]
+
+
+def test_a_warm_start_whose_lap_spins_falls_back_to_an_initial_guess(lap, car, small_track, monkeypatch):
+    # the lap evaluators' time and excess can stay finite after a spin (the bench's hairpin lap
+    # warm from its base on an ISO C road: 29.93 s reported, 3699 nodes NaN): the states decide
+    # (mloa._states_finite), and a warm start whose chosen lap does not keep them finite is
+    # solved again from an initial guess of its own
+    import inerter.solver.ocp.mloa as mloa_mod
+
+    real, calls = mloa_mod._states_finite, []
+
+    def first_spins(*args):
+        calls.append(real(*args))
+        return len(calls) > 1 and calls[-1]
+
+    monkeypatch.setattr(mloa_mod, "_states_finite", first_spins)
+    again = solve_mloa(car, small_track, {**LAP, "max_iter": 0}, ride=RIDE, progress=False,
+                       warm=lap["warm"])
+    assert calls == [True, True] and again["started_from"] == "initial guess"
+    assert np.isfinite(again["lap_time_s"])
