@@ -136,7 +136,7 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
         d = np.mod(off - s_nodes, L)           # distance back from the trouble spot
         window = (d <= 200.0) | (np.mod(s_nodes - off, L) <= 30.0)
         lowered = np.where(window, np.maximum(factor * st.guess_backoff, floor), factor)
-        lowered = np.maximum(brake_not_lift(inp.v_ref_nodes, s_nodes, factor, lowered, d, 200.0), floor)
+        lowered = np.maximum(brake_not_lift(inp.v_ref_nodes, factor, lowered, d, 200.0), floor)
         if np.all(lowered >= factor):          # the window is at the floor already
             if spun:
                 break
@@ -183,8 +183,8 @@ def backoff_guess(loop, inp: LapInputs, step_pid, step, st, factor=None, *, f_fl
     return best[1], best[2], best[3], best[4]
 
 
-def brake_not_lift(v_ref: np.ndarray, s_nodes: np.ndarray, factor: np.ndarray, lowered: np.ndarray,
-                   back: np.ndarray, reach: float) -> np.ndarray:
+def brake_not_lift(v_ref: np.ndarray, factor: np.ndarray, lowered: np.ndarray, back: np.ndarray,
+                   reach: float) -> np.ndarray:
     """The back-off's lowered factors with the straight before the braking point given back.
 
     A back-off lowers the reference over ``reach`` [m] before its trouble spot (``back``: each
@@ -202,8 +202,6 @@ def brake_not_lift(v_ref: np.ndarray, s_nodes: np.ndarray, factor: np.ndarray, l
     ----------
     v_ref : array (K+1,)
         Reference speed at the nodes [m/s].
-    s_nodes : array (K+1,)
-        Node distances [m].
     factor, lowered : arrays (K+1,)
         Factors on the reference before and after the back-off.
     back : array (K+1,)

@@ -72,7 +72,7 @@ def test_a_back_off_brakes_earlier_instead_of_lifting_on_the_straight():
     back = np.mod(s_apex - s, s[-1] + 0.5)
     window = (back <= 200.0) | (np.mod(s - s_apex, s[-1] + 0.5) <= 30.0)
     lowered = np.where(window, 0.93 * factor, factor)
-    out = brake_not_lift(v_ref, s, factor, lowered, back, 200.0)
+    out = brake_not_lift(v_ref, factor, lowered, back, 200.0)
     from_b = s >= s_b - 0.25
     # from the braking point on, the back-off stands; outside the window nothing changes
     np.testing.assert_array_equal(out[from_b], lowered[from_b])
@@ -88,5 +88,5 @@ def test_a_back_off_brakes_earlier_instead_of_lifting_on_the_straight():
     assert np.all(v_new[window & (s < s_b)] >= 0.93 * v_ref[window & (s < s_b)] - 1e-9)
     # a stretch that is braking from its start (no straight in it) keeps the plain back-off
     back2 = np.mod(s_apex - s, s[-1] + 0.5)
-    short = brake_not_lift(v_ref, s, factor, lowered, back2, 50.0)
+    short = brake_not_lift(v_ref, factor, lowered, back2, 50.0)
     np.testing.assert_array_equal(short, lowered)
