@@ -382,10 +382,9 @@ def _check_lap_car(car, ride, car_path: Path, params_path: Path | None) -> None:
     try:
         lap_masses(car, lap_ride(car, ride))
     except InputError as exc:
-        if exc.file is None:
-            about_ride = (exc.field or "").startswith("ride") and params_path is not None
-            exc.file = str(params_path if about_ride else car_path)
-        raise InputError(exc.message, file=exc.file, field=exc.field, expected=exc.expected) from None
+        about_ride = (exc.field or "").startswith("ride") and params_path is not None
+        file = exc.file or (params_path if about_ride else car_path)
+        raise InputError(exc.message, file=file, field=exc.field, expected=exc.expected) from None
 
 
 def load_lts(
