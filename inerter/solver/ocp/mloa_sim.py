@@ -178,13 +178,13 @@ class ClosedLoopCar:
         return ca.Function("outputs", [x, pn, pd], [ca.vertcat(*vals)], ["x", "pn", "pd"], ["y"])
 
 
-#: longest power-of-two map :class:`StepMaps` builds: casadi builds an RK4 ``mapaccum`` of up to
-#: 512 steps in ~5 ms, of 1024-8192 steps in ~0.1 s and of 16384 in 1.4 s (generic car, jit)
+#: longest power-of-two map :class:`StepMaps` builds: casadi builds an unrolled RK4 map of 512
+#: steps in ~0.03 s (generic car, jit)
 MAX_CHUNK = 512
 
 
 class StepMaps:
-    """Any number of RK4 steps of one step Function, chained from a few cached ``mapaccum`` maps.
+    """Any number of RK4 steps of one step Function, chained from a few cached unrolled maps.
 
     A solve simulates stretches of dozens of distinct lengths (the window horizons, the
     stretches between them, the guess's back-offs); building a ``mapaccum`` for each length
@@ -193,6 +193,14 @@ class StepMaps:
     chunk a map of its own power-of-two length built once.  Numeric stretches are the same
     numbers as one map of the stretch's length (every step is the same evaluation of ``step``
     on the same inputs); symbolic ones (MX decisions) are the same expressions, chained.
+
+    Each map is unrolled (casadi's ``mapaccum`` option ``base`` -1: one call of ``step`` per
+    step), and a symbolic stretch inlines its maps' calls into the caller's expression.  So the
+    reverse sweep of a cost built on the stretch reads the states its forward sweep computed.
+    casadi's default map is a tower of nested 10-step loops, whose reverse mode recomputes each
+    level's forward trajectory (about three extra simulations per gradient).  Session 17,
+    Bahrain-like lap's steps: simulation + gradient 23 -> 12 us per step, the same numbers
+    to the last bit.
     """
 
     def __init__(self, step: ca.Function) -> None:
@@ -201,7 +209,7 @@ class StepMaps:
 
     def _map(self, n: int) -> ca.Function:
         if n not in self._maps:
-            self._maps[n] = self.step.mapaccum(n)
+            self._maps[n] = self.step.mapaccum(f"{self.step.name()}_unrolled{n}", n, 1, {"base": -1})
         return self._maps[n]
 
     @staticmethod
@@ -233,16 +241,17 @@ class StepMaps:
 
         Returns
         -------
-        numpy array when every input is numeric, else a casadi MX.
+        numpy array when every input is numeric, else a casadi MX (the maps' calls inlined).
         """
         symbolic = any(isinstance(v, (ca.MX, ca.SX)) for v in (x, pn, pd))
         h = np.asarray(h, float).ravel()
         cols = []
         for i, j in self.chunks(len(h)):
-            hh = ca.DM(h[i:j]).T if symbolic else h[i:j]
-            X = self._map(j - i)(x, pn[:, i:j], pd[:, i:j], hh)
-            if not symbolic:
-                X = np.asarray(X)
+            if symbolic:
+                args = [ca.MX(v) for v in (x, pn[:, i:j], pd[:, i:j], ca.DM(h[i:j]).T)]
+                X = self._map(j - i).call(args, True)[0]
+            else:
+                X = np.asarray(self._map(j - i)(x, pn[:, i:j], pd[:, i:j], h[i:j]))
             cols.append(X)
             x = X[:, -1]
         if symbolic:
