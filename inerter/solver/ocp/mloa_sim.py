@@ -206,11 +206,38 @@ class StepMaps:
     def __init__(self, step: ca.Function) -> None:
         self.step = step
         self._maps: dict[int, ca.Function] = {}
+        self._buffers: dict[int, tuple] = {}
 
     def _map(self, n: int) -> ca.Function:
         if n not in self._maps:
             self._maps[n] = self.step.mapaccum(f"{self.step.name()}_unrolled{n}", n, 1, {"base": -1})
         return self._maps[n]
+
+    def _buffer(self, n: int) -> tuple:
+        """``(FunctionBuffer, evaluate)`` of the ``n``-step map: numpy in and out without casadi's
+        argument conversion (which costs ~3x the simulation: 111 numeric inputs per step)."""
+        if n not in self._buffers:
+            self._buffers[n] = self._map(n).buffer()
+        return self._buffers[n]
+
+    def _simulate(self, x, pn, pd, h: np.ndarray) -> np.ndarray:
+        """The numeric stretch: each chunk evaluated on numpy buffers (column-major nonzeros)."""
+        nx = self.step.size1_in(0)
+        out = np.empty((nx, len(h)), order="F")
+        x = np.array(x, float).ravel()
+        pn, pd = np.asarray(pn, float), np.asarray(pd, float)
+        for i, j in self.chunks(len(h)):
+            fb, evaluate = self._buffer(j - i)
+            args = [x, pn[:, i:j].ravel(order="F"), pd[:, i:j].ravel(order="F"), h[i:j].copy()]
+            for k, a in enumerate(args):
+                fb.set_arg(k, memoryview(a))
+            res = out[:, i:j].reshape(-1, order="F")      # a view: F-ordered columns are contiguous
+            fb.set_res(0, memoryview(res))
+            evaluate()
+            if fb.ret() != 0:
+                raise RuntimeError(f"{self.step.name()}: evaluation of {j - i} steps failed ({fb.ret()})")
+            x = out[:, j - 1].copy()
+        return np.ascontiguousarray(out)     # row-major, as callers index states by row
 
     @staticmethod
     def chunks(n: int) -> list[tuple[int, int]]:
@@ -245,15 +272,12 @@ class StepMaps:
         """
         symbolic = any(isinstance(v, (ca.MX, ca.SX)) for v in (x, pn, pd))
         h = np.asarray(h, float).ravel()
+        if not symbolic:
+            return self._simulate(x, pn, pd, h)
         cols = []
         for i, j in self.chunks(len(h)):
-            if symbolic:
-                args = [ca.MX(v) for v in (x, pn[:, i:j], pd[:, i:j], ca.DM(h[i:j]).T)]
-                X = self._map(j - i).call(args, True)[0]
-            else:
-                X = np.asarray(self._map(j - i)(x, pn[:, i:j], pd[:, i:j], h[i:j]))
+            args = [ca.MX(v) for v in (x, pn[:, i:j], pd[:, i:j], ca.DM(h[i:j]).T)]
+            X = self._map(j - i).call(args, True)[0]
             cols.append(X)
             x = X[:, -1]
-        if symbolic:
-            return ca.horzcat(*cols)
-        return np.hstack(cols) if cols else np.zeros((self.step.size1_in(0), 0))
+        return ca.horzcat(*cols) if cols else ca.MX(self.step.size1_in(0), 0)
