@@ -410,20 +410,26 @@ class _Chain:
                             entry["reverted"] = True
                             entry["status"] += (f"; reverted: window {i + 1} had no start that "
                                                 "does not spin")
-                D = prob.D
                 sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
                                              time_limit=0.0 if not np.isfinite(remaining) else remaining)
                 label = f"mloa sweep {sweep + 1} window {i + 1}/{len(plan)}{note}"
-                rep = self.local(prob.nlp, sub_st, _Sub(task, label))
+                rep, y_w, before, after = self._solve(prob, sub_st, task, label)
                 n_eval += int(rep.get("n_eval", 0)) or rep["recorder"].iterations
-                y_w = np.asarray(rep["y"] if rep["y"] is not None else prob.nlp.y0, float)
-                v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
-                before, after = v0[2], vw[2]
-                better = after <= before or not _feasible(v0)
-                if not (better and _feasible(vw)):
-                    y_w, after = prob.nlp.y0, before          # keep the window's start point
-                kept = _downstream_check(nlp, y, prob, y_w, x, plan[i + 1][2] if i + 1 < len(plan) else e,
-                                         p, n_dec)
+                e_next = plan[i + 1][2] if i + 1 < len(plan) else e
+                extended = ""
+                if _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec):
+                    # the solution runs the car off the track beyond its horizon, where its start
+                    # point does not: solve it again over the next window's horizon too (which sees
+                    # the corner it would arrive at too fast; Silverstone, docs/lts.md session 17)
+                    wide = _start_problem(nlp, y, a, b, e_next, x, rms0, cache, first, p, self.end)
+                    if wide is not None and wide.e > e:
+                        rep_w, y_ww, before_w, after_w = self._solve(wide, sub_st, task, label + " (wider)")
+                        n_eval += int(rep_w.get("n_eval", 0)) or rep_w["recorder"].iterations
+                        prob, rep, y_w, before, after = wide, rep_w, y_ww, before_w, after_w
+                        extended = (f"; solved again to {inp.nodes[wide.e]:.0f} m: it ran off the "
+                                    "track beyond its horizon")
+                D = prob.D
+                kept = _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec)
                 if kept:
                     y_w, after = prob.nlp.y0, before
                 ok = bool(rep["success"])
@@ -433,7 +439,7 @@ class _Chain:
                 log.append({"sweep": sweep + 1, "window": i + 1, "s_start_m": float(inp.nodes[a]),
                             "s_end_m": float(inp.nodes[e]), "n_decisions": int(len(D)),
                             "iterations": int(rep["recorder"].iterations), "converged": ok,
-                            "status": str(rep["return_status"]) + (
+                            "status": str(rep["return_status"]) + extended + (
                                 "; kept the start point: the solution spins the car in the next "
                                 "window" if kept else ""),
                             "cost_change": float(after - before),
@@ -444,6 +450,18 @@ class _Chain:
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
+
+    def _solve(self, prob, sub_st, task, label):
+        """One window's solve: ``(report, decision, cost before, cost after)``; the solution is
+        the window's start point unless it is feasible and no worse (or the start is infeasible)."""
+        rep = self.local(prob.nlp, sub_st, _Sub(task, label))
+        y_w = np.asarray(rep["y"] if rep["y"] is not None else prob.nlp.y0, float)
+        v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
+        before, after = v0[2], vw[2]
+        better = after <= before or not _feasible(v0)
+        if not (better and _feasible(vw)):
+            y_w, after = prob.nlp.y0, before          # keep the window's start point
+        return rep, y_w, before, after
 
     def _revert(self, y, y_start, x_at, i, rms0):
         """Undo this run's windows before window ``i``, latest first, until ``i`` has a start point.
@@ -524,6 +542,33 @@ def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, end=None):
 def _run_finite(nlp, y, x, a, e, p, n_dec) -> bool:
     """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
     return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, p, n_dec)).all())
+
+
+def _track_excess(nlp, X: np.ndarray, a: int) -> float:
+    """Largest excess [m] over the track limits of states ``X`` after steps ``a, a+1, ...``
+    (NaN when they are not finite)."""
+    inp = nlp.inp
+    k = X.shape[1]
+    n = X[IDX["n"], :]
+    if not np.all(np.isfinite(X)):
+        return float("nan")
+    exc = np.maximum(n - inp.w_left_lim_all[a + 1:a + 1 + k], -n - inp.w_right_lim_all[a + 1:a + 1 + k])
+    return float(np.max(exc)) if k else -np.inf
+
+
+def _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:
+    """True when window ``prob``'s solution ``y_w`` takes the car off the track (or spins it)
+    between its horizon's end and ``e_next`` while its start point keeps it on (a window that
+    ends inside a corner complex: it cannot see the corner it arrives at too fast)."""
+    if e_next <= prob.e or y_w is prob.nlp.y0:
+        return False
+    y_new, y_old = y.copy(), y.copy()
+    y_new[prob.D], y_old[prob.D] = y_w, prob.nlp.y0
+    new = _track_excess(nlp, simulate_stretch(nlp, y_new, x, prob.a, e_next, p, n_dec), prob.a)
+    if np.isfinite(new) and new <= 1e-3:
+        return False
+    old = _track_excess(nlp, simulate_stretch(nlp, y_old, x, prob.a, e_next, p, n_dec), prob.a)
+    return bool(np.isfinite(old) and old <= 1e-3)
 
 
 def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:

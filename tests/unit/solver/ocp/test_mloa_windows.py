@@ -172,6 +172,39 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
                                  20, p, p)
 
 
+def test_a_window_solution_that_runs_off_the_track_beyond_its_horizon_is_flagged():
+    """``_leaves_track`` on the toy lap with a left limit 12 (the state plays the lateral offset):
+    a solution that is on the track over its own horizon but sends the car off it before the
+    next window's horizon ends, where the start point does not, is flagged (the chain then
+    solves the window again over that horizon too)."""
+    import types
+
+    from inerter.solver.ocp.mloa_windows import _leaves_track, _track_excess
+
+    nlp, p = _toy_lap()
+    K = len(nlp.inp.h)
+    nlp.inp.w_left_lim_all, nlp.inp.w_right_lim_all = np.full(K + 1, 12.0), np.full(K + 1, 100.0)
+
+    def flagged(y_start, y_w, e_next=20, y_later=0.5):
+        prob = types.SimpleNamespace(a=0, e=5, D=np.array([0]),
+                                     nlp=types.SimpleNamespace(y0=np.array([y_start])))
+        y_w = prob.nlp.y0 if y_w is None else np.array([y_w])
+        return _leaves_track(nlp, np.array([y_start, y_later, y_later]), prob, y_w, np.zeros(1),
+                             e_next, p, p)
+
+    # start 0.9: 10 sqrt(0.1) + 10 sqrt(0.5) = 10.2 m at step 20; solution 0.5: 14.1 m, off from
+    # step 17 on (its own horizon, steps 0-4, ends at 3.5 m)
+    assert flagged(0.9, 0.5)
+    assert not flagged(0.9, 0.8)              # 4.5 + 7.1 = 11.5 m: on the track
+    assert not flagged(0.5, 0.4)              # the start point is off the track too
+    assert flagged(0.9, 1.5)                  # the solution spins the car (NaN): off as well
+    assert not flagged(0.9, 0.5, e_next=5)    # no next horizon beyond its own
+    assert not flagged(0.9, None)             # the start point itself
+    X = np.array([[3.0, 13.0, -101.0]])
+    assert _track_excess(nlp, X, 0) == 1.0 and _track_excess(nlp, X * np.nan, 0) != 0.0
+    assert _track_excess(nlp, np.array([[1.0, 2.0]]), 10) == -10.0
+
+
 def test_a_carried_start_that_spins_the_first_window_falls_back_to_the_last_start(car, oval, monkeypatch):
     # the first window has a start point only from the lap's first (settled) start: every
     # start carried from a lap's end "spins" it.  The sweep is then run again from the start the
