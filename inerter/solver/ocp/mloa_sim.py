@@ -179,7 +179,7 @@ class ClosedLoopCar:
 
 
 #: longest power-of-two map :class:`StepMaps` builds: casadi builds an unrolled RK4 map of 512
-#: steps in ~0.03 s (generic car, jit)
+#: steps in ~6 ms (generic car, jit); inlined, a 4096-step stretch's expression takes ~0.03 s
 MAX_CHUNK = 512
 
 

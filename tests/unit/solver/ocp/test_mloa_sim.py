@@ -39,6 +39,8 @@ def test_a_stretch_is_the_same_numbers_as_one_map_of_its_length():
     ref = np.asarray(step.mapaccum(n)(x0, pn, pd, h))
     # bit for bit: every step is the same evaluation of ``step`` on the same inputs
     np.testing.assert_array_equal(X, ref)
+    np.testing.assert_array_equal(maps(x0, ca.DM(pn), pd, h), ref)      # casadi inputs alike
+    assert X.flags.c_contiguous
     # a second stretch of another length reuses the maps built for the first
     built = set(maps._maps)
     maps(x0, pn[:, :MAX_CHUNK + 300], pd[:, :MAX_CHUNK + 300], h[:MAX_CHUNK + 300])
@@ -62,6 +64,25 @@ def test_a_symbolic_stretch_has_the_gradient_of_one_map():
     # the same operations, chained: equal to rounding (the adjoint's sums may group differently)
     np.testing.assert_allclose(float(f1), float(f2), rtol=1e-14)
     np.testing.assert_allclose(np.asarray(g1), np.asarray(g2), rtol=1e-12, atol=1e-15)
+
+
+def test_a_symbolic_stretch_inlines_its_steps_so_the_gradient_reads_their_states():
+    """The cost's gradient calls each step and its adjoint, and no map: casadi's nested
+    ``mapaccum`` (10-step loops) recomputed each level's forward states in its reverse mode,
+    ~2x the cost of simulation + gradient on the Bahrain-like lap (docs/lts.md session 17)."""
+    step = _step()
+    n = MAX_CHUNK + 45
+    u = ca.MX.sym("u", n)
+    X = StepMaps(step)(np.array([0.2, -0.1]), ca.DM(np.ones((1, n))), u.T, np.full(n, 0.01))
+    cost = ca.sum2(X[0, :] ** 2) + X[1, -1]
+    J = ca.Function("j", [u], [cost, ca.gradient(cost, u)])
+    calls: dict = {}
+    for k in range(J.n_instructions()):
+        if J.instruction_id(k) == ca.OP_CALL:
+            name = J.instruction_MX(k).which_function().name()
+            calls[name] = calls.get(name, 0) + 1
+    assert set(calls) == {"step", "adj1_step"}
+    assert calls["step"] == calls["adj1_step"] >= n - 1       # one adjoint per step, no re-run
 
 
 def _oval_pid_lap(car, oval, steering):
