@@ -199,8 +199,8 @@ class StepMaps:
     reverse sweep of a cost built on the stretch reads the states its forward sweep computed.
     casadi's default map is a tower of nested 10-step loops, whose reverse mode recomputes each
     level's forward trajectory (about three extra simulations per gradient).  Session 17,
-    Bahrain-like lap's steps: simulation + gradient 23 -> 12 us per step, the same numbers
-    to the last bit.
+    Bahrain-like lap's steps: simulation + gradient 23 -> 12 us per step; the simulation is the
+    same to the last bit, the gradient's sums may group differently (~1e-15 relative).
     """
 
     def __init__(self, step: ca.Function) -> None:
