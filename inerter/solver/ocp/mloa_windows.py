@@ -417,7 +417,8 @@ class _Chain:
                 n_eval += int(rep.get("n_eval", 0)) or rep["recorder"].iterations
                 e_next = plan[i + 1][2] if i + 1 < len(plan) else e
                 extended = ""
-                if _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec):
+                X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec)    # (None: nothing beyond)
+                if _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on):
                     # the solution runs the car off the track beyond its horizon, where its start
                     # point does not: solve it again over the next window's horizon too (which sees
                     # the corner it would arrive at too fast; Silverstone, docs/lts.md session 17)
@@ -428,8 +429,9 @@ class _Chain:
                         prob, rep, y_w, before, after = wide, rep_w, y_ww, before_w, after_w
                         extended = (f"; solved again to {inp.nodes[wide.e]:.0f} m: it ran off the "
                                     "track beyond its horizon")
+                        X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec)   # (None unless cut short)
                 D = prob.D
-                kept = _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec)
+                kept = X_on is not None and _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on)
                 if kept:
                     y_w, after = prob.nlp.y0, before
                 ok = bool(rep["success"])
@@ -556,22 +558,34 @@ def _track_excess(nlp, X: np.ndarray, a: int) -> float:
     return float(np.max(exc)) if k else -np.inf
 
 
-def _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:
+def _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) -> np.ndarray | None:
+    """States from window ``prob``'s start to ``e_next`` with its decisions ``y_w`` (the rest as
+    in ``y``); None when there is nothing beyond its horizon or ``y_w`` is its start point."""
+    if e_next <= prob.e or y_w is prob.nlp.y0:
+        return None
+    y_new = y.copy()
+    y_new[prob.D] = y_w
+    return simulate_stretch(nlp, y_new, x, prob.a, e_next, p, n_dec)
+
+
+def _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:
     """True when window ``prob``'s solution ``y_w`` takes the car off the track (or spins it)
     between its horizon's end and ``e_next`` while its start point keeps it on (a window that
-    ends inside a corner complex: it cannot see the corner it arrives at too fast)."""
-    if e_next <= prob.e or y_w is prob.nlp.y0:
+    ends inside a corner complex: it cannot see the corner it arrives at too fast).  ``X_on``:
+    the solution's states to ``e_next`` (:func:`_run_on`) when already simulated."""
+    X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) if X_on is None else X_on
+    if X_on is None:
         return False
-    y_new, y_old = y.copy(), y.copy()
-    y_new[prob.D], y_old[prob.D] = y_w, prob.nlp.y0
-    new = _track_excess(nlp, simulate_stretch(nlp, y_new, x, prob.a, e_next, p, n_dec), prob.a)
+    new = _track_excess(nlp, X_on, prob.a)
     if np.isfinite(new) and new <= 1e-3:
         return False
+    y_old = y.copy()
+    y_old[prob.D] = prob.nlp.y0
     old = _track_excess(nlp, simulate_stretch(nlp, y_old, x, prob.a, e_next, p, n_dec), prob.a)
     return bool(np.isfinite(old) and old <= 1e-3)
 
 
-def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:
+def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:
     """True when a window's solution must give way to its start point (the next window's sake).
 
     The window sees its horizon only; its new exit state can make the next window's current
@@ -580,11 +594,8 @@ def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec) -> bool:
     window's horizon end ``e_next`` is replaced by the window's start point when that one does
     not; when both spin, the solution stays (the next window cuts its horizon or resets).
     """
-    if e_next <= prob.e or y_w is prob.nlp.y0:
-        return False
-    y_new = y.copy()
-    y_new[prob.D] = y_w
-    if _run_finite(nlp, y_new, x, prob.a, e_next, p, n_dec):
+    X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) if X_on is None else X_on
+    if X_on is None or np.isfinite(X_on).all():
         return False
     y_old = y.copy()
     y_old[prob.D] = prob.nlp.y0
