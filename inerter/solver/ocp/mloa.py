@@ -561,7 +561,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         if y_sol is None:
             y_sol = nlp.y0
         lap_end, _, _, exc, fly = rep["evaluate"](y_sol)
-        spun = not _states_finite(inp, rep.get("x_start", x0), y_sol, step_nlp, pn_nlp, p + m)
+        spun = not _states_finite(inp, rep.get("x_start", x0), y_sol, nlp.maps, pn_nlp, p + m)
         if started == "warm" and (spun or not (np.isfinite(lap_end) and exc <= 1e-3)):
             if show:
                 why = "spins the car" if spun else "stays off the track"
@@ -636,8 +636,10 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     return result
 
 
-def _states_finite(inp: LapInputs, x_chosen: np.ndarray, y: np.ndarray, step, pn, n_dec: int) -> bool:
-    """Whether the lap of decision ``y`` from start ``x_chosen`` keeps every state finite.
+def _states_finite(inp: LapInputs, x_chosen: np.ndarray, y: np.ndarray, maps: StepMaps, pn,
+                   n_dec: int) -> bool:
+    """Whether the lap of decision ``y`` from start ``x_chosen`` keeps every state finite
+    (simulated with the NLP's own step maps ``maps``, which are built already).
 
     The lap evaluators' time and track excess can stay finite after a spin (casadi's ``fmax``
     passes over NaN, and the time integrates ``1 / max(u, u_min)``): on the hairpin, a lap warm
@@ -645,7 +647,7 @@ def _states_finite(inp: LapInputs, x_chosen: np.ndarray, y: np.ndarray, step, pn
     rolling backwards at -12 m/s.  The states are what :func:`_result` reports, so they decide."""
     p = inp.n_controls
     x_start = start_state(x_chosen, float(y[n_dec]))
-    X = np.asarray(StepMaps(step)(x_start, pn, inp.pd_numeric(y[:p], y[p:n_dec]), inp.h))
+    X = np.asarray(maps(x_start, pn, inp.pd_numeric(y[:p], y[p:n_dec]), inp.h))
     return bool(np.all(np.isfinite(X)))
 
 
