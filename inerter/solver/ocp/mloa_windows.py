@@ -92,10 +92,21 @@ def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, i
     return plan
 
 
-def first_influence(inp, n_design: int) -> np.ndarray:
-    """Index of the first step each decision touches (``n_steps``: none) [-]."""
+def first_influence(inp, n_design: int, wrap: bool = False) -> np.ndarray:
+    """Index of the first step each decision touches (``n_steps``: none) [-].
+
+    A decision touches a step when its interpolation row, its preview or its target line does.
+    With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`) a decision that touches both the
+    lap's first and last steps (the racing-line weight of the section over the line; the first
+    control point, through the preview) counts as touching none: no window owns it, the
+    whole-lap solve after the sweeps (:mod:`.mloa_polish`) moves it.  Without that it is the
+    first window's, which sees only the start of what it does: on Monza the section over the
+    line runs from 4640 m through the Parabolica and on to 968 m, and a first window ending at
+    1079 m traded the Parabolica for the first chicane (0.18 m off the track there, a lap the
+    last window could not repair; docs/lts.md session 18).
+    """
     K = inp.n_steps
-    first = np.full(n_design, K)
+    first, last = np.full(n_design, K), np.full(n_design, -1)
     p = inp.n_controls
     W = inp.target_map[2]
     maps = list(inp.dec_maps) + [sparse.hstack([sparse.csr_matrix((W.shape[0], p)), W], format="csr")]
@@ -106,6 +117,9 @@ def first_influence(inp, n_design: int) -> np.ndarray:
             rows = C.indices[C.indptr[c]:C.indptr[c + 1]]
             if len(rows):
                 first[c] = min(first[c], int(rows.min()))
+                last[c] = max(last[c], int(rows.max()))
+    if wrap:
+        first[(first == 0) & (last == K - 1)] = K      # over the line: the whole lap's
     return first
 
 
@@ -298,7 +312,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     vals = periodic.settle(y) if periodic is not None else evaluate(y)
     rec.record(y, vals, tag=np.array(nlp.x_start, float))
     plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
-    first = first_influence(inp, n_dec)
+    first = first_influence(inp, n_dec, wrap=periodic is not None and len(plan) > 1)
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     ctx = _Chain(nlp, st, plan, first, p, n_dec, NLP_SOLVERS[st.window_solver], t_end)
     straights = straight_time(inp, plan)
@@ -345,7 +359,8 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
         gain = cost - new[2]
         cost, vals = new[2], new
         periodic_ok = periodic is None or abs(new[4]) <= FLYING_TOL      # (it ends as it started)
-        if not split and out["all_ok"] and periodic_ok and gain <= st.tol * max(abs(cost), 1.0):
+        # (a sweep that raised the cost is no fixed point: the lap before it was better)
+        if not split and out["all_ok"] and periodic_ok and abs(gain) <= st.tol * max(abs(cost), 1.0):
             success = True
             status = (f"converged: every window's NLP converged and sweep {sweep + 1} lowered the "
                       f"cost by {gain:.2e} (<= {st.tol:g} relative)")

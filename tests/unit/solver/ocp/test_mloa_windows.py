@@ -46,6 +46,35 @@ def test_first_influence_is_the_first_step_a_decision_moves(car, oval):
         assert len(moved) and moved[0] == first[c], c
 
 
+
+
+def test_on_a_periodic_lap_no_window_owns_a_decision_over_the_line(car, oval):
+    st = MloaSettings(f_max=20.0)
+    loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
+    inp = build_inputs(loop, oval, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
+    n, K = inp.n_controls + inp.n_sections, inp.n_steps
+    plain, wrap = first_influence(inp, n), first_influence(inp, n, wrap=True)
+    y0 = np.concatenate([np.zeros(inp.n_controls), inp.eps_initial])
+    base = inp.pd_numeric(y0[:inp.n_controls], y0[inp.n_controls:])
+    W = inp.target_map[2]
+    crossing = []
+    for c in range(n):
+        y = y0.copy()
+        y[c] += 0.1
+        moved = np.flatnonzero(np.any(inp.pd_numeric(y[:inp.n_controls], y[inp.n_controls:]) != base, axis=0)
+                               | (W @ (y - y0)[inp.n_controls:] != 0))
+        if moved[0] == 0 and moved[-1] == K - 1:
+            # it moves the lap's start and its end: no window (first step K), the whole lap's
+            crossing.append(c)
+            assert plain[c] == 0 and wrap[c] == K, c
+        else:
+            assert wrap[c] == plain[c] < K, c
+    # the first control point crosses the line through the preview, and so does the weight of
+    # the section over it (the oval's one section is the whole lap; Monza's runs 4640-5790 m
+    # and on to 968 m, docs/lts.md session 18); no other control point does
+    assert 0 in crossing and all(c == 0 or c >= inp.n_controls for c in crossing)
+
+
 @pytest.fixture(scope="module")
 def lap(car, oval):
     return solve_mloa(car, oval, {"solver": "windows", "window_iter": 15, "max_sweeps": 3},
