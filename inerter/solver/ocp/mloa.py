@@ -588,10 +588,11 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                 x_chosen = prep["x_start"]
             lap_end, exc, fly = after[0], after[3], after[4]
             status = f"{status}; whole lap: {prep['return_status']}"
-        elif prep["success"] and prep["iterations"] == 0 and (converged or rep.get("handed_over")):
-            # the whole-lap solver's own test finds the sweeps' lap stationary (no descent
-            # from it); when the sweeps, too, stopped on their gain (tol or sweep_tol), not on
-            # max_sweeps or the time, the lap is converged
+        elif prep["success"] and (converged or rep.get("handed_over")):
+            # the whole-lap solver's own test finds the sweeps' lap stationary (no descent from
+            # it, or its stall test met without a better lap: Norisring and YasMarina, session
+            # 18, 6 iterations); when the sweeps, too, stopped on their gain (tol or sweep_tol),
+            # not on max_sweeps or the time, the lap is converged
             converged = True
             status = f"{status}; whole lap: stationary at the sweeps' lap ({prep['return_status']})"
         rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")

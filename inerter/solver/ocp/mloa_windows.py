@@ -26,7 +26,10 @@ window by window, in lap order:
 * the next corner's braking zone is inside the horizon, so a window cannot buy exit
   speed that the next corner then cannot shed;
 * with ``periodic_start`` (:mod:`.mloa_periodic`) the lap starts as it ends: each sweep
-  starts where the lap before it ended, and the last window's horizon goes on over the line.
+  starts where the lap before it ended, and the last window's horizon goes on over the line;
+  a decision that touches both the lap's end and its start (the weight of the section over
+  the line, the first control point) belongs to the window where its run into the line
+  begins, whose horizon then goes on to the line and over it (:func:`over_the_line`).
 
 A *sweep* is one pass over the windows; sweeps repeat (each starting from the last
 one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
@@ -96,31 +99,61 @@ def first_influence(inp, n_design: int, wrap: bool = False) -> np.ndarray:
     """Index of the first step each decision touches (``n_steps``: none) [-].
 
     A decision touches a step when its interpolation row, its preview or its target line does.
-    With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`) a decision that touches both the
-    lap's first and last steps (the racing-line weight of the section over the line; the first
-    control point, through the preview) counts as touching none: no window owns it, the
-    whole-lap solve after the sweeps (:mod:`.mloa_polish`) moves it.  Without that it is the
-    first window's, which sees only the start of what it does: on Monza the section over the
-    line runs from 4640 m through the Parabolica and on to 968 m, and a first window ending at
-    1079 m traded the Parabolica for the first chicane (0.18 m off the track there, a lap the
-    last window could not repair; docs/lts.md session 18).
+    With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`), for a decision that crosses the line
+    (:func:`crossing`) it is the first step of its run into the line: the lap's end runs on
+    into its start, and the window that owns it then reaches over the line
+    (:func:`over_the_line`).
     """
+    first, _, start = _reach(inp, n_design)
+    return np.where(start >= 0, start, first) if wrap else first
+
+
+def crossing(inp, n_design: int) -> np.ndarray:
+    """Which decisions cross the line [bool]: they touch the lap's first and last steps in two
+    runs (the weight of the section over the line; the first control point, through the
+    preview).  A decision that touches the whole lap in one run does not."""
+    return _reach(inp, n_design)[2] >= 0
+
+
+def over_the_line(plan, first: np.ndarray, cross: np.ndarray, n_steps: int):
+    """The plan with the horizon of each window that owns a decision over the line (``cross``,
+    its ``first`` step in the window's ``[a, b)``) going on to the line (and, periodic, over it).
+
+    On a periodic lap such a decision belongs to the window where its run into the line
+    begins; that window must see all of it.  Left to the first window, which saw only its
+    start, it traded the lap's last corners for its first: on Monza the section over the line
+    runs from 4640 m through the Parabolica and on to 968 m, and the first window (to 1079 m)
+    left the Parabolica 0.18 m off the track, which no later window could repair
+    (docs/lts.md session 18).
+    """
+    return [(a, b, n_steps if np.any(cross & (first >= a) & (first < b)) else e) for a, b, e in plan]
+
+
+def _reach(inp, n_design: int):
+    """``(first, last, start)`` steps of each decision (``start``: the first step of its run into
+    the line when it crosses the line, else -1)."""
     K = inp.n_steps
-    first, last = np.full(n_design, K), np.full(n_design, -1)
     p = inp.n_controls
     W = inp.target_map[2]
     maps = list(inp.dec_maps) + [sparse.hstack([sparse.csr_matrix((W.shape[0], p)), W], format="csr")]
+    rows: list[list[np.ndarray]] = [[] for _ in range(n_design)]
     for M in maps:
         C = sparse.csc_matrix(M)
         C.eliminate_zeros()
         for c in range(min(C.shape[1], n_design)):
-            rows = C.indices[C.indptr[c]:C.indptr[c + 1]]
-            if len(rows):
-                first[c] = min(first[c], int(rows.min()))
-                last[c] = max(last[c], int(rows.max()))
-    if wrap:
-        first[(first == 0) & (last == K - 1)] = K      # over the line: the whole lap's
-    return first
+            r = C.indices[C.indptr[c]:C.indptr[c + 1]]
+            if len(r):
+                rows[c].append(r)
+    first, last, start = np.full(n_design, K), np.full(n_design, -1), np.full(n_design, -1)
+    for c, parts in enumerate(rows):
+        if not parts:
+            continue
+        r = np.unique(np.concatenate(parts))
+        first[c], last[c] = int(r[0]), int(r[-1])
+        gaps = np.diff(r)
+        if r[0] == 0 and r[-1] == K - 1 and len(gaps) and gaps.max() > 1:
+            start[c] = int(r[int(np.argmax(gaps)) + 1])     # after the widest gap
+    return first, last, start
 
 
 def _fixed_part(Ms, y: np.ndarray, D: np.ndarray) -> np.ndarray:
@@ -312,7 +345,10 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     vals = periodic.settle(y) if periodic is not None else evaluate(y)
     rec.record(y, vals, tag=np.array(nlp.x_start, float))
     plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
-    first = first_influence(inp, n_dec, wrap=periodic is not None and len(plan) > 1)
+    wrap = periodic is not None and len(plan) > 1
+    first = first_influence(inp, n_dec, wrap=wrap)
+    if wrap:
+        plan = over_the_line(plan, first, crossing(inp, n_dec), inp.n_steps)
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     ctx = _Chain(nlp, st, plan, first, p, n_dec, NLP_SOLVERS[st.window_solver], t_end)
     straights = straight_time(inp, plan)
@@ -633,4 +669,5 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "WindowProblem", "WindowTemplate"]
+__all__ = ["solve_windows", "window_plan", "first_influence", "crossing", "over_the_line", "WindowProblem",
+           "WindowTemplate"]

@@ -11,7 +11,7 @@ from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
 from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
-from inerter.solver.ocp.mloa_windows import first_influence, window_plan
+from inerter.solver.ocp.mloa_windows import crossing, first_influence, over_the_line, window_plan
 
 
 def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
@@ -48,31 +48,39 @@ def test_first_influence_is_the_first_step_a_decision_moves(car, oval):
 
 
 
-def test_on_a_periodic_lap_no_window_owns_a_decision_over_the_line(car, oval):
+def test_on_a_periodic_lap_a_decision_over_the_line_starts_where_its_run_into_the_line_does(car, oval):
     st = MloaSettings(f_max=20.0)
     loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
     inp = build_inputs(loop, oval, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
     n, K = inp.n_controls + inp.n_sections, inp.n_steps
-    plain, wrap = first_influence(inp, n), first_influence(inp, n, wrap=True)
+    plain, wrap, cross = first_influence(inp, n), first_influence(inp, n, wrap=True), crossing(inp, n)
     y0 = np.concatenate([np.zeros(inp.n_controls), inp.eps_initial])
     base = inp.pd_numeric(y0[:inp.n_controls], y0[inp.n_controls:])
     W = inp.target_map[2]
-    crossing = []
     for c in range(n):
         y = y0.copy()
         y[c] += 0.1
         moved = np.flatnonzero(np.any(inp.pd_numeric(y[:inp.n_controls], y[inp.n_controls:]) != base, axis=0)
                                | (W @ (y - y0)[inp.n_controls:] != 0))
-        if moved[0] == 0 and moved[-1] == K - 1:
-            # it moves the lap's start and its end: no window (first step K), the whole lap's
-            crossing.append(c)
-            assert plain[c] == 0 and wrap[c] == K, c
+        gaps = np.diff(moved)
+        over = moved[0] == 0 and moved[-1] == K - 1 and gaps.max(initial=0) > 1
+        assert cross[c] == over, c
+        if over:        # two runs, the lap's start and its end: the second one's first step
+            assert plain[c] == 0 and wrap[c] == moved[np.argmax(gaps) + 1] > K // 2, c
         else:
-            assert wrap[c] == plain[c] < K, c
-    # the first control point crosses the line through the preview, and so does the weight of
-    # the section over it (the oval's one section is the whole lap; Monza's runs 4640-5790 m
-    # and on to 968 m, docs/lts.md session 18); no other control point does
-    assert 0 in crossing and all(c == 0 or c >= inp.n_controls for c in crossing)
+            assert wrap[c] == plain[c], c
+    # the first control point crosses the line through the preview (the oval's one section
+    # weight touches the whole lap in one run: it does not; Monza's section over the line runs
+    # 4640-5790 m and on to 968 m, docs/lts.md session 18)
+    assert cross[0] and not cross[1:inp.n_controls].any()
+
+
+def test_a_window_that_owns_a_decision_over_the_line_reaches_the_line():
+    plan = [(0, 10, 12), (10, 20, 24), (20, 30, 33), (30, 40, 40)]
+    first = np.array([3, 15, 22, 35, 40])
+    cross = np.array([False, True, False, True, False])
+    assert over_the_line(plan, first, cross, 40) == [(0, 10, 12), (10, 20, 40), (20, 30, 33), (30, 40, 40)]
+    assert over_the_line(plan, first, np.zeros(5, bool), 40) == plan
 
 
 @pytest.fixture(scope="module")
