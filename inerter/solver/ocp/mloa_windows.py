@@ -28,8 +28,9 @@ window by window, in lap order:
 * with ``periodic_start`` (:mod:`.mloa_periodic`) the lap starts as it ends: each sweep
   starts where the lap before it ended, and the last window's horizon goes on over the line;
   a decision that touches both the lap's end and its start (the weight of the section over
-  the line, the first control point) belongs to the window where its run into the line
-  begins, whose horizon then goes on to the line and over it (:func:`over_the_line`).
+  the line, the first control point) is no window's: after the windows of each unsplit sweep
+  they alone are solved from where their run into the line begins, over the line
+  (:func:`line_window`).
 
 A *sweep* is one pass over the windows; sweeps repeat (each starting from the last
 one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
@@ -99,13 +100,12 @@ def first_influence(inp, n_design: int, wrap: bool = False) -> np.ndarray:
     """Index of the first step each decision touches (``n_steps``: none) [-].
 
     A decision touches a step when its interpolation row, its preview or its target line does.
-    With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`), for a decision that crosses the line
-    (:func:`crossing`) it is the first step of its run into the line: the lap's end runs on
-    into its start, and the window that owns it then reaches over the line
-    (:func:`over_the_line`).
+    With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`) a decision that crosses the line
+    (:func:`crossing`) counts as touching none: no window owns it; the line window
+    (:func:`line_window`) does.
     """
     first, _, start = _reach(inp, n_design)
-    return np.where(start >= 0, start, first) if wrap else first
+    return np.where(start >= 0, inp.n_steps, first) if wrap else first
 
 
 def crossing(inp, n_design: int) -> np.ndarray:
@@ -115,18 +115,26 @@ def crossing(inp, n_design: int) -> np.ndarray:
     return _reach(inp, n_design)[2] >= 0
 
 
-def over_the_line(plan, first: np.ndarray, cross: np.ndarray, n_steps: int):
-    """The plan with the horizon of each window that owns a decision over the line (``cross``,
-    its ``first`` step in the window's ``[a, b)``) going on to the line (and, periodic, over it).
+def line_window(inp, n_design: int, plan) -> tuple[np.ndarray, int] | None:
+    """The decisions over the line and the window where the first of their runs into the line
+    begins: ``(D, i)``, None when no decision crosses the line.
 
-    On a periodic lap such a decision belongs to the window where its run into the line
-    begins; that window must see all of it.  Left to the first window, which saw only its
-    start, it traded the lap's last corners for its first: on Monza the section over the line
-    runs from 4640 m through the Parabolica and on to 968 m, and the first window (to 1079 m)
-    left the Parabolica 0.18 m off the track, which no later window could repair
-    (docs/lts.md session 18).
+    On a periodic lap a decision over the line first touches the lap where its run into the
+    line begins and goes on over the line into the next lap's start.  The first window, which
+    owned it before (its first step is 0), saw only that start and moved it blind to the
+    lap's last corners: on Monza the section over the line runs from 4640 m through the
+    Parabolica and on to 968 m, and the first window (to 1079 m) left the Parabolica 0.18 m
+    off the track, which no later window could repair (docs/lts.md session 18).  So after the
+    windows of each unsplit sweep these decisions alone are solved from window ``i``'s start
+    to the line and over it, like the last window (a few decisions: a few iterations).
     """
-    return [(a, b, n_steps if np.any(cross & (first >= a) & (first < b)) else e) for a, b, e in plan]
+    _, _, start = _reach(inp, n_design)
+    D = np.flatnonzero(start >= 0)
+    if len(D) == 0:
+        return None
+    s0 = int(start[D].min())
+    i = next(k for k, (a, b, _) in enumerate(plan) if a <= s0 < b or k == len(plan) - 1)
+    return D, i
 
 
 def _reach(inp, n_design: int):
@@ -347,10 +355,9 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
     wrap = periodic is not None and len(plan) > 1
     first = first_influence(inp, n_dec, wrap=wrap)
-    if wrap:
-        plan = over_the_line(plan, first, crossing(inp, n_dec), inp.n_steps)
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     ctx = _Chain(nlp, st, plan, first, p, n_dec, NLP_SOLVERS[st.window_solver], t_end)
+    ctx.line = line_window(inp, n_dec, plan) if wrap else None
     straights = straight_time(inp, plan)
     log, n_eval, status, success, handed_over = [], 0, "", False, False
     cost = vals[2]
@@ -429,6 +436,7 @@ class _Chain:
         self.p, self.n_dec, self.local, self.t_end = p, n_dec, local, t_end
         self.cache: dict = {}      # WindowTemplate per window, kept over the sweeps
         self.end: EndTerms | None = None     # the last window's end terms (None: fixed start)
+        self.line: tuple[np.ndarray, int] | None = None     # (:func:`line_window`)
 
     def run(self, y: np.ndarray, x: np.ndarray, windows, sweep: int, rms0: float, task,
             note: str = "") -> dict:
@@ -437,7 +445,7 @@ class _Chain:
                                                  self.n_dec, self.cache)
         inp = nlp.inp
         log, n_eval, all_ok = [], 0, True
-        y_start, x_at = y.copy(), {}
+        y_start, x_at, x_run = y.copy(), {}, np.array(x, float)
         for i in windows:
             a, b, e = plan[i]
             x_at[i] = x
@@ -502,7 +510,42 @@ class _Chain:
                 X = simulate_stretch(nlp, y, x, a, e, p, n_dec)
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
+        if self.line is not None and len(windows) == len(plan) and self.end is not None:
+            entry, n = self._line(y, x_run, sweep, rms0, task, note)
+            log += entry
+            n_eval += n
+            all_ok &= all(w["converged"] for w in entry)
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
+
+    def _line(self, y, x0, sweep, rms0, task, note):
+        """The line window (:func:`line_window`) of a whole sweep run from ``x0``: its decisions
+        from their window's start to the line and over it; updates ``y``.  Returns ``(log,
+        n_eval)`` (nothing when the time is up or the car spins from its start point)."""
+        nlp, st, p, n_dec = self.nlp, self.st, self.p, self.n_dec
+        inp = nlp.inp
+        D, i = self.line
+        a = self.plan[i][0]
+        remaining = self.t_end - time.perf_counter()
+        if remaining <= 0:
+            return [], 0
+        t0 = time.perf_counter()
+        x = x0 if a == 0 else simulate_stretch(nlp, y, x0, 0, a, p, n_dec)[:, -1]
+        if not np.all(np.isfinite(x)):
+            return [], 0
+        prob = WindowProblem(nlp, y, D, a, inp.n_steps, x, rms0, self.cache, self.end)
+        if _spin_step(prob) is not None or (prob.wraps() and not prob.lap_finite()):
+            return [], 0
+        sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
+                                     time_limit=0.0 if not np.isfinite(remaining) else remaining)
+        rep, y_w, before, after = self._solve(prob, sub_st, task, f"mloa sweep {sweep + 1} line window{note}")
+        y[D] = y_w
+        n = int(rep.get("n_eval", 0)) or rep["recorder"].iterations
+        return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[a]),
+                 "s_end_m": float(inp.nodes[inp.n_steps]), "n_decisions": int(len(D)),
+                 "iterations": int(rep["recorder"].iterations), "converged": bool(rep["success"]),
+                 "status": str(rep["return_status"]) + " (the decisions over the line)",
+                 "cost_change": float(after - before), "wall_s": float(time.perf_counter() - t0),
+                 "split": False, "reverted": False}], n
 
     def _solve(self, prob, sub_st, task, label):
         """One window's solve: ``(report, decision, cost before, cost after)``; the solution is
@@ -669,5 +712,5 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "crossing", "over_the_line", "WindowProblem",
+__all__ = ["solve_windows", "window_plan", "first_influence", "crossing", "line_window", "WindowProblem",
            "WindowTemplate"]

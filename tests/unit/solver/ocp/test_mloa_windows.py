@@ -11,7 +11,7 @@ from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
 from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
-from inerter.solver.ocp.mloa_windows import crossing, first_influence, over_the_line, window_plan
+from inerter.solver.ocp.mloa_windows import crossing, first_influence, line_window, window_plan
 
 
 def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
@@ -48,7 +48,7 @@ def test_first_influence_is_the_first_step_a_decision_moves(car, oval):
 
 
 
-def test_on_a_periodic_lap_a_decision_over_the_line_starts_where_its_run_into_the_line_does(car, oval):
+def test_on_a_periodic_lap_the_decisions_over_the_line_are_the_line_windows(car, oval):
     st = MloaSettings(f_max=20.0)
     loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
     inp = build_inputs(loop, oval, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
@@ -57,6 +57,7 @@ def test_on_a_periodic_lap_a_decision_over_the_line_starts_where_its_run_into_th
     y0 = np.concatenate([np.zeros(inp.n_controls), inp.eps_initial])
     base = inp.pd_numeric(y0[:inp.n_controls], y0[inp.n_controls:])
     W = inp.target_map[2]
+    runs = {}
     for c in range(n):
         y = y0.copy()
         y[c] += 0.1
@@ -65,22 +66,20 @@ def test_on_a_periodic_lap_a_decision_over_the_line_starts_where_its_run_into_th
         gaps = np.diff(moved)
         over = moved[0] == 0 and moved[-1] == K - 1 and gaps.max(initial=0) > 1
         assert cross[c] == over, c
-        if over:        # two runs, the lap's start and its end: the second one's first step
-            assert plain[c] == 0 and wrap[c] == moved[np.argmax(gaps) + 1] > K // 2, c
+        if over:        # two runs, the lap's start and its end: no window's (first step K)
+            assert plain[c] == 0 and wrap[c] == K, c
+            runs[c] = moved[np.argmax(gaps) + 1]
         else:
-            assert wrap[c] == plain[c], c
+            assert wrap[c] == plain[c] < K, c
     # the first control point crosses the line through the preview (the oval's one section
     # weight touches the whole lap in one run: it does not; Monza's section over the line runs
     # 4640-5790 m and on to 968 m, docs/lts.md session 18)
-    assert cross[0] and not cross[1:inp.n_controls].any()
-
-
-def test_a_window_that_owns_a_decision_over_the_line_reaches_the_line():
-    plan = [(0, 10, 12), (10, 20, 24), (20, 30, 33), (30, 40, 40)]
-    first = np.array([3, 15, 22, 35, 40])
-    cross = np.array([False, True, False, True, False])
-    assert over_the_line(plan, first, cross, 40) == [(0, 10, 12), (10, 20, 40), (20, 30, 33), (30, 40, 40)]
-    assert over_the_line(plan, first, np.zeros(5, bool), 40) == plan
+    assert list(runs) == [0]
+    plan = window_plan(inp.nodes, inp.v_ref_nodes, K)
+    D, i = line_window(inp, n, plan)
+    np.testing.assert_array_equal(D, [0])
+    a, b, _ = plan[i]
+    assert a <= runs[0] < b and runs[0] > K // 2          # the window its run into the line starts in
 
 
 @pytest.fixture(scope="module")
@@ -118,6 +117,15 @@ def test_window_solver_converges_within_the_band_of_the_qss_and_within_track(lap
     assert len(lap["iterations_log"]) >= 2          # the start and at least one sweep
     if lap["converged"]:
         assert "converged" in lap["message"]
+
+
+def test_each_unsplit_sweep_ends_with_the_line_window(lap):
+    # the oval's first control point crosses the line: after the windows of every unsplit sweep
+    # it alone is solved from its window's start to the line and over it
+    line = [w for w in lap["windows"] if w["status"].endswith("(the decisions over the line)")]
+    assert {w["sweep"] for w in line} == {w["sweep"] for w in lap["windows"] if not w["split"]}
+    assert all(w["n_decisions"] == 1 and w["s_end_m"] == pytest.approx(lap["s"][-1]) for w in line)
+    assert all(not w["split"] for w in line)
 
 
 def test_window_solver_lap_is_the_lap_of_its_decision(lap, car, oval):
@@ -284,7 +292,9 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
     split = [w for w in forked["windows"] if w.get("split")]
     assert split and {w["sweep"] for w in split} == {1}            # only the first sweep is split
     assert {w["sweep"] for w in forked["windows"]} <= {1, 2}         # then one unsplit sweep at most
-    assert {w["window"] for w in split} == {w["window"] for w in forked["windows"]}
+    windows = {w["window"] for w in forked["windows"]
+               if not w["status"].endswith("(the decisions over the line)")}    # (unsplit only)
+    assert {w["window"] for w in split} == windows
     assert forked["within_track"]
     # the oval's own rule (short straights): no split
     monkeypatch.undo()
