@@ -104,7 +104,7 @@ def first_influence(inp, n_design: int, wrap: bool = False) -> np.ndarray:
     (:func:`crossing`) counts as touching none: no window owns it; the line window
     (:func:`line_window`) does.
     """
-    first, _, start = _reach(inp, n_design)
+    first, start = _reach(inp, n_design)
     return np.where(start >= 0, inp.n_steps, first) if wrap else first
 
 
@@ -112,7 +112,7 @@ def crossing(inp, n_design: int) -> np.ndarray:
     """Which decisions cross the line [bool]: they touch the lap's first and last steps in two
     runs (the weight of the section over the line; the first control point, through the
     preview).  A decision that touches the whole lap in one run does not."""
-    return _reach(inp, n_design)[2] >= 0
+    return _reach(inp, n_design)[1] >= 0
 
 
 def line_window(inp, n_design: int, plan) -> tuple[np.ndarray, int] | None:
@@ -128,7 +128,7 @@ def line_window(inp, n_design: int, plan) -> tuple[np.ndarray, int] | None:
     windows of each unsplit sweep these decisions alone are solved from window ``i``'s start
     to the line and over it, like the last window (a few decisions: a few iterations).
     """
-    _, _, start = _reach(inp, n_design)
+    _, start = _reach(inp, n_design)
     D = np.flatnonzero(start >= 0)
     if len(D) == 0:
         return None
@@ -138,8 +138,8 @@ def line_window(inp, n_design: int, plan) -> tuple[np.ndarray, int] | None:
 
 
 def _reach(inp, n_design: int):
-    """``(first, last, start)`` steps of each decision (``start``: the first step of its run into
-    the line when it crosses the line, else -1)."""
+    """``(first, start)`` steps of each decision (``first``: ``n_steps`` when it touches none;
+    ``start``: the first step of its run into the line when it crosses the line, else -1)."""
     K = inp.n_steps
     p = inp.n_controls
     W = inp.target_map[2]
@@ -152,16 +152,16 @@ def _reach(inp, n_design: int):
             r = C.indices[C.indptr[c]:C.indptr[c + 1]]
             if len(r):
                 rows[c].append(r)
-    first, last, start = np.full(n_design, K), np.full(n_design, -1), np.full(n_design, -1)
+    first, start = np.full(n_design, K), np.full(n_design, -1)
     for c, parts in enumerate(rows):
         if not parts:
             continue
         r = np.unique(np.concatenate(parts))
-        first[c], last[c] = int(r[0]), int(r[-1])
+        first[c] = int(r[0])
         gaps = np.diff(r)
         if r[0] == 0 and r[-1] == K - 1 and len(gaps) and gaps.max() > 1:
             start[c] = int(r[int(np.argmax(gaps)) + 1])     # after the widest gap
-    return first, last, start
+    return first, start
 
 
 def _fixed_part(Ms, y: np.ndarray, D: np.ndarray) -> np.ndarray:
@@ -537,7 +537,8 @@ class _Chain:
             return [], 0
         sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
                                      time_limit=0.0 if not np.isfinite(remaining) else remaining)
-        rep, y_w, before, after = self._solve(prob, sub_st, task, f"mloa sweep {sweep + 1} line window{note}")
+        label = f"mloa sweep {sweep + 1} line window{note}"
+        rep, y_w, before, after = self._solve(prob, sub_st, task, label)
         y[D] = y_w
         n = int(rep.get("n_eval", 0)) or rep["recorder"].iterations
         return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[a]),
