@@ -41,7 +41,10 @@ solution is not better over its horizon, but a later sweep can still end slower
 its solve recovers), so the best lap over the sweeps is returned.  A window with no start
 point that does not spin (the windows before it, each checked over its own horizon and the
 next one's, together handed it a state from which every offset tried spins) undoes those
-windows, latest first, instead of ending the solve (:meth:`_Chain._revert`).
+windows, latest first, instead of ending the solve (:meth:`_Chain._revert`).  A solution
+that spins the car from its start state with the speed 0.1 m/s higher or lower, before the
+next window's horizon ends, gives way to a point between it and its start point
+(:mod:`.mloa_robust`): the next sweep moves that start state.
 
 The first ``split_sweeps`` sweeps use the machine's second core: windows ``0..k-1`` are
 solved here while windows ``k..`` are solved in a forked process from the state the lap had
@@ -70,6 +73,7 @@ from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
 from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
+from inerter.solver.ocp.mloa_robust import robust_solution
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
 
 
@@ -493,6 +497,13 @@ class _Chain:
                 kept = X_on is not None and _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on)
                 if kept:
                     y_w, after = prob.nlp.y0, before
+                elif y_w is not prob.nlp.y0:
+                    # a solution on the edge of a spin gives way (mloa_robust)
+                    y_r, fragile = robust_solution(nlp, y, prob.D, prob.nlp.y0, y_w, x, prob.a,
+                                                   max(e_next, prob.e), p, n_dec, rep["evaluate"])
+                    if fragile:
+                        y_w, after = y_r, float(rep["evaluate"](y_r)[2])
+                        extended += fragile
                 ok = bool(rep["success"])
                 all_ok &= ok
                 y[D] = y_w
