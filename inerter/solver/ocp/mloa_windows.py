@@ -28,12 +28,9 @@ window by window, in lap order:
 * with ``periodic_start`` (:mod:`.mloa_periodic`) the lap starts as it ends: each sweep
   starts where the lap before it ended, and the last window's horizon goes on over the line;
   a decision that touches both the lap's end and its start (the weight of the section over
-  the line, the first control point) is no window's;
-* after the windows of each unsplit sweep of a periodic lap, the *lap window* solves those
-  decisions and every section weight over the whole lap and over the line (:func:`lap_window`):
-  a section's weight moves its target line as far as the section runs, up to 1 km beyond the
-  horizon of the window that owns it (Norisring's last section, 1468-2283 m, owned by a
-  window whose horizon ends at 1754 m).
+  the line, the first control point) is no window's: after the windows of each unsplit sweep
+  they alone are solved from where their run into the line begins, over the line
+  (:func:`line_window`).
 
 A *sweep* is one pass over the windows; sweeps repeat (each starting from the last
 one's decision) until a sweep lowers the whole lap's cost by less than ``tol``
@@ -108,8 +105,8 @@ def first_influence(inp, n_design: int, wrap: bool = False) -> np.ndarray:
 
     A decision touches a step when its interpolation row, its preview or its target line does.
     With ``wrap`` (a periodic lap, :mod:`.mloa_periodic`) a decision that crosses the line
-    (:func:`crossing`) counts as touching none: no window owns it; the lap window
-    (:func:`lap_window`) does.
+    (:func:`crossing`) counts as touching none: no window owns it; the line window
+    (:func:`line_window`) does.
     """
     first, start = _reach(inp, n_design)
     return np.where(start >= 0, inp.n_steps, first) if wrap else first
@@ -122,26 +119,26 @@ def crossing(inp, n_design: int) -> np.ndarray:
     return _reach(inp, n_design)[1] >= 0
 
 
-def lap_window(inp, n_design: int) -> np.ndarray | None:
-    """The lap window's decisions: those over the line (:func:`crossing`) and every section
-    weight [indices]; None when there are none.
+def line_window(inp, n_design: int, plan) -> tuple[np.ndarray, int] | None:
+    """The decisions over the line and the window where the first of their runs into the line
+    begins: ``(D, i)``, None when no decision crosses the line.
 
-    A decision over the line first touches the lap where its run into the line begins and goes
-    on over the line into the next lap's start.  The first window, which owned it before
-    (its first step is 0), saw only that start and moved it blind to the lap's last corners:
-    on Monza the section over the line runs from 4640 m through the Parabolica and on to
-    968 m, and the first window (to 1079 m) left the Parabolica 0.18 m off the track, which no
-    later window could repair (docs/lts.md session 18).  A section weight moves the target
-    line of its whole section, and the window that owns it sees only its horizon: Norisring's
-    last section runs 1468-2283 m and its window's horizon ends at 1754 m, just past the
-    hairpin, whose line it chose for the hairpin alone (the lap 62.3 s, 1.7 % above the QSS;
-    with the lap window 61.3 s, docs/lts.md session 19).  So after the windows of each unsplit
-    sweep these decisions alone are solved over the whole lap, from its start and on over the
-    line like the last window (a few decisions: a few iterations, each the cost of a whole-lap
-    gradient).
+    On a periodic lap a decision over the line first touches the lap where its run into the
+    line begins and goes on over the line into the next lap's start.  The first window, which
+    owned it before (its first step is 0), saw only that start and moved it blind to the
+    lap's last corners: on Monza the section over the line runs from 4640 m through the
+    Parabolica and on to 968 m, and the first window (to 1079 m) left the Parabolica 0.18 m
+    off the track, which no later window could repair (docs/lts.md session 18).  So after the
+    windows of each unsplit sweep these decisions alone are solved from window ``i``'s start
+    to the line and over it, like the last window (a few decisions: a few iterations).
     """
-    D = np.union1d(np.flatnonzero(crossing(inp, n_design)), np.arange(inp.n_controls, n_design))
-    return D.astype(int) if len(D) else None
+    _, start = _reach(inp, n_design)
+    D = np.flatnonzero(start >= 0)
+    if len(D) == 0:
+        return None
+    s0 = int(start[D].min())
+    i = next(k for k, (a, b, _) in enumerate(plan) if a <= s0 < b or k == len(plan) - 1)
+    return D, i
 
 
 def _reach(inp, n_design: int):
@@ -364,7 +361,7 @@ def solve_windows(nlp: LapNlp, st, task) -> dict:
     first = first_influence(inp, n_dec, wrap=wrap)
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     ctx = _Chain(nlp, st, plan, first, p, n_dec, NLP_SOLVERS[st.window_solver], t_end)
-    ctx.line = lap_window(inp, n_dec) if wrap else None
+    ctx.line = line_window(inp, n_dec, plan) if wrap else None
     straights = straight_time(inp, plan)
     log, n_eval, status, success, handed_over = [], 0, "", False, False
     cost = vals[2]
@@ -443,7 +440,7 @@ class _Chain:
         self.p, self.n_dec, self.local, self.t_end = p, n_dec, local, t_end
         self.cache: dict = {}      # WindowTemplate per window, kept over the sweeps
         self.end: EndTerms | None = None     # the last window's end terms (None: fixed start)
-        self.line: np.ndarray | None = None     # the lap window's decisions (:func:`lap_window`)
+        self.line: tuple[np.ndarray, int] | None = None     # (:func:`line_window`)
 
     def run(self, y: np.ndarray, x: np.ndarray, windows, sweep: int, rms0: float, task,
             note: str = "") -> dict:
@@ -525,36 +522,40 @@ class _Chain:
             if a < b < inp.n_steps:
                 x = X[:, b - a - 1]
         if self.line is not None and len(windows) == len(plan) and self.end is not None:
-            entry, n = self._lap(y, x_run, sweep, rms0, task, note)
+            entry, n = self._line(y, x_run, sweep, rms0, task, note)
             log += entry
             n_eval += n
             all_ok &= all(w["converged"] for w in entry)
         return {"log": log, "n_eval": n_eval, "all_ok": all_ok, "status": ""}
 
-    def _lap(self, y, x0, sweep, rms0, task, note):
-        """The lap window (:func:`lap_window`) of a whole sweep run from ``x0``: its decisions
-        over the whole lap and over the line; updates ``y``.  Returns ``(log, n_eval)``
-        (nothing when the time is up or the car spins from its start point)."""
-        nlp, st = self.nlp, self.st
+    def _line(self, y, x0, sweep, rms0, task, note):
+        """The line window (:func:`line_window`) of a whole sweep run from ``x0``: its decisions
+        from their window's start to the line and over it; updates ``y``.  Returns ``(log,
+        n_eval)`` (nothing when the time is up or the car spins from its start point)."""
+        nlp, st, p, n_dec = self.nlp, self.st, self.p, self.n_dec
         inp = nlp.inp
-        D = self.line
+        D, i = self.line
+        a = self.plan[i][0]
         remaining = self.t_end - time.perf_counter()
         if remaining <= 0:
             return [], 0
         t0 = time.perf_counter()
-        prob = WindowProblem(nlp, y, D, 0, inp.n_steps, np.asarray(x0, float), rms0, self.cache, self.end)
+        x = x0 if a == 0 else simulate_stretch(nlp, y, x0, 0, a, p, n_dec)[:, -1]
+        if not np.all(np.isfinite(x)):
+            return [], 0
+        prob = WindowProblem(nlp, y, D, a, inp.n_steps, x, rms0, self.cache, self.end)
         if _spin_step(prob) is not None or (prob.wraps() and not prob.lap_finite()):
             return [], 0
         sub_st = dataclasses.replace(st, max_iter=int(st.window_iter), solver=st.window_solver,
                                      time_limit=0.0 if not np.isfinite(remaining) else remaining)
-        label = f"mloa sweep {sweep + 1} lap window{note}"
+        label = f"mloa sweep {sweep + 1} line window{note}"
         rep, y_w, before, after = self._solve(prob, sub_st, task, label)
         y[D] = y_w
         n = int(rep.get("n_eval", 0)) or rep["recorder"].iterations
-        return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[0]),
+        return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[a]),
                  "s_end_m": float(inp.nodes[inp.n_steps]), "n_decisions": int(len(D)),
                  "iterations": int(rep["recorder"].iterations), "converged": bool(rep["success"]),
-                 "status": str(rep["return_status"]) + LAP_WINDOW_NOTE,
+                 "status": str(rep["return_status"]) + " (the decisions over the line)",
                  "cost_change": float(after - before), "wall_s": float(time.perf_counter() - t0),
                  "split": False, "reverted": False}], n
 
@@ -602,9 +603,6 @@ class _Chain:
                 return j, x_i, prob
         return None
 
-
-#: the end of the lap window's log status (:meth:`_Chain._lap`)
-LAP_WINDOW_NOTE = " (the lap window: the section weights and the decisions over the line)"
 
 #: a horizon cut short where the car spins ends this far before the spin [m]
 SPIN_BACKOFF = 50.0
@@ -726,5 +724,5 @@ class _Sub:
         self.task.advance(0, description=f"{self.prefix}: {description}")
 
 
-__all__ = ["solve_windows", "window_plan", "first_influence", "crossing", "lap_window", "WindowProblem",
+__all__ = ["solve_windows", "window_plan", "first_influence", "crossing", "line_window", "WindowProblem",
            "WindowTemplate"]

@@ -11,13 +11,7 @@ from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
 from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
-from inerter.solver.ocp.mloa_windows import (
-    LAP_WINDOW_NOTE,
-    crossing,
-    first_influence,
-    lap_window,
-    window_plan,
-)
+from inerter.solver.ocp.mloa_windows import crossing, first_influence, line_window, window_plan
 
 
 def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
@@ -54,7 +48,7 @@ def test_first_influence_is_the_first_step_a_decision_moves(car, oval):
 
 
 
-def test_on_a_periodic_lap_the_decisions_over_the_line_are_the_lap_windows(car, oval):
+def test_on_a_periodic_lap_the_decisions_over_the_line_are_the_line_windows(car, oval):
     st = MloaSettings(f_max=20.0)
     loop = ClosedLoopCar(model_from_car(car, RIDE), *_drivers(st))
     inp = build_inputs(loop, oval, st, v_ref=(np.array([0.0, 1.0]), np.array([20.0, 20.0])))
@@ -81,9 +75,11 @@ def test_on_a_periodic_lap_the_decisions_over_the_line_are_the_lap_windows(car, 
     # weight touches the whole lap in one run: it does not; Monza's section over the line runs
     # 4640-5790 m and on to 968 m, docs/lts.md session 18)
     assert list(runs) == [0]
-    assert runs[0] > K // 2         # its run into the line starts in the lap's second half
-    # the lap window: the decisions over the line and every section weight
-    np.testing.assert_array_equal(lap_window(inp, n), np.r_[0, np.arange(inp.n_controls, n)])
+    plan = window_plan(inp.nodes, inp.v_ref_nodes, K)
+    D, i = line_window(inp, n, plan)
+    np.testing.assert_array_equal(D, [0])
+    a, b, _ = plan[i]
+    assert a <= runs[0] < b and runs[0] > K // 2          # the window its run into the line starts in
 
 
 @pytest.fixture(scope="module")
@@ -123,13 +119,12 @@ def test_window_solver_converges_within_the_band_of_the_qss_and_within_track(lap
         assert "converged" in lap["message"]
 
 
-def test_each_unsplit_sweep_ends_with_the_lap_window(lap):
-    # the oval's first control point crosses the line, and it has one section weight: after the
-    # windows of every unsplit sweep these two alone are solved over the whole lap and over the line
-    line = [w for w in lap["windows"] if w["status"].endswith(LAP_WINDOW_NOTE)]
+def test_each_unsplit_sweep_ends_with_the_line_window(lap):
+    # the oval's first control point crosses the line: after the windows of every unsplit sweep
+    # it alone is solved from its window's start to the line and over it
+    line = [w for w in lap["windows"] if w["status"].endswith("(the decisions over the line)")]
     assert {w["sweep"] for w in line} == {w["sweep"] for w in lap["windows"] if not w["split"]}
-    assert all(w["n_decisions"] == 1 + len(lap["eps"]) for w in line)
-    assert all(w["s_start_m"] == 0.0 and w["s_end_m"] == pytest.approx(lap["s"][-1]) for w in line)
+    assert all(w["n_decisions"] == 1 and w["s_end_m"] == pytest.approx(lap["s"][-1]) for w in line)
     assert all(not w["split"] for w in line)
 
 
@@ -298,7 +293,7 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
     assert split and {w["sweep"] for w in split} == {1}            # only the first sweep is split
     assert {w["sweep"] for w in forked["windows"]} <= {1, 2}         # then one unsplit sweep at most
     windows = {w["window"] for w in forked["windows"]
-               if not w["status"].endswith(LAP_WINDOW_NOTE)}    # (unsplit only)
+               if not w["status"].endswith("(the decisions over the line)")}    # (unsplit only)
     assert {w["window"] for w in split} == windows
     assert forked["within_track"]
     # the oval's own rule (short straights): no split
