@@ -39,6 +39,7 @@ from inerter.model.vehicle.dynamics import IDX, SingleTrackModel
 from inerter.solver.ocp.mloa_guess import initial_guess, warm_guess
 from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs, default_lines, qss_reference
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS, build_lap_nlp, start_state
+from inerter.solver.ocp.mloa_robust import SPIN_MARGIN
 from inerter.solver.ocp.mloa_sim import OUTPUT_NAMES, ClosedLoopCar, StepMaps, jit_available
 
 
@@ -168,6 +169,12 @@ class MloaSettings:
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
         model survives and no driver would choose.  Default 0.3 rad (17 deg) since session 7,
         together with the speed tracker's ``offset_speed`` 5 m/s (docs/lts.md, sessions 6-7).
+    spin_margin : float
+        ``solver: windows``: a window's solution must keep the car from spinning when its start
+        speed is this much higher or lower, to the end of the next window's horizon, else it
+        gives way to a point between it and its start point (:mod:`.mloa_robust`) [m/s]; 0:
+        no test.  Default 0.1 m/s since session 19 (Norisring's first window had left a
+        solution that spun the car from a start 0.02 m/s slower).
     guess_attempts, guess_backoff : int, float
         Initial guess: tries, and the factor on the reference speed before the
         first point where a try leaves the track.
@@ -270,6 +277,7 @@ class MloaSettings:
     speed_feedback: bool = True
     offset_limit: float = 2.0
     slip_limit: float = 0.3
+    spin_margin: float = SPIN_MARGIN
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
     jit_flags: str = "-O2"
@@ -339,6 +347,7 @@ class MloaSettings:
             periodic_start=node.boolean("periodic_start", d.periodic_start),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
             slip_limit=node.quantity("slip_limit", "rad", d.slip_limit, min=0.0, max=1.5),
+            spin_margin=node.quantity("spin_margin", "m/s", d.spin_margin, min=0.0, max=5.0),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),

@@ -23,7 +23,8 @@ from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, simulate_stretch
 
 #: the start-speed change a window's solution must survive [m/s] (0.36 km/h: a driver's
-#: lap-to-lap scatter at the line is larger; the lap's carry moved it by 0.02-0.6 m/s)
+#: lap-to-lap scatter at the line is larger; the lap's carry moved it by 0.02-0.6 m/s); the
+#: default of the MLOA's ``spin_margin`` setting
 SPIN_MARGIN = 0.1
 
 #: the steps back along the solution's direction tried when it fails the test

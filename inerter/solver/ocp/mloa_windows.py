@@ -42,7 +42,7 @@ its solve recovers), so the best lap over the sweeps is returned.  A window with
 point that does not spin (the windows before it, each checked over its own horizon and the
 next one's, together handed it a state from which every offset tried spins) undoes those
 windows, latest first, instead of ending the solve (:meth:`_Chain._revert`).  A solution
-that spins the car from its start state with the speed 0.1 m/s higher or lower, before the
+that spins the car from its start state with the speed ``spin_margin`` (0.1 m/s) higher or lower, before the
 next window's horizon ends, gives way to a point between it and its start point
 (:mod:`.mloa_robust`): the next sweep moves that start state.
 
@@ -500,7 +500,8 @@ class _Chain:
                 elif y_w is not prob.nlp.y0:
                     # a solution on the edge of a spin gives way (mloa_robust)
                     y_r, fragile = robust_solution(nlp, y, prob.D, prob.nlp.y0, y_w, x, prob.a,
-                                                   max(e_next, prob.e), p, n_dec, rep["evaluate"])
+                                                   max(e_next, prob.e), p, n_dec, rep["evaluate"],
+                                                   st.spin_margin)
                     if fragile:
                         y_w, after = y_r, float(rep["evaluate"](y_r)[2])
                         extended += fragile

@@ -208,6 +208,10 @@ def test_settings_validate_keys_units_and_ranges():
     assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
     st = MloaSettings.from_config(ConfigNode({"slip_limit": "17 deg"}, "lts.yaml", "mloa"))
     assert st.slip_limit == pytest.approx(17.0 * np.pi / 180.0)           # SI inside: rad
+    st = MloaSettings.from_config(ConfigNode({"spin_margin": "0.72 km/h"}, "lts.yaml", "mloa"))
+    assert st.spin_margin == pytest.approx(0.2) and MloaSettings().spin_margin == 0.1
+    with pytest.raises(InputError, match=r"mloa.spin_margin.*expected >= 0 m/s"):
+        MloaSettings.from_config(ConfigNode({"spin_margin": -1}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="slip_limit"):
         MloaSettings.from_config(ConfigNode({"slip_limit": -0.1}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="mloa.f_maxx"):
