@@ -64,6 +64,12 @@ def survives(nlp, y: np.ndarray, x: np.ndarray, a: int, e: int, p: int, n_dec: i
     return True
 
 
+def window_feasible(values) -> bool:
+    """A window solver's ``evaluate`` values ``(lap, rms, cost, max excess, flying)`` are feasible."""
+    lap, rms, cost, exc, fly = values
+    return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
+
+
 def robust_solution(nlp, y: np.ndarray, D: np.ndarray, y0: np.ndarray, y_w: np.ndarray,
                     x: np.ndarray, a: int, e: int, p: int, n_dec: int, evaluate,
                     margin: float = SPIN_MARGIN):
@@ -92,8 +98,9 @@ def robust_solution(nlp, y: np.ndarray, D: np.ndarray, y0: np.ndarray, y_w: np.n
 
     Returns
     -------
-    (array, str)
-        The decision kept for the window and a note ("" when ``y_w`` passed).
+    (array, str, float)
+        The decision kept for the window, a note ("" when ``y_w`` passed or stays) and its cost
+        (NaN when ``y_w`` stays: the caller has it).
     """
     def full(v):
         out = np.array(y, float)
@@ -101,18 +108,18 @@ def robust_solution(nlp, y: np.ndarray, D: np.ndarray, y0: np.ndarray, y_w: np.n
         return out
 
     if survives(nlp, full(y_w), x, a, e, p, n_dec, margin):
-        return y_w, ""
+        return y_w, "", np.nan
     if not survives(nlp, full(y0), x, a, e, p, n_dec, margin):
-        return y_w, ""      # the start point is no better: the solution stays
+        return y_w, "", np.nan      # the start point is no better: the solution stays
     cost0 = float(evaluate(y0)[2])
     for t in BACK_STEPS:
         v = y0 + t * (y_w - y0)
         vals = evaluate(v)
-        if (np.isfinite(vals[2]) and vals[2] <= cost0 and vals[3] <= 1e-3 and vals[4] <= FLYING_TOL
+        if (window_feasible(vals) and vals[2] <= cost0
                 and survives(nlp, full(v), x, a, e, p, n_dec, margin)):
             return v, (f"; stepped back to {t:g} of the solution: it spun the car from a start "
-                       f"{margin:g} m/s off")
-    return y0, f"; kept the start point: the solution spun the car from a start {margin:g} m/s off"
+                       f"{margin:g} m/s off"), float(vals[2])
+    return y0, f"; kept the start point: the solution spun the car from a start {margin:g} m/s off", cost0
 
 
-__all__ = ["SPIN_MARGIN", "speed_perturbed", "survives", "robust_solution"]
+__all__ = ["SPIN_MARGIN", "speed_perturbed", "survives", "robust_solution", "window_feasible"]

@@ -42,9 +42,9 @@ its solve recovers), so the best lap over the sweeps is returned.  A window with
 point that does not spin (the windows before it, each checked over its own horizon and the
 next one's, together handed it a state from which every offset tried spins) undoes those
 windows, latest first, instead of ending the solve (:meth:`_Chain._revert`).  A solution
-that spins the car from its start state with the speed ``spin_margin`` (0.1 m/s) higher or lower, before the
-next window's horizon ends, gives way to a point between it and its start point
-(:mod:`.mloa_robust`): the next sweep moves that start state.
+that spins the car from its start state with the speed ``spin_margin`` (0.1 m/s) higher or
+lower, before the next window's horizon ends, gives way to a point between it and its start
+point (:mod:`.mloa_robust`): the next sweep moves that start state.
 
 The first ``split_sweeps`` sweeps use the machine's second core: windows ``0..k-1`` are
 solved here while windows ``k..`` are solved in a forked process from the state the lap had
@@ -73,7 +73,7 @@ from inerter.solver.ocp.mloa_guess import corner_windows
 from inerter.solver.ocp.mloa_inputs import _to_casadi
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
 from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
-from inerter.solver.ocp.mloa_robust import robust_solution
+from inerter.solver.ocp.mloa_robust import robust_solution, window_feasible
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
 
 
@@ -499,11 +499,11 @@ class _Chain:
                     y_w, after = prob.nlp.y0, before
                 elif y_w is not prob.nlp.y0:
                     # a solution on the edge of a spin gives way (mloa_robust)
-                    y_r, fragile = robust_solution(nlp, y, prob.D, prob.nlp.y0, y_w, x, prob.a,
-                                                   max(e_next, prob.e), p, n_dec, rep["evaluate"],
-                                                   st.spin_margin)
+                    y_r, fragile, cost_r = robust_solution(nlp, y, prob.D, prob.nlp.y0, y_w, x, prob.a,
+                                                           max(e_next, prob.e), p, n_dec, rep["evaluate"],
+                                                           st.spin_margin)
                     if fragile:
-                        y_w, after = y_r, float(rep["evaluate"](y_r)[2])
+                        y_w, after = y_r, cost_r
                         extended += fragile
                 ok = bool(rep["success"])
                 all_ok &= ok
@@ -567,8 +567,8 @@ class _Chain:
         y_w = np.asarray(rep["y"] if rep["y"] is not None else prob.nlp.y0, float)
         v0, vw = rep["evaluate"](prob.nlp.y0), rep["evaluate"](y_w)
         before, after = v0[2], vw[2]
-        better = after <= before or not _feasible(v0)
-        if not (better and _feasible(vw)):
+        better = after <= before or not window_feasible(v0)
+        if not (better and window_feasible(vw)):
             y_w, after = prob.nlp.y0, before          # keep the window's start point
         return rep, y_w, before, after
 
@@ -707,12 +707,6 @@ def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool
     y_old = y.copy()
     y_old[prob.D] = prob.nlp.y0
     return _run_finite(nlp, y_old, x, prob.a, e_next, p, n_dec)
-
-
-def _feasible(values) -> bool:
-    """A window solver's ``evaluate`` values ``(lap, rms, cost, max excess, flying)`` are feasible."""
-    lap, rms, cost, exc, fly = values
-    return bool(np.isfinite(cost) and exc <= 1e-3 and fly <= FLYING_TOL)
 
 
 class _Sub:

@@ -37,8 +37,10 @@ def cliff(monkeypatch):
 def _robust(y_w, cost):
     def evaluate(v):
         return (0.0, 0.0, cost(float(v[0])), -1.0, -1.0)
-    return R.robust_solution(None, np.array([0.0, 7.0]), np.array([0]), np.array([0.0]),
-                             np.array([y_w]), _state(10.0), 0, 50, 1, 2, evaluate)
+    y, note, c = R.robust_solution(None, np.array([0.0, 7.0]), np.array([0]), np.array([0.0]),
+                                   np.array([y_w]), _state(10.0), 0, 50, 1, 2, evaluate)
+    assert (np.isnan(c) if note == "" else c == cost(float(y[0])))     # the kept point's cost
+    return y, note
 
 
 def test_a_solution_that_survives_the_margin_stays(cliff):
