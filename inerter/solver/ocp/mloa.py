@@ -167,8 +167,13 @@ class MloaSettings:
         Bound on both axles' transient slip angles in the window NLPs (``solver: windows``)
         [rad], beside the track limits (10 m of excess per rad beyond it); 0: none.  The sweeps
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
-        model survives and no driver would choose.  Default 0.3 rad (17 deg) since session 7,
-        together with the speed tracker's ``offset_speed`` 5 m/s (docs/lts.md, sessions 6-7).
+        model survives and no driver would choose.  Default 0.2 rad (11.5 deg) since session
+        20: 1.35-1.7 x the slip angle of the generic car's peak lateral force at its wheel
+        loads on a lap (0.5-2 kN: 7-8.5 deg), 2 x that of the high-downforce car's and of the
+        F1 config's ellipse (6 deg).  At 0.3 rad (sessions 7-19) the rear slid at 17 deg out
+        of Norisring's hairpins and those windows' solutions sat on a spin cliff (docs/lts.md,
+        sessions 6-7 and 20).  A car whose tyres peak beyond ~8 deg needs a larger bound
+        (``tests/unit/solver/ocp/test_mloa.py`` checks the shipped cars).
     spin_margin : float
         ``solver: windows``: a window's solution must keep the car from spinning when its start
         speed is this much higher or lower, to the end of the next window's horizon, else it
@@ -276,7 +281,7 @@ class MloaSettings:
     guess_attempts: int = 40
     speed_feedback: bool = True
     offset_limit: float = 2.0
-    slip_limit: float = 0.3
+    slip_limit: float = 0.2
     spin_margin: float = SPIN_MARGIN
     guess_backoff: float = 0.93
     jit: bool | str = "auto"

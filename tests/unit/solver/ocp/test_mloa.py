@@ -203,6 +203,26 @@ def test_pedal_offset_shifts_the_tracked_reference_so_the_integral_keeps_it(car,
     assert rates[0.0] == pytest.approx(-1.5, rel=1e-9)       # 3 m/s per unit x 0.5 above V_ref
 
 
+@pytest.mark.parametrize("name", ["generic_formula", "generic_high_downforce", "f1_shanghai"])
+def test_the_default_slip_bound_lies_beyond_the_shipped_tyres_grip_peak(name):
+    """The window NLPs' default ``slip_limit`` may cut slides, never the grip: for every shipped
+    car it is at least 1.3 x the slip angle of either axle's peak pure lateral force at the
+    wheel loads of a lap (0.3-2 kN per wheel; the generic car's peak moves from 6.6 to 8.5 deg
+    over it).  A car whose tyres peak later needs its own bound (MloaSettings.slip_limit)."""
+    from inerter.model.vehicle.car import load_car
+
+    car = load_car(REPO / "configs" / "cars" / f"{name}.yaml")[0]
+    alpha = np.linspace(0.0, 0.6, 6001)
+    peaks = []
+    for tyre in (car.tyre_front, car.tyre_rear):
+        for fz in (300.0, 1000.0, 2000.0):
+            fy = np.asarray(tyre.forces(0.0 * alpha, alpha, fz)[1], float).ravel()
+            i = int(np.argmax(fy))
+            assert 0 < i < len(alpha) - 1                 # an interior peak, not the grid's end
+            peaks.append(alpha[i])
+    assert MloaSettings().slip_limit >= 1.3 * max(peaks)
+
+
 def test_settings_validate_keys_units_and_ranges():
     st = MloaSettings.from_config(ConfigNode({"f_max": "30 Hz", "track_margin": "80 cm"}, "lts.yaml", "mloa"))
     assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
