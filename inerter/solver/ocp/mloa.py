@@ -210,7 +210,10 @@ class MloaSettings:
         within what the sweeps left of ``time_limit`` (none once that is spent).  250 since
         session 12 (150 before): Budapest's whole lap was still going down at 150
         (109.889 -> 109.603 s) and, from its third sweep's lap, converged at 195 (109.588 s);
-        laps that converge sooner (Bahrain-like: 76) do not pay for it.
+        laps that converge sooner (Bahrain-like: 76) do not pay for it.  400 since session 20:
+        with the 0.2-rad slip bound YasMarina's whole lap (ISO B) was still going down at 250
+        (144.55 -> 144.13 s) and converged at 309 (144.05 s); the other 24 database circuits
+        converge within 226 and do not change.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
@@ -291,7 +294,7 @@ class MloaSettings:
     max_sweeps: int = 6
     split_sweeps: int = 1
     shift_blend: float = 0.3
-    polish_iter: int = 250
+    polish_iter: int = 400
     sweep_tol: float = 0.0
     load_modes: bool = True
 
