@@ -169,11 +169,11 @@ class MloaSettings:
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
         model survives and no driver would choose.  Default 0.2 rad (11.5 deg) since session
         20: 1.35-1.7 x the slip angle of the generic car's peak lateral force at its wheel
-        loads on a lap (0.5-2 kN: 7-8.5 deg), 2 x that of the high-downforce car's and of the
-        F1 config's ellipse (6 deg).  At 0.3 rad (sessions 7-19) the rear slid at 17 deg out
-        of Norisring's hairpins and those windows' solutions sat on a spin cliff (docs/lts.md,
-        sessions 6-7 and 20).  A car whose tyres peak beyond ~8 deg needs a larger bound
-        (``tests/unit/solver/ocp/test_mloa.py`` checks the shipped cars).
+        loads on a lap (0.3-2 kN: 6.6-8.5 deg), 2 x that of the high-downforce car's and of
+        the F1 config's ellipse (5.7-6.0 deg).  At 0.3 rad (sessions 7-19) the rear slid at
+        17-21 deg out of Norisring's last hairpin and those windows' solutions sat on a spin
+        cliff (docs/lts.md, sessions 6-7 and 20).  A car whose tyres peak beyond ~8.8 deg
+        needs a larger bound (``tests/unit/solver/ocp/test_mloa.py`` checks the shipped cars).
     spin_margin : float
         ``solver: windows``: a window's solution must keep the car from spinning when its start
         speed is this much higher or lower, to the end of the next window's horizon, else it

@@ -203,7 +203,15 @@ def test_pedal_offset_shifts_the_tracked_reference_so_the_integral_keeps_it(car,
     assert rates[0.0] == pytest.approx(-1.5, rel=1e-9)       # 3 m/s per unit x 0.5 above V_ref
 
 
-@pytest.mark.parametrize("name", ["generic_formula", "generic_high_downforce", "f1_shanghai"])
+def _shipped_cars() -> list[str]:
+    """The car configs in configs/cars (the files with handling tyres; the rest are ride sets)."""
+    import yaml
+
+    return sorted(f.stem for f in (REPO / "configs" / "cars").glob("*.yaml")
+                  if "tyres" in (yaml.safe_load(f.read_text()) or {}))
+
+
+@pytest.mark.parametrize("name", _shipped_cars())
 def test_the_default_slip_bound_lies_beyond_the_shipped_tyres_grip_peak(name):
     """The window NLPs' default ``slip_limit`` may cut slides, never the grip: for every shipped
     car it is at least 1.3 x the slip angle of either axle's peak pure lateral force at the
