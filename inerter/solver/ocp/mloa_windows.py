@@ -556,7 +556,7 @@ class _Chain:
         return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[a]),
                  "s_end_m": float(inp.nodes[inp.n_steps]), "n_decisions": int(len(D)),
                  "iterations": int(rep["recorder"].iterations), "converged": bool(rep["success"]),
-                 "status": str(rep["return_status"]) + " (the decisions over the line)",
+                 "status": str(rep["return_status"]) + LINE_WINDOW_NOTE,
                  "cost_change": float(after - before), "wall_s": float(time.perf_counter() - t0),
                  "split": False, "reverted": False}], n
 
@@ -604,6 +604,9 @@ class _Chain:
                 return j, x_i, prob
         return None
 
+
+#: the end of the line window's log status (:meth:`_Chain._line`)
+LINE_WINDOW_NOTE = " (the decisions over the line)"
 
 #: a horizon cut short where the car spins ends this far before the spin [m]
 SPIN_BACKOFF = 50.0

@@ -11,7 +11,13 @@ from inerter.solver.ocp.mloa import MloaSettings, _drivers, solve_mloa
 from inerter.solver.ocp.mloa_inputs import build_inputs, default_lines, mcp_path
 from inerter.solver.ocp.mloa_sim import ClosedLoopCar
 from inerter.solver.ocp.mloa_vehicle import model_from_car
-from inerter.solver.ocp.mloa_windows import crossing, first_influence, line_window, window_plan
+from inerter.solver.ocp.mloa_windows import (
+    LINE_WINDOW_NOTE,
+    crossing,
+    first_influence,
+    line_window,
+    window_plan,
+)
 
 
 def test_window_plan_tiles_the_lap_and_each_horizon_reaches_the_next_corner():
@@ -122,7 +128,7 @@ def test_window_solver_converges_within_the_band_of_the_qss_and_within_track(lap
 def test_each_unsplit_sweep_ends_with_the_line_window(lap):
     # the oval's first control point crosses the line: after the windows of every unsplit sweep
     # it alone is solved from its window's start to the line and over it
-    line = [w for w in lap["windows"] if w["status"].endswith("(the decisions over the line)")]
+    line = [w for w in lap["windows"] if w["status"].endswith(LINE_WINDOW_NOTE)]
     assert {w["sweep"] for w in line} == {w["sweep"] for w in lap["windows"] if not w["split"]}
     assert all(w["n_decisions"] == 1 and w["s_end_m"] == pytest.approx(lap["s"][-1]) for w in line)
     assert all(not w["split"] for w in line)
@@ -293,7 +299,7 @@ def test_a_split_sweep_gives_the_same_lap_in_a_second_process_as_in_this_one(car
     assert split and {w["sweep"] for w in split} == {1}            # only the first sweep is split
     assert {w["sweep"] for w in forked["windows"]} <= {1, 2}         # then one unsplit sweep at most
     windows = {w["window"] for w in forked["windows"]
-               if not w["status"].endswith("(the decisions over the line)")}    # (unsplit only)
+               if not w["status"].endswith(LINE_WINDOW_NOTE)}    # (unsplit only)
     assert {w["window"] for w in split} == windows
     assert forked["within_track"]
     # the oval's own rule (short straights): no split
