@@ -233,6 +233,7 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
             "iterations": 7,
             "max_track_excess_m": -0.05,
             "within_track": True,
+            "slip_limit_rad": 0.2,
             "polish": {"taken": True, "converged": True, "status": "converged", "iterations": 4,
                        "n_evaluations": 5, "carries": 0, "lap_before_s": 99.2, "lap_after_s": 99.0},
             "load_modes": {"freq_hz": np.array([10.0, 15.0, 20.0]), "vertical": np.ones((3, 2)),
@@ -258,6 +259,7 @@ def test_mloa_method_dispatches_with_the_qss_reference(cfg, tmp_path, monkeypatc
     rep = json.loads(res.stdout)
     assert rep["method"] == "mloa" and rep["lap_time_s"] == 99.0 and rep["iterations"] == 7
     assert rep["within_track"] is True and rep["max_track_excess_m"] == -0.05
+    assert rep["slip_limit_rad"] == 0.2              # the bound the window NLPs used
     # what the whole-lap solve after the sweeps did, in the --json summary and the artefact
     assert rep["polish"]["lap_before_s"] == 99.2 and rep["polish"]["taken"] is True
     import h5py

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from inerter.config import ConfigNode
 from inerter.model.vehicle import ops
 from inerter.model.vehicle.registry import Registry
@@ -329,3 +331,48 @@ class FrictionEllipseTyre(LapTyre):
 
     def relaxation_lengths(self, fz):
         return self.sigma_kappa + 0.0 * fz, self.sigma_alpha + 0.0 * fz
+
+
+def peak_slip_angle(tyre: LapTyre, fz, alpha_max: float = 0.6, n: int = 1201):
+    """Slip angle of the peak pure lateral force of ``tyre`` at wheel loads ``fz``.
+
+    The pure-slip curve ``Fy(alpha)`` (slip ratio 0) is evaluated on ``n`` points of
+    ``[0, alpha_max]`` and of ``[-alpha_max, 0]``; the peak of each side is refined by the
+    parabola through its three nearest points, and the larger of the two (a tyre with a shift
+    S_Hy peaks later on one side) is returned.  Works for any :class:`LapTyre`.
+
+    Parameters
+    ----------
+    tyre : LapTyre
+        Handling tyre (one wheel).
+    fz : array_like
+        Vertical loads of one wheel [N].
+    alpha_max : float
+        Search range [rad].
+    n : int
+        Grid points per side.
+
+    Returns
+    -------
+    alpha_peak : ndarray
+        Slip angle magnitude of the peak [rad], shape of ``fz``; NaN where the force still rises
+        at ``alpha_max`` (no peak within the range).
+    """
+    fz = np.asarray(fz, float)
+    a = np.linspace(0.0, float(alpha_max), int(n))
+    loads = np.atleast_1d(fz).ravel()[None, :]
+    peaks = []
+    for sign in (1.0, -1.0):
+        fy = sign * np.asarray(tyre.forces(0.0 * a[:, None], sign * a[:, None], loads)[1], float)
+        fy = np.broadcast_to(fy, (len(a), loads.shape[1]))
+        i = np.argmax(fy, axis=0)
+        inner = (i > 0) & (i < len(a) - 1)
+        j = np.clip(i, 1, len(a) - 2)
+        cols = np.arange(loads.shape[1])
+        y0, y1, y2 = fy[j - 1, cols], fy[j, cols], fy[j + 1, cols]
+        curv = y0 - 2.0 * y1 + y2
+        shift = np.where(curv < 0.0, 0.5 * (y0 - y2) / np.where(curv < 0.0, curv, -1.0), 0.0)
+        peaks.append(np.where(inner, a[j] + np.clip(shift, -0.5, 0.5) * (a[1] - a[0]), np.nan))
+    out = np.fmax(peaks[0], peaks[1])
+    out = np.where(np.isnan(peaks[0]) | np.isnan(peaks[1]), np.nan, out)
+    return out.reshape(fz.shape)

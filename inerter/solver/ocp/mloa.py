@@ -50,6 +50,15 @@ def _jit_option(node, default):
     raise node.error("jit", f"got {raw!r}", expected="true, false or auto")
 
 
+def _slip_option(node, default):
+    raw = node.raw("slip_limit", default)
+    if raw == "auto":
+        return "auto"
+    if isinstance(raw, str) and not any(c.isdigit() for c in raw):
+        raise node.error("slip_limit", f"got {raw!r}", expected="auto or an angle such as 0.2 rad or 11 deg")
+    return node.quantity("slip_limit", "rad", default, min=0.0, max=1.5)
+
+
 @dataclass
 class MloaSettings:
     """Settings of the MLOA (defaults: Table 6-1 where it gives them).
@@ -163,17 +172,25 @@ class MloaSettings:
     offset_limit : float
         Bound on the pedal offsets of the speed-feedback transcription (2: an
         offset can override the tracker's full throttle or brake).
-    slip_limit : float
+    slip_limit : float or "auto"
         Bound on both axles' transient slip angles in the window NLPs (``solver: windows``)
         [rad], beside the track limits (10 m of excess per rad beyond it); 0: none.  The sweeps
         otherwise find laps that scrub speed in slides of 20-50 deg at both axles, which the
-        model survives and no driver would choose.  Default 0.2 rad (11.5 deg) since session
-        20: 1.35-1.7 x the slip angle of the generic car's peak lateral force at its wheel
-        loads on a lap (0.3-2 kN: 6.6-8.5 deg), 2 x that of the high-downforce car's and of
-        the F1 config's ellipse (5.7-6.0 deg).  At 0.3 rad (sessions 7-19) the rear slid at
-        17-21 deg out of Norisring's last hairpin and those windows' solutions sat on a spin
-        cliff (docs/lts.md, sessions 6-7 and 20).  A car whose tyres peak beyond ~8.8 deg
-        needs a larger bound (``tests/unit/solver/ocp/test_mloa.py`` checks the shipped cars).
+        model survives and no driver would choose.  ``auto`` (the default since session 21):
+        ``slip_peak_factor`` times the slip angle of the car's latest lateral-force peak at its
+        quasi-static wheel loads up to the lap's top reference speed
+        (:func:`.mloa_vehicle.auto_slip_limit`): 0.203 rad for the generic car (its rear tyres
+        peak at 8.6 deg at 45 m/s), 0.180 rad for the high-downforce car (7.6 deg at 76 m/s),
+        0.141 rad for the F1 config's ellipse (6.0 deg); a car whose tyres peak later gets a
+        larger bound.  Sessions 7-19: 0.3 rad fixed, at which the rear slid at 17-21 deg out of
+        Norisring's last hairpin and those windows' solutions sat on a spin cliff; session 20:
+        0.2 rad fixed (docs/lts.md, sessions 6-7, 20 and 21).  The lap reports the bound it
+        used (``slip_limit_rad``).
+    slip_peak_factor : float
+        ``slip_limit: auto``: the bound over the peak's slip angle [-].  1.35: session 20's
+        0.2 rad over the generic car's latest peak at the loads it was measured at (8.5 deg at
+        2 kN per wheel); Norisring ran as well at 0.15 rad (1.0 x) and slid into a spin cliff
+        at 0.3 rad (2.0 x).
     spin_margin : float
         ``solver: windows``: a window's solution must keep the car from spinning when its start
         speed is this much higher or lower, to the end of the next window's horizon, else it
@@ -284,7 +301,8 @@ class MloaSettings:
     guess_attempts: int = 40
     speed_feedback: bool = True
     offset_limit: float = 2.0
-    slip_limit: float = 0.2
+    slip_limit: float | str = "auto"
+    slip_peak_factor: float = 1.35
     spin_margin: float = SPIN_MARGIN
     guess_backoff: float = 0.93
     jit: bool | str = "auto"
@@ -354,7 +372,8 @@ class MloaSettings:
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
             periodic_start=node.boolean("periodic_start", d.periodic_start),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
-            slip_limit=node.quantity("slip_limit", "rad", d.slip_limit, min=0.0, max=1.5),
+            slip_limit=_slip_option(node, d.slip_limit),
+            slip_peak_factor=node.quantity("slip_peak_factor", "1", d.slip_peak_factor, min=1.0, max=4.0),
             spin_margin=node.quantity("spin_margin", "m/s", d.spin_margin, min=0.0, max=5.0),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
@@ -496,6 +515,19 @@ def lap_model(car, ride, st: MloaSettings) -> SingleTrackModel:
                           keep_bias=st.brake_limit == "bias", shift_blend=st.shift_blend)
 
 
+def _slip_limit(st: MloaSettings, model: SingleTrackModel, inp: LapInputs) -> dict:
+    """The window NLPs' slip-angle bound [rad] of settings ``st`` (``auto``: the car's own,
+    :func:`.mloa_vehicle.auto_slip_limit`, up to the lap's top reference speed)."""
+    if st.slip_limit != "auto":
+        return {"slip_limit": float(st.slip_limit)}
+    car = getattr(model.parts, "car", None)
+    if car is None:
+        raise InputError("slip_limit auto needs the lap car's tyres; this model has none",
+                         field="mloa.slip_limit", expected="a bound in rad")
+    from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
+    return auto_slip_limit(car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
+
+
 def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, warm=None) -> dict:
     """:func:`solve_mloa` with the jit's files in ``jit_dir``."""
     show = bool(progress)
@@ -519,8 +551,10 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
     if st.speed_driver.get("kd") == "auto":    # the tracker's feed-forward follows the reference
         loop = ClosedLoopCar(model, *_drivers(st, inp))
     K = inp.n_steps
+    slip = _slip_limit(st, model, inp)
     if show:
-        _progress.log(f"mloa: {K} RK4 steps, {inp.n_controls} control points, {inp.n_sections} sections")
+        _progress.log(f"mloa: {K} RK4 steps, {inp.n_controls} control points, {inp.n_sections} sections; "
+                      f"slip angles within {slip['slip_limit']:.3f} rad")
 
     use_jit = jit_available() if st.jit == "auto" else bool(st.jit)
     try:
@@ -563,7 +597,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
             step_nlp, pn_nlp = step, inp.pn
         u_lim = st.offset_limit if st.speed_feedback else 1.0
         reset = (IDX["t"], len(x0) - 1) if st.speed_feedback else (IDX["t"],)   # (the PID integral)
-        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range, st.slip_limit,
+        nlp = build_lap_nlp(inp, step_nlp, x0, pn_nlp, u0, u_lim, st.start_range, slip["slip_limit"],
                             line_reset=reset)
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
         total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
@@ -637,6 +671,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   settle_passes=int(rep.get("settle_passes", 0)), start_kept=int(rep.get("start_kept", 0)),
                   n_evaluations=int(rep.get("n_eval", 0)) + extra_ev,
                   restarts=int(rep.get("restarts", 0)), started_from=started,
+                  slip_limit_rad=slip["slip_limit"],
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
                   polish=polish_report,
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,

@@ -293,3 +293,58 @@ def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia
     return SingleTrackModel(chassis, _axle_suspension(ride, "front", residualise_above),
                             _axle_suspension(ride, "rear", residualise_above),
                             CarParts(car, min_relaxation, threshold, keep_bias, shift_blend))
+
+
+def auto_slip_limit(car, v_max: float, factor: float, n_speeds: int = 25) -> dict:
+    """The window NLPs' slip-angle bound for ``car``: ``factor`` times its tyres' latest peak.
+
+    The slip angle of either axle's peak pure lateral force
+    (:func:`~inerter.model.vehicle.tyre.peak_slip_angle`) at the quasi-static wheel loads of
+    the single-track model (half the axle's static load plus its downforce at the ride heights
+    of :func:`~inerter.model.vehicle.loads.aero_state`) from standstill to ``v_max``; the
+    largest of these, times ``factor``.  A tyre's peak moves with load (the generic car's from
+    6.8 deg at rest to 8.6 deg at 45 m/s), so the bound follows the car's own tyres and speeds.
+
+    Parameters
+    ----------
+    car : LapCar
+    v_max : float
+        Highest speed of the lap [m/s].
+    factor : float
+        Bound over the peak's slip angle [-].
+    n_speeds : int
+        Speeds from 0 to ``v_max``.
+
+    Returns
+    -------
+    dict
+        ``slip_limit`` [rad], ``peak`` [rad] (the latest peak), ``axle`` and ``fz`` [N] (the wheel
+        load where it lies).
+
+    Raises
+    ------
+    InputError
+        When a tyre's lateral force still rises at 0.6 rad (34 deg) at a load of the lap: the
+        bound must then be given (``mloa.slip_limit``).
+    """
+    from inerter.model.vehicle.loads import aero_state
+    from inerter.model.vehicle.tyre import peak_slip_angle
+
+    v = np.linspace(0.0, max(float(v_max), 0.0), int(n_speeds))
+    aero = aero_state(car, v)
+    l = car.wheelbase
+    mg = car.mass * car.gravity
+    loads = {"front": 0.5 * (mg * car.lr / l + np.asarray(aero["down_front"], float)),
+             "rear": 0.5 * (mg * car.lf / l + np.asarray(aero["down_rear"], float))}
+    best = {"peak": -1.0}
+    for axle, tyre in (("front", car.tyre_front), ("rear", car.tyre_rear)):
+        fz = np.maximum(loads[axle], CarParts.FZ_FLOOR)
+        peaks = peak_slip_angle(tyre, fz)
+        if np.isnan(peaks).any():
+            raise InputError(f"the {axle} tyres of {car.name!r} have no lateral-force peak below "
+                             f"0.6 rad at {fz[np.isnan(peaks)][0]:.0f} N per wheel",
+                             field="mloa.slip_limit", expected="a bound in rad (auto needs a peak)")
+        i = int(np.argmax(peaks))
+        if peaks[i] > best["peak"]:
+            best = {"peak": float(peaks[i]), "axle": axle, "fz": float(fz[i])}
+    return {"slip_limit": float(factor) * best["peak"], **best}

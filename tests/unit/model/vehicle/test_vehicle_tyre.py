@@ -13,6 +13,7 @@ from inerter.model.vehicle.tyre import (
     FrictionEllipseTyre,
     PacejkaTyre,
     magic_formula,
+    peak_slip_angle,
     transient_slip_rate,
 )
 
@@ -176,3 +177,30 @@ def test_pacejka_is_finite_at_zero_load_and_unchanged_above():
     B = K / (tyre.pCy1 * D)
     fy_ref = D * np.sin(tyre.pCy1 * np.arctan(B * alpha))        # E = 0, no shifts (this tyre)
     np.testing.assert_allclose(tyre.pure_fy(alpha, fz), fy_ref, rtol=1e-12)
+
+
+def test_peak_slip_angle_is_the_magic_formulas_closed_form_peak():
+    """With E = 0 and no shifts, sin(C atan(B a)) peaks at a = tan(pi / 2C) / B, where
+    B = K / (C D), K = pKy1 fz0 sin(2 atan(fz / (pKy2 fz0))), D = mu_y fz (eq. 6.7).  The grid
+    (0.5 mrad) and its parabola find it to 2e-5 rad (the parabola's error is third order)."""
+    coef = dict(COEF, pEy1=0.0)
+    tyre = PacejkaTyre(fz0=1000.0, radius=0.26, **coef)
+    fz = np.array([300.0, 1000.0, 2500.0])
+    K = coef["pKy1"] * 1000.0 * np.sin(2.0 * np.arctan(fz / (coef["pKy2"] * 1000.0)))
+    D = (coef["pDy1"] + coef["pDy2"] * (fz - 1000.0) / 1000.0) * fz
+    B = K / (coef["pCy1"] * D)
+    expected = np.tan(np.pi / (2.0 * coef["pCy1"])) / B
+    np.testing.assert_allclose(peak_slip_angle(tyre, fz), expected, atol=2e-5)
+    assert peak_slip_angle(tyre, 1000.0).shape == ()
+    # a horizontal shift moves the two sides' peaks apart; the later one counts
+    shifted = PacejkaTyre(fz0=1000.0, radius=0.26, **dict(coef, pHy1=0.01))
+    assert float(peak_slip_angle(shifted, 1000.0)) == pytest.approx(expected[1] + 0.01, abs=2e-5)
+    # no peak within the range: NaN, not the range's end
+    assert np.isnan(peak_slip_angle(tyre, 1000.0, alpha_max=0.5 * expected[1]))
+
+
+def test_peak_slip_angle_of_the_friction_ellipse_is_its_peak_parameter():
+    """The ellipse tyre's slip curve peaks at tan(alpha) = slip_angle_peak (its normalised slip 1)."""
+    tyre = FrictionEllipseTyre(fz0=3000.0, mu_x=1.6, mu_y=1.8, slip_angle_peak=math.radians(7.0))
+    np.testing.assert_allclose(peak_slip_angle(tyre, [500.0, 4000.0]), math.atan(math.radians(7.0)),
+                               atol=2e-5)

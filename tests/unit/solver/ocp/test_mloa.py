@@ -101,6 +101,16 @@ def test_lap_improves_on_the_initial_guess_within_track_limits(lap):
     assert lap["reference_speed"] == "qss"
 
 
+def test_the_lap_reports_its_own_cars_slip_bound(car, lap):
+    """``slip_limit: auto``: the bound of this car at the speeds of this lap, between its
+    tyres' latest peak at rest and at 80 m/s (times the factor)."""
+    from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
+
+    f = MloaSettings().slip_peak_factor
+    assert (auto_slip_limit(car, 0.0, f)["slip_limit"] < lap["slip_limit_rad"]
+            < auto_slip_limit(car, 80.0, f)["slip_limit"])
+
+
 def test_histories_are_consistent(lap):
     h = lap["histories"]
     n = lap["n_steps"] + 1
@@ -213,13 +223,17 @@ def _shipped_cars() -> list[str]:
 
 @pytest.mark.parametrize("name", _shipped_cars())
 def test_the_default_slip_bound_lies_beyond_the_shipped_tyres_grip_peak(name):
-    """The window NLPs' default ``slip_limit`` may cut slides, never the grip: for every shipped
-    car it is at least 1.3 x the slip angle of either axle's peak pure lateral force at the
-    wheel loads of a lap (0.3-2 kN per wheel; the generic car's peak moves from 6.6 to 8.5 deg
-    over it).  A car whose tyres peak later needs its own bound (MloaSettings.slip_limit)."""
+    """The window NLPs' default bound (``slip_limit: auto``) may cut slides, never the grip:
+    for every shipped car it is at least 1.3 x the slip angle of either axle's peak pure
+    lateral force at 0.3-2 kN per wheel (the generic car's peak moves from 6.6 to 8.5 deg over
+    it), found here by brute force, and at the loads up to 80 m/s (above every shipped car's top
+    speed) it is the factor times the latest peak."""
     from inerter.model.vehicle.car import load_car
+    from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
 
     car = load_car(REPO / "configs" / "cars" / f"{name}.yaml")[0]
+    st = MloaSettings()
+    assert st.slip_limit == "auto"
     alpha = np.linspace(0.0, 0.6, 6001)
     peaks = []
     for tyre in (car.tyre_front, car.tyre_rear):
@@ -228,7 +242,10 @@ def test_the_default_slip_bound_lies_beyond_the_shipped_tyres_grip_peak(name):
             i = int(np.argmax(fy))
             assert 0 < i < len(alpha) - 1                 # an interior peak, not the grid's end
             peaks.append(alpha[i])
-    assert MloaSettings().slip_limit >= 1.3 * max(peaks)
+    bound = auto_slip_limit(car, 80.0, st.slip_peak_factor)
+    assert bound["slip_limit"] >= 1.3 * max(peaks)
+    assert bound["slip_limit"] == pytest.approx(st.slip_peak_factor * bound["peak"])
+    assert bound["peak"] >= max(peaks) - 1e-3
 
 
 def test_settings_validate_keys_units_and_ranges():
@@ -242,6 +259,12 @@ def test_settings_validate_keys_units_and_ranges():
         MloaSettings.from_config(ConfigNode({"spin_margin": -1}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="slip_limit"):
         MloaSettings.from_config(ConfigNode({"slip_limit": -0.1}, "lts.yaml", "mloa"))
+    st = MloaSettings.from_config(ConfigNode({"slip_limit": "auto"}, "lts.yaml", "mloa"))
+    assert st.slip_limit == "auto"
+    with pytest.raises(InputError, match=r"lts.yaml: mloa.slip_limit: got 'autox' \(expected auto or an"):
+        MloaSettings.from_config(ConfigNode({"slip_limit": "autox"}, "lts.yaml", "mloa"))
+    with pytest.raises(InputError, match=r"mloa.slip_peak_factor.*expected >= 1"):
+        MloaSettings.from_config(ConfigNode({"slip_peak_factor": 0.5}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="mloa.f_maxx"):
         MloaSettings.from_config(ConfigNode({"f_maxx": 3}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="ds_min"):

@@ -86,3 +86,49 @@ def test_lap_masses_split_the_car_and_name_what_does_not_fit():
         lap_masses(dataclasses.replace(car, yaw_inertia=1.0), ride)
     with pytest.raises(InputError, match="ride.corners: unsprung masses"):
         lap_masses(dataclasses.replace(car, mass=10.0), ride)
+
+
+def _pacejka_like(tyre, **changes):
+    from inerter.model.vehicle.tyre import PacejkaTyre
+
+    coef = {k: getattr(tyre, k) for k in (*PacejkaTyre._REQUIRED, *PacejkaTyre._OPTIONAL)}
+    return PacejkaTyre(fz0=tyre.fz0, radius=tyre.radius, **{**coef, **changes})
+
+
+def test_the_auto_slip_bound_is_the_factor_times_the_latest_peak_of_the_cars_tyres():
+    """``slip_limit: auto``: factor x the slip angle of the latest lateral-force peak at the
+    car's quasi-static wheel loads up to the lap's top speed.  The generic car's tyres have
+    E = 0, so each peak is in closed form, a = tan(pi / 2C) / B (eq. 6.7), and grows with load:
+    with constant aero the latest lies at top speed, half the axle's static load plus its
+    downforce.  Tolerance 1e-4 rad: the peak finder's 2e-5 times the factor, and margin."""
+    from inerter.errors import InputError
+    from inerter.model.vehicle.tyre import FrictionEllipseTyre
+    from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
+
+    car = load_car(CAR)[0]
+    cf, cr, cd = car.aero.areas(car.ride_height.front, car.ride_height.rear)
+    flat = car.replace(aero=ConstantAero(float(cd), float(cf), float(cr)))
+    v, l, mg, q = 45.0, car.wheelbase, car.mass * car.gravity, 0.5 * flat.aero.rho * 45.0**2
+
+    def closed_form(t, fz):
+        K = t.pKy1 * t.fz0 * np.sin(2.0 * np.arctan(fz / (t.pKy2 * t.fz0)))
+        B = K / (t.pCy1 * (t.pDy1 + t.pDy2 * (fz - t.fz0) / t.fz0) * fz)
+        return np.tan(np.pi / (2.0 * t.pCy1)) / B
+
+    assert car.tyre_front.pEy1 == 0.0 and car.tyre_rear.pEy1 == 0.0
+    fz_f, fz_r = 0.5 * (mg * car.lr / l + q * float(cf)), 0.5 * (mg * car.lf / l + q * float(cr))
+    peak_f, peak_r = closed_form(car.tyre_front, fz_f), closed_form(car.tyre_rear, fz_r)
+    got = auto_slip_limit(flat, v, 1.35)
+    assert got["slip_limit"] == pytest.approx(1.35 * max(peak_f, peak_r), abs=1e-4)
+    assert got["fz"] == pytest.approx(fz_r if peak_r > peak_f else fz_f)
+    # a rear tyre of 0.6 x the cornering stiffness peaks 1 / 0.6 x later: the bound follows it
+    soft = flat.replace(tyre_rear=_pacejka_like(car.tyre_rear, pKy1=0.6 * car.tyre_rear.pKy1))
+    got = auto_slip_limit(soft, v, 1.35)
+    assert got["axle"] == "rear" and got["slip_limit"] == pytest.approx(1.35 * peak_r / 0.6, abs=1e-4)
+    # the generic car as shipped (ride-height map): about session 20's fixed 0.2 rad, at which
+    # the 25 database circuits were run
+    assert 0.195 < auto_slip_limit(car, 45.5, 1.35)["slip_limit"] < 0.21
+    # a tyre whose lateral force still rises at 0.6 rad: the bound must be given
+    late = flat.replace(tyre_rear=FrictionEllipseTyre(fz0=1000.0, mu_x=1.5, mu_y=1.5, slip_angle_peak=0.9))
+    with pytest.raises(InputError, match=r"mloa.slip_limit: the rear tyres .* no lateral-force peak"):
+        auto_slip_limit(late, v, 1.35)
