@@ -632,8 +632,12 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         before = rep["evaluate"](y_sol)
         prep = polish(nlp, rep, y_sol, st, bar, time_left=time_left)
         after = prep["values"]
-        taken = better(before, after, FLYING_TOL)
-        if taken:
+        fragile = better(before, after, FLYING_TOL) and prep["fragile"]
+        taken = better(before, after, FLYING_TOL) and not fragile
+        if fragile:
+            status = (f"{status}; whole lap: its lap ({after[0]:.3f} s) spun the car from a start "
+                      f"{st.spin_margin:g} m/s off, the sweeps' lap kept")
+        elif taken:
             y_sol, converged = prep["y"], bool(prep["success"])
             if prep["x_start"] is not None:
                 x_chosen = prep["x_start"]
@@ -648,7 +652,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
             status = f"{status}; whole lap: stationary at the sweeps' lap ({prep['return_status']})"
         rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
                         for h in prep["history"]]
-        polish_report = {"taken": taken, "converged": bool(prep["success"]),
+        polish_report = {"taken": taken, "fragile": bool(fragile), "converged": bool(prep["success"]),
                          "status": str(prep["return_status"]), "iterations": int(prep["iterations"]),
                          "n_evaluations": int(prep["n_eval"]), "carries": int(prep["carries"]),
                          "lap_before_s": float(before[0]), "lap_after_s": float(after[0])}

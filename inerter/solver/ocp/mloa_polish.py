@@ -51,8 +51,10 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     dict
         ``y`` and ``x_start`` (the lap and its start), ``values`` (``(lap, rms, cost, max excess,
         flying)``), ``success`` (the last solve's stall test met and, periodic, the lap ending as
-        it starts), ``return_status``, ``iterations`` (= ``len(history)``), ``n_eval``, ``carries``
-        and ``history`` (the solves' iterates, numbered from 0, without their starts).
+        it starts), ``return_status``, ``iterations`` (= ``len(history)``), ``n_eval``, ``carries``,
+        ``history`` (the solves' iterates, numbered from 0, without their starts) and ``fragile``
+        (its lap spins the car from a start ``spin_margin`` off and the sweeps' lap does not:
+        :func:`_fragile`; the caller keeps the sweeps' lap).
     """
     from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
     from inerter.solver.ocp.mloa_periodic import PeriodicStart, lap_eval_function
@@ -98,8 +100,27 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     # a carried start can take the lap off the track: the cheapest valid lap of the solves is it
     if best is not None:
         out = best
-    out.update(iterations=len(history), n_eval=n_eval, carries=carries, history=history)
+    out.update(iterations=len(history), n_eval=n_eval, carries=carries, history=history,
+               fragile=best is not None and _fragile(nlp, out, y, x_start, st.spin_margin))
     return out
+
+
+def _fragile(nlp, out: dict, y: np.ndarray, x_start, margin: float) -> bool:
+    """Whether the whole lap's lap ``out`` spins the car from its start with the speed
+    ``margin`` higher or lower (:func:`.mloa_robust.survives` over the whole lap) while the
+    sweeps' lap ``y`` from ``x_start`` does not: the windows' own test, which the whole-lap
+    solve would otherwise step around.  Norisring (ISO B, session 21): the whole lap gained 20 ms
+    and exited the last hairpin on the edge of a power-on spin, which 0.04 m/s more at the start
+    line, or 12 um of front hub position, tipped over 1.6 km later."""
+    from inerter.solver.ocp.mloa_robust import survives
+
+    if margin <= 0 or x_start is None or out.get("x_start") is None:
+        return False
+    inp = nlp.inp
+    K, p, n_dec = inp.n_steps, inp.n_controls, inp.n_controls + inp.n_sections
+    if survives(nlp, out["y"], out["x_start"], 0, K, p, n_dec, margin):
+        return False
+    return survives(nlp, np.asarray(y, float), np.asarray(x_start, float), 0, K, p, n_dec, margin)
 
 
 def better(values_before: tuple, values_after: tuple, flying_tol: float) -> bool:

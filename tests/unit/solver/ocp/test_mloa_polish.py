@@ -95,3 +95,45 @@ def test_a_lap_the_whole_lap_solve_finds_stationary_is_converged_if_the_sweeps_s
     assert lap["polish"]["taken"] is False
     assert lap["converged"] is (converged and lap["within_track"])
     assert ("stationary at the sweeps' lap" in lap["message"]) is converged
+
+
+@pytest.mark.parametrize("polished, sweeps, margin, fragile", [
+    (True, True, 0.1, False),       # the whole lap's lap survives: not fragile
+    (False, True, 0.1, True),       # it spins from 0.1 m/s off, the sweeps' lap does not
+    (False, False, 0.1, False),     # both spin: the test cannot tell them apart
+    (False, True, 0.0, False),      # spin_margin 0: no test
+])
+def test_fragile_is_the_windows_start_speed_test_over_the_whole_lap(monkeypatch, polished, sweeps, margin,
+                                                                    fragile):
+    import inerter.solver.ocp.mloa_robust as mr
+    from inerter.solver.ocp.mloa_polish import _fragile
+
+    y_sweeps, y_polished = np.zeros(3), np.ones(3)
+    x_sweeps, x_polished = np.full(4, 20.0), np.full(4, 21.0)
+    inp = type("Inp", (), {"n_steps": 50, "n_controls": 2, "n_sections": 1})()
+    nlp = type("Nlp", (), {"inp": inp})()
+    calls = []
+
+    def survives(nlp_, y, x, a, e, p, n_dec, m):
+        calls.append((a, e, p, n_dec, m))
+        return polished if y is y_polished or np.array_equal(y, y_polished) else sweeps
+
+    monkeypatch.setattr(mr, "survives", survives)
+    out = {"y": y_polished, "x_start": x_polished}
+    assert _fragile(nlp, out, y_sweeps, x_sweeps, margin) is fragile
+    # the whole lap, from step 0 to the last, with the lap's decision layout and the margin
+    assert all(c == (0, 50, 2, 3, margin) for c in calls)
+
+
+def test_a_fragile_whole_lap_is_not_taken_and_the_sweeps_lap_stays(car, oval, laps, monkeypatch):
+    import inerter.solver.ocp.mloa_polish as mp
+
+    monkeypatch.setattr(mp, "_fragile", lambda *a, **k: True)
+    quick = {"window_iter": 10, "max_sweeps": 2, "sweep_tol": 0.0, "polish_iter": 60}
+    lap = solve_mloa(car, oval, quick, ride=RIDE, progress=False)
+    rep, plain = lap["polish"], laps[0]
+    assert laps[60]["polish"]["taken"]     # (the whole lap found a better lap here: refused now)
+    assert rep["fragile"] is True and rep["taken"] is False
+    assert "spun the car from a start 0.1 m/s off, the sweeps' lap kept" in lap["message"]
+    assert lap["lap_time_s"] == pytest.approx(plain["lap_time_s"], rel=1e-12)
+    assert laps[60]["polish"]["fragile"] is False
