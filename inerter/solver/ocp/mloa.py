@@ -179,13 +179,22 @@ class MloaSettings:
         model survives and no driver would choose.  ``auto`` (the default since session 21):
         ``slip_peak_factor`` times the slip angle of the car's latest lateral-force peak at its
         quasi-static wheel loads up to the lap's top reference speed
-        (:func:`.mloa_vehicle.auto_slip_limit`): 0.203 rad for the generic car (its rear tyres
-        peak at 8.6 deg at 45 m/s), 0.180 rad for the high-downforce car (7.6 deg at 76 m/s),
-        0.141 rad for the F1 config's ellipse (6.0 deg); a car whose tyres peak later gets a
-        larger bound.  Sessions 7-19: 0.3 rad fixed, at which the rear slid at 17-21 deg out of
-        Norisring's last hairpin and those windows' solutions sat on a spin cliff; session 20:
-        0.2 rad fixed (docs/lts.md, sessions 6-7, 20 and 21).  The lap reports the bound it
-        used (``slip_limit_rad``).
+        (:func:`.mloa_vehicle.auto_slip_limit`), never below ``slip_floor``: 0.2024 rad for the
+        generic car (its rear tyres peak at 8.6 deg at 45 m/s); the floor, 0.2 rad, for the
+        high-downforce car (1.35 x: 0.179 rad, 7.6 deg at 76 m/s) and for the F1 config's
+        ellipse (0.141 rad, 6.0 deg); a car whose tyres peak later gets a larger bound.
+        Sessions 7-19: 0.3 rad fixed, at which the
+        rear slid at 17-21 deg out of Norisring's last hairpin and those windows' solutions sat
+        on a spin cliff; session 20: 0.2 rad fixed (docs/lts.md, sessions 6-7, 20 and 21).  The
+        lap reports the bound it used (``slip_limit_rad``).
+    slip_floor : float
+        ``slip_limit: auto``: the least bound [rad] (0.2: session 20's fixed bound, which the
+        25 database circuits, the Bahrain-like lap and the high-downforce car ran at).  At
+        1.35 x its own peak the high-downforce car's bound would be 0.179 rad: its bench lap
+        (ISO B, Bahrain-like) came out 95.67 s unconverged against 95.13 s converged at 0.2 rad,
+        its lts config's lap 95.73 s against 96.16 s, both converged (docs/lts.md session 21):
+        the lap time moves within the sweeps' scatter either way, the floor converged both.  A
+        car whose tyres peak late gets more.
     slip_peak_factor : float
         ``slip_limit: auto``: the bound over the peak's slip angle [-].  1.35: session 20's
         0.2 rad over the generic car's latest peak at the loads it was measured at (8.5 deg at
@@ -302,6 +311,7 @@ class MloaSettings:
     speed_feedback: bool = True
     offset_limit: float = 2.0
     slip_limit: float | str = "auto"
+    slip_floor: float = 0.2
     slip_peak_factor: float = 1.35
     spin_margin: float = SPIN_MARGIN
     guess_backoff: float = 0.93
@@ -373,6 +383,7 @@ class MloaSettings:
             periodic_start=node.boolean("periodic_start", d.periodic_start),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
             slip_limit=_slip_option(node, d.slip_limit),
+            slip_floor=node.quantity("slip_floor", "rad", d.slip_floor, min=0.0, max=1.5),
             slip_peak_factor=node.quantity("slip_peak_factor", "1", d.slip_peak_factor, min=1.0, max=4.0),
             spin_margin=node.quantity("spin_margin", "m/s", d.spin_margin, min=0.0, max=5.0),
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
@@ -517,7 +528,8 @@ def lap_model(car, ride, st: MloaSettings) -> SingleTrackModel:
 
 def _slip_limit(st: MloaSettings, model: SingleTrackModel, inp: LapInputs) -> dict:
     """The window NLPs' slip-angle bound [rad] of settings ``st`` (``auto``: the car's own,
-    :func:`.mloa_vehicle.auto_slip_limit`, up to the lap's top reference speed)."""
+    :func:`.mloa_vehicle.auto_slip_limit`, up to the lap's top reference speed, at least
+    ``slip_floor``)."""
     if st.slip_limit != "auto":
         return {"slip_limit": float(st.slip_limit)}
     car = getattr(model.parts, "car", None)
@@ -525,7 +537,9 @@ def _slip_limit(st: MloaSettings, model: SingleTrackModel, inp: LapInputs) -> di
         raise InputError("slip_limit auto needs the lap car's tyres; this model has none",
                          field="mloa.slip_limit", expected="a bound in rad")
     from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
-    return auto_slip_limit(car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
+    out = auto_slip_limit(car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
+    return dict(out, slip_limit=max(out["slip_limit"], float(st.slip_floor)),
+                floored=out["slip_limit"] < float(st.slip_floor))
 
 
 def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, warm=None) -> dict:

@@ -474,3 +474,31 @@ def test_a_warm_start_whose_lap_spins_falls_back_to_an_initial_guess(lap, car, s
                        warm=lap["warm"])
     assert calls == [True, True] and again["started_from"] == "initial guess"
     assert np.isfinite(again["lap_time_s"])
+
+
+def test_the_auto_slip_bound_is_the_cars_own_above_the_floor(car):
+    """``slip_limit: auto`` with ``slip_floor``: the larger of the floor and factor x the car's
+    latest peak up to the lap's top reference speed; a fixed bound ignores both."""
+    from types import SimpleNamespace
+
+    from inerter.solver.ocp.mloa import _slip_limit
+    from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
+
+    model = SimpleNamespace(parts=SimpleNamespace(car=car))
+    st = MloaSettings()
+    for v_top in (5.0, 45.0, 80.0):
+        inp = SimpleNamespace(v_ref_nodes=np.array([0.5 * v_top, v_top, 0.8 * v_top]))
+        own = auto_slip_limit(car, v_top, st.slip_peak_factor)["slip_limit"]
+        got = _slip_limit(st, model, inp)
+        assert got["slip_limit"] == pytest.approx(max(own, st.slip_floor), rel=1e-12)
+        assert got["floored"] is (own < st.slip_floor)
+        none = _slip_limit(MloaSettings(slip_floor=0.0), model, inp)
+        assert none["slip_limit"] == pytest.approx(own, rel=1e-12) and not none["floored"]
+    # at 5 m/s this car's tyres peak early (~6.8 deg): the floor holds; at 80 m/s its own is larger
+    assert _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([5.0])))["floored"]
+    assert not _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([80.0])))["floored"]
+    fixed = _slip_limit(MloaSettings(slip_limit=0.3, slip_floor=0.5), model,
+                        SimpleNamespace(v_ref_nodes=[80.0]))
+    assert fixed == {"slip_limit": 0.3}
+    with pytest.raises(InputError, match=r"mloa.slip_floor"):
+        MloaSettings.from_config(ConfigNode({"slip_floor": "2 rad"}, "lts.yaml", "mloa"))
