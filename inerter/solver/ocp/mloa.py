@@ -538,8 +538,7 @@ def _slip_limit(st: MloaSettings, model: SingleTrackModel, inp: LapInputs) -> di
                          field="mloa.slip_limit", expected="a bound in rad")
     from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
     out = auto_slip_limit(car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
-    return dict(out, slip_limit=max(out["slip_limit"], float(st.slip_floor)),
-                floored=out["slip_limit"] < float(st.slip_floor))
+    return dict(out, slip_limit=max(out["slip_limit"], float(st.slip_floor)))
 
 
 def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, warm=None) -> dict:
@@ -646,8 +645,9 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         before = rep["evaluate"](y_sol)
         prep = polish(nlp, rep, y_sol, st, bar, time_left=time_left)
         after = prep["values"]
-        fragile = better(before, after, FLYING_TOL) and prep["fragile"]
-        taken = better(before, after, FLYING_TOL) and not fragile
+        improved = better(before, after, FLYING_TOL)
+        fragile = improved and prep["fragile"]
+        taken = improved and not fragile
         if fragile:
             status = (f"{status}; whole lap: its lap ({after[0]:.3f} s) spun the car from a start "
                       f"{st.spin_margin:g} m/s off, the sweeps' lap kept")

@@ -491,12 +491,11 @@ def test_the_auto_slip_bound_is_the_cars_own_above_the_floor(car):
         own = auto_slip_limit(car, v_top, st.slip_peak_factor)["slip_limit"]
         got = _slip_limit(st, model, inp)
         assert got["slip_limit"] == pytest.approx(max(own, st.slip_floor), rel=1e-12)
-        assert got["floored"] is (own < st.slip_floor)
         none = _slip_limit(MloaSettings(slip_floor=0.0), model, inp)
-        assert none["slip_limit"] == pytest.approx(own, rel=1e-12) and not none["floored"]
+        assert none["slip_limit"] == pytest.approx(own, rel=1e-12)
     # at 5 m/s this car's tyres peak early (~6.8 deg): the floor holds; at 80 m/s its own is larger
-    assert _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([5.0])))["floored"]
-    assert not _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([80.0])))["floored"]
+    assert _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([5.0])))["slip_limit"] == st.slip_floor
+    assert _slip_limit(st, model, SimpleNamespace(v_ref_nodes=np.array([80.0])))["slip_limit"] > st.slip_floor
     fixed = _slip_limit(MloaSettings(slip_limit=0.3, slip_floor=0.5), model,
                         SimpleNamespace(v_ref_nodes=[80.0]))
     assert fixed == {"slip_limit": 0.3}
