@@ -502,8 +502,13 @@ def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool =
         control_s, u_tb, s`` and ``histories`` (states and signals along the
         lap, :data:`OUTPUT_NAMES`), ``iterations_log``.
     """
+    from threadpoolctl import threadpool_limits
+
     error = None
-    with tempfile.TemporaryDirectory(prefix="inerter_mloa_jit_") as jit_dir:
+    # one BLAS thread: the lap must not depend on the machine's core count (the high-downforce
+    # car's config lap came out 96.157 s with OpenBLAS on two threads, 96.099 s on one;
+    # docs/lts.md session 21); the solve's vectors are too short for threads to pay
+    with tempfile.TemporaryDirectory(prefix="inerter_mloa_jit_") as jit_dir, threadpool_limits(limits=1):
         try:
             result = _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_dir, warm)
         except InerterError as exc:    # one-line errors: drop the frames that hold the jit'ed code

@@ -501,3 +501,26 @@ def test_the_auto_slip_bound_is_the_cars_own_above_the_floor(car):
     assert fixed == {"slip_limit": 0.3}
     with pytest.raises(InputError, match=r"mloa.slip_floor"):
         MloaSettings.from_config(ConfigNode({"slip_floor": "2 rad"}, "lts.yaml", "mloa"))
+
+
+def test_the_lap_is_solved_on_one_blas_thread(monkeypatch):
+    """The lap does not depend on the machine's core count: the solve runs with the BLAS
+    thread pools at one thread whatever the caller set (two threads changed the high-downforce
+    car's config lap by 58 ms, docs/lts.md session 21)."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    import inerter.solver.ocp.mloa as M
+
+    seen = {}
+
+    def record(*args, **kwargs):
+        seen["threads"] = [pool["num_threads"] for pool in threadpool_info()]
+        return {"lap_time_s": 1.0}
+
+    monkeypatch.setattr(M, "_solve_mloa", record)
+    with threadpool_limits(limits=2):
+        before = [pool["num_threads"] for pool in threadpool_info()]
+        assert M.solve_mloa(None, None, {}) == {"lap_time_s": 1.0}
+        after = [pool["num_threads"] for pool in threadpool_info()]
+    assert 2 in before and after == before           # (the caller's two threads, given back)
+    assert seen["threads"] and all(n == 1 for n in seen["threads"])
