@@ -183,10 +183,10 @@ class MloaSettings:
         generic car (its rear tyres peak at 8.6 deg at 45 m/s); the floor, 0.2 rad, for the
         high-downforce car (1.35 x: 0.179 rad, 7.6 deg at 76 m/s) and for the F1 config's
         ellipse (0.141 rad, 6.0 deg); a car whose tyres peak later gets a larger bound.
-        Sessions 7-19: 0.3 rad fixed, at which the
-        rear slid at 17-21 deg out of Norisring's last hairpin and those windows' solutions sat
-        on a spin cliff; session 20: 0.2 rad fixed (docs/lts.md, sessions 6-7, 20 and 21).  The
-        lap reports the bound it used (``slip_limit_rad``).
+        Sessions 7-19: 0.3 rad fixed, at which the rear slid at 17-21 deg out of Norisring's
+        last hairpin and those windows' solutions sat on a spin cliff; session 20: 0.2 rad
+        fixed (docs/lts.md, sessions 6-7, 20 and 21).  The lap reports the bound it used
+        (``slip_limit_rad``).
     slip_floor : float
         ``slip_limit: auto``: the least bound [rad] (0.2: session 20's fixed bound, which the
         25 database circuits, the Bahrain-like lap and the high-downforce car ran at).  At
@@ -537,12 +537,9 @@ def _slip_limit(st: MloaSettings, model: SingleTrackModel, inp: LapInputs) -> di
     ``slip_floor``)."""
     if st.slip_limit != "auto":
         return {"slip_limit": float(st.slip_limit)}
-    car = getattr(model.parts, "car", None)
-    if car is None:
-        raise InputError("slip_limit auto needs the lap car's tyres; this model has none",
-                         field="mloa.slip_limit", expected="a bound in rad")
     from inerter.solver.ocp.mloa_vehicle import auto_slip_limit
-    out = auto_slip_limit(car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
+
+    out = auto_slip_limit(model.parts.car, float(np.max(inp.v_ref_nodes)), st.slip_peak_factor)
     return dict(out, slip_limit=max(out["slip_limit"], float(st.slip_floor)))
 
 

@@ -301,7 +301,8 @@ def auto_slip_limit(car, v_max: float, factor: float, n_speeds: int = 25) -> dic
     The slip angle of either axle's peak pure lateral force
     (:func:`~inerter.model.vehicle.tyre.peak_slip_angle`) at the quasi-static wheel loads of
     the single-track model (half the axle's static load plus its downforce at the ride heights
-    of :func:`~inerter.model.vehicle.loads.aero_state`) from standstill to ``v_max``; the
+    of :func:`~inerter.model.vehicle.loads.aero_state`: :func:`~inerter.model.vehicle.loads.car_wheel_loads`
+    without acceleration) from standstill to ``v_max``; the
     largest of these, times ``factor``.  A tyre's peak moves with load (the generic car's from
     6.8 deg at rest to 8.6 deg at 45 m/s), so the bound follows the car's own tyres and speeds.
 
@@ -327,18 +328,14 @@ def auto_slip_limit(car, v_max: float, factor: float, n_speeds: int = 25) -> dic
         When a tyre's lateral force still rises at 0.6 rad (34 deg) at a load of the lap: the
         bound must then be given (``mloa.slip_limit``).
     """
-    from inerter.model.vehicle.loads import aero_state
+    from inerter.model.vehicle.loads import car_wheel_loads
     from inerter.model.vehicle.tyre import peak_slip_angle
 
     v = np.linspace(0.0, max(float(v_max), 0.0), int(n_speeds))
-    aero = aero_state(car, v)
-    l = car.wheelbase
-    mg = car.mass * car.gravity
-    loads = {"front": 0.5 * (mg * car.lr / l + np.asarray(aero["down_front"], float)),
-             "rear": 0.5 * (mg * car.lf / l + np.asarray(aero["down_rear"], float))}
+    front, _, rear, _ = car_wheel_loads(car, v, 0.0, 0.0)      # (no acceleration: one wheel each)
     best = {"peak": -1.0}
-    for axle, tyre in (("front", car.tyre_front), ("rear", car.tyre_rear)):
-        fz = np.maximum(loads[axle], CarParts.FZ_FLOOR)
+    for axle, tyre, fz in (("front", car.tyre_front, front), ("rear", car.tyre_rear, rear)):
+        fz = np.asarray(fz, float)
         peaks = peak_slip_angle(tyre, fz)
         if np.isnan(peaks).any():
             raise InputError(f"the {axle} tyres of {car.name!r} have no lateral-force peak below "
