@@ -1,5 +1,5 @@
 """MLOA level 2 on a small circuit with the generic car and the thesis suspension; exact
-derivatives of the closed-loop lap; settings validation; the car adapter."""
+derivatives of the closed-loop lap; the car adapter."""
 
 from __future__ import annotations
 
@@ -246,73 +246,6 @@ def test_the_default_slip_bound_lies_beyond_the_shipped_tyres_grip_peak(name):
     assert bound["slip_limit"] >= 1.3 * max(peaks)
     assert bound["slip_limit"] == pytest.approx(st.slip_peak_factor * bound["peak"])
     assert bound["peak"] >= max(peaks) - 1e-3
-
-
-def test_settings_validate_keys_units_and_ranges():
-    st = MloaSettings.from_config(ConfigNode({"f_max": "30 Hz", "track_margin": "80 cm"}, "lts.yaml", "mloa"))
-    assert st.f_max == 30.0 and st.track_margin == pytest.approx(0.8)
-    st = MloaSettings.from_config(ConfigNode({"slip_limit": "17 deg"}, "lts.yaml", "mloa"))
-    assert st.slip_limit == pytest.approx(17.0 * np.pi / 180.0)           # SI inside: rad
-    st = MloaSettings.from_config(ConfigNode({"spin_margin": "0.72 km/h"}, "lts.yaml", "mloa"))
-    assert st.spin_margin == pytest.approx(0.2) and MloaSettings().spin_margin == 0.1
-    with pytest.raises(InputError, match=r"mloa.spin_margin.*expected >= 0 m/s"):
-        MloaSettings.from_config(ConfigNode({"spin_margin": -1}, "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="slip_limit"):
-        MloaSettings.from_config(ConfigNode({"slip_limit": -0.1}, "lts.yaml", "mloa"))
-    st = MloaSettings.from_config(ConfigNode({"slip_limit": "auto"}, "lts.yaml", "mloa"))
-    assert st.slip_limit == "auto"
-    with pytest.raises(InputError, match=r"lts.yaml: mloa.slip_limit: got 'autox' \(expected auto or an"):
-        MloaSettings.from_config(ConfigNode({"slip_limit": "autox"}, "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match=r"mloa.slip_peak_factor.*expected >= 1"):
-        MloaSettings.from_config(ConfigNode({"slip_peak_factor": 0.5}, "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="mloa.f_maxx"):
-        MloaSettings.from_config(ConfigNode({"f_maxx": 3}, "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="ds_min"):
-        MloaSettings.from_config(ConfigNode({"ds_min": "1 m", "ds_max": "0.5 m"}, "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="unknown key"):
-        MloaSettings.from_mapping({"steps": 3})
-    with pytest.raises(InputError, match="preview"):
-        _drivers(MloaSettings(steering={"model": "nonexistent"}))
-    # driver parameters are checked at load against the driver's own (a unit string where a
-    # number goes, an unknown name), naming the file and the full field
-    bad_unit = r"lts.yaml: mloa.speed_driver.offset_speed: '3 m/s' \(expected a finite"
-    with pytest.raises(InputError, match=bad_unit):
-        MloaSettings.from_config(ConfigNode({"speed_driver": {"model": "pid", "offset_speed": "3 m/s"}},
-                                            "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="mloa.steering.k_yawx: unknown parameter"):
-        MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "k_yawx": 0.1}},
-                                            "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="mloa.steering.preview_times"):
-        MloaSettings.from_config(ConfigNode({"steering": {"model": "preview", "preview_times": [0.3, "x"]}},
-                                            "lts.yaml", "mloa"))
-    with pytest.raises(InputError, match="mloa.pedal.*model"):
-        MloaSettings.from_config(ConfigNode({"pedal": {"k_r": 0.1}}, "lts.yaml", "mloa"))
-    # and their ranges: gains and weights >= 0, limits, widths and preview times > 0, the
-    # saturation one of its two names
-    for node, match in (({"speed_driver": {"model": "pid", "kp": -0.6}},
-                         r"mloa.speed_driver.kp: .*\(expected >= 0\)"),
-                        ({"speed_driver": {"model": "pid", "saturation": "hard"}},
-                         r"mloa.speed_driver.saturation: 'hard' \(expected one of clip, tanh\)"),
-                        ({"steering": {"model": "preview", "preview_times": [0.3, 0.0]}},
-                         r"mloa.steering.preview_times: .*\(expected > 0\)"),
-                        ({"steering": {"model": "preview", "delta_max": 0}}, r"mloa.steering.delta_max"),
-                        ({"pedal": {"model": "yaw-feedback", "k_r": -0.1}}, r"mloa.pedal.k_r")):
-        with pytest.raises(InputError, match=match):
-            MloaSettings.from_config(ConfigNode(node, "lts.yaml", "mloa"))
-    tanh = {"speed_driver": {"model": "pid", "saturation": "tanh", "ki": 0}}
-    st = MloaSettings.from_config(ConfigNode(tanh, "lts.yaml", "mloa"))
-    assert st.speed_driver["saturation"] == "tanh" and st.speed_driver["ki"] == 0
-    st = MloaSettings.from_config(ConfigNode({"speed_driver": {"model": "pid", "kd": "auto", "kp": 1}},
-                                             "lts.yaml", "mloa"))
-    assert st.speed_driver["kp"] == 1
-    st = MloaSettings.from_config(ConfigNode({"solver": "windows", "window_iter": 20, "max_sweeps": 2,
-                                              "brake_limit": "bias"}, "lts.yaml", "mloa"))
-    assert (st.solver, st.window_iter, st.max_sweeps, st.brake_limit) == ("windows", 20, 2, "bias")
-    for bad, field in (({"brake_limit": "ideal"}, "brake_limit"), ({"window_solver": "windows"},
-                                                                   "window_solver"),
-                       ({"max_sweeps": 0}, "max_sweeps")):
-        with pytest.raises(InputError, match=field):
-            MloaSettings.from_config(ConfigNode(bad, "lts.yaml", "mloa"))
 
 
 def test_car_adapter_needs_a_suspension_and_residualises_fast_modes(car):

@@ -18,7 +18,8 @@ from inerter.solver.ocp.mloa_periodic import (
     lap_eval_function,
     line_state,
 )
-from inerter.solver.ocp.mloa_windows import WindowProblem, first_influence, window_plan
+from inerter.solver.ocp.mloa_window_nlp import WindowProblem
+from inerter.solver.ocp.mloa_windows import first_influence, window_plan
 
 
 @pytest.fixture(scope="module")
