@@ -273,6 +273,9 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                 x_chosen = prep["x_start"]
             lap_end, exc, fly = after[0], after[3], after[4]
             status = f"{status}; whole lap: {prep['return_status']}"
+            if len(prep["held"]):
+                status += (f" ({len(prep['held'])} decisions held at the sweeps' values where its first lap "
+                           f"spun the car from a start {st.spin_margin:g} m/s off)")
         elif prep["success"] and (converged or rep.get("handed_over")):
             # the whole-lap solver's own test finds the sweeps' lap stationary (no descent from
             # it, or its stall test met without a better lap: Norisring and YasMarina, session
@@ -285,6 +288,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         polish_report = {"taken": taken, "fragile": bool(fragile), "converged": bool(prep["success"]),
                          "status": str(prep["return_status"]), "iterations": int(prep["iterations"]),
                          "n_evaluations": int(prep["n_eval"]), "carries": int(prep["carries"]),
+                         "held": int(len(prep["held"])),
                          "lap_before_s": float(before[0]), "lap_after_s": float(after[0])}
         timings["polish"] = time.perf_counter() - t_mark
         if show:

@@ -19,6 +19,12 @@ import time
 import casadi as ca
 import numpy as np
 
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
+
+#: times the whole-lap solve is run again with more of the sweeps' decisions held where its lap
+#: sat on a spin edge (:func:`polish`)
+HOLD_TRIES = 2
+
 
 def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> dict:
     """Whole-lap L-BFGS-B from the window solver's lap ``y`` (report ``rep``).
@@ -28,6 +34,15 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     the start; ending faster costs it nothing), the start is carried to the end
     (:meth:`.mloa_periodic.PeriodicStart.carry`) and the solve goes on from there, within the
     one budget.
+
+    A lap that spins the car from a start ``spin_margin`` off where the sweeps' lap does not
+    (:func:`_fragile`: the windows' own test, which the whole-lap solve does not know) is not
+    the answer.  The solve is run again from the sweeps' lap with the decisions of the window
+    where that lap spun held at the sweeps' values (:func:`held_decisions`: those whose first
+    influence lies between the window's start and the spin), up to :data:`HOLD_TRIES` times,
+    each adding the window of its own lap's spin; each run has its own ``polish_iter`` budget.
+    Norisring (docs/lts.md, session 22): the whole lap put the last hairpin's exit on the edge of
+    a power-on spin; with that corner held it finds another descent.
 
     Parameters
     ----------
@@ -40,7 +55,7 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
         Its chosen decision.
     st : MloaSettings
         ``polish_iter`` is the budget; the penalties, ``tol``, ``gtol`` and ``stall_iter`` are
-        the whole-lap solver's.
+        the whole-lap solver's; ``spin_margin`` the start-speed change a lap must survive.
     bar : callable
         The progress-bar factory (``bar(name, total=...)``).
     time_left : float
@@ -52,14 +67,48 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
         ``y`` and ``x_start`` (the lap and its start), ``values`` (``(lap, rms, cost, max excess,
         flying)``), ``success`` (the last solve's stall test met and, periodic, the lap ending as
         it starts), ``return_status``, ``iterations`` (= ``len(history)``), ``n_eval``, ``carries``,
-        ``history`` (the solves' iterates, numbered from 0, without their starts) and ``fragile``
-        (its lap spins the car from a start ``spin_margin`` off and the sweeps' lap does not:
-        :func:`_fragile`; the caller keeps the sweeps' lap).
+        ``history`` (the solves' iterates, numbered from 0, without their starts), ``held`` (the
+        decisions held at the sweeps' values in the run returned) and ``fragile`` (its lap spins
+        the car from a start ``spin_margin`` off and the sweeps' lap does not; the caller keeps
+        the sweeps' lap).
     """
-    from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
+    y = np.array(y, float)
+    t_end = time.perf_counter() + time_left if time_left > 0 else np.inf
+    totals = {"n_eval": 0, "carries": 0, "history": []}
+    held = np.zeros(len(y), bool)
+    out: dict = {}
+    for attempt in range(HOLD_TRIES + 1):
+        if attempt and time.perf_counter() >= t_end:
+            break
+        name = "mloa: whole lap" + (f", {int(held.sum())} decisions held off a spin edge" if attempt else "")
+        run = _whole_lap(nlp, rep, y, st, bar, name, t_end, held, totals)
+        if attempt == 0 or not run["fragile"] or better(out["values"], run["values"], FLYING_TOL):
+            # a held run replaces the run before it only as a robust lap or a cheaper one
+            out = run
+        if not run["fragile"]:
+            break
+        k = spin_step(nlp, run["y"], run["x_start"], st.spin_margin)
+        more = held_decisions(nlp.inp, k) if k is not None else np.zeros(0, int)
+        more = more[(more < len(held)) & ~held[more]]
+        if len(more) == 0:
+            break
+        held = held.copy()
+        held[more] = True
+    out.update(iterations=len(totals["history"]), n_eval=totals["n_eval"], carries=totals["carries"],
+               history=totals["history"])
+    return out
+
+
+def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, held: np.ndarray,
+               totals: dict) -> dict:
+    """One whole-lap run of :func:`polish` from the sweeps' lap ``y`` and start, the decisions
+    ``held`` fixed at their values in ``y``; adds its evaluations, carries and iterates to
+    ``totals``."""
     from inerter.solver.ocp.mloa_periodic import PeriodicStart, lap_eval_function
 
-    whole = dataclasses.replace(nlp, y0=np.array(y, float))
+    lb, ub = np.array(nlp.lb, float), np.array(nlp.ub, float)
+    lb[held], ub[held] = y[held], y[held]
+    whole = dataclasses.replace(nlp, y0=np.array(y, float), lb=lb, ub=ub)
     x_start = rep.get("x_start")
     if x_start is not None and nlp.p is not None:
         whole.x_start = np.array(x_start, float)
@@ -68,21 +117,22 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     if st.periodic_start and nlp.p is not None and nlp.x_end is not None:
         F = lap_eval_function(nlp, st.q1, st.q2)
         periodic = PeriodicStart(whole, F, nlp.line_reset)
-    budget, n_eval, carries, history = int(st.polish_iter), 0, 0, []
-    t_end = time.perf_counter() + time_left if time_left > 0 else np.inf
+    budget, carries = int(st.polish_iter), 0
     out: dict = {"y": np.array(y, float), "values": rep["evaluate"](y), "success": False,
                  "x_start": None if whole.x_start is None else np.array(whole.x_start),
                  "return_status": "no time left for the whole lap"}
     best: dict | None = None       # the cheapest flying lap within the track of the solves
-    with bar("mloa: whole lap", total=budget + 1) as task:
+    with bar(name, total=budget + 1) as task:
         while budget > 0 and time.perf_counter() < t_end:
             left = t_end - time.perf_counter() if np.isfinite(t_end) else 0.0
             sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=left)
             r = NLP_SOLVERS["lbfgsb"](whole, sub, task)
             # the recorder's first entry is the solve's start (the lap before it)
             steps = r["recorder"].history[1:]
-            budget, n_eval = budget - max(len(steps), 1), n_eval + int(r.get("n_eval", 0))
-            history += [dict(h, iteration=len(history) + k) for k, h in enumerate(steps)]
+            budget -= max(len(steps), 1)
+            totals["n_eval"] += int(r.get("n_eval", 0))
+            n0 = len(totals["history"])
+            totals["history"] += [dict(h, iteration=n0 + k) for k, h in enumerate(steps)]
             y_r = np.asarray(r["y"], float)
             vals = periodic.values(y_r) if periodic is not None else r["evaluate"](y_r)
             ends_as_starts = periodic is None or abs(vals[4]) <= FLYING_TOL
@@ -97,12 +147,49 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
                 break
             carries += 1
             whole.y0 = y_r
+    totals["carries"] += carries
     # a carried start can take the lap off the track: the cheapest valid lap of the solves is it
     if best is not None:
         out = best
-    out.update(iterations=len(history), n_eval=n_eval, carries=carries, history=history,
-               fragile=best is not None and _fragile(nlp, out, y, x_start, st.spin_margin))
+    out["held"] = np.flatnonzero(held)
+    out["fragile"] = best is not None and _fragile(nlp, out, y, x_start, st.spin_margin)
     return out
+
+
+def spin_step(nlp, y: np.ndarray, x_start, margin: float) -> int | None:
+    """The first RK4 step [-] whose state is not finite when decision ``y`` drives the whole lap
+    from ``x_start`` with the speed ``margin`` higher or lower (the earlier of the two), None when
+    both stay finite (:func:`.mloa_robust.speed_perturbed`)."""
+    from inerter.solver.ocp.mloa_nlp import simulate_stretch
+    from inerter.solver.ocp.mloa_robust import speed_perturbed
+
+    if x_start is None or margin <= 0:
+        return None
+    inp = nlp.inp
+    K, p, n_dec = inp.n_steps, inp.n_controls, inp.n_controls + inp.n_sections
+    first = None
+    for du in (margin, -margin):
+        x = speed_perturbed(x_start, du)
+        X = np.asarray(simulate_stretch(nlp, np.asarray(y, float), x, 0, K, p, n_dec))
+        bad = ~np.all(np.isfinite(X), axis=0)
+        if bad.any():
+            k = int(np.argmax(bad))
+            first = k if first is None else min(first, k)
+    return first
+
+
+def held_decisions(inp, k: int) -> np.ndarray:
+    """The decisions [-] of the window step ``k`` lies in (:func:`.mloa_windows.window_plan`: from
+    the window's start, before the corner's braking point, to the next window's) whose first
+    influence on the lap (:func:`.mloa_windows.first_influence`) lies between that start and
+    ``k``: the corner's braking, turn-in and exit as far as the car got."""
+    from inerter.solver.ocp.mloa_windows import first_influence, window_plan
+
+    n_dec = inp.n_controls + inp.n_sections
+    plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
+    a = next((a for a, b, _ in plan if a <= k < b), plan[-1][0])
+    first = first_influence(inp, n_dec)
+    return np.flatnonzero((first >= a) & (first <= k))
 
 
 def _fragile(nlp, out: dict, y: np.ndarray, x_start, margin: float) -> bool:

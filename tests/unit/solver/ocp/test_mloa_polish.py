@@ -87,7 +87,7 @@ def test_a_lap_the_whole_lap_solve_finds_stationary_is_converged_if_the_sweeps_s
     def stationary(nlp, rep, y, st, bar, time_left=0.0):
         return {"y": np.array(y, float), "x_start": None, "values": rep["evaluate"](y), "success": True,
                 "return_status": "converged: no descent", "iterations": iterations, "n_eval": 1,
-                "carries": 0, "history": []}
+                "carries": 0, "history": [], "held": np.zeros(0, int), "fragile": False}
 
     monkeypatch.setattr(mp, "polish", stationary)
     lap = solve_mloa(car, oval, {"window_iter": 10, "max_sweeps": 1, "split_sweeps": 0,
@@ -137,3 +137,90 @@ def test_a_fragile_whole_lap_is_not_taken_and_the_sweeps_lap_stays(car, oval, la
     assert "spun the car from a start 0.1 m/s off, the sweeps' lap kept" in lap["message"]
     assert lap["lap_time_s"] == pytest.approx(plain["lap_time_s"], rel=1e-12)
     assert laps[60]["polish"]["fragile"] is False
+
+
+def test_spin_step_is_the_first_step_either_perturbed_start_leaves_finite_states(monkeypatch):
+    import inerter.solver.ocp.mloa_nlp as mn
+    from inerter.model.vehicle.dynamics import IDX, STATE_NAMES
+    from inerter.solver.ocp.mloa_polish import spin_step
+
+    inp = type("Inp", (), {"n_steps": 50, "n_controls": 2, "n_sections": 1})()
+    nlp = type("Nlp", (), {"inp": inp})()
+    x = np.zeros(len(STATE_NAMES))
+    x[IDX["u"]], x[IDX["omega_f"]], x[IDX["omega_r"]] = 20.0, 60.0, 60.0
+    spins = {}          # start speed -> first step with a NaN (absent: none)
+
+    def stretch(nlp_, y, x_, a, e, p, n_dec):
+        assert (a, e, p, n_dec) == (0, 50, 2, 3)
+        X = np.zeros((len(x_), e - a))
+        k = spins.get(round(float(x_[IDX["u"]]), 6))
+        if k is not None:
+            X[3, k:] = np.nan
+        return X
+
+    monkeypatch.setattr(mn, "simulate_stretch", stretch)
+    assert spin_step(nlp, np.zeros(3), x, 0.1) is None
+    spins.update({20.1: 31, 19.9: 17})                     # both spin: the earlier step
+    assert spin_step(nlp, np.zeros(3), x, 0.1) == 17
+    spins.pop(19.9)
+    assert spin_step(nlp, np.zeros(3), x, 0.1) == 31
+    assert spin_step(nlp, np.zeros(3), x, 0.0) is None     # spin_margin 0: no test
+    assert spin_step(nlp, np.zeros(3), None, 0.1) is None  # no start state: no test
+
+
+def test_held_decisions_are_the_spinning_windows_up_to_the_spin(car, oval):
+    from lap_nlps import oval_nlp
+
+    from inerter.solver.ocp.mloa_polish import held_decisions
+    from inerter.solver.ocp.mloa_windows import first_influence, window_plan
+
+    _, inp, _, _ = oval_nlp(car, oval)
+    first = first_influence(inp, inp.n_controls + inp.n_sections)
+    plan = window_plan(inp.nodes, inp.v_ref_nodes, inp.n_steps)
+    assert len(plan) >= 2
+    for a, b, _ in plan:
+        before = set()
+        for k in np.linspace(a, b - 1, 5).astype(int):
+            D = held_decisions(inp, int(k))
+            assert np.all((first[D] >= a) & (first[D] <= k))
+            # every decision the window's stretch up to k sees first is held, none after k
+            np.testing.assert_array_equal(D, np.flatnonzero((first >= a) & (first <= k)))
+            assert before <= set(D.tolist())              # a later spin holds more
+            before = set(D.tolist())
+        assert before                                     # the window has decisions of its own
+
+
+def test_a_fragile_whole_lap_is_solved_again_with_the_spinning_window_held(car, oval, laps, monkeypatch):
+    """The first whole-lap run is fragile (monkeypatched), its spin at the middle of the lap: the
+    second run starts from the sweeps' lap with that window's decisions held at the sweeps'
+    values, and its robust lap is the answer."""
+    import inerter.solver.ocp.mloa_polish as mp
+
+    runs, sweeps_y = [], {}
+    real_whole = mp._whole_lap
+
+    def whole_lap(nlp, rep, y, st, bar, name, t_end, held, totals):
+        sweeps_y["y"] = np.array(y)
+        out = real_whole(nlp, rep, y, st, bar, name, t_end, held, totals)
+        out["fragile"] = not runs                       # the first run only
+        runs.append((name, held.copy(), out))
+        return out
+
+    monkeypatch.setattr(mp, "_whole_lap", whole_lap)
+    monkeypatch.setattr(mp, "spin_step", lambda nlp, y, x, m: nlp.inp.n_steps // 2)
+    quick = {"window_iter": 10, "max_sweeps": 2, "sweep_tol": 0.0, "polish_iter": 60}
+    lap = solve_mloa(car, oval, quick, ride=RIDE, progress=False)
+    assert len(runs) == 2 and not runs[0][1].any()
+    held = runs[1][1]
+    assert "decisions held off a spin edge" in runs[1][0] and held.any()
+    out = runs[1][2]
+    np.testing.assert_array_equal(out["held"], np.flatnonzero(held))
+    # the held decisions kept the sweeps' values; others moved
+    np.testing.assert_array_equal(out["y"][held], sweeps_y["y"][held])
+    assert np.any(out["y"][~held] != sweeps_y["y"][~held])
+    rep = lap["polish"]
+    assert rep["held"] == int(held.sum()) and rep["fragile"] is False
+    if rep["taken"]:
+        assert "decisions held at the sweeps' values" in lap["message"]
+        assert lap["lap_time_s"] == pytest.approx(rep["lap_after_s"], rel=1e-12)
+    assert laps[60]["polish"]["held"] == 0                # a lap that was not fragile held nothing
