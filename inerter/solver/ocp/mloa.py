@@ -276,11 +276,12 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
             if len(prep["held"]):
                 status += (f" ({len(prep['held'])} decisions held at the sweeps' values where its first lap "
                            f"spun the car from a start {st.spin_margin:g} m/s off)")
-        elif prep["success"] and (converged or rep.get("handed_over")):
+        elif prep["success"] and not len(prep["held"]) and (converged or rep.get("handed_over")):
             # the whole-lap solver's own test finds the sweeps' lap stationary (no descent from
             # it, or its stall test met without a better lap: Norisring and YasMarina, session
             # 18, 6 iterations); when the sweeps, too, stopped on their gain (tol or sweep_tol),
-            # not on max_sweeps or the time, the lap is converged
+            # not on max_sweeps or the time, the lap is converged (not when the run that says so
+            # held some of the sweeps' decisions: it is stationary in the others only)
             converged = True
             status = f"{status}; whole lap: stationary at the sweeps' lap ({prep['return_status']})"
         rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")

@@ -75,19 +75,21 @@ def test_sweep_tol_hands_the_lap_to_the_whole_lap_solve_after_one_unsplit_sweep(
     assert len({w["sweep"] for w in laps[0]["windows"] if not w.get("split")}) == 2
 
 
-@pytest.mark.parametrize("sweep_tol, converged, iterations",
-                         [(0.1, True, 0), (0.0, False, 0), (0.1, True, 6), (0.0, False, 6)])
+@pytest.mark.parametrize("sweep_tol, converged, iterations, held",
+                         [(0.1, True, 0, 0), (0.0, False, 0, 0), (0.1, True, 6, 0), (0.0, False, 6, 0),
+                          (0.1, False, 6, 3)])
 def test_a_lap_the_whole_lap_solve_finds_stationary_is_converged_if_the_sweeps_stopped_on_their_gain(
-        car, oval, monkeypatch, sweep_tol, converged, iterations):
+        car, oval, monkeypatch, sweep_tol, converged, iterations, held):
     # the whole-lap solver finds no descent from the sweeps' lap (Norisring, session 12), or its
     # stall test holds after a few iterations without a better lap (session 18): the lap is
-    # converged when the sweeps handed it over (sweep_tol), not when they ran out (max_sweeps)
+    # converged when the sweeps handed it over (sweep_tol), not when they ran out (max_sweeps),
+    # and not when the run that found it stationary held some decisions (session 22)
     import inerter.solver.ocp.mloa_polish as mp
 
     def stationary(nlp, rep, y, st, bar, time_left=0.0):
         return {"y": np.array(y, float), "x_start": None, "values": rep["evaluate"](y), "success": True,
                 "return_status": "converged: no descent", "iterations": iterations, "n_eval": 1,
-                "carries": 0, "history": [], "held": np.zeros(0, int), "fragile": False}
+                "carries": 0, "history": [], "held": np.arange(held), "fragile": False}
 
     monkeypatch.setattr(mp, "polish", stationary)
     lap = solve_mloa(car, oval, {"window_iter": 10, "max_sweeps": 1, "split_sweeps": 0,
