@@ -41,8 +41,9 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     where that lap spun held at the sweeps' values (:func:`held_decisions`: those whose first
     influence lies between the window's start and the spin), up to :data:`HOLD_TRIES` times,
     each adding the window of its own lap's spin; each run has its own ``polish_iter`` budget.
-    Norisring (docs/lts.md, session 22): the whole lap put the last hairpin's exit on the edge of
-    a power-on spin; with that corner held it finds another descent.
+    Norisring (ISO B; docs/lts.md, sessions 21 and 22): the whole lap had put the last hairpin's
+    exit on the edge of a power-on spin; with the decisions of the window it spun in held, the
+    second run found a lap 54 ms faster than the sweeps' that survives the test, converged.
 
     Parameters
     ----------
