@@ -90,10 +90,9 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
             break
         k = spin_step(nlp, run["y"], run["x_start"], st.spin_margin)
         more = held_decisions(nlp.inp, k) if k is not None else np.zeros(0, int)
-        more = more[(more < len(held)) & ~held[more]]
+        more = more[~held[more]]
         if len(more) == 0:
             break
-        held = held.copy()
         held[more] = True
     out.update(iterations=len(totals["history"]), n_eval=totals["n_eval"], carries=totals["carries"],
                history=totals["history"])
@@ -159,24 +158,15 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
 
 def spin_step(nlp, y: np.ndarray, x_start, margin: float) -> int | None:
     """The first RK4 step [-] whose state is not finite when decision ``y`` drives the whole lap
-    from ``x_start`` with the speed ``margin`` higher or lower (the earlier of the two), None when
-    both stay finite (:func:`.mloa_robust.speed_perturbed`)."""
-    from inerter.solver.ocp.mloa_nlp import simulate_stretch
-    from inerter.solver.ocp.mloa_robust import speed_perturbed
+    from ``x_start`` with the speed ``margin`` higher or lower (:func:`.mloa_robust.first_spin`
+    over the whole lap), None when both stay finite or there is no start to perturb."""
+    from inerter.solver.ocp.mloa_robust import first_spin
 
-    if x_start is None or margin <= 0:
+    if x_start is None:
         return None
     inp = nlp.inp
     K, p, n_dec = inp.n_steps, inp.n_controls, inp.n_controls + inp.n_sections
-    first = None
-    for du in (margin, -margin):
-        x = speed_perturbed(x_start, du)
-        X = np.asarray(simulate_stretch(nlp, np.asarray(y, float), x, 0, K, p, n_dec))
-        bad = ~np.all(np.isfinite(X), axis=0)
-        if bad.any():
-            k = int(np.argmax(bad))
-            first = k if first is None else min(first, k)
-    return first
+    return first_spin(nlp, np.asarray(y, float), np.asarray(x_start, float), 0, K, p, n_dec, margin)
 
 
 def held_decisions(inp, k: int) -> np.ndarray:

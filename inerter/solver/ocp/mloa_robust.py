@@ -51,17 +51,28 @@ def speed_perturbed(x: np.ndarray, du: float) -> np.ndarray:
     return x
 
 
+def first_spin(nlp, y: np.ndarray, x: np.ndarray, a: int, e: int, p: int, n_dec: int,
+               margin: float = SPIN_MARGIN) -> int | None:
+    """The first step [-] of ``a..e-1`` whose state is not finite when decision ``y`` drives the
+    car from ``x`` with the speed ``+margin`` or ``-margin`` [m/s] (the earlier of the two); None
+    when both stay finite (or ``margin`` is 0)."""
+    if e <= a or margin <= 0:
+        return None
+    first = None
+    for du in (margin, -margin):
+        X = np.asarray(simulate_stretch(nlp, y, speed_perturbed(x, du), a, e, p, n_dec))
+        bad = ~np.all(np.isfinite(X), axis=0)
+        if bad.any():
+            k = a + int(np.argmax(bad))
+            first = k if first is None else min(first, k)
+    return first
+
+
 def survives(nlp, y: np.ndarray, x: np.ndarray, a: int, e: int, p: int, n_dec: int,
              margin: float = SPIN_MARGIN) -> bool:
     """True when decision ``y`` keeps every state finite from steps ``a`` to ``e`` driven from
-    ``x`` with the speed ``+margin`` and ``-margin`` [m/s]."""
-    if e <= a or margin <= 0:
-        return True
-    for du in (margin, -margin):
-        X = simulate_stretch(nlp, y, speed_perturbed(x, du), a, e, p, n_dec)
-        if not np.isfinite(np.asarray(X)).all():
-            return False
-    return True
+    ``x`` with the speed ``+margin`` and ``-margin`` [m/s] (:func:`first_spin` finds none)."""
+    return first_spin(nlp, y, x, a, e, p, n_dec, margin) is None
 
 
 def window_feasible(values) -> bool:
@@ -122,4 +133,4 @@ def robust_solution(nlp, y: np.ndarray, D: np.ndarray, y0: np.ndarray, y_w: np.n
     return y0, f"; kept the start point: the solution spun the car from a start {margin:g} m/s off", cost0
 
 
-__all__ = ["SPIN_MARGIN", "speed_perturbed", "survives", "robust_solution", "window_feasible"]
+__all__ = ["SPIN_MARGIN", "speed_perturbed", "first_spin", "survives", "robust_solution", "window_feasible"]

@@ -142,7 +142,7 @@ def test_a_fragile_whole_lap_is_not_taken_and_the_sweeps_lap_stays(car, oval, la
 
 
 def test_spin_step_is_the_first_step_either_perturbed_start_leaves_finite_states(monkeypatch):
-    import inerter.solver.ocp.mloa_nlp as mn
+    import inerter.solver.ocp.mloa_robust as mr
     from inerter.model.vehicle.dynamics import IDX, STATE_NAMES
     from inerter.solver.ocp.mloa_polish import spin_step
 
@@ -160,7 +160,7 @@ def test_spin_step_is_the_first_step_either_perturbed_start_leaves_finite_states
             X[3, k:] = np.nan
         return X
 
-    monkeypatch.setattr(mn, "simulate_stretch", stretch)
+    monkeypatch.setattr(mr, "simulate_stretch", stretch)
     assert spin_step(nlp, np.zeros(3), x, 0.1) is None
     spins.update({20.1: 31, 19.9: 17})                     # both spin: the earlier step
     assert spin_step(nlp, np.zeros(3), x, 0.1) == 17
