@@ -238,8 +238,18 @@ class _Stop(Exception):
     """Raised inside the cost function when the wall-clock limit is reached."""
 
 
-def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
-    """Exterior-penalty L-BFGS-B (see module docstring).  Returns the solver report."""
+class _Stalled(Exception):
+    """Raised inside the cost function when the last ``stall_eval`` evaluations gained nothing
+    (:func:`eval_stalled`)."""
+
+
+def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
+    """Exterior-penalty L-BFGS-B (see module docstring).  Returns the solver report.
+
+    ``stall_eval`` > 0: converged also when the last ``stall_eval`` evaluations lowered the
+    penalised cost by less than ``st.tol`` (relative; :func:`eval_stalled`), the whole-lap
+    solve's ``MloaSettings.polish_stall_eval``.
+    """
     from scipy.optimize import minimize
 
     P, pv = nlp.params()
@@ -274,19 +284,24 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
     n_eval = [0]
     out0 = F(nlp.y0)       # the start, evaluated once: its value and slope are the first "good" pair
     good = [float(out0[0]), np.asarray(out0[1], float).ravel()]
+    lowest = [float(out0[0])]   # the lowest merit after each evaluation (stall_eval), [0]: the start
 
     def fun(y):
         if time.perf_counter() > t_end:
             raise _Stop
         n_eval[0] += 1
+        if stall_eval and eval_stalled(lowest, st.tol, stall_eval):
+            raise _Stalled
         out = [np.asarray(v, float).ravel() for v in F(y)]
         j, g = float(out[0][0]), out[1]
         if not (np.isfinite(j) and np.all(np.isfinite(g))):
             # the car spun (the distance-domain model has no time left): a clearly worse value
             # with the last good slope makes the line search bracket and shorten the step
             f_ok, g_ok = good
+            lowest.append(lowest[-1])
             return f_ok + max(1.0, 0.1 * abs(f_ok)), g_ok
         good[:] = [j, g]
+        lowest.append(min(lowest[-1], j))
         cache[y.tobytes()] = (tuple(float(v[0]) for v in (out[2], out[3], out[4], out[5], out[6])), j)
         return j, g
 
@@ -367,6 +382,11 @@ def solve_lbfgsb(nlp: LapNlp, st, task) -> dict:
                 break
     except _Stop:
         status = "time limit reached"
+    except _Stalled:
+        success = True
+        status = (f"converged: the penalised cost fell by less than {st.tol:g} (relative) over the "
+                  f"last {stall_eval} evaluations (failed line searches at a kink of the lap)")
+        n_eval[0] -= 1      # (the evaluation asked for was not made)
     return {"success": success, "return_status": status, "recorder": rec, "n_eval": n_eval[0],
             "restarts": restarts, "y": rec.choice(), "evaluate": evaluate}
 
@@ -403,6 +423,22 @@ def _kick(fun, y: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray | No
 #: scipy's own relative-reduction test per iteration, left at machine level: a single short
 #: line-search step is no sign of convergence on this problem (see :func:`stalled`)
 FTOL = 1e-13
+
+
+def eval_stalled(lowest: list[float], tol: float, window: int) -> bool:
+    """True when the last ``window`` evaluations lowered the lowest merit by less than ``tol``
+    (relative); ``lowest[i]`` is the lowest merit after ``i`` evaluations (``lowest[0]``: the start).
+
+    :func:`stalled` counts iterations.  Where the line searches fail at a kink, an iteration can
+    cost dozens of evaluations, and the restarts and backtracking kicks of
+    :func:`solve_lbfgsb` more: the whole-lap solve of a warm-started lap (Bahrain-like,
+    inertance x 2; docs/lts.md session 23) made 5 iterations in 181 evaluations (55 s) that
+    lowered the cost by 6e-6 (relative) in all.  Counting evaluations ends that at the window.
+    """
+    if len(lowest) <= window:
+        return False
+    old, new = lowest[-window - 1], lowest[-1]
+    return (old - new) <= tol * max(abs(new), 1.0)
 
 
 def stalled(merits: list[float], tol: float, window: int) -> bool:

@@ -19,7 +19,7 @@ import time
 import casadi as ca
 import numpy as np
 
-from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, solve_lbfgsb
 
 #: times the whole-lap solve is run again with more of the sweeps' decisions held where its lap
 #: sat on a spin edge (:func:`polish`)
@@ -55,8 +55,9 @@ def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> di
     y : array
         Its chosen decision.
     st : MloaSettings
-        ``polish_iter`` is the budget; the penalties, ``tol``, ``gtol`` and ``stall_iter`` are
-        the whole-lap solver's; ``spin_margin`` the start-speed change a lap must survive.
+        ``polish_iter`` is the budget; the penalties, ``tol``, ``gtol``, ``stall_iter`` and
+        ``polish_stall_eval`` (its evaluation window) are the whole-lap solver's;
+        ``spin_margin`` the start-speed change a lap must survive.
     bar : callable
         The progress-bar factory (``bar(name, total=...)``).
     time_left : float
@@ -126,7 +127,7 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
         while budget > 0 and time.perf_counter() < t_end:
             left = t_end - time.perf_counter() if np.isfinite(t_end) else 0.0
             sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=left)
-            r = NLP_SOLVERS["lbfgsb"](whole, sub, task)
+            r = solve_lbfgsb(whole, sub, task, stall_eval=st.polish_stall_eval)
             # the recorder's first entry is the solve's start (the lap before it)
             steps = r["recorder"].history[1:]
             budget -= max(len(steps), 1)

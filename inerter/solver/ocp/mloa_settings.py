@@ -212,6 +212,15 @@ class MloaSettings:
         with the 0.2-rad slip bound YasMarina's whole lap (ISO B) was still going down at 250
         (144.55 -> 144.13 s) and converged at 309 (144.05 s); the other 24 database circuits
         converge within 226 and do not change.
+    polish_stall_eval : int
+        The whole-lap solve is converged also when its last ``polish_stall_eval`` evaluations
+        lowered the penalised cost by less than ``tol`` (relative;
+        :func:`.mloa_nlp.eval_stalled`; 0: only the iteration tests).  Where its line searches
+        fail at a kink of the lap, one iteration can take dozens of evaluations and the restarts
+        more: warm from the Bahrain-like base lap, inertance x 2's whole lap made 5 iterations
+        in 181 evaluations (55 s, more than the sweeps) for a 6e-6 lower cost.  A productive
+        whole lap takes 1.1-1.3 evaluations per iteration (the base lap: 112 in 131), so 40 is
+        some 30 iterations' worth of evaluations (docs/lts.md session 23).
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
@@ -295,6 +304,7 @@ class MloaSettings:
     split_sweeps: int = 1
     shift_blend: float = 0.3
     polish_iter: int = 400
+    polish_stall_eval: int = 40
     sweep_tol: float = 0.0
     load_modes: bool = True
 
@@ -368,6 +378,7 @@ class MloaSettings:
             split_sweeps=node.integer("split_sweeps", d.split_sweeps, min=0, max=20),
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
             polish_iter=node.integer("polish_iter", d.polish_iter, min=0, max=10000),
+            polish_stall_eval=node.integer("polish_stall_eval", d.polish_stall_eval, min=0, max=100000),
             load_modes=node.boolean("load_modes", d.load_modes),
             sweep_tol=node.quantity("sweep_tol", "1", d.sweep_tol, min=0.0, max=0.1),
         )

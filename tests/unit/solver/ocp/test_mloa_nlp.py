@@ -8,7 +8,14 @@ import pytest
 
 from inerter.model.vehicle.dynamics import IDX, STATE_NAMES
 from inerter.solver.ocp.mloa import MloaSettings
-from inerter.solver.ocp.mloa_nlp import NLP_SOLVERS, SPEED_STATES, LapNlp, start_state
+from inerter.solver.ocp.mloa_nlp import (
+    NLP_SOLVERS,
+    SPEED_STATES,
+    LapNlp,
+    eval_stalled,
+    solve_lbfgsb,
+    start_state,
+)
 
 
 class _Task:
@@ -70,6 +77,45 @@ def test_lbfgsb_at_a_kink_with_no_descent_from_a_fresh_start_is_converged():
     assert rep["success"] and "no descent" in rep["return_status"], rep["return_status"]
     assert rep["restarts"] >= 1
     assert np.asarray(rep["y"], float)[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def _kinked() -> LapNlp:
+    """lap = 10 + max(y0, -2 y0) + 1e-9 y1: the minimum on the kink at y0 = 0 (y1's slope is far
+    below any tolerance)."""
+    y = ca.MX.sym("y", 2)
+    h = np.full(10, 0.1)
+    return LapNlp(y=y, lap=10.0 + ca.fmax(y[0], -2.0 * y[0]) + 1e-9 * y[1], rms=0.0 * y[1] + 0.1,
+                  excess=ca.DM(-np.ones(20)) + 0.0 * y[1], h2=np.concatenate([h, h]),
+                  flying=-1.0 + 0.0 * y[1], y0=np.zeros(2), lb=-np.ones(2), ub=np.ones(2), n_design=2)
+
+
+def test_eval_stalled_counts_evaluations_of_the_lowest_merit():
+    lowest = [10.0, 9.0, 9.0, 9.0, 9.0]
+    assert not eval_stalled(lowest, 1e-5, 4)            # the start (10) is in the window
+    assert eval_stalled(lowest + [9.0], 1e-5, 4)        # the last 4 evaluations: 9 -> 9
+    assert not eval_stalled(lowest + [8.9], 1e-5, 4)
+    assert not eval_stalled(lowest[:3], 1e-5, 4)        # fewer evaluations than the window
+
+
+def test_lbfgsb_with_an_evaluation_window_stops_failed_line_searches_sooner():
+    # at the kink every line search fails and the restarts and backtracking kicks run before
+    # "no descent" is said; with stall_eval the same point is converged within the window
+    st = MloaSettings(max_iter=50, q2=0.0, gtol=0.0)
+    full = NLP_SOLVERS["lbfgsb"](_kinked(), st, _Task())
+    short = solve_lbfgsb(_kinked(), st, _Task(), stall_eval=5)
+    assert full["success"] and short["success"]
+    assert "evaluations" in short["return_status"], short["return_status"]
+    assert short["n_eval"] <= 5 < full["n_eval"]
+    assert np.asarray(short["y"], float)[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_lbfgsb_evaluation_window_leaves_a_productive_solve_alone():
+    # every evaluation of the toy lap's solve lowers its cost: the same iterates with the window
+    st = MloaSettings(max_iter=200, q2=0.0, tol=1e-10)
+    a = NLP_SOLVERS["lbfgsb"](_toy(), st, _Task())
+    b = solve_lbfgsb(_toy(), st, _Task(), stall_eval=40)
+    assert b["n_eval"] == a["n_eval"] and b["return_status"] == a["return_status"]
+    np.testing.assert_array_equal(np.asarray(a["y"], float), np.asarray(b["y"], float))
 
 
 def test_lbfgsb_stops_at_the_iteration_budget_unconverged():

@@ -46,6 +46,23 @@ def test_the_whole_lap_starts_from_the_sweeps_lap_and_only_improves_it(laps):
         assert abs(u[-1] - u[0]) <= FLYING_TOL      # periodic: it ends as it starts
 
 
+def test_the_whole_lap_solve_gets_its_evaluation_window(car, oval, monkeypatch):
+    # the window (polish_stall_eval) is the whole-lap solve's own: the windows' solves run without
+    import inerter.solver.ocp.mloa_nlp as mn
+    import inerter.solver.ocp.mloa_polish as mp
+
+    seen = []
+
+    def solve(nlp, st, task, stall_eval=0):
+        seen.append(stall_eval)
+        return mn.solve_lbfgsb(nlp, st, task, stall_eval=stall_eval)
+
+    monkeypatch.setattr(mp, "solve_lbfgsb", solve)
+    lap = solve_mloa(car, oval, {"window_iter": 5, "max_sweeps": 1, "polish_iter": 3,
+                                 "polish_stall_eval": 7}, ride=RIDE, progress=False)
+    assert lap["polish"] is not None and seen and set(seen) == {7}
+
+
 def test_better_takes_only_a_cheaper_flying_lap_within_the_track():
     before = (30.0, 0.5, 30.2, -0.05, -0.3)
     assert better(before, (29.9, 0.5, 30.1, -0.05, -0.3), FLYING_TOL)

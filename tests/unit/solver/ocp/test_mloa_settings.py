@@ -28,6 +28,10 @@ def test_settings_validate_keys_units_and_ranges():
         MloaSettings.from_config(ConfigNode({"slip_limit": "autox"}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match=r"mloa.slip_peak_factor.*expected >= 1"):
         MloaSettings.from_config(ConfigNode({"slip_peak_factor": 0.5}, "lts.yaml", "mloa"))
+    st = MloaSettings.from_config(ConfigNode({"polish_stall_eval": 0}, "lts.yaml", "mloa"))
+    assert st.polish_stall_eval == 0 and MloaSettings().polish_stall_eval == 40
+    with pytest.raises(InputError, match=r"mloa.polish_stall_eval"):
+        MloaSettings.from_config(ConfigNode({"polish_stall_eval": -1}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="mloa.f_maxx"):
         MloaSettings.from_config(ConfigNode({"f_maxx": 3}, "lts.yaml", "mloa"))
     with pytest.raises(InputError, match="ds_min"):
