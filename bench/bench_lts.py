@@ -275,8 +275,9 @@ def bench_mloa() -> None:
     # more downforce on the acceptance track, both laps warm-started from the base lap (the base
     # re-solved from itself is the reference, so the extra sweeps' own change cancels)
     more_cl = _more_downforce(car, 1.2)
-    _, r_self = _mloa_lap(car, bahrain, ride, {}, road=road, warm=res["warm"])
+    t_self, r_self = _mloa_lap(car, bahrain, ride, {}, road=road, warm=res["warm"])
     t_df, r_df = _mloa_lap(more_cl, bahrain, ride, {}, road=road, warm=res["warm"])
+    warm_times = [t_self, t_df]
     dq_b = qss_on_mcp(more_cl) - qss
     print(f"mloa: Bahrain-like downforce +20 %: lap {r_df['lap_time_s']:.3f} s, delta "
           f"{r_df['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself "
@@ -292,9 +293,14 @@ def bench_mloa() -> None:
     for label, r_var in (("damping x 0.7", scaled("c_s", 0.7)), ("damping x 1.4", scaled("c_s", 1.4)),
                          ("inertance x 2", scaled("b_s", 2.0))):
         t_v, v = _mloa_lap(car, bahrain, r_var, {}, road=road, warm=res["warm"])
+        warm_times.append(t_v)
         print(f"mloa: Bahrain-like {label}: lap {v['lap_time_s']:.3f} s, delta "
               f"{v['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself; "
               f"converged {v['converged']}, {t_v:.1f} s")
+    # the issue's real goal: decide's 20 laps (warm-started set-ups of one car) in 5 minutes
+    report("mloa: decide's 20 warm laps (20 x their mean)", 20 * float(np.mean(warm_times)), 300.0,
+           extra=f"mean of the {len(warm_times)} warm laps above {np.mean(warm_times):.1f} s "
+                 f"(the base warm from itself included), one lap at a time")
     hdf = load_car(ROOT / "configs" / "cars" / "generic_high_downforce.yaml")[0]
     # its lts config (configs/lts/generic_hdf_bahrain_mloa.yaml) leaves 1.5 m for the tracking error
     t3, r3 = _mloa_lap(hdf, bahrain, None, {"line_clearance": 1.5}, road=road)
