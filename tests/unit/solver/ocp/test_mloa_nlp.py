@@ -63,30 +63,23 @@ def test_solvers_find_the_constrained_optimum_of_a_toy_lap(solver):
     assert rep["recorder"].iterations >= 2 and rep["recorder"].best is not None
 
 
+def _kinked() -> LapNlp:
+    """lap = 10 + max(y0, -2 y0): the minimum on the kink at y0 = 0, within the track (y1 idle)."""
+    y = ca.MX.sym("y", 2)
+    h = np.full(10, 0.1)
+    return LapNlp(y=y, lap=10.0 + ca.fmax(y[0], -2.0 * y[0]) + 0.0 * y[1], rms=0.0 * y[1] + 0.1,
+                  excess=ca.DM(-np.ones(20)) + 0.0 * y[1], h2=np.concatenate([h, h]),
+                  flying=-1.0 + 0.0 * y[1], y0=np.zeros(2), lb=-np.ones(2), ub=np.ones(2), n_design=2)
+
+
 def test_lbfgsb_at_a_kink_with_no_descent_from_a_fresh_start_is_converged():
     # lap = 10 + max(y0, -2 y0) at y0 = 0: the minimum sits on the kink, where casadi's derivative
     # takes one branch (slope 1 or -2); every step along the descent it suggests raises the lap
     # (2 a or a): the line search fails ('ABNORMAL'), and so does a fresh restart from the best point
-    y = ca.MX.sym("y", 2)
-    n_nodes = 10
-    h = np.full(n_nodes, 0.1)
-    nlp = LapNlp(y=y, lap=10.0 + ca.fmax(y[0], -2.0 * y[0]) + 0.0 * y[1], rms=0.0 * y[1] + 0.1,
-                 excess=ca.DM(-np.ones(2 * n_nodes)) + 0.0 * y[1], h2=np.concatenate([h, h]),
-                 flying=-1.0 + 0.0 * y[1], y0=np.zeros(2), lb=-np.ones(2), ub=np.ones(2), n_design=2)
-    rep = NLP_SOLVERS["lbfgsb"](nlp, MloaSettings(max_iter=50, q2=0.0, gtol=0.0), _Task())
+    rep = NLP_SOLVERS["lbfgsb"](_kinked(), MloaSettings(max_iter=50, q2=0.0, gtol=0.0), _Task())
     assert rep["success"] and "no descent" in rep["return_status"], rep["return_status"]
     assert rep["restarts"] >= 1
     assert np.asarray(rep["y"], float)[0] == pytest.approx(0.0, abs=1e-9)
-
-
-def _kinked() -> LapNlp:
-    """lap = 10 + max(y0, -2 y0) + 1e-9 y1: the minimum on the kink at y0 = 0 (y1's slope is far
-    below any tolerance)."""
-    y = ca.MX.sym("y", 2)
-    h = np.full(10, 0.1)
-    return LapNlp(y=y, lap=10.0 + ca.fmax(y[0], -2.0 * y[0]) + 1e-9 * y[1], rms=0.0 * y[1] + 0.1,
-                  excess=ca.DM(-np.ones(20)) + 0.0 * y[1], h2=np.concatenate([h, h]),
-                  flying=-1.0 + 0.0 * y[1], y0=np.zeros(2), lb=-np.ones(2), ub=np.ones(2), n_design=2)
 
 
 def test_eval_stalled_counts_evaluations_of_the_lowest_merit():
