@@ -240,14 +240,14 @@ class _Stop(Exception):
 
 class _Stalled(Exception):
     """Raised inside the cost function when the last ``stall_eval`` evaluations gained nothing
-    (:func:`eval_stalled`)."""
+    (:func:`stalled` over evaluations)."""
 
 
 def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
     """Exterior-penalty L-BFGS-B (see module docstring).  Returns the solver report.
 
     ``stall_eval`` > 0: converged also when the last ``stall_eval`` evaluations lowered the
-    penalised cost by less than ``st.tol`` (relative; :func:`eval_stalled`), the whole-lap
+    penalised cost by less than ``st.tol`` (relative; :func:`stalled` over the evaluations), the whole-lap
     solve's ``MloaSettings.polish_stall_eval``.
     """
     from scipy.optimize import minimize
@@ -290,7 +290,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
         if time.perf_counter() > t_end:
             raise _Stop
         n_eval[0] += 1
-        if stall_eval and eval_stalled(lowest, st.tol, stall_eval):
+        if stall_eval and stalled(lowest, st.tol, stall_eval):
             raise _Stalled
         out = [np.asarray(v, float).ravel() for v in F(y)]
         j, g = float(out[0][0]), out[1]
@@ -425,29 +425,21 @@ def _kick(fun, y: np.ndarray, lb: np.ndarray, ub: np.ndarray) -> np.ndarray | No
 FTOL = 1e-13
 
 
-def eval_stalled(lowest: list[float], tol: float, window: int) -> bool:
-    """True when the last ``window`` evaluations lowered the lowest merit by less than ``tol``
-    (relative); ``lowest[i]`` is the lowest merit after ``i`` evaluations (``lowest[0]``: the start).
-
-    :func:`stalled` counts iterations.  Where the line searches fail at a kink, an iteration can
-    cost dozens of evaluations, and the restarts and backtracking kicks of
-    :func:`solve_lbfgsb` more: the whole-lap solve of a warm-started lap (Bahrain-like,
-    inertance x 2; docs/lts.md session 23) made 5 iterations in 181 evaluations (55 s) that
-    lowered the cost by 6e-6 (relative) in all.  Counting evaluations ends that at the window.
-    """
-    if len(lowest) <= window:
-        return False
-    old, new = lowest[-window - 1], lowest[-1]
-    return (old - new) <= tol * max(abs(new), 1.0)
-
-
 def stalled(merits: list[float], tol: float, window: int) -> bool:
-    """True when the last ``window`` iterations lowered the cost by less than ``tol`` (relative).
+    """True when the last ``window`` entries of ``merits`` lowered the cost by less than ``tol``
+    (relative).
 
     L-BFGS-B's own test looks at one iteration; on the lap, where a line search at a
     kink of the pedal or grip saturation can make one short step and the next
     iterations go on improving, that stops early (on the Bahrain-like lap after 3 of
     ~40 productive iterations).  Over a window of iterations it does not.
+
+    :func:`solve_lbfgsb`'s ``stall_eval`` applies the same test to the lowest cost after each
+    evaluation (``merits[0]``: the start).  Where the line searches fail at a kink, an
+    iteration can cost dozens of evaluations, and the restarts and backtracking kicks more:
+    the whole-lap solve of a warm-started lap (Bahrain-like, inertance x 2; docs/lts.md
+    session 23) made 5 iterations in 181 evaluations (55 s) that lowered the cost by 6e-6
+    (relative) in all.
     """
     if len(merits) <= window:
         return False

@@ -215,7 +215,7 @@ class MloaSettings:
     polish_stall_eval : int
         The whole-lap solve is converged also when its last ``polish_stall_eval`` evaluations
         lowered the penalised cost by less than ``tol`` (relative;
-        :func:`.mloa_nlp.eval_stalled`; 0: only the iteration tests).  Where its line searches
+        :func:`.mloa_nlp.stalled` over evaluations; 0: only the iteration tests).  Where its line searches
         fail at a kink of the lap, one iteration can take dozens of evaluations and the restarts
         more: warm from the Bahrain-like base lap, inertance x 2's whole lap made 5 iterations
         in 181 evaluations (55 s, more than the sweeps) for a 6e-6 lower cost.  A productive

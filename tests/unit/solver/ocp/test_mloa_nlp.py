@@ -12,8 +12,8 @@ from inerter.solver.ocp.mloa_nlp import (
     NLP_SOLVERS,
     SPEED_STATES,
     LapNlp,
-    eval_stalled,
     solve_lbfgsb,
+    stalled,
     start_state,
 )
 
@@ -82,12 +82,12 @@ def test_lbfgsb_at_a_kink_with_no_descent_from_a_fresh_start_is_converged():
     assert np.asarray(rep["y"], float)[0] == pytest.approx(0.0, abs=1e-9)
 
 
-def test_eval_stalled_counts_evaluations_of_the_lowest_merit():
+def test_stalled_over_the_lowest_merit_after_each_evaluation():
     lowest = [10.0, 9.0, 9.0, 9.0, 9.0]
-    assert not eval_stalled(lowest, 1e-5, 4)            # the start (10) is in the window
-    assert eval_stalled(lowest + [9.0], 1e-5, 4)        # the last 4 evaluations: 9 -> 9
-    assert not eval_stalled(lowest + [8.9], 1e-5, 4)
-    assert not eval_stalled(lowest[:3], 1e-5, 4)        # fewer evaluations than the window
+    assert not stalled(lowest, 1e-5, 4)            # the start (10) is in the window
+    assert stalled(lowest + [9.0], 1e-5, 4)        # the last 4 evaluations: 9 -> 9
+    assert not stalled(lowest + [8.9], 1e-5, 4)
+    assert not stalled(lowest[:3], 1e-5, 4)        # fewer evaluations than the window
 
 
 def test_lbfgsb_with_an_evaluation_window_stops_failed_line_searches_sooner():
