@@ -47,6 +47,21 @@ def magic_formula(x, B, C, D, E):
     return D * ops.sin(C * ops.atan(bx - E * (bx - ops.atan(bx))))  # eq. (6.7)
 
 
+def cos_atan(z):
+    """``cos(atan(z)) = 1 / sqrt(1 + z^2)`` [-], the combined-slip factors of eq. (6.8).
+
+    The same function as the composition (exact for real ``z``) for a square root and a
+    division instead of two transcendental calls: the lap's RK4 step evaluates it four times
+    per stage (docs/lts.md session 24).
+    """
+    return 1.0 / ops.sqrt(1.0 + z * z)
+
+
+def sin_2atan(x):
+    """``sin(2 atan(x)) = 2 x / (1 + x^2)`` [-], the load curve of eq. (6.9) (exact for real ``x``)."""
+    return 2.0 * x / (1.0 + x * x)
+
+
 class LapTyre:
     """Interface of a handling tyre model (one tyre; axles hold one instance each)."""
 
@@ -242,16 +257,16 @@ class PacejkaTyre(LapTyre):
     def forces(self, slip_ratio, slip_angle, fz):
         fx0 = self.pure_fx(slip_ratio, fz)
         fy0 = self.pure_fy(slip_angle, fz)
-        bxa = self.rBx1 * ops.cos(ops.atan(self.rBx2 * slip_ratio))
+        bxa = self.rBx1 * cos_atan(self.rBx2 * slip_ratio)
         gxa = ops.cos(self.rCx1 * ops.atan(bxa * slip_angle))  # weighting G_xa
-        byk = self.rBy1 * ops.cos(ops.atan(self.rBy2 * slip_angle))
+        byk = self.rBy1 * cos_atan(self.rBy2 * slip_angle)
         gyk = ops.cos(self.rCy1 * ops.atan(byk * slip_ratio))  # weighting G_yk
         _, muy = self.mu(fz)
         svyk = (
             muy
             * fz
             * self.rVy1
-            * ops.cos(ops.atan(self.rVy4 * slip_angle))
+            * cos_atan(self.rVy4 * slip_angle)
             * ops.sin(self.rVy5 * ops.atan(self.rVy6 * slip_ratio))
         )
         return gxa * fx0, gyk * fy0 + svyk  # eq. (6.8)
@@ -259,7 +274,7 @@ class PacejkaTyre(LapTyre):
     def relaxation_lengths(self, fz):
         d = self._dfz(fz)
         sk = fz * (self.pTx1 + self.pTx2 * d) * ops.exp(-self.pTx3 * d) * self.radius / self.fz0
-        sa = self.pTy1 * ops.sin(2.0 * ops.atan(fz / (self.pTy2 * self.fz0))) * self.radius
+        sa = self.pTy1 * sin_2atan(fz / (self.pTy2 * self.fz0)) * self.radius  # eq. (6.9)
         return sk, sa
 
 

@@ -204,3 +204,27 @@ def test_peak_slip_angle_of_the_friction_ellipse_is_its_peak_parameter():
     tyre = FrictionEllipseTyre(fz0=3000.0, mu_x=1.6, mu_y=1.8, slip_angle_peak=math.radians(7.0))
     np.testing.assert_allclose(peak_slip_angle(tyre, [500.0, 4000.0]), math.atan(math.radians(7.0)),
                                atol=2e-5)
+
+
+def test_combined_slip_and_relaxation_match_eq_6_8_and_6_9_as_written():
+    """The tyre's algebraic forms (cos(atan z) = 1/sqrt(1+z^2), sin(2 atan x) = 2x/(1+x^2))
+    against eq. (6.8)-(6.9) with the trigonometric compositions written out here."""
+    coef = dict(COEF, rVy1=0.05, rVy4=3.0, rVy5=1.9, rVy6=8.0, pTx1=2.3657, pTx2=1.4112,
+                pTx3=0.56626, pTy1=2.1439, pTy2=1.9829)
+    t = PacejkaTyre(fz0=1000.0, radius=0.26, **coef)
+    rng = np.random.default_rng(3)
+    k = rng.uniform(-0.3, 0.3, 200)
+    a = rng.uniform(-0.25, 0.25, 200)
+    fz = rng.uniform(50.0, 4000.0, 200)
+    fx0, fy0 = t.pure_fx(k, fz), t.pure_fy(a, fz)
+    c = coef
+    gxa = np.cos(c["rCx1"] * np.arctan(c["rBx1"] * np.cos(np.arctan(c["rBx2"] * k)) * a))
+    gyk = np.cos(c["rCy1"] * np.arctan(c["rBy1"] * np.cos(np.arctan(c["rBy2"] * a)) * k))
+    svyk = (t.mu(fz)[1] * fz * c["rVy1"] * np.cos(np.arctan(c["rVy4"] * a))
+            * np.sin(c["rVy5"] * np.arctan(c["rVy6"] * k)))
+    fx, fy = t.forces(k, a, fz)
+    # the identities are exact: only round-off (a few ulp of each factor) separates the forms
+    np.testing.assert_allclose(fx, gxa * fx0, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(fy, gyk * fy0 + svyk, rtol=1e-12, atol=1e-9)
+    sa = c["pTy1"] * np.sin(2.0 * np.arctan(fz / (c["pTy2"] * t.fz0))) * t.radius
+    np.testing.assert_allclose(t.relaxation_lengths(fz)[1], sa, rtol=1e-12)
