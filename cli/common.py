@@ -84,13 +84,16 @@ def print_table(rows: list[list[Any]], header: list[str], title: str | None = No
     from rich.markup import escape
     from rich.table import Table
 
-    t = Table(title=title)
+    t = Table()
     for h in header:
         t.add_column(escape(h), no_wrap=True)  # "[kg]" would otherwise be read as markup
     for r in rows:
         t.add_row(*[f"{v:.4g}" if isinstance(v, float) else escape(str(v)) for v in r])
     # a pipe or a log file gets a wide console, so tables do not wrap into unreadable columns
-    Console(width=None if sys.stdout.isatty() else 200).print(t)
+    console = Console(width=None if sys.stdout.isatty() else 200)
+    if title:   # its own line: a table's title wraps to the table's width ("qss: generic / formula ...")
+        console.print(escape(title), style="bold", overflow="fold")
+    console.print(t)
 
 
 def entry_guard() -> None:
