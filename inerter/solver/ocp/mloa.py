@@ -230,10 +230,22 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                             line_reset=reset)
         # the bar counts recorded iterates: the start and one per sweep (windows) or iteration
         total = (st.max_sweeps + st.split_sweeps if st.solver == "windows" else st.max_iter) + 1
-        with bar("mloa", total=total) as task:
-            timings["nlp_build"] = time.perf_counter() - t_mark
-            t_mark = time.perf_counter()
-            rep = NLP_SOLVERS[st.solver](nlp, st, task)
+        timings["nlp_build"] = time.perf_counter() - t_mark
+        t_mark = time.perf_counter()
+        rep = None
+        if started == "warm" and st.solver == "windows" and st.warm_whole_lap and st.polish_iter > 0:
+            # the whole lap follows the set-up's optimum from the warm lap (mloa_polish); the
+            # sweeps run only when it does not take the lap
+            from inerter.solver.ocp.mloa_polish import warm_whole_lap
+
+            left = st.time_limit - (time.perf_counter() - t_start) if st.time_limit > 0 else 0.0
+            rep = warm_whole_lap(nlp, st, bar, time_left=left) if st.time_limit <= 0 or left > 0 else None
+            timings["warm_whole_lap"] = time.perf_counter() - t_mark
+            if rep is None and show:
+                _progress.log("mloa: the whole lap from the warm start is not taken; sweeping the windows")
+        if rep is None:
+            with bar("mloa", total=total) as task:
+                rep = NLP_SOLVERS[st.solver](nlp, st, task)
         timings["nlp_solve"] = time.perf_counter() - t_mark
         rec, y_sol = rep["recorder"], rep["y"]
         status = str(rep["return_status"])
@@ -248,10 +260,10 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                 _progress.log(f"mloa: the warm start {why} ({status}); searching an initial guess instead")
             continue
         break
-    polish_report = None
+    polish_report = rep.get("whole_lap")
     x_chosen = rep.get("x_start", x0)
     time_left = st.time_limit - (time.perf_counter() - t_start) if st.time_limit > 0 else 0.0
-    if st.solver == "windows" and st.polish_iter > 0 and np.isfinite(lap_end) and (
+    if st.solver == "windows" and polish_report is None and st.polish_iter > 0 and np.isfinite(lap_end) and (
             st.time_limit <= 0 or time_left > 0):
         # the whole lap from the sweeps' lap (mloa_polish): the windows stop where each window
         # is stationary, not the lap
@@ -287,6 +299,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
                         for h in prep["history"]]
         polish_report = {"taken": taken, "fragile": bool(fragile), "converged": bool(prep["success"]),
+                         "from": "sweeps",
                          "status": str(prep["return_status"]), "iterations": int(prep["iterations"]),
                          "n_evaluations": int(prep["n_eval"]), "carries": int(prep["carries"]),
                          "held": int(len(prep["held"])),
@@ -300,8 +313,9 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         converged = False
     x_start = start_state(x_chosen, float(y_sol[p + m]))
     result = _result(loop, inp, x_start, y_sol[:p + m], step_nlp, st, pn_nlp, st.speed_feedback)
-    extra_it = polish_report["iterations"] if polish_report else 0
-    extra_ev = polish_report["n_evaluations"] if polish_report else 0
+    after_sweeps = polish_report is not None and polish_report["from"] == "sweeps"   # (warm: in rep)
+    extra_it = polish_report["iterations"] if after_sweeps else 0
+    extra_ev = polish_report["n_evaluations"] if after_sweeps else 0
     result.update(converged=converged, message=status, iterations=rec.iterations + extra_it,
                   solve_time_s=time.perf_counter() - t_start, iterations_log=rec.history,
                   initial_guess_lap_time_s=t_pid, initial_guess_speed_scale=float(factor.min()),

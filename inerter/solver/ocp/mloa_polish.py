@@ -21,6 +21,13 @@ import numpy as np
 
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, solve_lbfgsb
 
+#: how far [m] past the track's edge a warm lap may go for :func:`warm_whole_lap` to start from it
+#: (a flying lap too): the warm laps of damping x 0.7-1.4, inertance x 0.5-2 and spring x 1.25 on
+#: the Bahrain-like lap went up to 0.14 m past it and the whole lap brought them back; the
+#: warm laps that were no flying lap (downforce x 1.05 and more, inertance x 3) went 0.24-0.93 m
+#: past it (docs/lts.md session 24)
+WARM_EXCESS = 0.25
+
 #: times the whole-lap solve is run again with more of the sweeps' decisions held where its lap
 #: sat on a spin edge (:func:`polish`)
 HOLD_TRIES = 2
@@ -211,3 +218,70 @@ def better(values_before: tuple, values_after: tuple, flying_tol: float) -> bool
     """
     lap, _, cost, exc, fly = values_after
     return bool(np.isfinite(lap) and exc <= 1e-3 and fly <= flying_tol and cost < values_before[2])
+
+
+class _NoTask:
+    """A progress task that shows nothing (the whole-lap solve has its own bar)."""
+
+    def advance(self, *a, **k):
+        pass
+
+
+def warm_whole_lap(nlp, st, bar, time_left: float = 0.0) -> dict | None:
+    """A warm-started lap solved by the whole-lap L-BFGS-B alone (``warm_whole_lap``).
+
+    A warm start (decide's laps: another set-up of the car from the base lap's solution) lies
+    next to a local optimum of the new lap: the set-up moves the optimum a little and the
+    whole-lap solver follows it, where the window sweeps solve each corner again from where the
+    lap before it left the car.  So :func:`polish` runs from the warm lap itself (the same
+    solve, tests, held-decision runs and periodic carries as after the sweeps), and its lap is
+    the answer when it is worth it:
+
+    * the warm lap is a flying lap and within :data:`WARM_EXCESS` of the track's edge, else the
+      sweeps bring it back (more downforce: the reference speed the controls are offsets on
+      has moved; a softer damper: the car spins on the base lap's controls);
+    * the solve converged (its stall test; periodic: the lap ends as it starts) with no
+      decision held and no fragile lap (a spin from a start ``spin_margin`` off), and its lap
+      is within the track (1 mm) and a flying lap.
+
+    Returns None when one of these fails (the caller runs the sweeps from the warm lap, as
+    before), else a report as :func:`.mloa_windows.solve_windows`'s, with ``whole_lap`` the
+    polish's own and ``nlp``'s start moved to the lap's (periodic carries).
+    """
+    from inerter.solver.ocp.mloa_nlp import Recorder
+    from inerter.solver.ocp.mloa_periodic import lap_eval_function
+
+    F = lap_eval_function(nlp, st.q1, st.q2)
+
+    def evaluate(y):
+        return tuple(float(v) for v in F(y, nlp.params()[1])[:5])
+
+    y0 = np.array(nlp.y0, float)
+    start = evaluate(y0)
+    flying = abs(start[4]) if st.periodic_start else start[4]     # (periodic: it ends as it starts)
+    if not (np.isfinite(start[0]) and start[3] <= WARM_EXCESS and flying <= FLYING_TOL):
+        return None
+    x0 = None if nlp.x_start is None else np.array(nlp.x_start, float)
+    prep = polish(nlp, {"x_start": x0, "evaluate": evaluate}, y0, st, bar, time_left=time_left)
+    vals = prep["values"]
+    taken = (bool(prep["success"]) and not prep["fragile"] and not len(prep["held"])
+             and np.isfinite(vals[0]) and vals[3] <= 1e-3 and vals[4] <= FLYING_TOL)
+    if not taken:
+        return None
+    if prep["x_start"] is not None and nlp.p is not None:
+        nlp.x_start = np.array(prep["x_start"], float)
+        nlp.p_value = ca.DM(nlp.x_start)
+    rec = Recorder(evaluate, _NoTask())
+    rec.record(y0, start)
+    rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
+                    for h in prep["history"]]
+    rec.iterations += len(prep["history"])
+    report = {"taken": True, "fragile": False, "converged": True, "from": "warm start",
+              "status": str(prep["return_status"]), "iterations": int(prep["iterations"]),
+              "n_evaluations": int(prep["n_eval"]), "carries": int(prep["carries"]), "held": 0,
+              "lap_before_s": float(start[0]), "lap_after_s": float(vals[0])}
+    return {"success": True, "handed_over": False, "recorder": rec, "y": np.array(prep["y"], float),
+            "return_status": f"converged: the whole lap from the warm start ({prep['return_status']})",
+            "evaluate": evaluate, "n_eval": int(prep["n_eval"]), "windows": [],
+            "x_start": None if nlp.x_start is None else np.array(nlp.x_start, float),
+            "whole_lap": report}

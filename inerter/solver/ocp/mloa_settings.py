@@ -221,6 +221,14 @@ class MloaSettings:
         in 181 evaluations (55 s, more than the sweeps) for a 6e-6 lower cost.  A productive
         whole lap takes 1.1-1.3 evaluations per iteration (the base lap: 112 in 131), so 40 is
         some 30 iterations' worth of evaluations (docs/lts.md session 23).
+    warm_whole_lap : bool
+        A warm-started lap (``warm``: decide's laps) is first solved by the whole-lap solve
+        alone, from the warm lap (:func:`.mloa_polish.warm_whole_lap`); the sweeps run only when
+        that lap is not taken (the warm lap off the track or not a flying lap, or the solve
+        unconverged, fragile or holding decisions).  Needs ``polish_iter`` > 0.  Warm from the
+        Bahrain-like base lap (docs/lts.md session 24), damping x 0.7 / x 1.4 and inertance
+        x 0.5 / x 1.5 / x 2 came out 7-30 ms faster than with the sweeps in 11-37 s instead of
+        46-93 s; more downforce (+20 %) leaves the track at the warm lap and is swept.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
@@ -305,6 +313,7 @@ class MloaSettings:
     shift_blend: float = 0.3
     polish_iter: int = 400
     polish_stall_eval: int = 40
+    warm_whole_lap: bool = True
     sweep_tol: float = 0.0
     load_modes: bool = True
 
@@ -379,6 +388,7 @@ class MloaSettings:
             shift_blend=node.quantity("shift_blend", "m/s", d.shift_blend, min=0.0, max=5.0),
             polish_iter=node.integer("polish_iter", d.polish_iter, min=0, max=10000),
             polish_stall_eval=node.integer("polish_stall_eval", d.polish_stall_eval, min=0, max=100000),
+            warm_whole_lap=node.boolean("warm_whole_lap", d.warm_whole_lap),
             load_modes=node.boolean("load_modes", d.load_modes),
             sweep_tol=node.quantity("sweep_tol", "1", d.sweep_tol, min=0.0, max=0.1),
         )

@@ -243,3 +243,65 @@ def test_a_fragile_whole_lap_is_solved_again_with_the_spinning_window_held(car, 
         assert "decisions held at the sweeps' values" in lap["message"]
         assert lap["lap_time_s"] == pytest.approx(rep["lap_after_s"], rel=1e-12)
     assert laps[60]["polish"]["held"] == 0                # a lap that was not fragile held nothing
+
+
+def _stiffer_dampers():
+    from inerter.parameters.car import CarParameters
+
+    ride = CarParameters.load(RIDE)
+    c = {k: float(ride.corners[k].network.values["c_s"]) for k in ("FL", "RL")}
+    return ride.with_network_values("front", c_s=1.2 * c["FL"]).with_network_values("rear", c_s=1.2 * c["RL"])
+
+
+#: the oval's quick laps without the periodic start: they converge (with it the quick base lap
+#: ends 1.5-2 m/s faster than it starts, which is no warm lap for the whole-lap solve)
+OPEN = {"window_iter": 10, "max_sweeps": 2, "sweep_tol": 0.0, "polish_iter": 400, "periodic_start": False}
+
+
+@pytest.fixture(scope="module")
+def open_base(car, oval):
+    return solve_mloa(car, oval, OPEN, ride=RIDE, progress=False)
+
+
+@pytest.fixture(scope="module")
+def warm_laps(car, oval, open_base):
+    """Another set-up (dampers x 1.2) warm from the converged oval lap, with and without
+    ``warm_whole_lap``."""
+    assert open_base["converged"]
+    ride = _stiffer_dampers()
+    return {flag: solve_mloa(car, oval, dict(OPEN, warm_whole_lap=flag), ride=ride, progress=False,
+                             warm=open_base["warm"]) for flag in (True, False)}
+
+
+def test_a_warm_lap_is_the_whole_lap_solve_from_the_warm_lap_without_sweeps(warm_laps):
+    whole, swept = warm_laps[True], warm_laps[False]
+    rep = whole["polish"]
+    assert whole["started_from"] == "warm" and rep["from"] == "warm start" and rep["taken"]
+    assert whole["windows"] == [] and "warm_whole_lap" in whole["timings_s"]
+    assert "polish" not in whole["timings_s"]              # no second whole-lap solve after it
+    assert whole["converged"] and whole["within_track"]
+    assert whole["lap_time_s"] == pytest.approx(rep["lap_after_s"], rel=1e-12)
+    # the report counts the solve once: its iterates after the warm lap, its evaluations
+    assert whole["iterations"] == rep["iterations"] + 1 and whole["n_evaluations"] == rep["n_evaluations"]
+    stages = [h.get("stage") for h in whole["iterations_log"]]
+    assert stages[0] is None and stages[1:] == ["whole lap"] * rep["iterations"]
+    # the same warm lap swept instead (the setting off): the windows ran and the whole lap after them
+    assert swept["windows"] and swept["polish"]["from"] == "sweeps"
+    assert "warm_whole_lap" not in swept["timings_s"]
+    u = whole["histories"]["u"]
+    assert u[-1] >= u[0] - FLYING_TOL      # a flying lap
+
+
+@pytest.mark.parametrize("why", ["off the track", "unconverged"])
+def test_a_warm_lap_the_whole_lap_solve_does_not_take_is_swept(car, oval, open_base, monkeypatch, why):
+    import inerter.solver.ocp.mloa_polish as mp
+
+    if why == "off the track":
+        monkeypatch.setattr(mp, "WARM_EXCESS", -1e9)     # every warm lap counts as off the track
+    else:
+        real = mp.polish
+        monkeypatch.setattr(mp, "polish", lambda *a, **k: dict(real(*a, **k), success=False))
+    res = solve_mloa(car, oval, OPEN, ride=_stiffer_dampers(), progress=False, warm=open_base["warm"])
+    assert res["started_from"] == "warm" and res["windows"]
+    assert res["polish"] is None or res["polish"]["from"] == "sweeps"
+    assert np.isfinite(res["lap_time_s"])
