@@ -224,11 +224,13 @@ class MloaSettings:
     warm_whole_lap : bool
         A warm-started lap (``warm``: decide's laps) is first solved by the whole-lap solve
         alone, from the warm lap (:func:`.mloa_polish.warm_whole_lap`); the sweeps run only when
-        that lap is not taken (the warm lap off the track or not a flying lap, or the solve
-        unconverged, fragile or holding decisions).  Needs ``polish_iter`` > 0.  Warm from the
-        Bahrain-like base lap (docs/lts.md session 24), damping x 0.7 / x 1.4 and inertance
-        x 0.5 / x 1.5 / x 2 came out 7-30 ms faster than with the sweeps in 11-37 s instead of
-        46-93 s; more downforce (+20 %) leaves the track at the warm lap and is swept.
+        that lap is not taken (the warm lap more than 0.25 m off the track or not a flying lap,
+        or the solve unconverged, fragile or holding decisions).  Needs ``polish_iter`` > 0.
+        Warm from the Bahrain-like base lap (docs/lts.md session 24), eight damping, inertance
+        and spring variants came out between 38 ms faster and 17 ms slower than with the sweeps
+        (3 faster, 5 slower, mean 3 ms faster) in 14-54 s (mean 35) instead of 44-66 s (mean
+        56); more downforce (+20 %) is a warm lap 0.93 m off the track, and is swept.  False:
+        the sweeps from the warm lap.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
