@@ -30,11 +30,16 @@ class _Task:
             self._p.update(self._id, **kw)
 
 
+def null_task() -> _Task:
+    """A task that shows nothing (a solve whose progress another bar reports, or none)."""
+    return _Task(None, None)
+
+
 @contextlib.contextmanager
 def progress(description: str, total: float | None = None) -> Iterator[_Task]:
     """Context manager yielding a task with ``advance()`` and ``update(description=...)``."""
     if not enabled():
-        yield _Task(None, None)
+        yield null_task()
         return
     cols = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn()]
     with Progress(*cols, console=_console, transient=False) as p:

@@ -66,10 +66,7 @@ def _drivers(st: MloaSettings, inp: LapInputs | None = None):
 @contextlib.contextmanager
 def _quiet(description: str, total=None):
     """A progress context that shows nothing (``progress=False``)."""
-    class _T:
-        def advance(self, *a, **k):
-            pass
-    yield _T()
+    yield _progress.null_task()
 
 
 def solve_mloa(car, track, settings=None, ride=None, road=None, progress: bool = True, *,

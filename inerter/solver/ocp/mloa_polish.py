@@ -220,13 +220,6 @@ def better(values_before: tuple, values_after: tuple, flying_tol: float) -> bool
     return bool(np.isfinite(lap) and exc <= 1e-3 and fly <= flying_tol and cost < values_before[2])
 
 
-class _NoTask:
-    """A progress task that shows nothing (the whole-lap solve has its own bar)."""
-
-    def advance(self, *a, **k):
-        pass
-
-
 def warm_whole_lap(nlp, st, bar, time_left: float = 0.0) -> dict | None:
     """A warm-started lap solved by the whole-lap L-BFGS-B alone (``warm_whole_lap``).
 
@@ -248,6 +241,7 @@ def warm_whole_lap(nlp, st, bar, time_left: float = 0.0) -> dict | None:
     before), else a report as :func:`.mloa_windows.solve_windows`'s, with ``whole_lap`` the
     polish's own and ``nlp``'s start moved to the lap's (periodic carries).
     """
+    from inerter.progress import null_task
     from inerter.solver.ocp.mloa_nlp import Recorder
     from inerter.solver.ocp.mloa_periodic import lap_eval_function
 
@@ -271,7 +265,7 @@ def warm_whole_lap(nlp, st, bar, time_left: float = 0.0) -> dict | None:
     if prep["x_start"] is not None and nlp.p is not None:
         nlp.x_start = np.array(prep["x_start"], float)
         nlp.p_value = ca.DM(nlp.x_start)
-    rec = Recorder(evaluate, _NoTask())
+    rec = Recorder(evaluate, null_task())   # (the whole-lap solve has its own bar)
     rec.record(y0, start)
     rec.history += [dict(h, iteration=rec.iterations + h["iteration"], stage="whole lap")
                     for h in prep["history"]]

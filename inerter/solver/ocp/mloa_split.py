@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from inerter.model.vehicle.dynamics import IDX
+from inerter.progress import null_task  # (the second process of a split sweep: the bar is the first's)
 from inerter.solver.ocp.mloa_nlp import simulate_stretch
 
 #: windows a split sweep's second half solves before the first one it keeps (module docstring)
@@ -125,7 +126,7 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     y2 = y.copy()
 
     def second_half():
-        out = ctx.run(y2, x_j, range(j, len(plan)), sweep, rms0, _NullTask())
+        out = ctx.run(y2, x_j, range(j, len(plan)), sweep, rms0, null_task())
         out["log"] = [w for w in out["log"] if w["window"] > k]      # the overlap's windows: dropped
         return dict(out, y=y2)
 
@@ -181,13 +182,6 @@ def run_aside(fn):
         return value if kind == "ok" else fn()
 
     return wait
-
-class _NullTask:
-    """No progress (the second process of a split sweep: the bar belongs to the first)."""
-
-    def advance(self, n=1, description: str = "") -> None:
-        pass
-
 
 __all__ = ["split_index", "straight_time", "window_work", "split_sweep", "run_aside",
            "SPLIT_OVERLAP", "SPLIT_MAX_SHARE", "SPLIT_MIN_STRAIGHT"]
