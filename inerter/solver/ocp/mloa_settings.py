@@ -222,15 +222,16 @@ class MloaSettings:
         whole lap takes 1.1-1.3 evaluations per iteration (the base lap: 112 in 131), so 40 is
         some 30 iterations' worth of evaluations (docs/lts.md session 23).
     warm_whole_lap : bool
-        A warm-started lap (``warm``: decide's laps) is first solved by the whole-lap solve
-        alone, from the warm lap (:func:`.mloa_polish.warm_whole_lap`); the sweeps run only when
-        that lap is not taken (the warm lap more than 0.25 m off the track or not a flying lap,
-        or the solve unconverged, fragile or holding decisions).  Needs ``polish_iter`` > 0.
-        Warm from the Bahrain-like base lap (docs/lts.md session 24), eight damping, inertance
-        and spring variants came out between 38 ms faster and 17 ms slower than with the sweeps
-        (3 faster, 5 slower, mean 3 ms faster) in 14-54 s (mean 35) instead of 44-66 s (mean
-        56); more downforce (+20 %) is a warm lap 0.93 m off the track, and is swept.  False:
-        the sweeps from the warm lap.
+        True: a warm-started lap (``warm``: decide's laps) is first solved by the whole-lap
+        solve alone, from the warm lap (:func:`.mloa_polish.warm_whole_lap`); the sweeps run only
+        when that lap is not taken (the warm lap more than 0.25 m off the track or not a flying
+        lap, or the solve unconverged, fragile or holding decisions).  Needs ``polish_iter`` > 0.
+        Faster, not as deep (docs/lts.md session 24): warm from the Bahrain-like base lap, eight
+        damping, inertance and spring variants took 35 s on average instead of 56 s, their laps
+        38 ms faster to 17 ms slower than the sweeps' (mean 3 ms faster); on Spielberg, damping
+        x 0.7 / 1.0 / 1.4 took 15 s instead of 31-49 s but came out 32-53 ms slower than the
+        sweeps', which went on from the warm lap where the whole lap stopped.  False (the
+        default): the sweeps from the warm lap.
     sweep_tol : float
         With the whole-lap solve on (``polish_iter`` > 0): the sweeps stop, unconverged, once an
         unsplit sweep lowers the cost by at most this much (relative); the whole-lap solve goes
@@ -315,7 +316,7 @@ class MloaSettings:
     shift_blend: float = 0.3
     polish_iter: int = 400
     polish_stall_eval: int = 40
-    warm_whole_lap: bool = True
+    warm_whole_lap: bool = False
     sweep_tol: float = 0.0
     load_modes: bool = True
 

@@ -301,7 +301,8 @@ def test_a_warm_lap_the_whole_lap_solve_does_not_take_is_swept(car, oval, open_b
     else:
         real = mp.polish
         monkeypatch.setattr(mp, "polish", lambda *a, **k: dict(real(*a, **k), success=False))
-    res = solve_mloa(car, oval, OPEN, ride=_stiffer_dampers(), progress=False, warm=open_base["warm"])
+    res = solve_mloa(car, oval, dict(OPEN, warm_whole_lap=True), ride=_stiffer_dampers(), progress=False,
+                     warm=open_base["warm"])
     assert res["started_from"] == "warm" and res["windows"]
     assert res["polish"] is None or res["polish"]["from"] == "sweeps"
     assert np.isfinite(res["lap_time_s"])

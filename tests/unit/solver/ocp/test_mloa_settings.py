@@ -82,10 +82,10 @@ def test_settings_validate_keys_units_and_ranges():
             MloaSettings.from_config(ConfigNode(bad, "lts.yaml", "mloa"))
 
 
-def test_warm_whole_lap_is_a_boolean_on_by_default():
-    assert MloaSettings.from_mapping({}).warm_whole_lap is True
-    assert MloaSettings.from_mapping({"warm_whole_lap": False}).warm_whole_lap is False
-    off = MloaSettings.from_config(ConfigNode({"warm_whole_lap": False}, "lts.yaml", "mloa"))
-    assert off.warm_whole_lap is False
+def test_warm_whole_lap_is_a_boolean_off_by_default():
+    assert MloaSettings.from_mapping({}).warm_whole_lap is False
+    assert MloaSettings.from_mapping({"warm_whole_lap": True}).warm_whole_lap is True
+    on = MloaSettings.from_config(ConfigNode({"warm_whole_lap": True}, "lts.yaml", "mloa"))
+    assert on.warm_whole_lap is True
     with pytest.raises(InputError, match=r"mloa.warm_whole_lap: got 'sometimes' \(expected true or false\)"):
         MloaSettings.from_config(ConfigNode({"warm_whole_lap": "sometimes"}, "lts.yaml", "mloa"))
