@@ -85,8 +85,14 @@ def lap_eval_function(nlp, q1: float, q2: float) -> ca.Function:
     """The whole lap ``(y, x_start) -> (lap, rms, cost, max excess, flying, end state)`` of
     ``nlp`` (cost ``q1 lap + q2 rms``), the evaluator :class:`PeriodicStart` takes."""
     P, _ = nlp.params()
-    return ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, q1 * nlp.lap + q2 * nlp.rms,
-                                                ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+
+    def build():
+        return ca.Function("lap_eval", [nlp.y, P], [nlp.lap, nlp.rms, q1 * nlp.lap + q2 * nlp.rms,
+                                                    ca.mmax(nlp.excess), nlp.flying, nlp.x_end])
+
+    # once per lap's expressions: the sweeps, the whole lap after them (and its held-decision
+    # runs) and a warm whole lap share it (``nlp.memo``, which copies of ``nlp`` share)
+    return nlp.function(("lap_eval", q1, q2), build)
 
 
 class PeriodicStart:
