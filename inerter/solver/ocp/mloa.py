@@ -30,6 +30,7 @@ from inerter import progress as _progress
 from inerter.errors import AnalysisError, InerterError, InputError
 from inerter.model.vehicle.driver import PEDAL_DRIVERS, SPEED_DRIVERS, STEERING_DRIVERS, make_driver
 from inerter.model.vehicle.dynamics import IDX, SingleTrackModel
+from inerter.model.vehicle.network_state import suspension_key
 from inerter.solver.ocp.mloa_guess import initial_guess, warm_guess
 from inerter.solver.ocp.mloa_inputs import LapInputs, build_inputs, default_lines, qss_reference
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL, NLP_SOLVERS, build_lap_nlp, start_state
@@ -325,7 +326,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
                   polish=polish_report,
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,
-                        "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m]})
+                        "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m],
+                        "suspension": suspension_key(model)})
     if st.load_modes and np.isfinite(result["lap_time_s"]):
         # fig. 6-33's body and hub modes at the lap's states (lap_linear.lap_load_modes)
         from inerter.solver.ocp.lap_linear import lap_load_modes

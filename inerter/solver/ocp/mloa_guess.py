@@ -16,6 +16,7 @@ from scipy.signal import find_peaks
 
 from inerter.errors import AnalysisError
 from inerter.model.vehicle.dynamics import IDX, static_state
+from inerter.model.vehicle.network_state import rest_networks, suspension_key
 from inerter.solver.ocp.mloa_inputs import LapInputs
 from inerter.solver.ocp.mloa_sim import StepMaps
 
@@ -443,8 +444,12 @@ def warm_guess(loop, inp: LapInputs, step_pid, warm: dict, allow_spin: bool = Fa
     x_line = start_on_line(loop.model, inp, float(factor[0]), loop.n_driver)
     if x_base is not None and np.shape(x_base) == np.shape(x_line):
         # the base lap's own flying start (the same state layout: a set-up of the same car);
-        # its controls were optimised from it
+        # its controls were optimised from it.  Another set-up's network states are not this
+        # car's (its springs would keep the base's free lengths all lap: network_state), so
+        # they are this car's networks at the base's compressions
         x0 = np.array(x_base, float)
+        if not np.array_equal(np.asarray(warm.get("suspension", ()), float), suspension_key(loop.model)):
+            x0 = rest_networks(loop.model, x0)
     else:
         X1 = np.asarray(sim(x_line, pn, pd, inp.h))
         if not np.all(np.isfinite(X1[:, -1])):

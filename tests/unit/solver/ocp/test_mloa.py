@@ -327,6 +327,49 @@ def test_warm_start_from_a_lap_reproduces_it(lap, car, small_track):
     np.testing.assert_allclose(again["u_tb"], lap["u_tb"], atol=1e-9)
 
 
+def _free_length_error(car, ride, res) -> list[float]:
+    """Per axle, the largest |w'x - z| along the lap [m], the springs' offset from their free
+    length: ``w`` spans the left null space of the axle's network matrix ``A``, scaled to
+    ``w'B = 1`` (its springs: ``d/dt w'x = dz/dt``), ``z`` is the compression.  Zero when the
+    springs are at their own free lengths (the state a network reaches from rest); RK4 keeps a
+    linear invariant to round-off, so what it is at the start it stays all lap."""
+    from scipy.linalg import null_space
+
+    from inerter.solver.ocp.mloa import lap_model
+
+    model = lap_model(car, ride, MloaSettings.from_mapping(LAP))
+    h, c, out = res["histories"], model.chassis, []
+    for tag, s, sign in (("f", model.front, -c.a), ("r", model.rear, c.b)):
+        X = np.array([h[f"net_{tag}{i}"] for i in range(s.n_states)])
+        z = h[f"z_u{tag}"] - (h["z_s"] + sign * h["phi"])
+        W = null_space(np.atleast_2d(s.A).T)
+        assert W.shape[1] == 1                      # one spring path per axle
+        w = W[:, 0] / (W[:, 0] @ np.ravel(s.B))
+        out.append(float(np.max(np.abs(w @ X - z))))
+    return out
+
+
+def test_a_warm_start_from_another_spring_keeps_this_cars_free_lengths(lap, car, small_track):
+    # the base lap's start state carries its springs' forces at its compressions; a stiffer set-up
+    # warm-started from it kept them before session 25 (its springs sat at the base's free
+    # lengths all lap: on the Bahrain-like lap 3.8 / 7.8 mm off its own ride heights, -0.52 s
+    # the wrong way); its network states are now its own (network_state.rest_networks).
+    # Bound: 1e-8 m, round-off on compressions of ~0.04 m (the old warm start: 4-8 mm)
+    from inerter.parameters.car import CarParameters
+
+    ride = CarParameters.load(RIDE)
+    stiff = ride.with_network_values("front", k_s=1.25 * 38000.0).with_network_values(
+        "rear", k_s=1.25 * 35500.0)
+    assert max(_free_length_error(car, ride, lap)) < 1e-8       # the cold lap: from rest
+    again = solve_mloa(car, small_track, {**LAP, "max_iter": 0}, ride=stiff, progress=False,
+                       warm=lap["warm"])
+    assert again["started_from"] == "warm"
+    assert max(_free_length_error(car, stiff, again)) < 1e-8
+    stale = {k: v for k, v in lap["warm"].items() if k != "suspension"}   # a lap of this set-up?
+    same = solve_mloa(car, small_track, {**LAP, "max_iter": 0}, ride=ride, progress=False, warm=stale)
+    assert max(_free_length_error(car, ride, same)) < 1e-8
+
+
 def _steer_at_20(model, track, steering: dict):
     """``steer(x)`` [rad]: the closed loop's road-wheel angle at the track's first node, 20 m/s
     reference, zero offsets, for the steering spec ``steering``."""

@@ -7,11 +7,13 @@ where its downforce works), a cheap solve (two sweeps of 15 iterations per windo
 solve): each variant starts from the base lap's decision (decide's warm start) and is solved
 with the same settings, and is compared with the base car solved the same way from its own lap
 (``again``: two more sweeps from the base lap gain 89 ms by themselves), so the difference is the
-car's or the road's, not the solver's budget.  Measured against ``again`` (session 22,
-``docs/lts.md``): downforce +20 % -0.37 s, mass +10 % +0.31 s, an ISO 8608 class C road +0.30 s,
-front and rear damping x 2 +0.18 s (x 0.5 -0.06 s; x 0.7-1.4 within +-10 ms) on a 16.00 s lap.
-The thresholds are about half of those: far above the scatter between warm starts (+-10 ms
-here), far below the effects.
+car's or the road's, not the solver's budget.  Measured against ``again`` (sessions 22 and 25,
+``docs/lts.md``): downforce +20 % -0.37 s, mass +10 % +0.31 s, an ISO 8608 class C road +0.29 s
+on a 16.00 s lap.  The set-ups are compared on the class C road, each warm from the rough lap and
+against the base car solved from it (``rough_again``): damping x 4 +1.13 s, inertance x 3
++0.065 s, both with the tyre loads scattering 1.4-1.5 times as much (damping x 0.5 / 2 / 3:
++0.009 / +0.059 / +0.154 s).  The thresholds are about half of those or less: above the scatter
+between warm starts (+-10-20 ms here), below the effects.
 """
 
 from __future__ import annotations
@@ -79,23 +81,58 @@ def test_more_mass_is_slower(car, oval, ride, base, again):
     assert lap["lap_time_s"] > again["lap_time_s"] + 0.15        # measured +0.31 s
 
 
-def test_a_rougher_road_costs_time_and_works_the_tyres(car, oval, ride, base, again):
+@pytest.fixture(scope="module")
+def road_c(oval):
+    """An ISO 8608 class C road (seed 1) under the oval."""
     g0, w, oref = iso8608("C")
-    road = generate(oval.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
-    lap = _warm(car, oval, ride, base, road=road)
-    assert lap["lap_time_s"] > again["lap_time_s"] + 0.15        # measured +0.30 s
+    return generate(oval.length, g0=g0, waviness=w, omega_ref=oref, seed=1)
+
+
+@pytest.fixture(scope="module")
+def rough(car, oval, ride, base, road_c):
+    """The base car on the class C road, warm from the smooth base lap."""
+    return _warm(car, oval, ride, base, road=road_c)
+
+
+@pytest.fixture(scope="module")
+def rough_again(car, oval, ride, rough, road_c):
+    """The base car on the class C road solved from its own rough lap: the set-ups' reference."""
+    return _warm(car, oval, ride, rough, road=road_c)
+
+
+def _load_scatter(lap) -> np.ndarray:
+    """The front and rear contact-patch loads' standard deviations over the lap [N]."""
+    return np.array([np.std(lap["histories"][k]) for k in ("fz_f", "fz_r")])
+
+
+def test_a_rougher_road_costs_time_and_works_the_tyres(base, again, rough):
+    assert rough["lap_time_s"] > again["lap_time_s"] + 0.15       # measured +0.29 s
     # the road reached the contact patches: the load fluctuates more about its mean
     for key in ("fz_f", "fz_r"):
-        rough = np.std(np.diff(lap["histories"][key]))
-        smooth = np.std(np.diff(base["histories"][key]))
-        assert rough > 2.0 * smooth, key
+        assert np.std(np.diff(rough["histories"][key])) > 2.0 * np.std(np.diff(base["histories"][key])), key
 
 
-def test_the_lap_sees_the_dampers(car, oval, ride, base, again):
-    """The ride dynamics are in the lap: twice the front and rear damping (``c_s`` of the thesis
-    network) costs time on this smooth oval (the tyre loads follow the pitch and heave transients
-    more stiffly; measured +0.18 s), which the QSS of the same car cannot see."""
-    front, rear = (float(ride.corners[k].network.values["c_s"]) for k in ("FL", "RL"))
-    stiff = ride.with_network_values("front", c_s=2.0 * front).with_network_values("rear", c_s=2.0 * rear)
-    lap = _warm(car, oval, stiff, base)
-    assert lap["lap_time_s"] > again["lap_time_s"] + 0.08        # measured +0.18 s
+def _scaled(ride, key: str, factor: float):
+    f, r = (float(ride.corners[k].network.values[key]) for k in ("FL", "RL"))
+    front = ride.with_network_values("front", **{key: factor * f})
+    return front.with_network_values("rear", **{key: factor * r})
+
+
+@pytest.mark.parametrize("key, factor, slower, scatter", [
+    # measured (session 25): damping x 4 +1.13 s, loads' scatter x 1.51 / 1.45; inertance x 3
+    # +0.065 s, x 1.38 / 1.50 (from a cold rough base: +0.46 s and +0.15 s, x 1.6 and x 1.4-1.5)
+    ("c_s", 4.0, 0.2, 1.3),
+    ("b_s", 3.0, 0.02, 1.2),
+])
+def test_the_lap_sees_the_dampers_and_the_inerter_on_a_rough_road(car, oval, ride, rough, rough_again, road_c,
+                                                                   key, factor, slower, scatter):
+    """The ride dynamics are in the lap: front and rear damping (``c_s`` of the thesis network)
+    or inertance (``b_s``) well above the base stiffen the car's response to the class C road;
+    the contact-patch loads scatter more and the lap is slower (the load-sensitive tyres lose
+    grip), which the QSS of the same car cannot see.  On the smooth oval the dampers change the
+    lap by no more than the +-20 ms between warm starts (damping x 0.5 / 2: +1 / -23 ms): until
+    session 25 a warm start gave another set-up the base's network states in the wrong
+    coordinates, and the jolt at the start made damping x 2 look 0.18 s slower there."""
+    lap = _warm(car, oval, _scaled(ride, key, factor), rough, road=road_c)
+    assert lap["lap_time_s"] > rough_again["lap_time_s"] + slower
+    assert np.all(_load_scatter(lap) > scatter * _load_scatter(rough_again))
