@@ -290,12 +290,19 @@ def bench_mloa() -> None:
             "front", **{key: k * float(ride.corners["FL"].network.values[key])}).with_network_values(
             "rear", **{key: k * float(ride.corners["RL"].network.values[key])})
 
+    from inerter.model.vehicle.ride_link import with_ride
+
+    def qss_ride_linked(r):   # the QSS with the heave rates of the ride set (the springs' aero platform)
+        return qss_on_mcp(with_ride(car, r)[0])
+
+    qss_linked = qss_ride_linked(ride)
     for label, r_var in (("damping x 0.7", scaled("c_s", 0.7)), ("damping x 1.4", scaled("c_s", 1.4)),
-                         ("inertance x 2", scaled("b_s", 2.0))):
+                         ("inertance x 2", scaled("b_s", 2.0)), ("spring x 1.25", scaled("k_s", 1.25))):
         t_v, v = _mloa_lap(car, bahrain, r_var, {}, road=road, warm=res["warm"])
         warm_times.append(t_v)
         print(f"mloa: Bahrain-like {label}: lap {v['lap_time_s']:.3f} s, delta "
-              f"{v['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself; "
+              f"{v['lap_time_s'] - r_self['lap_time_s']:+.3f} s against the base re-solved from itself "
+              f"(qss with the set-up's heave rates {qss_ride_linked(r_var) - qss_linked:+.3f} s); "
               f"converged {v['converged']}, {t_v:.1f} s")
     # the issue's real goal: decide's 20 laps (warm-started set-ups of one car) in 5 minutes
     report("mloa: decide's 20 warm laps (20 x their mean)", 20 * float(np.mean(warm_times)), 300.0,
