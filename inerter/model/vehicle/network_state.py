@@ -10,8 +10,9 @@ lap, and a start state taken from another set-up's lap (a warm start) gives the 
 ones' forces at the old compression: on the Bahrain-like lap a spring x 1.25 then sat 3.8 mm
 (front) and 7.8 mm (rear) off its own ride height all lap (docs/lts.md, session 25).  This module
 gives the state of *this* network at a compression and rate: the springs' part from the
-compression (eq. B.9's spring forces of a network at rest at zero compression), the damped part
-at its steady state for a constant rate.
+compression (the zero state is the network at rest at zero compression, the static equilibrium
+that eq. (B.12)'s vertical rows perturb about), the damped part at its steady state for a
+constant rate.
 """
 
 from __future__ import annotations
@@ -86,8 +87,8 @@ def suspension_key(model) -> np.ndarray:
 
 def rest_networks(model, x) -> np.ndarray:
     """State ``x`` of ``model`` with both axles' network states replaced by :func:`rest_state` at
-    the axles' compressions and rates in ``x`` (eq. B.9: compression = unsprung minus body heave
-    above the axle); the rest of ``x`` is kept."""
+    the axles' compressions and rates in ``x`` (unsprung minus body heave above the axle, as in
+    eq. (B.12)'s vertical rows); the rest of ``x`` is kept."""
     from inerter.model.vehicle.dynamics import IDX, N_MECH
 
     x = np.array(x, float)
