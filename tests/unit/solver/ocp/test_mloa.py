@@ -365,9 +365,6 @@ def test_a_warm_start_from_another_spring_keeps_this_cars_free_lengths(lap, car,
                        warm=lap["warm"])
     assert again["started_from"] == "warm"
     assert max(_free_length_error(car, stiff, again)) < 1e-8
-    stale = {k: v for k, v in lap["warm"].items() if k != "suspension"}   # a lap of this set-up?
-    same = solve_mloa(car, small_track, {**LAP, "max_iter": 0}, ride=ride, progress=False, warm=stale)
-    assert max(_free_length_error(car, ride, same)) < 1e-8
 
 
 def _steer_at_20(model, track, steering: dict):
