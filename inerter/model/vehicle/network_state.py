@@ -68,11 +68,6 @@ def rest_state(A, B, compression: float, rate: float, zero_tol: float = ZERO_TOL
     return Z @ np.concatenate([xi1 + X @ xi2, xi2])
 
 
-def static_stiffness(A, B, C, zero_tol: float = ZERO_TOL) -> float:
-    """Force per unit compression of the network at rest [N/m]: ``C P0 B`` (:func:`rest_state`)."""
-    return float(np.asarray(C, float).reshape(-1) @ rest_state(A, B, 1.0, 0.0, zero_tol))
-
-
 def suspension_key(model) -> np.ndarray:
     """The axle realisations of a :class:`.dynamics.SingleTrackModel` as one vector: equal for
     equal set-ups (the same numbers through the same code), so a warm start can tell whether its

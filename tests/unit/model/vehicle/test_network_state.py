@@ -12,9 +12,14 @@ from scipy.integrate import solve_ivp
 
 from inerter.model.networks import parse_network, realise
 from inerter.model.vehicle.dynamics import IDX, N_MECH, residualise, static_state
-from inerter.model.vehicle.network_state import rest_networks, rest_state, static_stiffness, suspension_key
+from inerter.model.vehicle.network_state import rest_networks, rest_state, suspension_key
 
 REPO = Path(__file__).resolve().parents[4]
+
+
+def static_stiffness(A, B, C) -> float:
+    """Force per unit compression of a realisation at rest [N/m] (``C P0 B``)."""
+    return float(np.ravel(C) @ rest_state(A, B, 1.0, 0.0))
 
 #: the thesis's type-1 network with its values (configs/cars/thesis_test_car.yaml, front), a
 #: plain spring-damper and an inerter in series with a damper beside a spring (three integrators
