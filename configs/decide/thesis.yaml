@@ -2,9 +2,10 @@
 # each driven round the circuit by the MLOA (transient lap with suspension dynamics) over the
 # ISO 8608 class B road of the lts config, so that dampers and inerters change the lap.
 #   inerter decide configs/decide/thesis.yaml results/pareto.h5 -o results/decision.h5 --workers 2
-# With --workers 2 the two layouts' chains run side by side and fill both cores: an lts config
-# for such runs should set mloa: {split_sweeps: 0} (each MLOA lap's split first sweep only adds
-# work then; docs/lts.md).
+# Each layout's chain runs in two lanes (forward and backward along the front), and every lane's
+# lap of a round runs side by side: with two layouts --workers 4 fills four cores, --workers 2
+# two.  When the laps fill the cores, an lts config should set mloa: {split_sweeps: 0} (each
+# MLOA lap's split first sweep only adds work then; docs/lts.md).
 seed: 1
 candidates: 10
 cluster: kmeans

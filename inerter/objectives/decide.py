@@ -23,7 +23,7 @@ import numpy as np
 from inerter.artefact import file_sha256, read_artefact, read_tree, write_artefact, write_tree
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import AnalysisError, InputError
-from inerter.objectives.decide_chain import chain_plan, pack_lap, run_chains
+from inerter.objectives.decide_chain import chain_laps, pack_lap, run_chains
 from inerter.objectives.model import design_batch
 from inerter.progress import log, progress
 from inerter.solver.optimiser.checkpoint import Checkpoint, partial_path
@@ -319,7 +319,7 @@ def run_decide(
 def _run_laps(runner, ckpt, cfg: dict, mode: str, prepared: dict, sim) -> None:
     """Every layout's candidates' laps (``prepared[name]["outs"]``, and ``"passes"`` for a chain)."""
     if mode == "chain":
-        total = sum(len(chain_plan(list(range(len(p["payloads"]))))) for p in prepared.values())
+        total = sum(chain_laps(len(p["payloads"])) for p in prepared.values())
         with progress(f"{len(prepared)} chains of laps ({cfg['method']}, forward and back)",
                       total=total) as task:
             chains = run_chains(runner, ckpt, {n: p["payloads"] for n, p in prepared.items()},

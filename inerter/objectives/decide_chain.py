@@ -6,12 +6,13 @@ A minimum-time lap of the MLOA is a local optimum that depends on where its wind
 progress, and those far from the base pay for the distance: the base candidate is favoured
 (damping x 0.7 and x 1.4 both came out slower than the base x 1.0 by 17 and 41 ms, while
 each of them, solved afresh, was 13 ms faster and 13 ms slower).  Here the candidates are put on
-a path through the design space (nearest neighbours), solved one after the other, each from its
-predecessor's solution (forward), the last one afresh as well, then back again, each from the
-better solution of its successor (backward), and every candidate keeps its faster lap.  Each
-warm lap then starts from a nearby set-up and every candidate is solved twice, from either side
-(the ends afresh and warm), so no candidate is the base, and the laps along the path change by
-what the set-up changes.
+a path through the design space (nearest neighbours) and solved along it in two lanes that run
+side by side: forward from one end afresh, each candidate from its predecessor's solution, and
+backward from the other end afresh, each from its successor's; once the lanes have crossed, a
+step starts from the better of its neighbour's two laps.  Every candidate keeps its faster lap.
+Each warm lap then starts from a nearby set-up and every candidate is solved twice, from either
+side (the ends afresh and warm), so no candidate is the base, and the laps along the path change
+by what the set-up changes.
 
 Nothing is pickled: a lap's solution travels (and is checkpointed) as a float vector
 (:func:`pack_warm`).
@@ -90,32 +91,48 @@ def chain_order(X: np.ndarray) -> list[int]:
     return order
 
 
-def chain_plan(order: list[int]) -> list[tuple[int, int | None]]:
-    """The steps ``(candidate, start_from)`` of the forward and the backward pass.
+def chain_lanes(order: list[int]) -> list[list[tuple[int, int | None]]]:
+    """The two lanes of a chain, as lists of steps ``(candidate, start_from)``.
 
     Forward: the first candidate afresh (``None``), each next one from its predecessor's
-    solution.  The last candidate is then solved afresh too: its forward lap carries what the
-    whole path left in the solution (on the Bahrain-like lap, damping x 0.7 -> x 1.4 in four
-    steps: 33 ms slower than its own fresh lap).  Backward: from the second-to-last back to the
-    first, each from its successor's better solution so far.  So each end has a fresh lap and a
-    warm one, each inner candidate two warm ones, from either side.
+    solution.  Backward: the last candidate afresh, each previous one from its successor's
+    solution.  Step ``j`` of both lanes is one round of :func:`run_chains`: a step starts from
+    the best lap its source has *before* the round (the other lane's too, once the lanes have
+    crossed), so the two laps of a round never wait for each other and run side by side.  Each
+    end has a fresh lap and a warm one, each inner candidate two warm ones, from either side.
+    One candidate: one lane of one fresh lap.
+
+    Since session 26 (before: one lane, forward, the last candidate afresh, then backward from
+    the better of its successor's two laps; the same 2N laps, one after the other): with
+    ``--workers 2`` and more, the lanes halve a layout's wall clock.  Where the lanes have not
+    crossed yet a step starts from its own lane's lap only; after the crossing both lanes start
+    from the better of two (the forward pass did not before).
     """
-    steps: list[tuple[int, int | None]] = [(order[0], None)] if order else []
-    steps += [(order[k], order[k - 1]) for k in range(1, len(order))]
-    if len(order) > 1:
-        steps.append((order[-1], None))
-    steps += [(order[k], order[k + 1]) for k in range(len(order) - 2, -1, -1)]
-    return steps
+    n = len(order)
+    if n == 0:
+        return []
+    forward = [(order[0], None)] + [(order[k], order[k - 1]) for k in range(1, n)]
+    if n == 1:
+        return [forward]
+    backward = [(order[-1], None)] + [(order[k], order[k + 1]) for k in range(n - 2, -1, -1)]
+    return [forward, backward]
+
+
+def chain_laps(n: int) -> int:
+    """How many laps a chain of ``n`` candidates runs (both lanes)."""
+    return sum(len(lane) for lane in chain_lanes(list(range(n))))
 
 
 def run_chains(runner, ckpt, payloads: dict, designs: dict, task, *, on_step=None) -> dict:
-    """Every layout's chain, step by step; the layouts' steps of one round run side by side.
+    """Every layout's chain, round by round; the steps of one round (both lanes of every layout,
+    :func:`chain_lanes`) run side by side.
 
     Parameters
     ----------
     runner : EvaluationRunner
     ckpt : Checkpoint
-        Each step's lap is recorded (batch ``chain/<step>``, index: the layout's position).
+        Each round's laps are recorded (batch ``lanes/<round>``, index: the step's position in
+        the round: the layouts in order, each layout's forward lane before its backward one).
     payloads : dict
         Layout name -> list of lap payloads (one per candidate, without ``warm``).
     designs : dict
@@ -129,34 +146,38 @@ def run_chains(runner, ckpt, payloads: dict, designs: dict, task, *, on_step=Non
     -------
     dict
         Layout name -> list (per candidate) of dicts ``{"outcome": Outcome of its faster lap
-        (value: the packed trace), "passes": [lap time or None per pass, forward first]}``.
+        (value: the packed trace), "passes": [lap time or None per lane, forward first]}``.
+
+    A round's laps start from laps of earlier rounds only, and every round waits for all its
+    laps: the numbers do not depend on the runner, its workers or the order laps finish in.
     """
     names = list(payloads)
-    plans = {n: chain_plan(chain_order(designs[n])) for n in names}
+    lanes = {n: chain_lanes(chain_order(designs[n])) for n in names}
     best: dict = {n: {} for n in names}      # candidate -> (lap time, trace, warm)
-    passes: dict = {n: {} for n in names}
+    passes: dict = {n: {} for n in names}    # candidate -> {lane: lap time or None}
     errors: dict = {n: {} for n in names}
-    for j in range(max((len(p) for p in plans.values()), default=0)):
-        active = [n for n in names if j < len(plans[n])]
+    rounds = max((len(lane) for n in names for lane in lanes[n]), default=0)
+    for j in range(rounds):
+        active = [(n, li) for n in names for li, lane in enumerate(lanes[n]) if j < len(lane)]
         batch = []
-        for n in active:
-            k, src = plans[n][j]
+        for n, li in active:
+            k, src = lanes[n][li][j]
             pl = dict(payloads[n][k])
             if src is not None and src in best[n]:
                 pl["warm"] = best[n][src][2]
             batch.append(pl)
-        key = f"chain/{j}"
+        key = f"lanes/{j}"
         done = {i: o for i, o in ckpt.outcomes(key).items() if i < len(batch)}
         outs = runner.map(task, batch, skip=done, on_result=lambda o, key=key: ckpt.record(key, o))
-        for n, o in zip(active, outs, strict=True):
-            k = plans[n][j][0]
+        for (n, li), o in zip(active, outs, strict=True):   # after the round: its laps' starts are fixed
+            k = lanes[n][li][j][0]
             if not o.ok:
-                passes[n].setdefault(k, []).append(None)
+                passes[n].setdefault(k, {})[li] = None
                 errors[n].setdefault(k, o.error)
                 continue
             trace, warm = unpack_lap(o.value)
             lap = float(trace[0])          # the packed trace starts with the lap time
-            passes[n].setdefault(k, []).append(lap)
+            passes[n].setdefault(k, {})[li] = lap
             if k not in best[n] or lap < best[n][k][0]:
                 best[n][k] = (lap, trace, warm)
         if on_step is not None:
@@ -169,6 +190,7 @@ def run_chains(runner, ckpt, payloads: dict, designs: dict, task, *, on_step=Non
                 o = Outcome(k, True, best[n][k][1], "", 1)
             else:
                 o = Outcome(k, False, None, errors[n].get(k, "no lap"), 1)
-            rows.append({"outcome": o, "passes": passes[n].get(k, [])})
+            laps = passes[n].get(k, {})
+            rows.append({"outcome": o, "passes": [laps[li] for li in sorted(laps)]})
         out[n] = rows
     return out

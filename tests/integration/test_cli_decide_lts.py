@@ -156,23 +156,25 @@ def test_decide_mloa_warm_start_base_starts_every_candidate_from_one_base_lap_an
 def test_decide_mloa_chain_solves_forward_and_back_and_keeps_each_candidates_faster_lap(
     setup, tmp_path, monkeypatch
 ):
-    """The default ``warm_start: chain``: per layout the candidates are solved along a path, the
-    first afresh, the next from its lap, the next afresh too, then the first again from the
-    second's better lap; each keeps its faster lap (the fake MLOA is 2 ms slower started afresh,
-    so the warm laps win), and the solutions travel between the laps intact."""
+    """The default ``warm_start: chain``: per layout the candidates are solved along a path in two
+    lanes, round by round: forward from the first afresh, the next from its lap, and backward
+    from the last afresh, the first from its lap; each keeps its faster lap (the fake MLOA is
+    2 ms slower started afresh, so the warm laps win), and the solutions travel between the laps
+    intact."""
     d, params, lts, dec = setup
     calls = []
     _fake_mloa(monkeypatch, calls, converged=True, fresh_penalty=0.002, shift_x0=True)
     rep = _mloa_decide(tmp_path, lts, d / "pareto.h5")
     n_lay = len(rep["layouts"])
-    assert len(calls) == 4 * n_lay     # 2 forward, the last afresh, 1 back; rounds side by side
+    assert len(calls) == 4 * n_lay     # two rounds; in each, every layout's two lanes side by side
     for j, L in enumerate(rep["layouts"].values()):
         assert L["warm_start"] == "chain"
-        first, second, fresh, back = (calls[r * n_lay + j] for r in range(4))
+        # round r, layout j, lane (forward, backward): call r * 2 * n_lay + 2 * j + lane
+        first, fresh, second, back = (calls[r * 2 * n_lay + 2 * j + ln] for r in range(2) for ln in range(2))
         assert first["warm"] is None and fresh["warm"] is None and fresh["c_s"] == second["c_s"]
         assert back["c_s"] == first["c_s"] != second["c_s"]
-        assert second["warm"]["from_c_s"] == first["c_s"] and back["warm"]["from_c_s"] == second["c_s"]
-        np.testing.assert_array_equal(back["warm"]["x0"], np.arange(3.0) + second["c_s"])
+        assert second["warm"]["from_c_s"] == first["c_s"] and back["warm"]["from_c_s"] == fresh["c_s"]
+        np.testing.assert_array_equal(back["warm"]["x0"], np.arange(3.0) + fresh["c_s"])
         for c in L["candidates"]:
             c_s = c["variables"]["front.c_s"]
             assert c["lap_time_s"] == pytest.approx(30.0 + c_s / 1e3, abs=1e-12)

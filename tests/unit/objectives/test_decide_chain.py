@@ -6,8 +6,9 @@ import pytest
 
 from inerter.objectives.decide import pack_trace
 from inerter.objectives.decide_chain import (
+    chain_lanes,
+    chain_laps,
     chain_order,
-    chain_plan,
     pack_lap,
     pack_warm,
     run_chains,
@@ -40,9 +41,25 @@ def test_chain_order_walks_a_line_from_one_end():
     assert chain_order(X) == order and chain_order(np.zeros((0, 2))) == []
 
 
-def test_chain_plan_goes_forward_then_back():
-    assert chain_plan([2, 0, 1]) == [(2, None), (0, 2), (1, 0), (1, None), (0, 1), (2, 0)]
-    assert chain_plan([4]) == [(4, None)]
+def test_chain_lanes_go_forward_and_back_from_either_end():
+    assert chain_lanes([2, 0, 1]) == [[(2, None), (0, 2), (1, 0)], [(1, None), (0, 1), (2, 0)]]
+    assert chain_lanes([4]) == [[(4, None)]] and chain_lanes([]) == []
+    assert [chain_laps(n) for n in (0, 1, 2, 5)] == [0, 1, 4, 10]
+
+
+@pytest.mark.parametrize("n", [2, 3, 6, 7])
+def test_a_rounds_laps_start_from_earlier_rounds_only(n):
+    """Step j of both lanes is one round: its sources were solved in rounds before it (so the
+    round's laps can run side by side), and every candidate is solved once in each lane."""
+    lanes = chain_lanes(list(range(n)))
+    solved_in: dict = {}
+    for j in range(n):
+        for lane in lanes:
+            k, src = lane[j]
+            assert src is None or min(solved_in[src]) < j
+        for lane in lanes:
+            solved_in.setdefault(lane[j][0], []).append(j)
+    assert all(len(v) == 2 for v in solved_in.values()) and sorted(solved_in) == list(range(n))
 
 
 def _fake_task(payload):
@@ -64,17 +81,18 @@ def test_run_chains_keeps_each_candidates_faster_lap_and_resumes(tmp_path):
     with EvaluationRunner.from_options(None, None, 0) as runner:
         rounds = []
         out = run_chains(runner, ck, payloads, designs, _fake_task, on_step=rounds.append)
-    assert rounds == [2, 2, 2, 2, 2, 2, 1, 1]     # a: 4 + 1 + 3 laps, b: 3 + 1 + 2, side by side
+    assert rounds == [4, 4, 4, 2]     # a: two lanes of 4 laps, b: two of 3, side by side
     a = out["a"]
-    # a's path: 3 (afresh, +5 ms), 2, 1, 0, 0 afresh, then back 1, 2, 3, each from a neighbour 1 apart
+    # a's path 3, 2, 1, 0: forward from 3 afresh (+5 ms), backward from 0 afresh, every warm
+    # lap from a neighbour 1 apart
     for k, x in enumerate(xs["a"]):
         t = float(a[k]["outcome"].value[0])
         assert a[k]["outcome"].ok and t == pytest.approx(10.0 + 0.01 * x + 0.001)
-    assert a[0]["passes"] == pytest.approx([10.035, 10.031])      # the start, then back from 2
-    assert a[1]["passes"] == pytest.approx([10.001, 10.005])      # the far end: forward, afresh
+    assert a[0]["passes"] == pytest.approx([10.035, 10.031])      # forward afresh, backward from 2
+    assert a[1]["passes"] == pytest.approx([10.001, 10.005])      # the far end: forward from 1, afresh
     b = out["b"]
-    # b's path starts at 99 (the farthest from the centroid of 0, 99, 1), whose lap fails both
-    # times; 1 then starts afresh, 0 from 1, 0 afresh, and back: 1 from 0
+    # b's path 99, 1, 0 starts at 99 (the farthest from the centroid of 0, 99, 1), whose lap fails
+    # in both lanes; forward, 1 then starts afresh and 0 from 1; backward: 0 afresh, 1 from 0
     assert not b[1]["outcome"].ok and "no lap" in b[1]["outcome"].error and b[1]["passes"] == [None, None]
     assert b[2]["passes"] == pytest.approx([10.015, 10.011])
     assert b[0]["passes"] == pytest.approx([10.001, 10.005])
@@ -91,3 +109,20 @@ def test_run_chains_keeps_each_candidates_faster_lap_and_resumes(tmp_path):
             assert r1["passes"] == r2["passes"]
             if r1["outcome"].ok:
                 np.testing.assert_array_equal(r1["outcome"].value, r2["outcome"].value)
+
+
+def test_run_chains_gives_the_same_laps_on_two_worker_processes(tmp_path):
+    """The lanes of a round run side by side on a pool; every round waits for its laps, so the
+    numbers are the serial runner's (the order laps finish in does not matter)."""
+    xs = [0.0, 0.5, 2.0, 1.0, 3.5]
+    payloads = {"a": [{"x": x} for x in xs]}
+    designs = {"a": np.array(xs)[:, None]}
+    got = {}
+    for name, runner in (("serial", EvaluationRunner("serial")),
+                         ("processes", EvaluationRunner("processes", workers=2))):
+        with runner:
+            got[name] = run_chains(runner, Checkpoint(tmp_path / f"{name}.partial", "fp"), payloads,
+                                   designs, _fake_task)["a"]
+    for r1, r2 in zip(got["serial"], got["processes"], strict=True):
+        assert r1["passes"] == r2["passes"] and len(r1["passes"]) == 2
+        np.testing.assert_array_equal(r1["outcome"].value, r2["outcome"].value)
