@@ -96,23 +96,57 @@ class PowerCurveEngine(Engine):
         return throttle * self.full_power(omega) / ops.fmax(omega, 1e-3)
 
 
+#: default width of the rev limiter's torque fade, a fraction of the rev limit [-] (145 rpm at
+#: 14500 rpm: about what an ignition-cut limiter hunts over)
+LIMITER_BAND = 0.01
+
+
+def limiter_fade(omega, omega_max: float, band: float):
+    """The rev limiter's torque factor [-]: 1 up to ``omega_max``, 0 from ``omega_max + band`` on,
+    between them ``1 - t^2 (3 - 2 t)``, ``t = (omega - omega_max) / band`` (C1: no jump in the
+    torque or its slope).
+
+    Parameters
+    ----------
+    omega : float, array or casadi
+        Engine speed [rad/s].
+    omega_max : float
+        Rev limit [rad/s].
+    band : float
+        Width of the fade [rad/s], > 0.
+    """
+    t = ops.fmin(ops.fmax((omega - omega_max) / band, 0.0), 1.0)
+    return 1.0 - t * t * (3.0 - 2.0 * t)
+
+
 @ENGINES.register("torque_map")
 class TorqueMapEngine(Engine):
     """2-D lookup table torque(throttle, speed) (thesis fig. 6-5), optionally power-limited.
 
     Bilinear (or, with ``interpolation: spline``, cubic-spline) interpolation, clamped at the table
-    edges in throttle and at the lowest speed; above
-    the highest speed of the table the torque is zero (the rev limiter).  ``power_limit`` [W] caps
-    the torque to P_lim/omega.
+    edges in throttle and at the lowest speed.  Above the highest speed of the table (the rev
+    limit, ``omega_max``) the rev limiter fades the torque out over ``limiter_band`` [rad/s]
+    (:func:`limiter_fade`, default 1 % of the rev limit): zero from ``omega_max + limiter_band``
+    on; ``limiter_band`` 0 cuts it at ``omega_max`` at once.  ``power_limit`` [W] caps the torque
+    to P_lim/omega.
+
+    The fade since session 26 (before: the cut): a lap whose engine touched the limit for one RK4
+    step (wheel spin out of a corner near a shift) had a lap time that jumped by ~1 ms when a
+    pedal offset moved by 1e-6, and the whole-lap L-BFGS-B stopped there (docs/lts.md session 26).
+    An ignition-cut limiter, too, lets the engine hunt over some 100-200 rpm above its set speed.
     """
 
-    def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear"):
+    def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear",
+                 limiter_band=None):
         self.map = Table2(
             throttle, speed, torque, "engine", interpolation
         )  # (throttle [-], speed [rad/s]) -> [N m]
         self.throttle, self.speed, self.table = self.map.x, self.map.y, self.map.v
         self.power_limit = float(power_limit)
         self.omega_min, self.omega_max = float(self.speed[0]), float(self.speed[-1])
+        self.limiter_band = LIMITER_BAND * self.omega_max if limiter_band is None else float(limiter_band)
+        if not self.limiter_band >= 0.0:
+            raise ValueError(f"limiter_band must be >= 0, got {limiter_band!r}")
 
     @classmethod
     def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> TorqueMapEngine:
@@ -140,13 +174,17 @@ class TorqueMapEngine(Engine):
         plim = node.quantity("power_limit", "W", None, min=0.0, strict_min=True)
         plim = math.inf if plim is None else plim
         method = node.string("interpolation", "bilinear", choices=Table2.METHODS)
+        band = node.quantity("limiter_band", "rad/s", None, min=0.0)
         try:
-            return cls(thr, spd, tab, plim, method)
+            return cls(thr, spd, tab, plim, method, band)
         except ValueError as exc:
             raise node.error("torque", str(exc)) from None
 
     def torque(self, throttle, omega):
-        tq = ops.if_else(omega > self.omega_max, 0.0, self.map(throttle, omega))
+        if self.limiter_band > 0.0:
+            tq = self.map(throttle, omega) * limiter_fade(omega, self.omega_max, self.limiter_band)
+        else:
+            tq = ops.if_else(omega > self.omega_max, 0.0, self.map(throttle, omega))
         if math.isfinite(self.power_limit):
             tq = ops.fmin(tq, self.power_limit / ops.fmax(omega, 1e-3))
         return tq

@@ -16,6 +16,7 @@ from inerter.model.vehicle.powertrain import (
     Gearbox,
     PowerCurveEngine,
     TorqueMapEngine,
+    limiter_fade,
 )
 
 
@@ -114,7 +115,13 @@ def test_torque_map_bilinear_and_power_limit():
     assert e.torque(1.0, 150.0) == pytest.approx(65.0)
     assert e.torque(0.5, 200.0) == pytest.approx(40.0)
     assert e.torque(1.0, 250.0) == pytest.approx(min(70.0, 15e3 / 250.0))
-    assert e.torque(1.0, 301.0) == 0.0  # rev limiter above the table
+    # the rev limiter fades the torque out over 1 % of the rev limit above it (3 rad/s here)
+    assert e.limiter_band == pytest.approx(3.0)
+    assert e.torque(1.0, 301.5) == pytest.approx(0.5 * 60.0) and e.torque(1.0, 303.0) == 0.0
+    assert e.torque(1.0, 400.0) == 0.0
+    cut = TorqueMapEngine([0.0, 1.0], [100.0, 200.0, 300.0], [[0.0, 0.0, 0.0], [50.0, 80.0, 60.0]],
+                          power_limit=15e3, limiter_band=0.0)
+    assert cut.torque(1.0, 300.0) == pytest.approx(50.0) and cut.torque(1.0, 300.01) == 0.0  # the cut
     t, w = ca.MX.sym("t"), ca.MX.sym("w")
     f = ca.Function("f", [t, w], [e.torque(t, w)])
     assert float(f(0.7, 180.0)) == pytest.approx(e.torque(0.7, 180.0), rel=1e-12)
@@ -126,6 +133,40 @@ def test_torque_map_bilinear_and_power_limit():
                 "engine",
             )
         )
+
+
+def test_rev_limiter_fade_is_continuous_with_a_continuous_slope():
+    """1 up to the limit, 0 from limit + band, and C1 across both ends (a smoothstep): a lap
+    that touches the limit has no jump in its drive torque, nor in the torque's slope."""
+    w_max, band = 1518.4, 15.2
+    w = np.linspace(w_max - 5.0, w_max + band + 5.0, 2001)
+    f = limiter_fade(w, w_max, band)
+    assert np.all(f[w <= w_max] == 1.0) and np.all(f[w >= w_max + band] == 0.0)
+    assert np.all(np.diff(f) <= 0.0) and np.max(np.abs(np.diff(f))) < 2.0 * 1.5 * (w[1] - w[0]) / band
+    slope = np.diff(f) / np.diff(w)     # the largest slope 1.5 / band mid-band, ~0 at both ends
+    assert np.max(np.abs(slope)) == pytest.approx(1.5 / band, rel=1e-3)
+    # next to either end the slope is a parabola's from 0 (~3 dw / band^2 over one grid interval
+    # dw = band / 1200): under 1 % of the peak slope (a cut or a linear fade would give >= 100 %)
+    assert abs(slope[np.searchsorted(w, w_max)]) < 0.01 * 1.5 / band
+    assert abs(slope[np.searchsorted(w, w_max + band) - 2]) < 0.01 * 1.5 / band
+    x = ca.SX.sym("w")
+    F = ca.Function("F", [x], [limiter_fade(x, w_max, band), ca.jacobian(limiter_fade(x, w_max, band), x)])
+    for wi in (w_max - 1.0, w_max + 0.3 * band, w_max + band + 1.0):
+        val, d = (float(v) for v in F(wi))
+        assert val == pytest.approx(float(limiter_fade(wi, w_max, band)), abs=1e-15)
+        t = min(max((wi - w_max) / band, 0.0), 1.0)
+        assert d == pytest.approx(-6.0 * t * (1.0 - t) / band, abs=1e-15)
+
+
+def test_limiter_band_from_config_takes_units_and_refuses_negative():
+    base = {"model": "torque_map", "throttle": [0, 1], "speed": ["1000 rpm", "14500 rpm"],
+            "torque": [[0, 0], [60, 50]]}
+    e = ENGINES.build(ConfigNode({**base, "limiter_band": "150 rpm"}, "c.yaml", "engine"))
+    assert e.limiter_band == pytest.approx(150 * 2 * math.pi / 60)
+    assert ENGINES.build(ConfigNode(base, "c.yaml", "engine")).limiter_band == pytest.approx(
+        0.01 * 14500 * 2 * math.pi / 60)
+    with pytest.raises(InputError, match="limiter_band"):
+        ENGINES.build(ConfigNode({**base, "limiter_band": "-10 rpm"}, "c.yaml", "engine"))
 
 
 def test_gearbox_shift_by_speed_and_casadi():
