@@ -131,7 +131,7 @@ class TorqueMapEngine(Engine):
     to P_lim/omega.
 
     The fade since session 26 (before: the cut): a lap whose engine touched the limit for one RK4
-    step (wheel spin out of a corner near a shift) had a lap time that jumped by ~1 ms when a
+    step (wheel spin out of a corner near a shift) had a lap time that jumped by 0.5-1 ms when a
     pedal offset moved by 1e-6, and the whole-lap L-BFGS-B stopped there (docs/lts.md session 26).
     An ignition-cut limiter, too, lets the engine hunt over some 100-200 rpm above its set speed.
     """
