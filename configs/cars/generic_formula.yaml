@@ -120,8 +120,9 @@ powertrain:
       - [20.0, 25.0, 32.0, 33.0, 31.0, 25.0]
       - [40.0, 52.0, 64.0, 66.0, 62.0, 50.0]
     power_limit: 86 kW              # class figure (see above)
-    limiter_band: 145 rpm           # estimate: the torque fades out over 145 rpm above the rev limit
-                                    # (an ignition-cut limiter hunts over some 100-200 rpm; docs/lts.md session 26)
+    limiter_band: 145 rpm           # estimate: the torque fades out over 145 rpm (1 %) above the rev limit
+                                    # (an ignition-cut limiter hunts over some 100-200 rpm); no jump for the
+                                    # MLOA's optimiser (docs/lts.md session 26; default 0: the cut)
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
     ratios: [2.750, 2.000, 1.667, 1.444, 1.304, 1.208]   # 600 cm^3 sports-bike gearbox ratios
     final_drive: 6.33               # estimate: primary 2.111 x chain 3.0, top speed ~180 km/h

@@ -96,9 +96,6 @@ class PowerCurveEngine(Engine):
         return throttle * self.full_power(omega) / ops.fmax(omega, 1e-3)
 
 
-#: default width of the rev limiter's torque fade, a fraction of the rev limit [-] (145 rpm at
-#: 14500 rpm: about what an ignition-cut limiter hunts over)
-LIMITER_BAND = 0.01
 
 
 def limiter_fade(omega, omega_max: float, band: float):
@@ -125,26 +122,28 @@ class TorqueMapEngine(Engine):
 
     Bilinear (or, with ``interpolation: spline``, cubic-spline) interpolation, clamped at the table
     edges in throttle and at the lowest speed.  Above the highest speed of the table (the rev
-    limit, ``omega_max``) the rev limiter fades the torque out over ``limiter_band`` [rad/s]
-    (:func:`limiter_fade`, default 1 % of the rev limit): zero from ``omega_max + limiter_band``
-    on; ``limiter_band`` 0 cuts it at ``omega_max`` at once.  ``power_limit`` [W] caps the torque
-    to P_lim/omega.
+    limit, ``omega_max``) the torque is zero (the rev limiter), or, with ``limiter_band`` > 0
+    [rad/s], fades out over that band (:func:`limiter_fade`): zero from ``omega_max +
+    limiter_band`` on.  ``power_limit`` [W] caps the torque to P_lim/omega.
 
-    The fade since session 26 (before: the cut): a lap whose engine touched the limit for one RK4
-    step (wheel spin out of a corner near a shift) had a lap time that jumped by 0.5-1 ms when a
-    pedal offset moved by 1e-6, and the whole-lap L-BFGS-B stopped there (docs/lts.md session 26).
-    An ignition-cut limiter, too, lets the engine hunt over some 100-200 rpm above its set speed.
+    The fade (session 26; the default stays the cut, ``limiter_band`` 0): with the cut, an MLOA
+    lap whose engine touched the limit for one RK4 step (wheel spin out of a corner near a shift)
+    had a lap time that jumped by 0.5-1 ms when a pedal offset moved by 1e-6, and the whole-lap
+    L-BFGS-B stopped there; with a 145-rpm fade the generic formula car's lap went on.  The
+    high-downforce car's Bahrain-like lap, whose shift speed lies 200 rpm below its limit, came out
+    2.3 s slower with a 150-rpm fade (cause not found), so the fade is a car's choice
+    (docs/lts.md session 26).  An ignition-cut limiter lets the engine hunt over some 100-200 rpm.
     """
 
     def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear",
-                 limiter_band=None):
+                 limiter_band=0.0):
         self.map = Table2(
             throttle, speed, torque, "engine", interpolation
         )  # (throttle [-], speed [rad/s]) -> [N m]
         self.throttle, self.speed, self.table = self.map.x, self.map.y, self.map.v
         self.power_limit = float(power_limit)
         self.omega_min, self.omega_max = float(self.speed[0]), float(self.speed[-1])
-        self.limiter_band = LIMITER_BAND * self.omega_max if limiter_band is None else float(limiter_band)
+        self.limiter_band = float(limiter_band)
         if not self.limiter_band >= 0.0:
             raise ValueError(f"limiter_band must be >= 0, got {limiter_band!r}")
 
@@ -174,7 +173,7 @@ class TorqueMapEngine(Engine):
         plim = node.quantity("power_limit", "W", None, min=0.0, strict_min=True)
         plim = math.inf if plim is None else plim
         method = node.string("interpolation", "bilinear", choices=Table2.METHODS)
-        band = node.quantity("limiter_band", "rad/s", None, min=0.0)
+        band = node.quantity("limiter_band", "rad/s", 0.0, min=0.0)
         try:
             return cls(thr, spd, tab, plim, method, band)
         except ValueError as exc:

@@ -115,13 +115,14 @@ def test_torque_map_bilinear_and_power_limit():
     assert e.torque(1.0, 150.0) == pytest.approx(65.0)
     assert e.torque(0.5, 200.0) == pytest.approx(40.0)
     assert e.torque(1.0, 250.0) == pytest.approx(min(70.0, 15e3 / 250.0))
-    # the rev limiter fades the torque out over 1 % of the rev limit above it (3 rad/s here)
-    assert e.limiter_band == pytest.approx(3.0)
-    assert e.torque(1.0, 301.5) == pytest.approx(0.5 * 60.0) and e.torque(1.0, 303.0) == 0.0
-    assert e.torque(1.0, 400.0) == 0.0
-    cut = TorqueMapEngine([0.0, 1.0], [100.0, 200.0, 300.0], [[0.0, 0.0, 0.0], [50.0, 80.0, 60.0]],
-                          power_limit=15e3, limiter_band=0.0)
-    assert cut.torque(1.0, 300.0) == pytest.approx(50.0) and cut.torque(1.0, 300.01) == 0.0  # the cut
+    assert e.limiter_band == 0.0 and e.torque(1.0, 301.0) == 0.0   # the rev limiter cuts above the table
+    fade = TorqueMapEngine([0.0, 1.0], [100.0, 200.0, 300.0], [[0.0, 0.0, 0.0], [50.0, 80.0, 60.0]],
+                           power_limit=15e3, limiter_band=3.0)
+    # or fades the torque out over limiter_band above it (3 rad/s here)
+    # (the table gives 60 at 300 rad/s, the power limit 50; half of 60 mid-band is below the limit)
+    assert fade.torque(1.0, 300.0) == pytest.approx(50.0)
+    assert fade.torque(1.0, 301.5) == pytest.approx(0.5 * 60.0)
+    assert fade.torque(1.0, 303.0) == 0.0 and fade.torque(1.0, 400.0) == 0.0
     t, w = ca.MX.sym("t"), ca.MX.sym("w")
     f = ca.Function("f", [t, w], [e.torque(t, w)])
     assert float(f(0.7, 180.0)) == pytest.approx(e.torque(0.7, 180.0), rel=1e-12)
@@ -163,8 +164,7 @@ def test_limiter_band_from_config_takes_units_and_refuses_negative():
             "torque": [[0, 0], [60, 50]]}
     e = ENGINES.build(ConfigNode({**base, "limiter_band": "150 rpm"}, "c.yaml", "engine"))
     assert e.limiter_band == pytest.approx(150 * 2 * math.pi / 60)
-    assert ENGINES.build(ConfigNode(base, "c.yaml", "engine")).limiter_band == pytest.approx(
-        0.01 * 14500 * 2 * math.pi / 60)
+    assert ENGINES.build(ConfigNode(base, "c.yaml", "engine")).limiter_band == 0.0    # the cut
     with pytest.raises(InputError, match="limiter_band"):
         ENGINES.build(ConfigNode({**base, "limiter_band": "-10 rpm"}, "c.yaml", "engine"))
 
