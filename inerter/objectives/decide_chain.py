@@ -104,9 +104,10 @@ def chain_lanes(order: list[int]) -> list[list[tuple[int, int | None]]]:
 
     Since session 26 (before: one lane, forward, the last candidate afresh, then backward from
     the better of its successor's two laps; the same 2N laps, one after the other): with
-    ``--workers 2`` and more, the lanes halve a layout's wall clock.  Where the lanes have not
-    crossed yet a step starts from its own lane's lap only; after the crossing both lanes start
-    from the better of two (the forward pass did not before).
+    ``--workers 2`` and more, the lanes nearly halve a layout's wall clock (3 candidates on the
+    Bahrain-like lap: 280 s instead of 494 s).  Where the lanes have not crossed yet a step
+    starts from its own lane's lap only; after the crossing both lanes start from the better of
+    two (the forward pass did not before).
     """
     n = len(order)
     if n == 0:
