@@ -45,7 +45,14 @@ def render(rep: dict) -> None:
         if ch:
             vs = ", ".join(f"{n}={v:.4g}" for n, v in ch["variables"].items())
             typer.echo(f"{k}: point {ch['point']} fastest, {_fmt(ch['lap_time_s'])} ({vs})")
-        spread = rep["layouts"][k].get("lap_time_spread_s")
+        lay = rep["layouts"][k]
+        if lay.get("ranking_resolved") is False:
+            typer.echo(
+                f"  note: point {ch['point']} leads by {lay['chosen_margin_s'] * 1e3:.0f} ms, but a "
+                f"candidate's two chain laps differ by up to {lay['path_noise_s'] * 1e3:.0f} ms: the "
+                "ranking is within the solver's path noise"
+            )
+        spread = lay.get("lap_time_spread_s")
         if spread is not None and spread < 1e-3:
             typer.echo(
                 f"  note: the {k} candidates' laps differ by {spread:.1e} s: the {rep['method']} lap "
@@ -56,6 +63,8 @@ def render(rep: dict) -> None:
         typer.echo(
             f"lap-time gain of inerters: {g:+.3f} s (positive = inerters faster; thesis ~0.7 s on Bahrain)"
         )
+        if rep.get("inerter_gain_resolved") is False:
+            typer.echo("  note: the gain is within the laps' path noise (see the notes above)")
 
 
 def decide(

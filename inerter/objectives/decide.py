@@ -23,7 +23,7 @@ import numpy as np
 from inerter.artefact import file_sha256, read_artefact, read_tree, write_artefact, write_tree
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import AnalysisError, InputError
-from inerter.objectives.decide_chain import chain_laps, pack_lap, run_chains
+from inerter.objectives.decide_chain import chain_laps, lane_noise, pack_lap, ranking_margin, run_chains
 from inerter.objectives.model import design_batch
 from inerter.progress import log, progress
 from inerter.solver.optimiser.checkpoint import Checkpoint, partial_path
@@ -260,9 +260,13 @@ def run_decide(
     best_t = {n: (l["chosen"]["lap_time_s"] if l["chosen"] else None) for n, l in layouts.items()}
     conv = [n for n in layouts if not layouts[n]["inerter"]]
     iner = [n for n in layouts if layouts[n]["inerter"]]
-    gain = None
+    gain = gain_resolved = None
     if conv and iner and best_t[conv[0]] is not None and best_t[iner[0]] is not None:
         gain = best_t[conv[0]] - best_t[iner[0]]
+        noises = [layouts[n]["path_noise_s"] for n in (conv[0], iner[0])]
+        if all(z is not None for z in noises):
+            # the gain is a difference of two laps, each carrying its own path noise
+            gain_resolved = bool(abs(gain) > max(noises))
     window = _telling_corner(
         {n: p["trace"] for n, p in plot_data.items() if p["trace"] is not None}, cfg["corner_window"]
     )
@@ -276,6 +280,8 @@ def run_decide(
         "layouts": layouts,
         "table_7_11": _table(layouts),
         "inerter_gain_s": gain,
+        # |gain| beyond both layouts' path noise (None: not run as chains)
+        "inerter_gain_resolved": gain_resolved,
         "thesis_inerter_gain_s": 0.7,
         "telling_corner_m": None if window is None else list(window),
         "wall_time_s": time.perf_counter() - t0,
@@ -396,6 +402,10 @@ def _layout_report(prep: dict, par: dict, mode: str) -> tuple[dict, dict]:
         if np.isfinite(laps).any()
         else None,
     }
+    # the chain's two lanes per candidate measure how far a lap moves with its solver's start
+    noise = lane_noise(prep.get("passes", []))
+    layout.update(noise)
+    layout.update(ranking_margin(laps, noise["path_noise_s"]))
     plot = {
         "front_F": F,
         "cand_F": F[idx],

@@ -195,3 +195,63 @@ def run_chains(runner, ckpt, payloads: dict, designs: dict, task, *, on_step=Non
             rows.append({"outcome": o, "passes": [laps[li] for li in sorted(laps)]})
         out[n] = rows
     return out
+
+
+def lane_noise(passes: list[list[float | None]]) -> dict:
+    """How far apart one candidate's laps from the chain's two lanes came out: the solver-path
+    noise of a lap, measured on the layout's own laps.
+
+    Every candidate of a chain (two or more candidates) is solved twice, from either side, and
+    keeps its faster lap; the two laps are local optima of one minimum-time problem, so their
+    difference is what the start alone moves a lap by (docs/lts.md, session 26: 1-110 ms on the
+    Bahrain-like lap).  Lap times of different set-ups closer than that are not ranked reliably.
+
+    Parameters
+    ----------
+    passes : list of list of float or None
+        Per candidate, its lap time [s] per lane (None: that lap failed).
+
+    Returns
+    -------
+    dict
+        ``path_noise_s``: the largest difference [s] between a candidate's two lanes;
+        ``path_noise_median_s``: their median [s]; ``lanes_compared``: how many candidates had
+        two finite laps.  The times are None when no candidate had two (one candidate, failed
+        laps, or a layout not run as a chain).
+    """
+    diffs = [
+        abs(p[0] - p[1])
+        for p in passes
+        if len(p) == 2 and all(t is not None and np.isfinite(t) for t in p)
+    ]
+    if not diffs:
+        return {"path_noise_s": None, "path_noise_median_s": None, "lanes_compared": 0}
+    return {
+        "path_noise_s": float(max(diffs)),
+        "path_noise_median_s": float(np.median(diffs)),
+        "lanes_compared": len(diffs),
+    }
+
+
+def ranking_margin(laps, noise: float | None) -> dict:
+    """Whether the fastest candidate's lead is larger than the path noise.
+
+    Parameters
+    ----------
+    laps : array_like
+        The candidates' lap times [s] (NaN: failed).
+    noise : float or None
+        The path noise [s] (:func:`lane_noise`), None when unknown.
+
+    Returns
+    -------
+    dict
+        ``chosen_margin_s``: the second-fastest lap minus the fastest [s] (None with fewer than
+        two laps); ``ranking_resolved``: the margin exceeds the noise (None when either is
+        unknown).  The noise is a difference of two laps of one set-up, the margin a difference
+        of two laps of two set-ups: both carry one solver path each, so they compare directly.
+    """
+    t = np.sort(np.asarray(laps, float)[np.isfinite(np.asarray(laps, float))])
+    margin = float(t[1] - t[0]) if t.size >= 2 else None
+    resolved = None if margin is None or noise is None else bool(margin > noise)
+    return {"chosen_margin_s": margin, "ranking_resolved": resolved}

@@ -180,6 +180,30 @@ def test_decide_mloa_chain_solves_forward_and_back_and_keeps_each_candidates_fas
             assert c["lap_time_s"] == pytest.approx(30.0 + c_s / 1e3, abs=1e-12)
             passes = [30.002 + c_s / 1e3, 30.0 + c_s / 1e3]
             assert c["passes_s"] == pytest.approx(passes if c_s == first["c_s"] else passes[::-1], abs=1e-12)
+        # each candidate's lanes differ by the fake's 2 ms: the path noise; the lead is the laps' gap
+        assert L["path_noise_s"] == pytest.approx(0.002, abs=1e-9) and L["lanes_compared"] == 2
+        lead = abs(np.diff([c["lap_time_s"] for c in L["candidates"]])[0])
+        assert L["chosen_margin_s"] == pytest.approx(lead, abs=1e-9)
+        assert L["ranking_resolved"] is bool(lead > 0.002)
+    gain = rep["inerter_gain_s"]
+    assert rep["inerter_gain_resolved"] is bool(abs(gain) > 0.002)
+
+
+def test_decide_says_when_the_lead_is_within_the_chains_path_noise(setup, tmp_path, monkeypatch):
+    """A fake MLOA 1 s slower afresh: a candidate's two lanes differ by 1 s, more than any lead
+    of the fake's laps (c_s / 1000 s), so neither layout's ranking nor the gain is resolved, and
+    the human output says so."""
+    d, params, lts, dec = setup
+    _fake_mloa(monkeypatch, [], converged=True, fresh_penalty=1.0)
+    rep = _mloa_decide(tmp_path, lts, d / "pareto.h5")
+    assert all(L["ranking_resolved"] is False and L["path_noise_s"] == pytest.approx(1.0, abs=1e-9)
+               for L in rep["layouts"].values())
+    assert rep["inerter_gain_resolved"] is False
+    dm = tmp_path / "d.yaml"
+    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "h.h5")])
+    assert res.exit_code == 0, res.output
+    assert res.stdout.count("within the solver's path noise") == len(rep["layouts"])
+    assert "up to 1000 ms" in res.stdout and "the gain is within the laps' path noise" in res.stdout
 
 
 def test_a_bad_warm_start_is_bad_input(setup, tmp_path):

@@ -9,8 +9,10 @@ from inerter.objectives.decide_chain import (
     chain_lanes,
     chain_laps,
     chain_order,
+    lane_noise,
     pack_lap,
     pack_warm,
+    ranking_margin,
     run_chains,
     unpack_lap,
     unpack_warm,
@@ -126,3 +128,24 @@ def test_run_chains_gives_the_same_laps_on_two_worker_processes(tmp_path):
     for r1, r2 in zip(got["serial"], got["processes"], strict=True):
         assert r1["passes"] == r2["passes"] and len(r1["passes"]) == 2
         np.testing.assert_array_equal(r1["outcome"].value, r2["outcome"].value)
+
+
+def test_lane_noise_is_the_largest_gap_between_a_candidates_two_lanes():
+    passes = [[130.40, 130.46], [130.50, 130.49], [130.44, None], [130.30]]
+    z = lane_noise(passes)
+    # only the first two have two finite laps: gaps 60 ms and 10 ms
+    assert z["lanes_compared"] == 2
+    assert z["path_noise_s"] == pytest.approx(0.06, abs=1e-12)
+    assert z["path_noise_median_s"] == pytest.approx(0.035, abs=1e-12)
+    assert lane_noise([[130.3]])["path_noise_s"] is None          # one candidate: one lane
+    assert lane_noise([])["lanes_compared"] == 0                 # not a chain
+    assert lane_noise([[float("nan"), 130.0]])["path_noise_s"] is None
+
+
+def test_ranking_margin_compares_the_lead_with_the_noise():
+    laps = [130.45, 130.40, float("nan"), 130.43]
+    r = ranking_margin(laps, 0.02)
+    assert r["chosen_margin_s"] == pytest.approx(0.03, abs=1e-12) and r["ranking_resolved"] is True
+    assert ranking_margin(laps, 0.05)["ranking_resolved"] is False
+    assert ranking_margin(laps, None)["ranking_resolved"] is None
+    assert ranking_margin([130.4, float("nan")], 0.01) == {"chosen_margin_s": None, "ranking_resolved": None}
