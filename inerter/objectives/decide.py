@@ -414,6 +414,7 @@ def _layout_report(prep: dict, par: dict, mode: str) -> tuple[dict, dict]:
         "trace": None if best is None else traces[best],
         "names": par["targets"],
         "X": X[idx],
+        "passes": prep.get("passes"),
     }
     return layout, plot
 

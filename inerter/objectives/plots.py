@@ -71,7 +71,8 @@ def decision_plots(layouts: dict, folder: Path) -> list[str]:
     """Chosen points on the fronts, lap time per candidate, speed traces of the best (fig. 7-17..7-21).
 
     ``layouts[name]`` holds ``front_F`` (n, 3), ``cand_F`` (k, 3), ``lap_times`` (k,), ``best`` index,
-    ``trace`` (s, v) of the best candidate or None, ``corner`` (s0, s1) window or None, ``names``.
+    ``trace`` (s, v) of the best candidate or None, ``corner`` (s0, s1) window or None, ``names``,
+    and optionally ``passes`` (per candidate its chain laps [s], None for a failed one).
     """
     plt = _plt()
     folder = Path(folder)
@@ -99,9 +100,19 @@ def decision_plots(layouts: dict, folder: Path) -> list[str]:
     for k, (lay, d) in enumerate(layouts.items()):
         idx = np.arange(1, len(d["lap_times"]) + 1)
         ax.bar(idx + (k - 0.5) * width, d["lap_times"], width, color=_COLOURS.get(lay), label=lay)
+        # a chain's laps from both lanes: the gap between the ticks is the solver's path noise
+        for i, laps in enumerate(d.get("passes") or []):
+            t = [x for x in laps if x is not None]
+            ax.scatter([idx[i] + (k - 0.5) * width] * len(t), t, marker="_", s=120, color="k",
+                       label="each lane's lap" if k == 0 and i == 0 else None)
+    ax.set_xticks(np.arange(1, max(len(d["lap_times"]) for d in layouts.values()) + 1))
     ax.set_xlabel("solution point")
     ax.set_ylabel("lap time [s]")
-    finite = np.concatenate([np.asarray(d["lap_times"], float) for d in layouts.values()])
+    finite = np.concatenate(
+        [np.asarray(d["lap_times"], float) for d in layouts.values()]
+        + [np.array([x for p in d.get("passes") or [] for x in p if x is not None], float)
+           for d in layouts.values()]
+    )
     finite = finite[np.isfinite(finite)]
     if finite.size:
         ax.set_ylim(

@@ -200,8 +200,10 @@ def test_decide_says_when_the_lead_is_within_the_chains_path_noise(setup, tmp_pa
                for L in rep["layouts"].values())
     assert rep["inerter_gain_resolved"] is False
     dm = tmp_path / "d.yaml"
-    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "h.h5")])
+    res = CliRunner().invoke(app, ["decide", str(dm), str(d / "pareto.h5"), "-o", str(tmp_path / "h.h5"),
+                                   "--plots", str(tmp_path / "plots")])
     assert res.exit_code == 0, res.output
+    assert (tmp_path / "plots" / "decision_lap_times.png").stat().st_size > 0   # with each lane's ticks
     assert res.stdout.count("within the solver's path noise") == len(rep["layouts"])
     assert "up to 1000 ms" in res.stdout and "the gain is within the laps' path noise" in res.stdout
 
