@@ -354,6 +354,13 @@ class SingleTrackModel:
         brake = ca.fmax(-u_tb, 0.0)
         t_drive = self.parts.drive_torque(throttle, S["omega_r"], speed)
         t_bf, t_br = self.parts.brake_torques(brake)
+        hold_fn = getattr(self.parts, "limiter_hold", None)
+        hold = hold_fn(S["omega_r"], speed, t_br + fx_r * c.r_wr, c.j_wr) if hold_fn else None
+        if hold is not None:
+            # the rev limiter as a governor (powertrain.limiter_hold): the map's torque, or the
+            # torque that holds the engine at its limit, whichever is smaller, never below zero
+            w = self.torque_smoothing
+            t_drive = _smooth_min(t_drive, _smooth_max0(hold, w), w)
         caps = getattr(self.parts, "torque_caps", None)
         if caps is not None:
             # the driver at the threshold: torques capped by what the tyres can take at the

@@ -98,6 +98,22 @@ class PowerCurveEngine(Engine):
 
 
 
+def limiter_hold(omega_w, omega_lim_w, load, inertia: float, tau: float):
+    """The wheel torque [N m] that brings the driven wheels' spin ``omega_w`` [rad/s] to the rev
+    limit's ``omega_lim_w`` [rad/s] (the engine's limit over the overall ratio) within the time
+    ``tau`` [s]: ``load + J (omega_lim - omega) / tau``, with ``load`` [N m] what the wheels
+    resist with (brake plus tyre force times radius) and ``J`` [kg m^2] their spin inertia.
+
+    With it the wheel spin obeys ``d omega / dt = (omega_lim - omega) / tau`` wherever the engine
+    would exceed it: a governor, the mean of an ignition cut that hunts about the limit, whose
+    stiffness ``1 / tau`` does not depend on the torque map (a fade's slope, ``1.5 T / band``
+    times the ratio squared over ``J``, is thousands per second in the low gears, which no
+    explicit integrator step of the lap resolves: docs/lts.md session 27).  The caller takes the
+    smaller of this and the map's torque, and not less than zero (numpy or casadi).
+    """
+    return load + inertia * (omega_lim_w - omega_w) / tau
+
+
 def limiter_fade(omega, omega_max: float, band: float):
     """The rev limiter's torque factor [-]: 1 up to ``omega_max``, 0 from ``omega_max + band`` on,
     between them ``1 - t^2 (3 - 2 t)``, ``t = (omega - omega_max) / band`` (C1: no jump in the
@@ -133,10 +149,18 @@ class TorqueMapEngine(Engine):
     high-downforce car's Bahrain-like lap, whose shift speed lies 200 rpm below its limit, came out
     2.3 s slower with a 150-rpm fade (cause not found), so the fade is a car's choice
     (docs/lts.md session 26).  An ignition-cut limiter lets the engine hunt over some 100-200 rpm.
+
+    ``limiter_time`` > 0 [s] (session 27) makes the limiter a governor instead: the map is held
+    at its value at the limit above it (``torque(..., limited=False)``) and the lap's wheel-spin
+    equation takes the smaller of that and the torque that brings the engine back to its limit
+    within ``limiter_time`` (:func:`limiter_hold`).  The fade's slope is stiff for the lap's RK4
+    step in the low gears (the engine chatters through the band from step to step); the hold's
+    stiffness is ``1 / limiter_time`` whatever the gear.  The QSS keeps the cut (its engine runs
+    at road speed: the cut is its top-speed limit).
     """
 
     def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear",
-                 limiter_band=0.0):
+                 limiter_band=0.0, limiter_time=0.0):
         self.map = Table2(
             throttle, speed, torque, "engine", interpolation
         )  # (throttle [-], speed [rad/s]) -> [N m]
@@ -146,6 +170,11 @@ class TorqueMapEngine(Engine):
         self.limiter_band = float(limiter_band)
         if not self.limiter_band >= 0.0:
             raise ValueError(f"limiter_band must be >= 0, got {limiter_band!r}")
+        self.limiter_time = float(limiter_time)
+        if not self.limiter_time >= 0.0:
+            raise ValueError(f"limiter_time must be >= 0, got {limiter_time!r}")
+        if self.limiter_time > 0.0 and self.limiter_band > 0.0:
+            raise ValueError("limiter_band and limiter_time are two limiters: give one")
 
     @classmethod
     def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> TorqueMapEngine:
@@ -174,13 +203,21 @@ class TorqueMapEngine(Engine):
         plim = math.inf if plim is None else plim
         method = node.string("interpolation", "bilinear", choices=Table2.METHODS)
         band = node.quantity("limiter_band", "rad/s", 0.0, min=0.0)
+        hold = node.quantity("limiter_time", "s", 0.0, min=0.0)
+        if band > 0.0 and hold > 0.0:
+            raise node.error("limiter_time", "given with limiter_band",
+                             expected="one limiter: limiter_band (a fade) or limiter_time (a hold)")
         try:
-            return cls(thr, spd, tab, plim, method, band)
+            return cls(thr, spd, tab, plim, method, band, hold)
         except ValueError as exc:
             raise node.error("torque", str(exc)) from None
 
-    def torque(self, throttle, omega):
-        if self.limiter_band > 0.0:
+    def torque(self, throttle, omega, limited: bool = True):
+        """Engine torque [N m]; ``limited=False``: the map held at its value at the limit above
+        it (for a model that limits the speed itself, :func:`limiter_hold`)."""
+        if not limited:
+            tq = self.map(throttle, ops.fmin(omega, self.omega_max))
+        elif self.limiter_band > 0.0:
             tq = self.map(throttle, omega) * limiter_fade(omega, self.omega_max, self.limiter_band)
         else:
             tq = ops.if_else(omega > self.omega_max, 0.0, self.map(throttle, omega))

@@ -34,6 +34,7 @@ from inerter.model.vehicle.dynamics import (
     combine_corners,
     residualise,
 )
+from inerter.model.vehicle.powertrain import limiter_hold
 
 #: Wheel + tyre spin inertia assumed when the car config gives none [kg m^2 per wheel]
 #: (a 13-inch formula-car wheel and tyre, ~0.5-1 kg m^2; the value only sets how fast
@@ -130,10 +131,26 @@ class CarParts:
         return self.car.aero.coefficients(h_f, h_r)
 
     def drive_torque(self, throttle, omega_r, speed):
-        gb = self.car.gearbox
+        gb, eng = self.car.gearbox, self.car.engine
         g_r, _ = gb.ratio_at_speed(speed, self.car.tyre_rear.radius, blend=self.shift_blend)
         omega_e = omega_r * g_r                                          # eq. (6.2)
-        return self.car.engine.torque(throttle, omega_e) * g_r * gb.efficiency  # eq. (6.3)
+        if self.limiter_time > 0.0:      # the speed is held by limiter_hold, not by the map's cut
+            return eng.torque(throttle, omega_e, limited=False) * g_r * gb.efficiency
+        return eng.torque(throttle, omega_e) * g_r * gb.efficiency       # eq. (6.3)
+
+    @property
+    def limiter_time(self) -> float:
+        """The engine's rev-limiter hold time [s] (0: the map's cut or fade limits the speed)."""
+        return float(getattr(self.car.engine, "limiter_time", 0.0))
+
+    def limiter_hold(self, omega_r, speed, load, inertia):
+        """The rear wheel torque [N m] that holds the engine at its limit (:func:`limiter_hold`),
+        or None when the engine has no hold time."""
+        if self.limiter_time <= 0.0:
+            return None
+        g_r, _ = self.car.gearbox.ratio_at_speed(speed, self.car.tyre_rear.radius,
+                                                 blend=self.shift_blend)
+        return limiter_hold(omega_r, self.car.engine.omega_max / g_r, load, inertia, self.limiter_time)
 
     def gear(self, speed):
         return np.asarray(self.car.gearbox.gear_index(np.asarray(speed, float),

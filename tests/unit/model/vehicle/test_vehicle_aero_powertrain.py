@@ -169,6 +169,24 @@ def test_limiter_band_from_config_takes_units_and_refuses_negative():
         ENGINES.build(ConfigNode({**base, "limiter_band": "-10 rpm"}, "c.yaml", "engine"))
 
 
+def test_limiter_time_from_config_and_the_unlimited_map():
+    base = {"model": "torque_map", "throttle": [0, 1], "speed": ["1000 rpm", "14500 rpm"],
+            "torque": [[0, 0], [60, 50]]}
+    e = ENGINES.build(ConfigNode({**base, "limiter_time": "30 ms"}, "c.yaml", "engine"))
+    assert e.limiter_time == pytest.approx(0.03) and e.limiter_band == 0.0
+    w_max = e.omega_max
+    # the map's own limiter still cuts (the QSS's top speed); unlimited, the map holds its last value
+    assert e.torque(1.0, w_max + 10.0) == 0.0
+    assert e.torque(1.0, w_max + 10.0, limited=False) == pytest.approx(50.0)
+    assert e.torque(1.0, 0.5 * w_max, limited=False) == pytest.approx(e.torque(1.0, 0.5 * w_max))
+    assert ENGINES.build(ConfigNode(base, "c.yaml", "engine")).limiter_time == 0.0
+    with pytest.raises(InputError, match="limiter_time"):
+        ENGINES.build(ConfigNode({**base, "limiter_time": "-1 ms"}, "c.yaml", "engine"))
+    with pytest.raises(InputError, match="limiter_time.*one limiter"):
+        ENGINES.build(ConfigNode({**base, "limiter_time": "30 ms", "limiter_band": "150 rpm"},
+                                 "c.yaml", "engine"))
+
+
 def test_gearbox_shift_by_speed_and_casadi():
     gb = Gearbox([3.0, 2.0, 1.0], 2.0, [100.0, 100.0, 120.0], 0.9, [1.2, 1.1, 1.05])
     r = 0.3
