@@ -328,6 +328,18 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,
                         "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m],
                         "suspension": suspension_key(model)})
+    hist = result.get("histories", {})
+    if "omega_r" in hist and "speed" in hist:
+        # how often the engine sat at its rev limit: a cut or a fade chatters there at the
+        # lap's step (docs/lts.md session 27), the hold does not
+        from inerter.solver.ocp.mloa_vehicle import rev_limit_report
+
+        rl = rev_limit_report(car, hist["omega_r"], hist["speed"], st.shift_blend)
+        result["rev_limit"] = rl
+        if show and rl["limiter"] in ("cut", "fade") and rl["steps_at_limit"] > 0:
+            _progress.log(f"mloa: the engine ran at its rev limit in {rl['steps_at_limit']} steps with "
+                          f"the limiter's {rl['limiter']}, which chatters at the lap's step; "
+                          "engine.limiter_time (e.g. 30 ms) holds it stably (docs/lts.md session 27)")
     if st.load_modes and np.isfinite(result["lap_time_s"]):
         # fig. 6-33's body and hub modes at the lap's states (lap_linear.lap_load_modes)
         from inerter.solver.ocp.lap_linear import lap_load_modes

@@ -266,6 +266,32 @@ def lap_masses(car, ride) -> tuple[float, float, float, float, float]:
     return m_uf, m_ur, m_s, i_yy, i_zz
 
 
+def rev_limit_report(car, omega_r, speed, shift_blend: float = 0.0) -> dict:
+    """How often a lap's engine ran at its rev limit, from its rear-wheel spin ``omega_r``
+    [rad/s] and road ``speed`` [m/s] per step (numpy).
+
+    Returns
+    -------
+    dict
+        ``limiter`` ("cut", "fade", "hold" or "none": no finite limit), ``limit_rad_s``,
+        ``steps_at_limit`` (engine speed within 0.1 % of the limit or above), ``steps`` and
+        ``max_engine_speed_rad_s``.  Where a cut or a fade is reached the lap's RK4 step
+        chatters (docs/lts.md session 27); ``engine.limiter_time`` holds the engine stably.
+    """
+    eng = car.engine
+    lim = float(getattr(eng, "omega_max", np.inf))
+    w = np.asarray(omega_r, float)
+    if not np.isfinite(lim) or w.size == 0:
+        return {"limiter": "none", "limit_rad_s": None, "steps_at_limit": 0, "steps": int(w.size),
+                "max_engine_speed_rad_s": None}
+    g, _ = car.gearbox.ratio_at_speed(np.asarray(speed, float), car.tyre_rear.radius, blend=shift_blend)
+    we = w * np.asarray(g, float)
+    kind = ("hold" if getattr(eng, "limiter_time", 0.0) > 0 else
+            "fade" if getattr(eng, "limiter_band", 0.0) > 0 else "cut")
+    return {"limiter": kind, "limit_rad_s": lim, "steps_at_limit": int(np.sum(we >= lim * (1 - 1e-3))),
+            "steps": int(we.size), "max_engine_speed_rad_s": float(np.nanmax(we))}
+
+
 def model_from_car(car, ride=None, *, min_relaxation: float = 0.1, wheel_inertia: float | None = None,
                    residualise_above: float = 2513.0, threshold: float | None = None,
                    keep_bias: bool = False, shift_blend: float = 0.0) -> SingleTrackModel:

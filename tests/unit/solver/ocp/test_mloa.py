@@ -123,6 +123,24 @@ def test_histories_are_consistent(lap):
     assert set(np.unique(h["gear"])) <= set(range(1, 7))
 
 
+def test_the_lap_reports_how_often_its_engine_ran_at_the_rev_limit(lap, car):
+    """``rev_limit``: the engine speed from the rear-wheel spin and the gear at the road speed,
+    counted at the limit (0.1 %); checked against the histories computed here without blending."""
+    from inerter.solver.ocp.mloa_vehicle import rev_limit_report
+
+    rl = lap["rev_limit"]
+    h = lap["histories"]
+    assert rl["steps"] == len(h["omega_r"]) and rl["limit_rad_s"] == car.engine.omega_max
+    assert rl["limiter"] == ("fade" if car.engine.limiter_band > 0 else "cut")
+    G = car.gearbox.overall[np.asarray(h["gear"], int) - 1]
+    we = np.asarray(h["omega_r"]) * G
+    # the lap's gear blends over +-0.6 m/s about a shift: away from shifts both agree
+    assert rl["max_engine_speed_rad_s"] == pytest.approx(we.max(), rel=0.03)
+    assert 0 <= rl["steps_at_limit"] <= rl["steps"]
+    spin = rev_limit_report(car, np.full(4, 1e4), np.full(4, 20.0))     # wheels spun far over it
+    assert spin["steps_at_limit"] == 4 and spin["max_engine_speed_rad_s"] > car.engine.omega_max
+
+
 def test_lap_time_is_near_the_qss_lap_on_the_same_line_limits(lap, car, small_track):
     from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
     from inerter.solver.ocp.qss import solve_qss
