@@ -148,11 +148,11 @@ powertrain:
       - [236.7, 226.2, 221.0, 217.3, 190.1, 169.0, 152.1]
       - [473.4, 452.4, 442.0, 434.5, 380.2, 338.0, 304.2]
     power_limit: 477.8 kW           # eta LHV x 100 kg/h (above)
-    limiter_time: 30 ms             # estimate: the limiter holds the engine at 15000 rpm, pulling it back
-                                    # within 30 ms (a governor: the mean of an ignition cut's hunting;
-                                    # docs/lts.md session 27).  Bahrain-like MLOA lap 95.41 s converged
-                                    # in 97 s (the cut: 95.82 s in 249 s; a 150-rpm fade, whose slope
-                                    # chatters at the lap's RK4 step: 98.14 s); 20 / 50 ms: 95.96 / 95.75 s
+    limiter_band: 0 rpm             # the cut (the default).  A 150-rpm fade chatters at the lap's RK4 step
+                                    # (98.14 s on the Bahrain-like lap against 95.82 s); the hold
+                                    # (limiter_time: 30 ms) gave 95.41 / 95.64 s on Bahrain-like / Monza
+                                    # but 78.34 s unconverged on Spielberg (the cut 75.88 s converged):
+                                    # docs/lts.md session 27
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
     # Overall ratios G_i = eta_i eta_F (engine / wheel speed): top gear reaches the 15000 rpm limit
     # at 320 km/h (r = 0.330 m), a few % above the drag-limited top speed with the MGU-K

@@ -338,8 +338,8 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         result["rev_limit"] = rl
         if show and rl["limiter"] in ("cut", "fade") and rl["steps_at_limit"] > 0:
             _progress.log(f"mloa: the engine ran at its rev limit in {rl['steps_at_limit']} steps with "
-                          f"the limiter's {rl['limiter']}, which chatters at the lap's step; "
-                          "engine.limiter_time (e.g. 30 ms) holds it stably (docs/lts.md session 27)")
+                          f"the limiter's {rl['limiter']}, which chatters at the lap's step there "
+                          "(engine.limiter_time is a governor that does not; docs/lts.md session 27)")
     if st.load_modes and np.isfinite(result["lap_time_s"]):
         # fig. 6-33's body and hub modes at the lap's states (lap_linear.lap_load_modes)
         from inerter.solver.ocp.lap_linear import lap_load_modes

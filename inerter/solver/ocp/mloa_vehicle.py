@@ -276,7 +276,7 @@ def rev_limit_report(car, omega_r, speed, shift_blend: float = 0.0) -> dict:
         ``limiter`` ("cut", "fade", "hold" or "none": no finite limit), ``limit_rad_s``,
         ``steps_at_limit`` (engine speed within 0.1 % of the limit or above), ``steps`` and
         ``max_engine_speed_rad_s``.  Where a cut or a fade is reached the lap's RK4 step
-        chatters (docs/lts.md session 27); ``engine.limiter_time`` holds the engine stably.
+        chatters (docs/lts.md session 27); ``engine.limiter_time`` holds the engine without.
     """
     eng = car.engine
     lim = float(getattr(eng, "omega_max", np.inf))
