@@ -273,10 +273,12 @@ def rev_limit_report(car, omega_r, speed, shift_blend: float = 0.0) -> dict:
     Returns
     -------
     dict
-        ``limiter`` ("cut", "fade", "hold" or "none": no finite limit), ``limit_rad_s``,
+        ``limiter`` ("cut", "fade", "hold", or "none": no finite limit, or an engine whose
+        map is clamped there without cutting, as the power curve), ``limit_rad_s``,
         ``steps_at_limit`` (engine speed within 0.1 % of the limit or above), ``steps`` and
         ``max_engine_speed_rad_s``.  Where a cut or a fade is reached the lap's RK4 step
-        chatters (docs/lts.md session 27); ``engine.limiter_time`` holds the engine without.
+        chatters (docs/lts.md session 27); ``engine.limiter_time`` holds the engine there
+        without chattering.
     """
     eng = car.engine
     lim = float(getattr(eng, "omega_max", np.inf))
@@ -286,8 +288,9 @@ def rev_limit_report(car, omega_r, speed, shift_blend: float = 0.0) -> dict:
                 "max_engine_speed_rad_s": None}
     g, _ = car.gearbox.ratio_at_speed(np.asarray(speed, float), car.tyre_rear.radius, blend=shift_blend)
     we = w * np.asarray(g, float)
-    kind = ("hold" if getattr(eng, "limiter_time", 0.0) > 0 else
-            "fade" if getattr(eng, "limiter_band", 0.0) > 0 else "cut")
+    kind = ("none" if not hasattr(eng, "limiter_band") else
+            "hold" if getattr(eng, "limiter_time", 0.0) > 0 else
+            "fade" if eng.limiter_band > 0 else "cut")
     return {"limiter": kind, "limit_rad_s": lim, "steps_at_limit": int(np.sum(we >= lim * (1 - 1e-3))),
             "steps": int(we.size), "max_engine_speed_rad_s": float(np.nanmax(we))}
 

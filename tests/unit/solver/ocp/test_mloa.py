@@ -139,6 +139,11 @@ def test_the_lap_reports_how_often_its_engine_ran_at_the_rev_limit(lap, car):
     assert 0 <= rl["steps_at_limit"] <= rl["steps"]
     spin = rev_limit_report(car, np.full(4, 1e4), np.full(4, 20.0))     # wheels spun far over it
     assert spin["steps_at_limit"] == 4 and spin["max_engine_speed_rad_s"] > car.engine.omega_max
+    # a power-curve engine clamps its speed and cuts nothing: no limiter to report on
+    from inerter.model.vehicle.car import load_car
+
+    f1 = load_car(Path(__file__).resolve().parents[4] / "configs" / "cars" / "f1_shanghai.yaml")[0]
+    assert rev_limit_report(f1, np.full(4, 1e4), np.full(4, 20.0))["limiter"] == "none"
 
 
 def test_lap_time_is_near_the_qss_lap_on_the_same_line_limits(lap, car, small_track):
