@@ -151,6 +151,7 @@ powertrain:
     limiter_band: 0 rpm             # the cut (the default).  A 150-rpm fade chatters at the lap's RK4 step
                                     # (98.14 s on the Bahrain-like lap against 95.82 s); the hold
                                     # (limiter_time: 30 ms) gave 95.41 / 95.64 s on Bahrain-like / Monza
+                                    # (and make demo's lap 94.89 s against 96.51 s)
                                     # but 78.34 s unconverged on Spielberg (the cut 75.88 s converged):
                                     # docs/lts.md session 27
   gearbox:                          # [T] sec. 6.2.2: 6-speed, shifted by speed, with final drive
