@@ -28,7 +28,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from inerter.objectives.decide import lts_chain_lap, unpack_trace  # noqa: E402
-from inerter.objectives.decide_chain import chain_laps, run_chains  # noqa: E402
+from inerter.objectives.decide_chain import chain_laps, lane_noise, ranking_margin, run_chains  # noqa: E402
 from inerter.parameters.car import CarParameters  # noqa: E402
 from inerter.solver.optimiser.checkpoint import Checkpoint  # noqa: E402
 from inerter.solver.optimiser.runner import EvaluationRunner  # noqa: E402
@@ -68,6 +68,13 @@ def main(n: int, workers: int) -> None:
         best = unpack_trace(row["outcome"].value)[0] if row["outcome"].ok else float("nan")
         passes = ", ".join("failed" if p is None else f"{p:.3f}" for p in row["passes"])
         print(f"decide chain: damping x {f:.3f}: lap {best:.3f} s (lanes: {passes})")
+    bests = [unpack_trace(r["outcome"].value)[0] if r["outcome"].ok else float("nan") for r in out]
+    noise = lane_noise([r["passes"] for r in out])
+    rank = ranking_margin(bests, noise["path_noise_s"])
+    if noise["path_noise_s"] is not None and rank["chosen_margin_s"] is not None:
+        print(f"decide chain: path noise (largest lane gap) {1e3 * noise['path_noise_s']:.1f} ms, median "
+              f"{1e3 * noise['path_noise_median_s']:.1f} ms; the fastest leads by "
+              f"{1e3 * rank['chosen_margin_s']:.1f} ms: ranking resolved {rank['ranking_resolved']}")
     per_lap = wall / laps
     goal = 20 * per_lap
     print(f"{'decide chain: wall time':<46s} {wall:9.3f} s   {laps} laps of {n} candidates on "
