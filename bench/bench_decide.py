@@ -64,11 +64,10 @@ def main(n: int, workers: int) -> None:
                              {"a": factors[:, None]}, lts_chain_lap)["a"]
         wall = time.perf_counter() - t0
     laps = chain_laps(n)
-    for f, row in zip(factors, out, strict=True):
-        best = unpack_trace(row["outcome"].value)[0] if row["outcome"].ok else float("nan")
+    bests = [unpack_trace(r["outcome"].value)[0] if r["outcome"].ok else float("nan") for r in out]
+    for f, best, row in zip(factors, bests, out, strict=True):
         passes = ", ".join("failed" if p is None else f"{p:.3f}" for p in row["passes"])
         print(f"decide chain: damping x {f:.3f}: lap {best:.3f} s (lanes: {passes})")
-    bests = [unpack_trace(r["outcome"].value)[0] if r["outcome"].ok else float("nan") for r in out]
     noise = lane_noise([r["passes"] for r in out])
     rank = ranking_margin(bests, noise["path_noise_s"])
     if noise["path_noise_s"] is not None and rank["chosen_margin_s"] is not None:

@@ -147,16 +147,16 @@ class TorqueMapEngine(Engine):
     had a lap time that jumped by 0.5-1 ms when a pedal offset moved by 1e-6, and the whole-lap
     L-BFGS-B stopped there; with a 145-rpm fade the generic formula car's lap went on.  The
     high-downforce car's Bahrain-like lap, whose shift speed lies 200 rpm below its limit, came out
-    2.3 s slower with a 150-rpm fade (cause not found), so the fade is a car's choice
-    (docs/lts.md session 26).  An ignition-cut limiter lets the engine hunt over some 100-200 rpm.
+    2.3 s slower with a 150-rpm fade: the fade's slope is too stiff for the lap's RK4 step in the
+    low gears and the engine chattered through the band (docs/lts.md session 27), so the fade is
+    a car's choice.  An ignition-cut limiter lets the engine hunt over some 100-200 rpm.
 
     ``limiter_time`` > 0 [s] (session 27) makes the limiter a governor instead: the map is held
     at its value at the limit above it (``torque(..., limited=False)``) and the lap's wheel-spin
     equation takes the smaller of that and the torque that brings the engine back to its limit
-    within ``limiter_time`` (:func:`limiter_hold`).  The fade's slope is stiff for the lap's RK4
-    step in the low gears (the engine chatters through the band from step to step); the hold's
-    stiffness is ``1 / limiter_time`` whatever the gear.  The QSS keeps the cut (its engine runs
-    at road speed: the cut is its top-speed limit).
+    within ``limiter_time`` (:func:`limiter_hold`); its stiffness is ``1 / limiter_time`` whatever
+    the gear.  The QSS keeps the cut (its engine runs at road speed: the cut is its top-speed
+    limit).  No shipped car uses it (faster on three high-downforce laps, unconverged on a fourth).
     """
 
     def __init__(self, throttle, speed, torque, power_limit=math.inf, interpolation="bilinear",
