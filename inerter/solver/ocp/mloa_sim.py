@@ -162,6 +162,10 @@ class ClosedLoopCar:
             jit_options["directory"] = os.path.join(jit_dir, "")   # casadi wants the trailing separator
         opts = {"jit": True, "compiler": "shell", "jit_name": f"jit_{name}",
                 "jit_options": jit_options, "jit_cleanup": True} if jit else {}
+        # the road, line and reference inputs and the steps are numbers along the lap: no solve
+        # differentiates with respect to them, so the step's reverse mode leaves their adjoints
+        # out (8994 -> 8313 instructions, the gradient the same to the last bit; session 28)
+        opts["is_diff_in"] = [True, False, True, False]
         return ca.Function(name, [x, pn, pd, h], [xn], ["x", "pn", "pd", "h"], ["x_next"], opts)
 
     def output_function(self, pid: bool = False) -> ca.Function:

@@ -138,3 +138,34 @@ def test_the_line_holding_integral_is_one_more_state_and_takes_out_the_path_bias
         dt = t[k + 1] - t[k]
         zt[k + 1] = (zt[k] * (1 - dt / 4.0) + 0.5 * dt * (e1[k] + e1[k + 1])) / (1 + dt / 4.0)
     assert np.max(np.abs(zt - z)) < 0.03 * np.max(np.abs(z))
+
+
+def test_the_car_step_differentiates_only_its_state_and_decisions(car):
+    """The numeric inputs along the lap (road, line, reference: ``pn``) and the steps ``h`` are
+    never differentiated: the step's reverse mode leaves their adjoints out (fewer
+    instructions), and its state and decision adjoints are the ones of a step that computes all."""
+    from lap_nlps import RIDE
+
+    from inerter.model.vehicle.dynamics import static_state
+    from inerter.solver.ocp.mloa import MloaSettings, _drivers
+    from inerter.solver.ocp.mloa_sim import ClosedLoopCar
+    from inerter.solver.ocp.mloa_vehicle import model_from_car
+
+    st = MloaSettings()
+    loop = ClosedLoopCar(model_from_car(car, RIDE, threshold=st.threshold), *_drivers(st))
+    step = loop.step_function(pid=True)
+    assert [step.is_diff_in(i) for i in range(4)] == [True, False, True, False]
+    ins = step.sx_in()
+    full = ca.Function("full", ins, step.call(ins))            # the same step, every adjoint
+    assert step.reverse(1).n_instructions() < full.reverse(1).n_instructions()
+    rng = np.random.default_rng(5)
+    x = np.zeros(step.size1_in(0))
+    x[:loop.model.n_states] = static_state(loop.model, 30.0)    # rolling straight at 30 m/s
+    args = [x, 0.01 * rng.normal(size=step.size1_in(1)), 0.01 * rng.normal(size=step.size1_in(2)), 0.2]
+    seed = rng.normal(size=step.size1_out(0))
+    out = step(*args)
+    adj = [np.asarray(v) for v in step.reverse(1)(*args, out, seed)]
+    ref = [np.asarray(v) for v in full.reverse(1)(*args, out, seed)]
+    assert np.all(np.isfinite(ref[0])) and np.any(ref[2] != 0)
+    for i in (0, 2):                     # the state's and the decisions' adjoints, bit for bit
+        np.testing.assert_array_equal(adj[i], ref[i])
