@@ -1,22 +1,24 @@
-"""Compiled RK4 steps kept on disk between runs, keyed by their C source.
+"""A caching C compiler for casadi's just-in-time compilation of the lap's RK4 steps.
 
-casadi's own just-in-time compilation (``"jit": True``) writes the C code of a Function, runs
-the system compiler and loads the shared object, every time: for the lap's two RK4 steps and
-their reverse derivatives ~5 s per MLOA lap (session 28, generic formula car), which a batch of
-laps of one car (the test suite, a Makefile pipeline re-run, decide's two lanes per candidate)
-pays again and again for the same code.  Here the step and its first reverse derivative
-(``adj1_<name>``, which casadi's external functions look up by that name) are generated into one
-C file, compiled once with the same two commands casadi's shell compiler runs (``gcc FLAGS -fPIC
--c``, then ``gcc -shared``) and loaded with :func:`casadi.external`.  The file's name is the
-sha256 of the source, the flags, the compiler's version, casadi's version and the machine, so a
-changed car, setting or toolchain is a new entry, never a stale one.  A new entry is written
-under a temporary name and renamed into place (two processes compiling the same step at once
-both succeed).  Entries are touched on use and the least recently used go past
-:data:`MAX_ENTRIES`.
+casadi's jit (``"jit": True``, the ``shell`` compiler) writes the C code of a Function and of
+each derivative it needs, runs ``CC FLAGS -fPIC -c file.c -o file.o`` and ``CC file.o -o
+file.so -shared`` and loads the library, every time: for the lap's two RK4 steps and their
+reverse derivatives ~5 s per MLOA lap (session 28, generic formula car), which a batch of laps
+of one car (the test suite, a Makefile pipeline re-run, decide's two lanes per candidate) pays
+again and again for the same code.  :func:`compiler_option` hands casadi this module as its
+compiler: the compile step's object file is looked up by the sha256 of the C source, the flags,
+the compiler's version and the machine (a changed car, setting or toolchain is a new entry,
+never a stale one) and compiled only when new; the link step is the compiler's own.  casadi's
+code, its loading and its numbers are unchanged: the same object code either way.
 
-``INERTER_JIT_CACHE``: the cache folder (default ``$XDG_CACHE_HOME/inerter/jit``, else
-``~/.cache/inerter/jit``); ``off`` turns the cache off (casadi's own jit in a temporary folder,
-as before session 28).  A folder that cannot be written falls back to the same.
+A new entry is written under a temporary name and renamed into place (two processes compiling
+the same step at once both succeed); entries are touched on use, and the least recently used go
+past :data:`MAX_ENTRIES`.  ``INERTER_JIT_CACHE``: the cache folder (default
+``$XDG_CACHE_HOME/inerter/jit``, else ``~/.cache/inerter/jit``); ``off``: no cache (the compiler
+runs every time, as before session 28).  A folder that cannot be written means the same.
+
+Run as ``python -m inerter.solver.ocp.jit_cache ARGS...`` (what casadi calls), it is that
+compiler.  Pure standard library, so the call costs a Python start-up, not an import of casadi.
 """
 
 from __future__ import annotations
@@ -24,17 +26,15 @@ from __future__ import annotations
 import hashlib
 import os
 import platform
+import shlex
 import shutil
 import subprocess
-import tempfile
-from functools import lru_cache
+import sys
 from pathlib import Path
 
-import casadi as ca
-
-#: most compiled steps kept (a lap's two steps are ~0.3 MB each; set-ups differ by constants in the
-#: code, so every set-up decide drives is an entry of its own)
-MAX_ENTRIES = 200
+#: most object files kept (a lap's steps and their reverse derivatives are four, ~0.2 MB each;
+#: set-ups differ by constants in the code, so every set-up decide drives adds its own)
+MAX_ENTRIES = 400
 
 ENV = "INERTER_JIT_CACHE"
 
@@ -51,80 +51,83 @@ def cache_dir() -> Path | None:
 
 
 def compiler() -> str | None:
-    """The C compiler casadi's shell compiler would call (``gcc``, else ``cc``), or None."""
+    """The C compiler casadi's shell compiler calls by default (``gcc``, else ``cc``), or None."""
     return shutil.which("gcc") or shutil.which("cc")
 
 
-@lru_cache(maxsize=4)
+def compiler_option() -> dict:
+    """casadi ``jit_options`` entry that makes this module the compiler (``{}``: the cache is off,
+    its folder cannot be written or there is no compiler)."""
+    folder, cc = cache_dir(), compiler()
+    if folder is None or cc is None:
+        return {}
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return {}
+    if not os.access(folder, os.W_OK):
+        return {}
+    return {"compiler": f"{shlex.quote(sys.executable)} -m inerter.solver.ocp.jit_cache"}
+
+
 def _compiler_version(cc: str) -> str:
     try:
-        out = subprocess.run([cc, "--version"], capture_output=True, text=True, timeout=30, check=False)
-        return out.stdout.strip()
+        return subprocess.run([cc, "--version"], capture_output=True, text=True, timeout=30,
+                              check=False).stdout.strip()
     except (OSError, subprocess.SubprocessError):
         return ""
 
 
-def source(F: ca.Function) -> str:
-    """C code of ``F`` and of its first reverse derivative ``adj1_<name>`` (one file)."""
-    cg = ca.CodeGenerator(f"{F.name()}.c")
-    cg.add(F)
-    cg.add(F.reverse(1))
-    return cg.dump()
-
-
-def _key(src: str, flags: list[str], cc: str) -> str:
+def entry_key(source: bytes, flags: list[str], cc: str) -> str:
+    """Cache key of one compile step: the C source, the flags, the compiler and the machine."""
     h = hashlib.sha256()
-    for part in (src, " ".join(flags), _compiler_version(cc), ca.__version__, platform.machine(),
-                 platform.system()):
-        h.update(part.encode())
+    for part in (source, " ".join(flags).encode(), _compiler_version(cc).encode(),
+                 platform.machine().encode(), platform.system().encode()):
+        h.update(part)
         h.update(b"\0")
     return h.hexdigest()[:32]
 
 
-def _compile(src: str, flags: list[str], cc: str, target: Path) -> None:
-    """``src`` compiled to the shared object ``target`` (written under a temporary name, then renamed)."""
-    with tempfile.TemporaryDirectory(prefix="build_", dir=target.parent) as tmp:
-        c_file, o_file, so_file = (os.path.join(tmp, f"step.{ext}") for ext in ("c", "o", "so"))
-        Path(c_file).write_text(src)
-        commands = ([cc, *flags, "-fPIC", "-c", c_file, "-o", o_file],
-                    [cc, o_file, "-o", so_file, "-shared"])
-        for cmd in commands:
-            out = subprocess.run(cmd, capture_output=True, text=True, check=False)
-            if out.returncode != 0:
-                raise RuntimeError(f"{' '.join(cmd[:2])} failed: {out.stderr.strip()[:500]}")
-        os.replace(so_file, target)
-
-
 def _prune(folder: Path, keep: Path) -> None:
-    entries = sorted(folder.glob("*.so"), key=lambda p: p.stat().st_mtime if p.exists() else 0.0)
+    def age(p: Path) -> float:
+        try:
+            return p.stat().st_mtime
+        except OSError:
+            return 0.0
+    entries = sorted(folder.glob("*.o"), key=age)
     for old in entries[:max(len(entries) - MAX_ENTRIES, 0)]:
         if old != keep:
             old.unlink(missing_ok=True)
 
 
-def cached_function(F: ca.Function, flags: list[str]) -> ca.Function | None:
-    """``F`` compiled (with its reverse derivative) from the cache, compiling it there when new.
+def main(argv: list[str]) -> int:
+    """The compiler casadi calls: a compile step (``-c SRC.c -o OBJ``) from the cache when it
+    holds the object, else compiled and stored; any other step is the real compiler's."""
+    cc, folder = compiler(), cache_dir()
+    if cc is None:
+        print("inerter jit cache: no C compiler (gcc or cc) on the PATH", file=sys.stderr)
+        return 127
+    sources = [a for a in argv if a.endswith(".c")]
+    if folder is None or "-c" not in argv or "-o" not in argv or len(sources) != 1:
+        return subprocess.call([cc, *argv])
+    obj = argv[argv.index("-o") + 1]
+    flags = [a for a in argv if a not in (sources[0], obj)]
+    entry = folder / f"{entry_key(Path(sources[0]).read_bytes(), flags, cc)}.o"
+    if entry.exists():
+        shutil.copyfile(entry, obj)
+        os.utime(entry)
+        return 0
+    rc = subprocess.call([cc, *argv])
+    if rc == 0:
+        try:
+            tmp = entry.with_name(f"{entry.name}.{os.getpid()}.tmp")
+            shutil.copyfile(obj, tmp)
+            os.replace(tmp, entry)
+            _prune(folder, entry)
+        except OSError:
+            pass                  # an unwritable cache costs the next run a compilation, no more
+    return rc
 
-    Returns None when the cache is off, there is no compiler or the folder cannot be written: the
-    caller then uses casadi's own jit.  The returned Function has ``F``'s name, inputs and outputs
-    and the same numbers (the same code through the same compiler commands).
-    """
-    folder, cc = cache_dir(), compiler()
-    if folder is None or cc is None:
-        return None
-    src = source(F)
-    target = folder / f"{F.name()}_{_key(src, flags, cc)}.so"
-    try:
-        if target.exists():
-            os.utime(target)
-        else:
-            folder.mkdir(parents=True, exist_ok=True)
-            _compile(src, flags, cc, target)
-            _prune(folder, target)
-    except OSError:
-        return None
-    try:
-        return ca.external(F.name(), str(target))
-    except RuntimeError:          # not a loadable library (truncated by a full disk, say): drop it
-        target.unlink(missing_ok=True)
-        return None
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

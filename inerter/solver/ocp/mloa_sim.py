@@ -141,12 +141,11 @@ class ClosedLoopCar:
         ``jit`` compiles it (and, on demand, its derivatives) to C with the system
         compiler (``jit_flags``: -O2 runs the lap's simulation and its adjoint about 1.7x
         faster than -O0, measured on the Bahrain-like lap, for ~1 s more compilation); :func:`jit_available`
-        tells whether a compiler is there.  The compiled step and its reverse derivative come
-        from the disk cache of :mod:`.jit_cache` (compiled there when new); with the cache off
-        (``INERTER_JIT_CACHE=off``) or unwritable, casadi's own jit compiles them into
-        ``jit_dir`` (casadi writes them to the current working directory otherwise), which
-        must outlive the Function and its derivatives (see ``solve_mloa``, which uses a
-        temporary directory).
+        tells whether a compiler is there; its compile steps reuse the object files of
+        earlier runs (:mod:`.jit_cache`).  ``jit_dir`` is the directory of the
+        generated C sources and shared objects (casadi writes them to the current
+        working directory otherwise); it must outlive the Function and its
+        derivatives (see ``solve_mloa``, which uses a temporary directory).
         """
         L = self.layout
         nx = self.nx + (1 if pid else 0)
@@ -164,17 +163,14 @@ class ClosedLoopCar:
         # differentiates with respect to them, so the step's reverse mode leaves their adjoints
         # out (8994 -> 8313 instructions, the gradient the same to the last bit; session 28)
         names = (["x", "pn", "pd", "h"], ["x_next"])
-        plain = ca.Function(name, [x, pn, pd, h], [xn], *names, {"is_diff_in": [True, False, True, False]})
-        if not jit:
-            return plain
-        cached = jit_cache.cached_function(plain, jit_flags.split())
-        if cached is not None:           # compiled before, or now, into the cache (:mod:`.jit_cache`)
-            return cached
-        jit_options = {"flags": jit_flags.split(), "verbose": False}
-        if jit_dir is not None:
-            jit_options["directory"] = os.path.join(jit_dir, "")   # casadi wants the trailing separator
-        opts = {"jit": True, "compiler": "shell", "jit_name": f"jit_{name}",
-                "jit_options": jit_options, "jit_cleanup": True, "is_diff_in": [True, False, True, False]}
+        opts = {"is_diff_in": [True, False, True, False]}
+        if jit:
+            # the compile steps go through the object-file cache of :mod:`.jit_cache` (when on)
+            jit_options = {"flags": jit_flags.split(), "verbose": False, **jit_cache.compiler_option()}
+            if jit_dir is not None:
+                jit_options["directory"] = os.path.join(jit_dir, "")   # casadi wants the trailing separator
+            opts.update({"jit": True, "compiler": "shell", "jit_name": f"jit_{name}",
+                         "jit_options": jit_options, "jit_cleanup": True})
         return ca.Function(name, [x, pn, pd, h], [xn], *names, opts)
 
     def output_function(self, pid: bool = False) -> ca.Function:

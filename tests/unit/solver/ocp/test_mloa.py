@@ -77,10 +77,8 @@ def test_solve_leaves_no_jit_files_in_the_cwd_and_prints_no_nan_warnings(quiet_r
 
 
 def test_jit_step_compiles_into_the_given_directory(car, tmp_path, monkeypatch):
-    """With the compiled-step cache off, casadi's own jit writes into ``jit_dir`` only."""
     if not jit_available():
         pytest.skip("no C compiler for casadi's jit")
-    monkeypatch.setenv("INERTER_JIT_CACHE", "off")
     monkeypatch.chdir(tmp_path)
     jit_dir = tmp_path / "jit"
     jit_dir.mkdir()
