@@ -5,7 +5,7 @@ each derivative it needs, runs ``CC FLAGS -fPIC -c file.c -o file.o`` and ``CC f
 file.so -shared`` and loads the library, every time: for the lap's two RK4 steps and their
 reverse derivatives ~5 s per MLOA lap (session 28, generic formula car), which a batch of laps
 of one car (the test suite, a Makefile pipeline re-run, decide's two lanes per candidate) pays
-again and again for the same code.  :func:`compiler_option` hands casadi this module as its
+again and again for the same code.  :func:`compiler_option` hands casadi this file as its
 compiler: the compile step's object file is looked up by the sha256 of the C source, the flags,
 the compiler's version and the machine (a changed car, setting or toolchain is a new entry,
 never a stale one) and compiled only when new; the link step is the compiler's own.  casadi's
@@ -17,8 +17,7 @@ past :data:`MAX_ENTRIES`.  ``INERTER_JIT_CACHE``: the cache folder (default
 ``$XDG_CACHE_HOME/inerter/jit``, else ``~/.cache/inerter/jit``); ``off``: no cache (the compiler
 runs every time, as before session 28).  A folder that cannot be written means the same.
 
-Run as ``python -m inerter.solver.ocp.jit_cache ARGS...`` (what casadi calls), it is that
-compiler.  Pure standard library, so the call costs a Python start-up, not an import of casadi.
+Run as ``python .../jit_cache.py ARGS...`` (what casadi calls), it is that compiler.  Pure standard library, so the call costs a Python start-up, not an import of casadi.
 """
 
 from __future__ import annotations
@@ -67,7 +66,9 @@ def compiler_option() -> dict:
         return {}
     if not os.access(folder, os.W_OK):
         return {}
-    return {"compiler": f"{shlex.quote(sys.executable)} -m inerter.solver.ocp.jit_cache"}
+    # the file itself, not ``-m``: it needs only the standard library, so it runs whether or not
+    # this interpreter's child finds the package (a source tree on ``sys.path`` only, say)
+    return {"compiler": f"{shlex.quote(sys.executable)} {shlex.quote(os.path.abspath(__file__))}"}
 
 
 def _compiler_version(cc: str) -> str:

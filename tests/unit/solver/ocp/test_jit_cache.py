@@ -76,7 +76,7 @@ def test_casadis_jit_through_the_cache_gives_the_same_numbers(folder, tmp_path):
         return ca.Function("toy", [x, p], [y], {"jit": True, "compiler": "shell", "jit_name": "jit_toy",
                                                 "jit_cleanup": True, "jit_options": opts})
     option = jit_cache.compiler_option()
-    assert "inerter.solver.ocp.jit_cache" in option["compiler"]
+    assert option["compiler"].endswith("jit_cache.py")
     cached, plain = build(option, "one"), build({}, "two")
     args = ([0.4, -0.7], 1.3)
     np.testing.assert_array_equal(np.asarray(cached(*args)), np.asarray(plain(*args)))
