@@ -17,7 +17,8 @@ past :data:`MAX_ENTRIES`.  ``INERTER_JIT_CACHE``: the cache folder (default
 ``$XDG_CACHE_HOME/inerter/jit``, else ``~/.cache/inerter/jit``); ``off``: no cache (the compiler
 runs every time, as before session 28).  A folder that cannot be written means the same.
 
-Run as ``python .../jit_cache.py ARGS...`` (what casadi calls), it is that compiler.  Pure standard library, so the call costs a Python start-up, not an import of casadi.
+Run as ``python .../jit_cache.py ARGS...`` (what casadi calls), it is that compiler.  Pure
+standard library, so the call costs a Python start-up, not an import of casadi.
 """
 
 from __future__ import annotations
