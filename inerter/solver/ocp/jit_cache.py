@@ -121,13 +121,13 @@ def main(argv: list[str]) -> int:
         return 0
     rc = subprocess.call([cc, *argv])
     if rc == 0:
+        tmp = entry.with_name(f"{entry.name}.{os.getpid()}.tmp")
         try:
-            tmp = entry.with_name(f"{entry.name}.{os.getpid()}.tmp")
             shutil.copyfile(obj, tmp)
             os.replace(tmp, entry)
             _prune(folder, entry)
-        except OSError:
-            pass                  # an unwritable cache costs the next run a compilation, no more
+        except OSError:           # an unwritable or full cache costs the next run a compilation
+            tmp.unlink(missing_ok=True)
     return rc
 
 
