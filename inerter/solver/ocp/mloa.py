@@ -329,12 +329,15 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                         "control_s": inp.control_s, "u": y_sol[:p], "eps": y_sol[p:p + m],
                         "suspension": suspension_key(model)})
     hist = result.get("histories", {})
-    if "omega_r" in hist and "speed" in hist:
+    # the lap-time car: the one given, or the one behind a given SingleTrackModel's parts (a model
+    # built otherwise has no engine to report on)
+    lap_car = getattr(model.parts, "car", None) if isinstance(car, SingleTrackModel) else car
+    if "omega_r" in hist and "speed" in hist and hasattr(lap_car, "engine") and hasattr(lap_car, "gearbox"):
         # how often the engine sat at its rev limit: a cut or a fade chatters there at the
         # lap's step (docs/lts.md session 27), the hold does not
         from inerter.solver.ocp.mloa_vehicle import rev_limit_report
 
-        rl = rev_limit_report(car, hist["omega_r"], hist["speed"], st.shift_blend)
+        rl = rev_limit_report(lap_car, hist["omega_r"], hist["speed"], st.shift_blend)
         result["rev_limit"] = rl
         if show and rl["limiter"] in ("cut", "fade") and rl["steps_at_limit"] > 0:
             _progress.log(f"mloa: the engine ran at its rev limit in {rl['steps_at_limit']} steps with "

@@ -146,6 +146,20 @@ def test_the_lap_reports_how_often_its_engine_ran_at_the_rev_limit(lap, car):
     assert rev_limit_report(f1, np.full(4, 1e4), np.full(4, 20.0))["limiter"] == "none"
 
 
+def test_a_lap_of_a_given_model_reports_its_rev_limit_from_the_car_behind_it(car, small_track):
+    """``solve_mloa`` also takes a built SingleTrackModel; its lap reports the rev limit of the
+    car behind the model's parts (it read the model as a car and failed before)."""
+    from inerter.solver.ocp.mloa import lap_model
+    from inerter.solver.ocp.mloa_vehicle import rev_limit_report
+
+    settings = {**LAP, "solver": "lbfgsb", "max_iter": 0}
+    model = lap_model(car, RIDE, MloaSettings.from_mapping(settings))
+    res = solve_mloa(model, small_track, settings, progress=False)
+    h = res["histories"]
+    assert np.isfinite(res["lap_time_s"])
+    assert res["rev_limit"] == rev_limit_report(car, h["omega_r"], h["speed"], MloaSettings().shift_blend)
+
+
 def test_lap_time_is_near_the_qss_lap_on_the_same_line_limits(lap, car, small_track):
     from inerter.solver.ocp.mloa_inputs import default_lines, mcp_path
     from inerter.solver.ocp.qss import solve_qss
