@@ -27,7 +27,7 @@ from bisect import bisect_right
 
 import numpy as np
 
-from inerter.model.vehicle.loads import aero_state, car_wheel_loads
+from inerter.model.vehicle.loads import aero_state, car_rollover_lateral, car_wheel_loads
 
 #: the top of the decelerations searched [m/s^2] (15 g), the search's step from 0 [m/s^2], and
 #: the last fixed-point step [m/s^2] below which the iteration has settled
@@ -180,7 +180,7 @@ def _axle_potentials(car, v, ax, ay, aero, mu_scale, grip=None):
 
 def _remaining(fx_pot, fy_pot, fy_req, n):
     """Longitudinal potential left on an axle after its lateral requirement (friction ellipse)."""
-    u = np.minimum(np.abs(fy_req) / fy_pot, 1.0)
+    u = np.minimum(np.abs(fy_req) / np.maximum(fy_pot, 1e-300), 1.0)   # (no potential: none left)
     return fx_pot * np.maximum(1.0 - u**n, 0.0) ** (1.0 / n)
 
 
@@ -336,6 +336,11 @@ def compute_ggv(
         aero = aero_of(car, vv, ax)
         pot = _axle_potentials(car, vv, ax, ay, aero, mu_scale, grip)
         fyf_pot, fyr_pot = pot["fy"][0] + pot["fy"][1], pot["fy"][2] + pot["fy"][3]
+        # past its rollover limit (both inner wheels off the ground) the car holds no a_y: every
+        # lateral and braking check fails there (a car with a high CoG on a narrow track)
+        rolls = ~(np.abs(ay) <= car_rollover_lateral(car, ax, aero))
+        if np.any(rolls):
+            fyf_pot, fyr_pot = np.where(rolls, 0.0, fyf_pot), np.where(rolls, 0.0, fyr_pot)
         res = _resistance(car, vv, pot["fz"], aero["drag"])
         return pot, fyf_pot, fyr_pot, res
 
@@ -396,7 +401,9 @@ def compute_ggv(
     for _ in range(iterations):
         cap, res = balance(every, b)
         b_prev, b = b, (cap + res) / m
-    unsettled = np.flatnonzero(np.abs(b - b_prev) > B_SETTLED)
+    # not settled: a last step above B_SETTLED or not finite (an iteration that ran away, e.g. a
+    # high CoG pitching a ride-height aero map into overflow, is searched from 0 as well)
+    unsettled = np.flatnonzero(~(np.abs(b - b_prev) <= B_SETTLED))
     if unsettled.size:
         def excess(idx, bb):
             cap, res = balance(idx, bb)

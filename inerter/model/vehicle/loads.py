@@ -15,8 +15,22 @@ from inerter.model.vehicle import ops
 FZ_MIN = 30.0
 
 
+def _clip(x, lo, hi):
+    return ops.fmin(ops.fmax(x, lo), hi)
+
+
 def wheel_loads(m, g, lf, lr, h, track_front, track_rear, lltd_front, down_front, down_rear, ax, ay):
     """Steady-state vertical loads of the four wheels.
+
+    The longitudinal transfer ``m a_x h / l`` (eq. (6.3)-(6.4) of the point-mass car) moves load
+    between the axles until one of them is unloaded; the lateral transfer moment ``m a_y h`` is
+    shared by the axles in the ratio ``lltd_front`` until an axle's inner wheel lifts (moment
+    ``F_axle t / 2``), the rest then going to the other axle (a roll-stiff chassis).  Past both
+    axles' capacities the car would roll over (:func:`rollover_lateral`); the loads then stay at
+    both inner wheels lifted.  So the four loads always sum to the weight plus the downforce,
+    and a higher CoG never adds load (an unlimited transfer put more load on the outer wheel
+    than its axle carries, and so more grip: the generic car's QSS lap on the Bahrain-like track
+    came out 3 s faster with its CoG at 0.6 m than at 0.28 m).
 
     Parameters
     ----------
@@ -42,16 +56,48 @@ def wheel_loads(m, g, lf, lr, h, track_front, track_rear, lltd_front, down_front
     fl, fr, rl, rr : array_like
         Wheel loads [N], floored at :data:`FZ_MIN`.
     """
-    l = lf + lr
-    axle_f = m * g * lr / l + down_front - m * ax * h / l
-    axle_r = m * g * lf / l + down_rear + m * ax * h / l
-    dlat_f = lltd_front * m * ay * h / track_front  # per-wheel change, front
-    dlat_r = (1.0 - lltd_front) * m * ay * h / track_rear  # per-wheel change, rear
+    axle_f, axle_r = axle_loads(m, g, lf, lr, h, down_front, down_rear, ax)
+    cap_f = 0.5 * axle_f * track_front   # moment [N m] that lifts the axle's inner wheel
+    cap_r = 0.5 * axle_r * track_rear
+    m_f = lltd_front * m * ay * h        # each axle's share of the moment m a_y h [N m]
+    m_r = (1.0 - lltd_front) * m * ay * h
+    r0 = _clip(m_r, -cap_r, cap_r)
+    f1 = _clip(m_f + (m_r - r0), -cap_f, cap_f)   # what the rear cannot take goes to the front,
+    m_r = _clip(r0 + (m_f + (m_r - r0) - f1), -cap_r, cap_r)   # what the front cannot, to the rear
+    dlat_f = f1 / track_front  # per-wheel change, front
+    dlat_r = m_r / track_rear  # per-wheel change, rear
     fl = ops.fmax(0.5 * axle_f - dlat_f, FZ_MIN)
     fr = ops.fmax(0.5 * axle_f + dlat_f, FZ_MIN)
     rl = ops.fmax(0.5 * axle_r - dlat_r, FZ_MIN)
     rr = ops.fmax(0.5 * axle_r + dlat_r, FZ_MIN)
     return fl, fr, rl, rr
+
+
+def axle_loads(m, g, lf, lr, h, down_front, down_rear, ax):
+    """Front and rear axle loads [N] with the longitudinal transfer ``m a_x h / l``, each between
+    nothing and the weight plus downforce (an axle in the air carries nothing; the expressions are
+    the unlimited transfer's to the last bit wherever both axles carry load)."""
+    l = lf + lr
+    total = m * g + down_front + down_rear
+    axle_f = _clip(m * g * lr / l + down_front - m * ax * h / l, 0.0, total)
+    axle_r = _clip(m * g * lf / l + down_rear + m * ax * h / l, 0.0, total)
+    return axle_f, axle_r
+
+
+def rollover_lateral(m, g, lf, lr, h, track_front, track_rear, down_front, down_rear, ax=0.0):
+    """Lateral acceleration [m/s^2] at which both inner wheels lift (the rigid car rolls over):
+    ``(F_f t_f + F_r t_r) / (2 m h)`` with the axle loads ``F`` of :func:`axle_loads` (weight,
+    downforce, longitudinal transfer); about ``1e9`` times larger at ``h = 0``.  Without aero and
+    with equal tracks it is the static stability factor ``g t / (2 h)``."""
+    axle_f, axle_r = axle_loads(m, g, lf, lr, h, down_front, down_rear, ax)
+    return 0.5 * (axle_f * track_front + axle_r * track_rear) / (m * ops.fmax(h, 1e-9))
+
+
+def car_rollover_lateral(car, ax, aero):
+    """:func:`rollover_lateral` of a :class:`~inerter.model.vehicle.car.LapCar` (``aero`` from
+    :func:`aero_state`)."""
+    return rollover_lateral(car.mass, car.gravity, car.lf, car.lr, car.h_cog, car.track_front,
+                            car.track_rear, aero["down_front"], aero["down_rear"], ax)
 
 
 def aero_state(car, v, ax=0.0, iterations: int = 6):
