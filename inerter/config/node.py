@@ -78,11 +78,14 @@ class ConfigNode:
         return val
 
     def _check_range(self, name, val, unit, lo, hi, strict_min=False):
+        unit = "" if unit in ("1", "") else unit     # (a plain number: "value 5 out of range")
         if lo is not None and (val < lo or (strict_min and val == lo)):
             op = ">" if strict_min else ">="
-            raise self.error(name, f"value {val:g} {unit} out of range", expected=f"{op} {lo:g} {unit}")
+            raise self.error(name, f"value {val:g} {unit}".rstrip() + " out of range",
+                             expected=f"{op} {lo:g} {unit}".rstrip())
         if hi is not None and val > hi:
-            raise self.error(name, f"value {val:g} {unit} out of range", expected=f"<= {hi:g} {unit}")
+            raise self.error(name, f"value {val:g} {unit}".rstrip() + " out of range",
+                             expected=f"<= {hi:g} {unit}".rstrip())
 
     def quantities(self, name: str, unit: str, default: Any = _MISSING, *, length: int | None = None,
                    min: float | None = None, max: float | None = None) -> list[float]:

@@ -37,6 +37,7 @@ def to_si(value, unit: str, *, file=None, field=None) -> float:
     float
         The value in ``unit``.
     """
+    plain = unit in ("1", "")   # a dimensionless field: its messages name no unit
     if isinstance(value, bool):
         raise InputError(
             f"got {value!r}", file=file, field=field, expected=f"a number or a quantity in {unit}"
@@ -48,8 +49,9 @@ def to_si(value, unit: str, *, file=None, field=None) -> float:
         try:
             q = ureg.Quantity(value.strip())
         except Exception:
+            expected = "a number" if plain else f"a number or a unit string convertible to {unit}"
             raise InputError(f"cannot parse {value!r} as a quantity", file=file, field=field,
-                             expected=f"a number or a unit string convertible to {unit}") from None
+                             expected=expected) from None
         try:
             if isinstance(q, (int, float)):
                 out = float(q)
@@ -62,8 +64,8 @@ def to_si(value, unit: str, *, file=None, field=None) -> float:
                              expected=f"a quantity convertible to {unit}") from None
     else:
         raise InputError(f"got {type(value).__name__} {value!r}", file=file, field=field,
-                         expected=f"a number or a quantity in {unit}")
+                         expected="a number" if plain else f"a number or a quantity in {unit}")
     if not math.isfinite(out):
         raise InputError(f"got non-finite value {value!r}", file=file, field=field,
-                         expected=f"a finite number in {unit}")
+                         expected="a finite number" if plain else f"a finite number in {unit}")
     return out

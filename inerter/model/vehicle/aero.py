@@ -23,6 +23,12 @@ from inerter.errors import InputError
 from inerter.model.vehicle.registry import Registry
 from inerter.model.vehicle.tables import Table2
 
+#: the largest aero area [m^2] a config may give (C_L A, C_D A, the map's reference area): an F1
+#: car has C_L A ~ 5 m^2 and C_D A ~ 1.5 m^2
+MAX_AREA = 20.0
+#: the largest ride height [m] a config may give (static heights, a map's reference heights)
+MAX_RIDE_HEIGHT = 1.0
+
 #: aero model registry: name -> class
 AEROS: Registry = Registry("aero", default="constant")
 
@@ -69,14 +75,14 @@ class ConstantAero(Aero):
     @classmethod
     def from_config(cls, node: ConfigNode, **_) -> ConstantAero:
         rho = node.quantity("rho", "kg/m^3", RHO_AIR, min=0.5, max=2.0)
-        cd_a = node.quantity("cd_a", "m^2", min=0.0)
+        cd_a = node.quantity("cd_a", "m^2", min=0.0, max=MAX_AREA)
         if "cl_a_front" in node or "cl_a_rear" in node:
             if "cl_a" in node or "balance" in node:
                 raise node.error("cl_a", "give either cl_a + balance or cl_a_front + cl_a_rear, not both")
-            clf = node.quantity("cl_a_front", "m^2")
-            clr = node.quantity("cl_a_rear", "m^2")
+            clf = node.quantity("cl_a_front", "m^2", min=-MAX_AREA, max=MAX_AREA)
+            clr = node.quantity("cl_a_rear", "m^2", min=-MAX_AREA, max=MAX_AREA)
         else:
-            cl = node.quantity("cl_a", "m^2")
+            cl = node.quantity("cl_a", "m^2", min=-MAX_AREA, max=MAX_AREA)
             bal = node.quantity("balance", "1", min=0.0, max=1.0)
             clf, clr = cl * bal, cl * (1.0 - bal)
         return cls(cd_a, clf, clr, rho)
@@ -159,7 +165,7 @@ class RideHeightMapAero(Aero):
     @classmethod
     def from_config(cls, node: ConfigNode, *, base_dir: Path | None = None, **_) -> RideHeightMapAero:
         rho = node.quantity("rho", "kg/m^3", RHO_AIR, min=0.5, max=2.0)
-        area = node.quantity("area", "m^2", min=0.0, strict_min=True)
+        area = node.quantity("area", "m^2", min=0.0, strict_min=True, max=MAX_AREA)
         if "table" in node:
             rel = node.string("table")
             p = Path(rel) if Path(rel).is_absolute() else (base_dir or Path(".")) / rel
@@ -173,8 +179,8 @@ class RideHeightMapAero(Aero):
                 raise node.error("interpolation", str(exc)) from None
             return cls(area, *maps, rho)
         poly = node.sub("polynomial")
-        hf_ref = poly.quantity("h_front_ref", "m", min=0.0)
-        hr_ref = poly.quantity("h_rear_ref", "m", min=0.0)
+        hf_ref = poly.quantity("h_front_ref", "m", min=0.0, max=MAX_RIDE_HEIGHT)
+        hr_ref = poly.quantity("h_rear_ref", "m", min=0.0, max=MAX_RIDE_HEIGHT)
         fns = [_Poly2(poly.quantities(k, "1", length=6), hf_ref, hr_ref) for k in ("cl", "cd", "balance")]
         poly.done()
         return cls(area, *fns, rho=rho)
@@ -183,3 +189,29 @@ class RideHeightMapAero(Aero):
         cl = self.cl(h_front, h_rear) * self.area
         bal = self.balance(h_front, h_rear)
         return cl * bal, cl * (1.0 - bal), self.cd(h_front, h_rear) * self.area
+
+
+def check_ride_height_map(aero, h_front: float, h_rear: float, node, n: int = 21) -> None:
+    """Refuse a ride-height aero map that gives non-finite, negative-drag or oversized forces
+    (``|C_L| A`` or ``C_D A`` above :data:`MAX_AREA`) anywhere between the ground and twice the
+    static ride heights ``h_front``, ``h_rear`` [m], where the lap takes the car (the map is
+    extrapolated beyond its points there).  ``node`` is the car's ``aero`` config node: the
+    :class:`~inerter.errors.InputError` names it."""
+    hf, hr = np.meshgrid(np.linspace(0.0, 2.0 * h_front, n), np.linspace(0.0, 2.0 * h_rear, n))
+    field = "table" if "table" in node else "polynomial"
+    with np.errstate(all="ignore"):
+        cl, cd, bal = (np.asarray(f(hf, hr), float) * k for f, k in
+                       ((aero.cl, aero.area), (aero.cd, aero.area), (aero.balance, 1.0)))
+    for name, val, ok, expected in (
+            ("cl", cl, np.isfinite(cl) & (np.abs(cl) <= MAX_AREA), f"|C_L| x area <= {MAX_AREA:g} m^2"),
+            ("cd", cd, np.isfinite(cd) & (cd >= 0.0) & (cd <= MAX_AREA),
+             f"0 <= C_D x area <= {MAX_AREA:g} m^2"),
+            ("balance", bal, np.isfinite(bal) & (np.abs(cl * bal) <= MAX_AREA)
+             & (np.abs(cl * (1.0 - bal)) <= MAX_AREA), f"each axle's |C_L| x area <= {MAX_AREA:g} m^2")):
+        if not np.all(ok):
+            i = np.unravel_index(np.argmin(ok), ok.shape)
+            raise node.error(
+                field if field == "table" else f"{field}.{name}",
+                f"the map gives {name} {'x area ' if name != 'balance' else ''}{val[i]:g} at ride heights "
+                f"{hf[i]:.3f} / {hr[i]:.3f} m (front / rear)",
+                expected=f"{expected} between the ground and twice the static ride heights")

@@ -26,7 +26,7 @@ import numpy as np
 
 from inerter.config import ConfigNode, load_yaml
 from inerter.errors import InputError
-from inerter.model.vehicle.aero import AEROS, Aero
+from inerter.model.vehicle.aero import AEROS, MAX_RIDE_HEIGHT, Aero, check_ride_height_map
 from inerter.model.vehicle.powertrain import ENGINES, ROLLING, Brakes, Engine, Gearbox, RollingResistance
 from inerter.model.vehicle.tyre import TYRES, LapTyre
 
@@ -133,8 +133,8 @@ def _load_ride_height(node: ConfigNode | None) -> RideHeight | None:
     if node is None:
         return None
     rh = RideHeight(
-        node.quantity("front", "m", min=0.0),
-        node.quantity("rear", "m", min=0.0),
+        node.quantity("front", "m", min=0.0, max=MAX_RIDE_HEIGHT),
+        node.quantity("rear", "m", min=0.0, max=MAX_RIDE_HEIGHT),
         node.quantity("heave_rate_front", "N/m", min=0.0, strict_min=True),
         node.quantity("heave_rate_rear", "N/m", min=0.0, strict_min=True),
     )
@@ -171,16 +171,17 @@ def car_from_node(root: ConfigNode, base_dir: Path) -> LapCar:
     m.done()
 
     g = root.sub("geometry")
-    wb = g.quantity("wheelbase", "m", min=0.0, strict_min=True)
+    wb = g.quantity("wheelbase", "m", min=0.0, strict_min=True, max=10.0)
     lf = g.quantity("cog_to_front_axle", "m", min=0.0, max=wb)
     lr = wb - lf
-    h = g.quantity("cog_height", "m", min=0.0)
-    tf = g.quantity("track_front", "m", min=0.0, strict_min=True)
-    tr = g.quantity("track_rear", "m", min=0.0, strict_min=True)
+    h = g.quantity("cog_height", "m", min=0.0, max=wb)   # (no car's CoG sits above its wheelbase)
+    tf = g.quantity("track_front", "m", min=0.0, strict_min=True, max=5.0)
+    tr = g.quantity("track_rear", "m", min=0.0, strict_min=True, max=5.0)
     lltd = g.quantity("lltd_front", "1", lr / wb, min=0.0, max=1.0)
     g.done()
 
-    aero = AEROS.build(root.sub("aero"), base_dir=base_dir)
+    aero_node = root.sub("aero")
+    aero = AEROS.build(aero_node, base_dir=base_dir)
 
     t = root.sub("tyres")
     tyre_f = TYRES.build(t.sub("front"), base_dir=base_dir)
@@ -210,6 +211,8 @@ def car_from_node(root: ConfigNode, base_dir: Path) -> LapCar:
             "the ride-height aero map needs static ride heights and heave rates",
             expected="a ride_height: {front, rear, heave_rate_front, heave_rate_rear} mapping",
         )
+    if aero.depends_on_ride_height:
+        check_ride_height_map(aero, ride_h.front, ride_h.rear, aero_node)
     ride = None
     if "ride" in root:
         rel = root.string("ride")

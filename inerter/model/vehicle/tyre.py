@@ -156,6 +156,35 @@ def transient_slip_rate(slip_transient, slip_steady, vx, sigma):
     return ops.fabs(vx) * (slip_steady - slip_transient) / sigma  # eq. (6.9)
 
 
+#: the range [lo, hi] (and whether lo itself is excluded) a config's Magic Formula coefficient
+#: must lie in: wide bounds around published MF 5.2 tyres (Pacejka 2006, ch. 4 and appendix 3;
+#: TIR files of passenger and racing tyres), so a value outside is a typo, not a tyre.  This
+#: model's sign convention takes the magnitudes of pKy1 (a TIR file's is negative) and of the
+#: relaxation coefficients pTy1, pTy2.
+MF_RANGES = {
+    "pCx1": (1.0, 2.5, False), "pCy1": (1.0, 2.5, False),        # shape: a peak needs C > 1
+    "pDx1": (0.0, 4.0, True), "pDy1": (0.0, 4.0, True),          # peak friction
+    "pDx2": (-1.0, 1.0, False), "pDy2": (-1.0, 1.0, False),      # its load sensitivity
+    "pKx1": (0.0, 200.0, True), "pKx2": (-20.0, 20.0, False), "pKx3": (-5.0, 5.0, False),
+    "pKy1": (0.0, 500.0, True), "pKy2": (0.0, 20.0, True),
+    "pEx1": (-20.0, 1.0, False), "pEx2": (-20.0, 20.0, False),   # curvature (E <= 1)
+    "pEy1": (-20.0, 1.0, False), "pEy2": (-20.0, 20.0, False),
+    "pHx1": (-0.5, 0.5, False), "pVx1": (-0.5, 0.5, False),      # shifts
+    "pHy1": (-0.5, 0.5, False), "pVy1": (-0.5, 0.5, False),
+    "rBx1": (0.0, 200.0, False), "rBx2": (-200.0, 200.0, False), "rCx1": (0.0, 3.0, True),
+    "rBy1": (0.0, 200.0, False), "rBy2": (-200.0, 200.0, False), "rCy1": (0.0, 3.0, True),
+    "rVy1": (-2.0, 2.0, False), "rVy4": (-200.0, 200.0, False), "rVy5": (-10.0, 10.0, False),
+    "rVy6": (-200.0, 200.0, False),
+    "pTx1": (0.0, 50.0, True), "pTx2": (-50.0, 50.0, False), "pTx3": (-20.0, 20.0, False),
+    "pTy1": (0.0, 50.0, True), "pTy2": (0.0, 50.0, True),
+}
+
+
+def _coef_range(name: str) -> dict:
+    lo, hi, strict = MF_RANGES[name]
+    return {"min": lo, "max": hi, "strict_min": strict}
+
+
 @TYRES.register("pacejka")
 class PacejkaTyre(LapTyre):
     """Magic Formula tyre with combined slip (eq. 6.7-6.8) and relaxation (eq. 6.9).
@@ -213,13 +242,13 @@ class PacejkaTyre(LapTyre):
     def from_config(cls, node: ConfigNode, **_) -> PacejkaTyre:
         kw = {
             "fz0": node.quantity("fz0", "N", min=1.0),
-            "radius": node.quantity("radius", "m", min=0.05),
+            "radius": node.quantity("radius", "m", min=0.05, max=1.5),
             "ellipse_exponent": node.quantity("ellipse_exponent", "1", 2.0, min=1.0, max=4.0),
         }
         for k in cls._REQUIRED:
-            kw[k] = node.quantity(k, "1")
+            kw[k] = node.quantity(k, "1", **_coef_range(k))
         for k, d in cls._OPTIONAL.items():
-            kw[k] = node.quantity(k, "1", d)
+            kw[k] = node.quantity(k, "1", d, **_coef_range(k))
         return cls(**kw)._read_growth(node)
 
     def _dfz(self, fz):
@@ -320,7 +349,7 @@ class FrictionEllipseTyre(LapTyre):
             dmu_x_dfz=node.quantity("dmu_x_dfz", "1/N", 0.0, max=0.0),
             dmu_y_dfz=node.quantity("dmu_y_dfz", "1/N", 0.0, max=0.0),
             ellipse_exponent=node.quantity("ellipse_exponent", "1", 2.0, min=1.0, max=4.0),
-            radius=node.quantity("radius", "m", 0.33, min=0.05),
+            radius=node.quantity("radius", "m", 0.33, min=0.05, max=1.5),
             slip_ratio_peak=node.quantity("slip_ratio_peak", "1", 0.1, min=1e-3),
             slip_angle_peak=node.quantity("slip_angle_peak", "rad", math.radians(6.0), min=1e-3),
             shape=node.quantity("shape", "1", 1.6, min=1.01, max=1.99),

@@ -55,6 +55,53 @@ def test_bad_car_configs_name_file_and_field(tmp_path, mutate, match):
         load_car(_write(tmp_path, mutate))
 
 
+def _write_generic(tmp_path, mutate):
+    data = yaml.safe_load((CARS / "generic_formula.yaml").read_text())
+    mutate(data)
+    p = tmp_path / "car.yaml"
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+@pytest.mark.parametrize(
+    "mutate, match",
+    [
+        # each once ran into NaN in the g-g-V envelope and a traceback (docs/lts.md session 29)
+        (lambda d: d["geometry"].update(cog_height="0.28 parsec"),
+         r"geometry.cog_height: .*expected <= 1.565 m"),
+        (lambda d: d["ride_height"].update(front="0.05 parsec"), r"ride_height.front: .*expected <= 1 m"),
+        (lambda d: d["aero"]["polynomial"].update(h_rear_ref="1.5 m"),
+         r"aero.polynomial.h_rear_ref: .*<= 1 m"),
+        (lambda d: d["aero"]["polynomial"]["cl"].__setitem__(1, 1e12),
+         r"aero.polynomial.cl: the map gives cl"),
+        (lambda d: d["aero"]["polynomial"]["cd"].__setitem__(0, -2.0),
+         r"aero.polynomial.cd: .*0 <= C_D x area"),
+        (lambda d: d["aero"]["polynomial"]["balance"].__setitem__(0, 1e12), r"aero.polynomial.balance: "),
+        (lambda d: d["aero"].update(area="30 m^2"), r"aero.area: value 30 m\^2 out of range"),
+        (lambda d: d["geometry"].update(wheelbase="1.565 km"), r"geometry.wheelbase: .*expected <= 10 m"),
+        (lambda d: d["tyres"]["rear"].update(radius="26 m"), r"tyres.rear.radius: .*expected <= 1.5 m"),
+        # Magic Formula coefficients outside any published tyre's (MF_RANGES); dimensionless
+        # values are printed without a unit
+        (lambda d: d["tyres"]["front"].update(pDy1=-1.6),
+         r"tyres.front.pDy1: value -1.6 out of range \(expected > 0\)"),
+        (lambda d: d["tyres"]["front"].update(pKy1=-75.0), r"tyres.front.pKy1: value -75 out of range"),
+        (lambda d: d["tyres"]["rear"].update(pCx1=1e12),
+         r"tyres.rear.pCx1: value 1e\+12 out of range \(expected <= 2.5\)"),
+        (lambda d: d["tyres"]["rear"].update(pTy2=0.0), r"tyres.rear.pTy2: value 0 out of range"),
+        (lambda d: d["tyres"]["rear"].update(pEy1=float("nan")),
+         r"tyres.rear.pEy1: got non-finite value nan \(expected a finite number\)"),
+    ],
+)
+def test_absurd_geometry_and_aero_maps_are_refused(tmp_path, mutate, match):
+    with pytest.raises(InputError, match=match):
+        load_car(_write_generic(tmp_path, mutate))
+
+
+def test_constant_aero_areas_are_bounded(tmp_path):
+    with pytest.raises(InputError, match=r"aero.cd_a: value 1e\+12 m\^2 out of range"):
+        load_car(_write(tmp_path, lambda d: d["aero"].update(cd_a=1e12)))
+
+
 def test_map_aero_needs_ride_heights(tmp_path):
     data = yaml.safe_load((CARS / "generic_formula.yaml").read_text())
     del data["ride_height"]
