@@ -68,6 +68,12 @@ def check_output(path: Path, force: bool) -> None:
         fail(InputError("output exists; pass --force to overwrite", file=path))
 
 
+def check_seed(seed: Optional[int]) -> None:
+    """Refuse a negative ``--seed`` (numpy's generators take seeds >= 0) in one line."""
+    if seed is not None and seed < 0:
+        fail(InputError(f"got {seed}", field="--seed", expected="an integer >= 0"))
+
+
 def plots_dir(plots: Optional[Path]) -> Optional[Path]:
     """Create the plot folder if asked for; plotting uses the Agg backend."""
     if plots is None:

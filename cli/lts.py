@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from cli.common import FORCE, JSON, OUTPUT, PLOTS, SEED, check_output, plots_dir, print_table, run
+from cli.common import FORCE, JSON, OUTPUT, PLOTS, SEED, check_output, check_seed, plots_dir, print_table, run
 
 
 def lts(
@@ -34,6 +34,7 @@ def lts(
 ) -> None:
     """Simulate a lap; write the inerter-lap/1 artefact (lap and sector times, all histories)."""
     check_output(output, force)
+    check_seed(seed)
 
     def body() -> dict:
         from inerter import progress

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from cli.common import FORCE, JSON, OUTPUT, SEED, check_output, run
+from cli.common import FORCE, JSON, OUTPUT, SEED, check_output, check_seed, run
 
 
 def simulate(
@@ -21,6 +21,7 @@ def simulate(
     from inerter.rig.virtual_command import run_simulate
 
     check_output(output, force)
+    check_seed(seed)
 
     def render(rep: dict) -> None:
         typer.echo(f"{rep['n_runs']} runs at {rep['sample_rate_hz']:g} Hz -> {rep['output']}")

@@ -47,3 +47,22 @@ def test_missing_file_is_exit_2_for_file_commands(tmp_path):
         assert "Traceback" not in r.output and len(lines) == 1, (path, r.output)
         checked += 1
     assert checked >= 3
+
+
+def test_a_negative_seed_is_exit_2_for_every_command_with_seed(tmp_path):
+    # numpy's generators refuse seeds < 0; `rig simulate --seed -3` once ended in its traceback
+    root = typer.main.get_command(app)
+    checked = 0
+    for path, cmd in _leaves(root):
+        if "--seed" not in {o for p in cmd.params for o in getattr(p, "opts", [])}:
+            continue
+        args = [p for p in cmd.params if p.param_type_name == "argument"]
+        config = tmp_path / "config.yaml"
+        config.write_text("seed: 1\n")
+        argv = [*path, *([str(config)] * len(args)), "--seed", "-3", "-o", str(tmp_path / "out.h5")]
+        r = runner.invoke(app, argv)
+        lines = [ln for ln in r.output.splitlines() if ln.strip()]
+        assert r.exit_code == 2 and len(lines) == 1 and "--seed" in lines[0], (path, r.output)
+        assert not (tmp_path / "out.h5").exists()
+        checked += 1
+    assert checked >= 2

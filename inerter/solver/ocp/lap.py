@@ -438,7 +438,9 @@ def load_lts(
     step = root.quantity("step", "m", 5.0, min=0.1, max=50.0)
     smooth = root.quantity("smoothing_length", "m", None, min=0.0)
     sectors = root.quantities("sectors", "m", None, min=0.0)
-    seed_v = root.integer("seed", 1) if seed is None else int(seed)
+    seed_v = root.integer("seed", 1, min=0) if seed is None else int(seed)
+    if seed_v < 0:
+        raise InputError(f"got {seed_v}", field="--seed", expected="a seed >= 0")
     settings = root.sub(meth, {})
     if meth in SETTINGS_CHECKS:
         SETTINGS_CHECKS[meth](settings)
