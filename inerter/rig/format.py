@@ -137,7 +137,7 @@ class _Reader:
             units = units.decode("utf-8", "replace")
         if units is None:
             raise self.err(f"{where}/@units", "missing attribute", f"units = {unit!r}")
-        if units != unit:
+        if units != unit and not _same_unit(units, unit):
             raise self.err(f"{where}/@units", f"got {units!r}", f"{unit!r}")
         return np.asarray(ds[()], dtype=float)
 
@@ -325,3 +325,16 @@ __all__ = ["AMPLITUDE_RATIO", "CHANNELS", "CLIP_BAND", "CLIP_MIN_SAMPLES", "CLIP
            "LIFT_OFF_FRACTION", "MODES", "RIG", "SCHEMA", "SWEEPS", "RigRun", "RigSession", "RigSetup",
            "RigStatic", "channel_name", "check_session", "detect_clipping", "read_rig", "session_summary",
            "write_rig"]
+
+
+def _same_unit(got: str, unit: str) -> bool:
+    """Whether the unit string ``got`` is ``unit`` written another way (``m/s**2``, ``m s^-2``,
+    ``newton``): the same unit to a factor of exactly 1.  Another scale (``mm``) is not: the
+    format's channels are SI (docs/rig-format.md)."""
+    from inerter.config.units import registry
+
+    try:
+        return float(registry().Quantity(1.0, got).to(unit).magnitude) == 1.0
+    except Exception:       # not a unit pint knows, or another dimension
+        return False
+

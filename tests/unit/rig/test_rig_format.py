@@ -279,3 +279,18 @@ def test_big_endian_float32_channels_from_other_tools_are_read(tmp_path, good_fi
     back = read_rig(p)
     np.testing.assert_allclose(back.runs["heave_20"].signals["hub_acc"],
                                session.runs["heave_20"].signals["hub_acc"], rtol=2 ** -24)
+
+
+def test_the_same_units_written_another_way_are_read(tmp_path, good_file, session):
+    # another tool may spell the table's units its own way (pint's: m/s**2, m s^-2, newton,
+    # metre); the same unit to a factor of 1 is read, another scale (mm) stays refused above
+    spell = {"m/s^2": "m s^-2", "N": "newton", "m": "metre"}
+
+    def respell(h5):
+        for name in h5[R]:
+            ds = h5[f"{R}/{name}"]
+            ds.attrs["units"] = spell[ds.attrs["units"]]
+        h5[f"{R}/pad_acc_FL"].attrs["units"] = "m/s**2"
+    back = read_rig(_edit(good_file, tmp_path / "spelt.h5", respell))
+    np.testing.assert_array_equal(back.runs["heave_20"].signals["pad_load"],
+                                  session.runs["heave_20"].signals["pad_load"])
