@@ -120,11 +120,15 @@ def aero_state(car, v, ax=0.0, iterations: int = 6):
         df, dr, drag = car.aero.forces(v, 0.0 * v, 0.0 * v)
         return {"down_front": df, "down_rear": dr, "drag": drag, "h_front": hf, "h_rear": hr}
     hf, hr = rh.front + 0.0 * v, rh.rear + 0.0 * v
+    hf_top, hr_top = rh.heights(-car.mass * car.gravity * car.lr / l, -car.mass * car.gravity * car.lf / l)
     n = iterations if car.aero.depends_on_ride_height else 1
     for _ in range(n):
         df, dr, drag = car.aero.forces(v, hf, hr)
         hf, hr = rh.heights(df - dtrans, dr + dtrans)
-        hf, hr = ops.fmax(hf, 0.0), ops.fmax(hr, 0.0)
+        # between the ground and the height at which the axle's wheels carry nothing (lift or
+        # a load transfer unloading it fully: the suspension at full droop of a rigid car)
+        hf = ops.fmin(ops.fmax(hf, 0.0), hf_top)
+        hr = ops.fmin(ops.fmax(hr, 0.0), hr_top)
     df, dr, drag = car.aero.forces(v, hf, hr)
     return {"down_front": df, "down_rear": dr, "drag": drag, "h_front": hf, "h_rear": hr}
 

@@ -102,3 +102,22 @@ def test_a_higher_cog_gives_a_slower_qss_lap():
     track = load_track(ROOT / "tracks" / "bahrain.yaml", ds=5.0)
     laps = [solve_qss(_generic_with_cog(h), track)["lap_time_s"] for h in (0.28, 0.45, 0.6, 1.0)]
     assert np.all(np.diff(laps) > 0.0), laps
+
+
+def test_a_lifting_car_rises_no_higher_than_its_unloaded_axles():
+    # the generic car's map with C_L -4 (lift): the heights rose without limit and the
+    # polynomial map overflowed (warnings, a NaN-filled envelope); an axle's wheels carrying
+    # nothing is as high as it goes
+    from inerter.model.vehicle.aero import RideHeightMapAero, _Poly2
+    from inerter.model.vehicle.loads import aero_state
+
+    car = _generic_with_cog(0.28)
+    cl = _Poly2([-4.0, -8.0, -13.0, -60.0, 0.0, -100.0], car.aero.cl.hf_ref, car.aero.cl.hr_ref)
+    lift = car.replace(aero=RideHeightMapAero(car.aero.area, cl, car.aero.cd, car.aero.balance, car.aero.rho))
+    st = aero_state(lift, np.array([10.0, 60.0, 120.0]))
+    rh, l = lift.ride_height, lift.wheelbase
+    top_f = rh.front + lift.mass * lift.gravity * lift.lr / l / rh.heave_rate_front
+    assert np.all(st["h_front"] <= top_f + 1e-12) and np.all(np.isfinite(st["down_front"]))
+    ggv = compute_ggv(lift, v_max=100.0)
+    assert all(np.all(np.isfinite(a)) for a in ggv.tables().values())
+    assert ggv.ay_max[-1] < ggv.ay_max[0]          # the lift takes grip away with speed
