@@ -258,7 +258,7 @@ class Gearbox:
 
     @classmethod
     def from_config(cls, node: ConfigNode) -> Gearbox:
-        ratios = node.quantities("ratios", "1", min=0.0)
+        ratios = node.quantities("ratios", "1", min=0.0, max=100.0)   # (an F1 first gear overall: 25)
         n = len(ratios)
         if n == 0 or any(r <= 0 for r in ratios):
             raise node.error("ratios", "need at least one positive ratio", expected="ratios > 0")
@@ -266,12 +266,16 @@ class Gearbox:
             raise node.error(
                 "ratios", "ratios must decrease from first to top gear", expected="decreasing ratios"
             )
+        final = node.quantity("final_drive", "1", 1.0, min=0.0, strict_min=True, max=50.0)
+        if ratios[0] * final > 100.0:
+            raise node.error("final_drive", f"first gear's overall ratio {ratios[0] * final:g}",
+                             expected="ratios x final_drive <= 100 (engine turns per wheel turn)")
         gb = cls(
             ratios,
-            node.quantity("final_drive", "1", 1.0, min=0.0, strict_min=True),
+            final,
             node.quantities("shift_speed", "rad/s", length=n, min=0.0),
             node.quantity("efficiency", "1", 1.0, min=0.0, max=1.0, strict_min=True),
-            node.quantities("mass_factors", "1", 1.0, length=n, min=1.0),
+            node.quantities("mass_factors", "1", 1.0, length=n, min=1.0, max=5.0),
         )
         node.done()
         return gb

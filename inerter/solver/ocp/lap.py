@@ -246,7 +246,7 @@ def _method_mloa(p: LapProblem) -> LapResult:
     info = {
         k: res[k]
         for k in ("iterations", "message", "cost", "rms_deviation_m", "max_track_excess_m", "within_track",
-                  "polish", "slip_limit_rad", "rev_limit")
+                  "polish", "slip_limit_rad", "rev_limit", "jit")
         if res.get(k) is not None
     }
     info["qss_lap_time_s"] = ref["lap_time_s"]

@@ -184,13 +184,21 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                       f"slip angles within {slip['slip_limit']:.3f} rad")
 
     use_jit = jit_available() if st.jit == "auto" else bool(st.jit)
+    jit_status = "compiled" if use_jit else "off"
     try:
         step_pid = loop.step_function(pid=True, name="rk4_pid", jit=use_jit, jit_flags=st.jit_flags,
                                       jit_dir=jit_dir)
         step = loop.step_function(pid=False, jit=use_jit, jit_flags=st.jit_flags, jit_dir=jit_dir)
     except RuntimeError as exc:          # no working compiler: the interpreted functions are exact too
+        if st.jit is True or st.jit_flags != MloaSettings.jit_flags:
+            # asked for (jit: true, or flags of one's own): a failure is the config's, not a
+            # missing compiler's; interpreting would run ~5x slower without a word
+            raise InputError("the jit compilation failed (the compiler's message is above)",
+                             field="mloa.jit_flags" if st.jit_flags != MloaSettings.jit_flags else "mloa.jit",
+                             expected="flags the C compiler accepts, or jit: auto") from None
         if show:
             _progress.log(f"mloa: jit compilation failed ({str(exc).splitlines()[0]}); interpreting")
+        jit_status = "failed, interpreted"
         step_pid, step = loop.step_function(pid=True, name="rk4_pid"), loop.step_function()
 
     timings = {"setup": time.perf_counter() - t_start}
@@ -322,7 +330,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
                   settle_passes=int(rep.get("settle_passes", 0)), start_kept=int(rep.get("start_kept", 0)),
                   n_evaluations=int(rep.get("n_eval", 0)) + extra_ev,
                   restarts=int(rep.get("restarts", 0)), started_from=started,
-                  slip_limit_rad=slip["slip_limit"],
+                  slip_limit_rad=slip["slip_limit"], jit=jit_status,
                   solver_times_s=rep.get("solver_times_s", {}), windows=rep.get("windows", []),
                   polish=polish_report,
                   warm={"v_ref_s": inp.nodes, "v_ref": inp.v_ref_nodes, "factor": factor, "x0": x_start,

@@ -7,6 +7,7 @@ at the load boundary; :meth:`MloaSettings.from_mapping` takes plain SI values.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field, fields
 
 from inerter.errors import InputError
@@ -20,6 +21,35 @@ def _jit_option(node, default):
     if raw == "auto" or isinstance(raw, bool):
         return raw
     raise node.error("jit", f"got {raw!r}", expected="true, false or auto")
+
+
+def _jit_flags(node, default):
+    flags = node.string("jit_flags", default)
+    bad = [f for f in flags.split() if not f.startswith("-")]
+    if bad:
+        # a word that is no option reaches the compiler as a file name: the compilation fails
+        # and casadi runs the step uncompiled, ~5x slower, without a word (the hairpin lap 69 s
+        # instead of 13 s)
+        raise node.error("jit_flags", f"{bad[0]!r} is not a compiler option",
+                         expected="options such as -O2 -march=native")
+    return flags
+
+
+def _compiler_refuses(flags: str) -> str | None:
+    """The C compiler's first error line for ``flags`` (an empty file compiled with them), or
+    None when it accepts them or there is no compiler (the jit then interprets)."""
+    import shutil
+    import subprocess
+
+    cc = shutil.which("gcc") or shutil.which("cc")
+    if cc is None:
+        return None
+    r = subprocess.run([cc, *flags.split(), "-c", "-x", "c", "-", "-o", os.devnull], input="",
+                       capture_output=True, text=True, timeout=60)
+    if r.returncode == 0:
+        return None
+    lines = [ln for ln in r.stderr.splitlines() if "error" in ln] or r.stderr.splitlines() or ["failed"]
+    return lines[0].strip()
 
 
 def _slip_option(node, default):
@@ -344,10 +374,11 @@ class MloaSettings:
             steps_per_cycle=node.quantity("steps_per_cycle", "1", d.steps_per_cycle, min=2.0, max=100.0),
             ds_min=node.quantity("ds_min", "m", d.ds_min, min=1e-3, max=5.0),
             ds_max=node.quantity("ds_max", "m", d.ds_max, min=1e-3, max=5.0),
-            spacing_min=node.quantity("spacing_min", "m", d.spacing_min, min=1.0),
-            spacing_max=node.quantity("spacing_max", "m", d.spacing_max, min=1.0),
-            section_min=node.quantity("section_min", "m", d.section_min, min=1.0),
-            section_transition=node.quantity("section_transition", "m", d.section_transition, min=0.1),
+            spacing_min=node.quantity("spacing_min", "m", d.spacing_min, min=1.0, max=1000.0),
+            spacing_max=node.quantity("spacing_max", "m", d.spacing_max, min=1.0, max=1000.0),
+            section_min=node.quantity("section_min", "m", d.section_min, min=1.0, max=10000.0),
+            section_transition=node.quantity("section_transition", "m", d.section_transition, min=0.1,
+                                             max=1000.0),
             line_clearance=node.quantity("line_clearance", "m", d.line_clearance, min=0.0),
             eps_initial=node.quantity("eps_initial", "1", d.eps_initial, min=0.0, max=1.0),
             q1=node.quantity("q1", "1/s", d.q1, min=0.0),
@@ -358,7 +389,7 @@ class MloaSettings:
             time_limit=node.quantity("time_limit", "s", d.time_limit, min=0.0),
             tol=node.quantity("tol", "1", d.tol, min=1e-12, max=1.0),
             solver=node.string("solver", d.solver, choices=sorted(NLP_SOLVERS)),
-            gtol=node.quantity("gtol", "s", d.gtol, min=0.0),
+            gtol=node.quantity("gtol", "s", d.gtol, min=0.0, max=0.1),
             stall_iter=node.integer("stall_iter", d.stall_iter, min=1, max=100),
             restarts=node.integer("restarts", d.restarts, min=0, max=20),
             penalty_weight=node.quantity("penalty_weight", "s/m^3", d.penalty_weight, min=1e-3),
@@ -367,12 +398,12 @@ class MloaSettings:
             start_range=node.quantity("start_range", "1", d.start_range, min=0.0, max=0.9),
             threshold=node.quantity("threshold", "1", d.threshold, min=0.0, max=1.5),
             brake_limit=node.string("brake_limit", d.brake_limit, choices=["axle", "bias"]),
-            lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0),
-            v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0),
-            min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3),
+            lateral_acc=node.quantity("lateral_acc", "m/s^2", d.lateral_acc, min=1.0, max=100.0),
+            v_max=node.quantity("v_max", "m/s", d.v_max, min=1.0, max=200.0),
+            min_relaxation=node.quantity("min_relaxation", "m", d.min_relaxation, min=1e-3, max=5.0),
             residualise_above=node.quantity("residualise_above", "1/s", d.residualise_above, min=1.0),
             stability_safety=node.quantity("stability_safety", "1", d.stability_safety, min=0.05, max=1.0),
-            contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0),
+            contact_length=node.quantity("contact_length", "m", d.contact_length, min=0.0, max=2.0),
             speed_feedback=node.boolean("speed_feedback", d.speed_feedback),
             periodic_start=node.boolean("periodic_start", d.periodic_start),
             offset_limit=node.quantity("offset_limit", "1", d.offset_limit, min=0.01, max=2.0),
@@ -383,7 +414,7 @@ class MloaSettings:
             guess_attempts=node.integer("guess_attempts", d.guess_attempts, min=1, max=50),
             guess_backoff=node.quantity("guess_backoff", "1", d.guess_backoff, min=0.5, max=0.999),
             jit=_jit_option(node, d.jit),
-            jit_flags=node.string("jit_flags", d.jit_flags),
+            jit_flags=_jit_flags(node, d.jit_flags),
             window_solver=node.string("window_solver", d.window_solver, choices=["ipopt", "lbfgsb"]),
             window_iter=node.integer("window_iter", d.window_iter, min=1, max=1000),
             max_sweeps=node.integer("max_sweeps", d.max_sweeps, min=1, max=20),
@@ -407,6 +438,11 @@ class MloaSettings:
             except InputError as exc:
                 raise node.error(f"{name}.{exc.field}", exc.message, expected=exc.expected) from None
         node.done()
+        if kw["jit"] is not False and kw["jit_flags"] != d.jit_flags:
+            why = _compiler_refuses(kw["jit_flags"])
+            if why is not None:
+                raise node.error("jit_flags", f"the C compiler refuses them: {why}",
+                                 expected="flags the compiler accepts, such as -O2 -march=native")
         if kw["ds_min"] > kw["ds_max"]:
             raise node.error("ds_min", "larger than ds_max", expected=f"<= {kw['ds_max']:g} m")
         if kw["spacing_min"] > kw["spacing_max"]:

@@ -88,6 +88,11 @@ def _write_generic(tmp_path, mutate):
         (lambda d: d["tyres"]["rear"].update(pCx1=1e12),
          r"tyres.rear.pCx1: value 1e\+12 out of range \(expected <= 2.5\)"),
         (lambda d: d["tyres"]["rear"].update(pTy2=0.0), r"tyres.rear.pTy2: value 0 out of range"),
+        # a final drive of 1e12 ended as "QSS speed profile is not positive" (exit 1)
+        (lambda d: d["powertrain"]["gearbox"].update(final_drive=1e12),
+         r"powertrain.gearbox.final_drive: .*<= 50"),
+        (lambda d: d["powertrain"]["gearbox"].update(final_drive=40.0),
+         r"powertrain.gearbox.final_drive: first gear's overall ratio 110"),
         (lambda d: d["tyres"]["rear"].update(pEy1=float("nan")),
          r"tyres.rear.pEy1: got non-finite value nan \(expected a finite number\)"),
     ],

@@ -76,6 +76,12 @@ def test_solve_leaves_no_jit_files_in_the_cwd_and_prints_no_nan_warnings(quiet_r
     assert "NaN detected" not in err and "WARNING" not in err
 
 
+def test_the_lap_reports_whether_its_steps_were_compiled(lap):
+    # "compiled", "off" (jit false, or auto without a compiler) or "failed, interpreted" (auto
+    # with a compiler that failed: ~5x slower, which a user should be able to see)
+    assert lap["jit"] == ("compiled" if jit_available() else "off")
+
+
 def test_jit_step_compiles_into_the_given_directory(car, tmp_path, monkeypatch):
     if not jit_available():
         pytest.skip("no C compiler for casadi's jit")

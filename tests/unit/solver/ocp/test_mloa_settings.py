@@ -89,3 +89,37 @@ def test_warm_whole_lap_is_a_boolean_off_by_default():
     assert on.warm_whole_lap is True
     with pytest.raises(InputError, match=r"mloa.warm_whole_lap: got 'sometimes' \(expected true or false\)"):
         MloaSettings.from_config(ConfigNode({"warm_whole_lap": "sometimes"}, "lts.yaml", "mloa"))
+
+
+@pytest.mark.parametrize("key, value, match", [
+    # each accepted before (session 29's fuzz pass); an absurd grid or tolerance ran a lap
+    ("spacing_max", "1e12 m", r"mloa.spacing_max: value 1e\+12 m out of range \(expected <= 1000 m\)"),
+    ("section_min", 1e12, r"mloa.section_min: .*<= 10000 m"),
+    ("section_transition", 1e12, r"mloa.section_transition: .*<= 1000 m"),
+    ("gtol", 1e12, r"mloa.gtol: .*<= 0.1 s"),           # stopped at once and said converged
+    ("v_max", "1e12 m/s", r"mloa.v_max: .*<= 200 m/s"),
+    ("lateral_acc", 1e12, r"mloa.lateral_acc: .*<= 100 m/s\^2"),
+    ("min_relaxation", 1e12, r"mloa.min_relaxation: .*<= 5 m"),
+    ("contact_length", 1e12, r"mloa.contact_length: .*<= 2 m"),   # a traceback in the road filter
+    ("jit_flags", "O2", r"mloa.jit_flags: 'O2' is not a compiler option"),
+])
+def test_absurd_settings_are_refused(key, value, match):
+    with pytest.raises(InputError, match=match):
+        MloaSettings.from_config(ConfigNode({key: value}, "lts.yaml", "mloa"))
+
+
+def test_flags_the_compiler_refuses_are_refused_at_load():
+    # a word that is no option, or an option the compiler does not know, failed the jit and the
+    # lap ran interpreted, ~5x slower, without a word
+    import shutil
+
+    if shutil.which("gcc") is None and shutil.which("cc") is None:
+        pytest.skip("no C compiler")
+    with pytest.raises(InputError, match=r"mloa.jit_flags: the C compiler refuses them: .*no-such-flag"):
+        MloaSettings.from_config(ConfigNode({"jit_flags": "-O2 -fno-such-flag"}, "lts.yaml", "mloa"))
+    st = MloaSettings.from_config(ConfigNode({"jit_flags": "-O1 -fno-math-errno"}, "lts.yaml", "mloa"))
+    assert st.jit_flags == "-O1 -fno-math-errno"
+    # jit off: the flags are not compiled with, so not checked
+    off = {"jit": False, "jit_flags": "-fno-such-flag"}
+    st = MloaSettings.from_config(ConfigNode(off, "lts.yaml", "mloa"))
+    assert st.jit is False
