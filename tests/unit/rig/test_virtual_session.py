@@ -39,6 +39,18 @@ def test_same_seed_same_numbers_other_seed_other_noise():
     assert not np.array_equal(ra, rc)
 
 
+def test_absurd_car_geometry_is_refused():
+    # a wheelbase in parsecs and an installation ratio of 1e12 were simulated (session 29)
+    base = short_config()
+    for key, value, field in (("wheelbase", "1565 parsec", "car.wheelbase"),
+                              ("track_rear", "12 m", "car.track_rear"),
+                              ("installation_ratio", {"front": 1e12, "rear": 1.57},
+                               "car.installation_ratio.front")):
+        cfg = {**base, "car": {**base["car"], key: value}}
+        with pytest.raises(InputError, match=rf"{field}: .*out of range"):
+            load_session(ConfigNode(cfg, "bad.yaml"))
+
+
 @pytest.mark.parametrize(
     "change, field",
     [
