@@ -44,6 +44,11 @@ NOISE_UNITS = {
     "hub_acc": "m/s^2",
     "strut_disp": "m",
 }
+#: the largest noise standard deviation (and ADC step) a session may ask for, per channel type:
+#: about the size of the signals themselves (a 100 mm post stroke, 50 g, 20 kN), so a value
+#: above it is a unit slip (noise in parsecs was simulated)
+NOISE_MAX = {"actuator_disp": 0.1, "pad_acc": 500.0, "pad_load": 2.0e4, "body_acc": 500.0,
+             "hub_acc": 500.0, "strut_disp": 0.1}
 
 
 @dataclass
@@ -219,11 +224,13 @@ def load_session(node: ConfigNode) -> SessionSpec:
     if len({r.id for r in runs}) != len(runs):
         raise node.error("runs", "duplicate run ids")
     nn = node.sub("noise", {})
-    noise = {k: nn.quantity(k, NOISE_UNITS[k], NOISE_DEFAULTS[k], min=0.0) for k in NOISE_UNITS}
+    noise = {k: nn.quantity(k, NOISE_UNITS[k], NOISE_DEFAULTS[k], min=0.0, max=NOISE_MAX[k])
+             for k in NOISE_UNITS}
     noise["corner_weight"] = nn.quantity("corner_weight", "kg", "0.2 kg", min=0.0)
     nn.done()
     rn_ = node.sub("resolution", {})
-    resolution = {k: rn_.quantity(k, NOISE_UNITS[k], RESOLUTION_DEFAULTS[k], min=0.0) for k in NOISE_UNITS}
+    resolution = {k: rn_.quantity(k, NOISE_UNITS[k], RESOLUTION_DEFAULTS[k], min=0.0, max=NOISE_MAX[k])
+                  for k in NOISE_UNITS}
     rn_.done()
     st = node.sub("static_tests", {})
     static = {

@@ -49,6 +49,8 @@ def test_absurd_car_geometry_is_refused():
         cfg = {**base, "car": {**base["car"], key: value}}
         with pytest.raises(InputError, match=rf"{field}: .*out of range"):
             load_session(ConfigNode(cfg, "bad.yaml"))
+    with pytest.raises(InputError, match=r"noise.strut_disp: .*out of range \(expected <= 0.1 m\)"):
+        load_session(ConfigNode({**base, "noise": {"strut_disp": "10 parsec"}}, "bad.yaml"))
 
 
 @pytest.mark.parametrize(
