@@ -273,13 +273,13 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
             st.time_limit <= 0 or time_left > 0):
         # the whole lap from the sweeps' lap (mloa_polish): the windows stop where each window
         # is stationary, not the lap
-        from inerter.solver.ocp.mloa_polish import better, polish
+        from inerter.solver.ocp.mloa_polish import polish, replaces
 
         t_mark = time.perf_counter()
         before = rep["evaluate"](y_sol)
         prep = polish(nlp, rep, y_sol, st, bar, time_left=time_left)
         after = prep["values"]
-        improved = better(before, after, FLYING_TOL)
+        improved = replaces(before, after, FLYING_TOL, bool(st.periodic_start and prep["success"]))
         fragile = improved and prep["fragile"]
         taken = improved and not fragile
         if fragile:

@@ -149,7 +149,13 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
                    "return_status": str(r["return_status"]) if ends_as_starts else
                    f"not a flying lap: it ends {-vals[4]:+.2f} m/s from its start speed (tolerance "
                    f"{FLYING_TOL:g} m/s) after {carries} carried starts; last solve: {r['return_status']}"}
-            if better((np.nan, np.nan, np.inf if best is None else best["values"][2]), vals, FLYING_TOL):
+            # the best of the solves: valid (finite, within the track, ending at least as fast
+            # as it starts), a lap that ends as it starts before one that does not, then the
+            # cheaper.  (By cost alone, the F1 car on the hairpin kept its lap after the first
+            # carried start, 0.18 m/s off its start, over the periodic lap five carries later:
+            # each carry raised the start and the line deviation with it; session 29.)
+            if better((np.nan, np.nan, np.inf), vals, FLYING_TOL) and (
+                    best is None or _rank(vals, periodic) < _rank(best["values"], periodic)):
                 best = out
             if ends_as_starts or not np.isfinite(vals[0]) or periodic.carry() == 0.0:
                 break
@@ -162,6 +168,12 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
     out["held"] = np.flatnonzero(held)
     out["fragile"] = best is not None and _fragile(nlp, out, y, x_start, st.spin_margin)
     return out
+
+
+def _rank(vals: tuple, periodic) -> tuple:
+    """Order of a whole-lap solve's lap ``vals`` (``(lap, rms, cost, max excess, flying)``):
+    ending as it starts (periodic, within :data:`~.mloa_nlp.FLYING_TOL`) first, then the cost."""
+    return (periodic is not None and abs(vals[4]) > FLYING_TOL, vals[2])
 
 
 def spin_step(nlp, y: np.ndarray, x_start, margin: float) -> int | None:
@@ -218,6 +230,21 @@ def better(values_before: tuple, values_after: tuple, flying_tol: float) -> bool
     """
     lap, _, cost, exc, fly = values_after
     return bool(np.isfinite(lap) and exc <= 1e-3 and fly <= flying_tol and cost < values_before[2])
+
+
+def replaces(values_before: tuple, values_after: tuple, flying_tol: float, periodic: bool) -> bool:
+    """Whether the whole lap's lap replaces the sweeps': :func:`better`, or, with a periodic
+    start, a valid lap that ends as it starts (within ``flying_tol``) in place of one that does
+    not, whatever their costs.  Laps from different starts are different problems: a lap that
+    ends faster than it starts is no flying lap, and its cost no measure (the F1 car on the
+    hairpin: the sweeps' lap 21.140 s, ending 0.4 m/s faster than it starts, cost 21.68; the
+    whole lap's periodic lap 20.946 s, cost 21.70 with the line deviation of the faster start;
+    docs/lts.md session 29)."""
+    if better(values_before, values_after, flying_tol):
+        return True
+    lap, _, _, exc, fly = values_after
+    return bool(periodic and np.isfinite(lap) and exc <= 1e-3 and abs(fly) <= flying_tol
+                and abs(values_before[4]) > flying_tol)
 
 
 def warm_whole_lap(nlp, st, bar, time_left: float = 0.0) -> dict | None:

@@ -306,3 +306,74 @@ def test_a_warm_lap_the_whole_lap_solve_does_not_take_is_swept(car, oval, open_b
     assert res["started_from"] == "warm" and res["windows"]
     assert res["polish"] is None or res["polish"]["from"] == "sweeps"
     assert np.isfinite(res["lap_time_s"])
+
+
+def test_the_whole_lap_keeps_the_lap_that_ends_as_it_starts_over_a_cheaper_one_that_does_not(monkeypatch):
+    # the whole-lap solves of the F1 car on the hairpin (session 29), scripted: each solve's lap
+    # ends faster than it starts, each carried start raises the start and the line deviation;
+    # the sixth lap ends as it starts.  By cost alone the second (0.18 m/s off) was kept and the
+    # lap reported unconverged
+    import dataclasses
+    from contextlib import nullcontext
+    from types import SimpleNamespace
+
+    import inerter.solver.ocp.mloa_periodic as mper
+    import inerter.solver.ocp.mloa_polish as mp
+    from inerter.solver.ocp.mloa_settings import MloaSettings
+
+    laps = [(21.0697, 1.220, 21.6796, -0.091, -0.443), (21.0309, 1.282, 21.6719, -0.090, -0.182),
+            (21.0066, 1.338, 21.6758, -0.092, -0.151), (20.9853, 1.391, 21.6806, -0.086, -0.131),
+            (20.9636, 1.452, 21.6897, -0.082, -0.103), (20.9462, 1.510, 21.7011, -0.078, -0.084)]
+    solves = iter(range(len(laps)))
+
+    @dataclasses.dataclass
+    class Nlp:
+        lb: np.ndarray
+        ub: np.ndarray
+        y0: np.ndarray
+        p: object = 1
+        x_end: object = 1
+        x_start: np.ndarray | None = None
+        p_value: object = None
+        line_reset: tuple = ()
+
+    class Periodic:
+        def __init__(self, *a):
+            pass
+
+        def values(self, y):
+            return laps[int(y[0])]
+
+        def carry(self):
+            return 0.1
+
+    def solve(whole, sub, task, stall_eval=0):
+        k = next(solves)
+        return {"recorder": SimpleNamespace(history=[{}, {"cost": laps[k][2]}]), "n_eval": 2,
+                "y": np.array([float(k)]), "success": True, "return_status": "converged: stall"}
+
+    monkeypatch.setattr(mper, "PeriodicStart", Periodic)
+    monkeypatch.setattr(mper, "lap_eval_function", lambda nlp, q1, q2: None)
+    monkeypatch.setattr(mp, "solve_lbfgsb", solve)
+    monkeypatch.setattr(mp, "_fragile", lambda *a: False)
+    nlp = Nlp(np.zeros(1), np.full(1, 9.0), np.zeros(1))
+    rep = {"x_start": np.zeros(3), "evaluate": lambda y: (21.14, 1.1, 21.693, -0.09, -0.013)}
+    totals = {"n_eval": 0, "carries": 0, "history": []}
+    out = mp._whole_lap(nlp, rep, np.zeros(1), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
+                        np.inf, np.zeros(1, bool), totals)
+    assert out["values"] == laps[-1] and out["success"] and totals["carries"] == 5
+    # without a periodic start the cheapest valid lap of the solves, as before
+    assert mp._rank(laps[1], None) < mp._rank(laps[-1], None)
+    assert mp._rank(laps[-1], object()) < mp._rank(laps[1], object())
+
+
+def test_a_lap_that_ends_as_it_starts_replaces_one_that_does_not_whatever_the_cost():
+    from inerter.solver.ocp.mloa_polish import replaces
+
+    sweeps_off = (21.14, 1.1, 21.690, -0.09, -0.3)      # ends 0.3 m/s faster than it starts
+    periodic = (20.95, 1.5, 21.701, -0.08, -0.05)
+    assert replaces(sweeps_off, periodic, FLYING_TOL, periodic=True)
+    assert not replaces(sweeps_off, periodic, FLYING_TOL, periodic=False)   # no periodic start: cost
+    sweeps_flying = (21.14, 1.1, 21.690, -0.09, -0.01)
+    assert not replaces(sweeps_flying, periodic, FLYING_TOL, periodic=True)  # both flying: cost
+    assert not replaces(sweeps_off, (20.95, 1.5, 21.701, 0.01, -0.05), FLYING_TOL, periodic=True)  # off track
