@@ -45,6 +45,11 @@ from inerter.config import ConfigNode
 from inerter.errors import InputError
 from inerter.track.track import Track
 
+#: the longest segment or circuit [m], the largest arc radius [m] and the widest track [m] a
+#: layout may give: bounds around every circuit (the longest, the Nordschleife, is 20.8 km), so a
+#: value past them is a unit slip (a clothoid in parsecs ended in numpy's traceback)
+MAX_LENGTH, MAX_RADIUS, MAX_WIDTH = 30000.0, 1.0e5, 100.0
+
 #: Segment types by name (filled by :func:`register_segment`).
 SEGMENT_TYPES: dict[str, type] = {}
 
@@ -87,7 +92,7 @@ class Segment:
 class Straight(Segment):
     @classmethod
     def from_node(cls, node: ConfigNode) -> dict:
-        return {"length": node.quantity("length", "m", min=0, strict_min=True)}
+        return {"length": node.quantity("length", "m", min=0, strict_min=True, max=MAX_LENGTH)}
 
     def profile(self, p, k_prev, k_next):
         return p["length"], 0.0, 0.0
@@ -97,9 +102,9 @@ class Straight(Segment):
 class Arc(Segment):
     @classmethod
     def from_node(cls, node: ConfigNode) -> dict:
-        out = {"radius": node.quantity("radius", "m", min=0, strict_min=True)}
-        angle = node.quantity("angle", "rad", default=None, min=0, strict_min=True)
-        length = node.quantity("length", "m", default=None, min=0, strict_min=True)
+        out = {"radius": node.quantity("radius", "m", min=0, strict_min=True, max=MAX_RADIUS)}
+        angle = node.quantity("angle", "rad", default=None, min=0, strict_min=True, max=4 * np.pi)
+        length = node.quantity("length", "m", default=None, min=0, strict_min=True, max=MAX_LENGTH)
         if (angle is None) == (length is None):
             raise node.error("angle", "give exactly one of angle and length", expected="angle or length")
         out["angle" if angle is not None else "length"] = angle if angle is not None else length
@@ -116,7 +121,7 @@ class Arc(Segment):
 class Clothoid(Segment):
     @classmethod
     def from_node(cls, node: ConfigNode) -> dict:
-        return {"length": node.quantity("length", "m", min=0, strict_min=True)}
+        return {"length": node.quantity("length", "m", min=0, strict_min=True, max=MAX_LENGTH)}
 
     def profile(self, p, k_prev, k_next):
         return p["length"], k_prev, k_next
@@ -124,10 +129,10 @@ class Clothoid(Segment):
 
 def _widths(node: ConfigNode, default: tuple[float | None, float | None]):
     if "width" in node:
-        w = node.quantity("width", "m", min=0, strict_min=True)
+        w = node.quantity("width", "m", min=0, strict_min=True, max=MAX_WIDTH)
         return (w / 2.0, w / 2.0)
-    left = node.quantity("width_left", "m", default=default[0], min=0)
-    right = node.quantity("width_right", "m", default=default[1], min=0)
+    left = node.quantity("width_left", "m", default=default[0], min=0, max=MAX_WIDTH / 2)
+    right = node.quantity("width_right", "m", default=default[1], min=0, max=MAX_WIDTH / 2)
     return (left, right)
 
 
@@ -229,7 +234,7 @@ class SegmentLayout:
         self.adjusted: dict[str, float] = {}
         self.name = node.string("name", default="")
         self.closed = node.boolean("closed", default=True)
-        self.ds = node.quantity("ds", "m", default=1.0, min=0, strict_min=True)
+        self.ds = node.quantity("ds", "m", default=1.0, min=0, strict_min=True, max=10.0)
         self.widths = _widths(node, (None, None))
         if None in self.widths:
             raise node.error("width", "missing track width", expected="width or width_left and width_right")
@@ -241,7 +246,8 @@ class SegmentLayout:
         self.segments = parse_segments(node)
         closure = node.sub("closure", default={})
         self.adjust = self._parse_adjust(closure)
-        self.target_length = closure.quantity("length", "m", default=None, min=0, strict_min=True)
+        self.target_length = closure.quantity("length", "m", default=None, min=0, strict_min=True,
+                                              max=MAX_LENGTH)
         closure.done()
         node.done()
         if self.adjust and not self.closed:

@@ -128,6 +128,12 @@ segments:
      "closure.adjust"),
     ("width: 10\nsegments:\n  - {name: a, type: straight, length: 100}\n  - {type: arc, radius: 20, "
      "angle: 90 deg, turn: left}\nclosure: {adjust: [a.length]}\n", "closure.adjust"),
+    # unit slips: a clothoid in parsecs ended in numpy's traceback, a width or ds in parsecs in a
+    # line NLP that did not converge (exit 1; session 29)
+    ("width: 10\nsegments:\n  - {type: clothoid, length: 20 parsec}\n", "segments[0].length"),
+    ("width: 10 parsec\nsegments:\n  - {type: straight, length: 10}\n", "width"),
+    ("width: 10\nds: 1 parsec\nsegments:\n  - {type: straight, length: 10}\n", "ds"),
+    ("width: 10\nsegments:\n  - {type: arc, radius: 1 parsec, angle: 1, turn: left}\n", "segments[0].radius"),
 ])
 def test_bad_layouts_name_the_field(text, where):
     with pytest.raises(InputError) as err:
