@@ -30,8 +30,8 @@ def test_both_shipped_cars_load():
     assert gen.tyre_front.name == "pacejka" and gen.engine.name == "torque_map"
 
 
-def _write(tmp_path, mutate):
-    data = yaml.safe_load((CARS / "f1_shanghai.yaml").read_text())
+def _write(tmp_path, mutate, car="f1_shanghai.yaml"):
+    data = yaml.safe_load((CARS / car).read_text())
     mutate(data)
     p = tmp_path / "car.yaml"
     p.write_text(yaml.safe_dump(data))
@@ -53,14 +53,6 @@ def _write(tmp_path, mutate):
 def test_bad_car_configs_name_file_and_field(tmp_path, mutate, match):
     with pytest.raises(InputError, match=match):
         load_car(_write(tmp_path, mutate))
-
-
-def _write_generic(tmp_path, mutate):
-    data = yaml.safe_load((CARS / "generic_formula.yaml").read_text())
-    mutate(data)
-    p = tmp_path / "car.yaml"
-    p.write_text(yaml.safe_dump(data))
-    return p
 
 
 @pytest.mark.parametrize(
@@ -99,7 +91,7 @@ def _write_generic(tmp_path, mutate):
 )
 def test_absurd_geometry_and_aero_maps_are_refused(tmp_path, mutate, match):
     with pytest.raises(InputError, match=match):
-        load_car(_write_generic(tmp_path, mutate))
+        load_car(_write(tmp_path, mutate, "generic_formula.yaml"))
 
 
 def test_constant_aero_areas_are_bounded(tmp_path):
