@@ -38,10 +38,11 @@ def _jit_flags(node, default):
 def _compiler_refuses(flags: str) -> str | None:
     """The C compiler's first error line for ``flags`` (an empty file compiled with them), or
     None when it accepts them or there is no compiler (the jit then interprets)."""
-    import shutil
     import subprocess
 
-    cc = shutil.which("gcc") or shutil.which("cc")
+    from inerter.solver.ocp.jit_cache import compiler
+
+    cc = compiler()
     if cc is None:
         return None
     r = subprocess.run([cc, *flags.split(), "-c", "-x", "c", "-", "-o", os.devnull], input="",

@@ -43,8 +43,7 @@ OUTPUT_NAMES: tuple[str, ...] = (
 
 def jit_available() -> bool:
     """True when a C compiler for casadi's just-in-time compilation is on the PATH."""
-    import shutil
-    return shutil.which("gcc") is not None or shutil.which("cc") is not None
+    return jit_cache.compiler() is not None
 
 
 @dataclass(frozen=True)
