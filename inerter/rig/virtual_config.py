@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from inerter.config.limits import MAX_TRACK, MAX_WHEELBASE
 from inerter.config.node import ConfigNode
 from inerter.errors import InputError
 from inerter.model.networks import LAYOUTS, parse_network
@@ -138,10 +139,10 @@ def load_session(node: ConfigNode) -> SessionSpec:
         "sprung_mass": c.quantity("sprung_mass", "kg", min=0, strict_min=True),
         "pitch_inertia": c.quantity("pitch_inertia", "kg*m^2", min=0, strict_min=True),
         "roll_inertia": c.quantity("roll_inertia", "kg*m^2", min=0, strict_min=True),
-        "wheelbase": c.quantity("wheelbase", "m", min=0, strict_min=True, max=10.0),
+        "wheelbase": c.quantity("wheelbase", "m", min=0, strict_min=True, max=MAX_WHEELBASE),
         "front_weight_distribution": c.quantity("front_weight_distribution", "1", min=0.05, max=0.95),
-        "track_front": c.quantity("track_front", "m", min=0, strict_min=True, max=5.0),
-        "track_rear": c.quantity("track_rear", "m", min=0, strict_min=True, max=5.0),
+        "track_front": c.quantity("track_front", "m", min=0, strict_min=True, max=MAX_TRACK),
+        "track_rear": c.quantity("track_rear", "m", min=0, strict_min=True, max=MAX_TRACK),
     }
     # (an installation ratio, wheel travel over damper travel, is ~0.5-2 on a racing car)
     for key, unit, top in (("unsprung_mass", "kg", 1000.0), ("installation_ratio", "1", 10.0)):

@@ -19,15 +19,11 @@ from pathlib import Path
 import numpy as np
 
 from inerter.config import ConfigNode
+from inerter.config.limits import MAX_AERO_AREA as MAX_AREA
+from inerter.config.limits import MAX_RIDE_HEIGHT
 from inerter.errors import InputError
 from inerter.model.vehicle.registry import Registry
 from inerter.model.vehicle.tables import Table2
-
-#: the largest aero area [m^2] a config may give (C_L A, C_D A, the map's reference area): an F1
-#: car has C_L A ~ 5 m^2 and C_D A ~ 1.5 m^2
-MAX_AREA = 20.0
-#: the largest ride height [m] a config may give (static heights, a map's reference heights)
-MAX_RIDE_HEIGHT = 1.0
 
 #: aero model registry: name -> class
 AEROS: Registry = Registry("aero", default="constant")

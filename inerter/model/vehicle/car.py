@@ -25,8 +25,9 @@ from pathlib import Path
 import numpy as np
 
 from inerter.config import ConfigNode, load_yaml
+from inerter.config.limits import MAX_RIDE_HEIGHT, MAX_TRACK, MAX_WHEELBASE
 from inerter.errors import InputError
-from inerter.model.vehicle.aero import AEROS, MAX_RIDE_HEIGHT, Aero, check_ride_height_map
+from inerter.model.vehicle.aero import AEROS, Aero, check_ride_height_map
 from inerter.model.vehicle.powertrain import ENGINES, ROLLING, Brakes, Engine, Gearbox, RollingResistance
 from inerter.model.vehicle.tyre import TYRES, LapTyre
 
@@ -171,12 +172,12 @@ def car_from_node(root: ConfigNode, base_dir: Path) -> LapCar:
     m.done()
 
     g = root.sub("geometry")
-    wb = g.quantity("wheelbase", "m", min=0.0, strict_min=True, max=10.0)
+    wb = g.quantity("wheelbase", "m", min=0.0, strict_min=True, max=MAX_WHEELBASE)
     lf = g.quantity("cog_to_front_axle", "m", min=0.0, max=wb)
     lr = wb - lf
     h = g.quantity("cog_height", "m", min=0.0, max=wb)   # (no car's CoG sits above its wheelbase)
-    tf = g.quantity("track_front", "m", min=0.0, strict_min=True, max=5.0)
-    tr = g.quantity("track_rear", "m", min=0.0, strict_min=True, max=5.0)
+    tf = g.quantity("track_front", "m", min=0.0, strict_min=True, max=MAX_TRACK)
+    tr = g.quantity("track_rear", "m", min=0.0, strict_min=True, max=MAX_TRACK)
     lltd = g.quantity("lltd_front", "1", lr / wb, min=0.0, max=1.0)
     g.done()
 

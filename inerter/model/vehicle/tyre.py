@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from inerter.config import ConfigNode
+from inerter.config.limits import MAX_TYRE_RADIUS
 from inerter.model.vehicle import ops
 from inerter.model.vehicle.registry import Registry
 
@@ -242,7 +243,7 @@ class PacejkaTyre(LapTyre):
     def from_config(cls, node: ConfigNode, **_) -> PacejkaTyre:
         kw = {
             "fz0": node.quantity("fz0", "N", min=1.0),
-            "radius": node.quantity("radius", "m", min=0.05, max=1.5),
+            "radius": node.quantity("radius", "m", min=0.05, max=MAX_TYRE_RADIUS),
             "ellipse_exponent": node.quantity("ellipse_exponent", "1", 2.0, min=1.0, max=4.0),
         }
         for k in cls._REQUIRED:
@@ -349,7 +350,7 @@ class FrictionEllipseTyre(LapTyre):
             dmu_x_dfz=node.quantity("dmu_x_dfz", "1/N", 0.0, max=0.0),
             dmu_y_dfz=node.quantity("dmu_y_dfz", "1/N", 0.0, max=0.0),
             ellipse_exponent=node.quantity("ellipse_exponent", "1", 2.0, min=1.0, max=4.0),
-            radius=node.quantity("radius", "m", 0.33, min=0.05, max=1.5),
+            radius=node.quantity("radius", "m", 0.33, min=0.05, max=MAX_TYRE_RADIUS),
             slip_ratio_peak=node.quantity("slip_ratio_peak", "1", 0.1, min=1e-3),
             slip_angle_peak=node.quantity("slip_angle_peak", "rad", math.radians(6.0), min=1e-3),
             shape=node.quantity("shape", "1", 1.6, min=1.01, max=1.99),
