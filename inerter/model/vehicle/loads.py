@@ -4,8 +4,9 @@ Point-mass car with a rigid body: longitudinal transfer ``m a_x h / l`` between 
 lateral transfer moment ``m a_y h`` shared by the axles in the ratio ``lltd_front``, both limited
 where a wheel lifts (:func:`wheel_loads`; past both axles the car rolls over,
 :func:`rollover_lateral`).  With ride-height dependent aero the downforce changes the ride
-heights (axle heave rates), which change the downforce: a short fixed-point iteration finds the consistent state.  Works on numpy arrays
-(broadcast) and, except for the iteration count, on casadi symbols.
+heights (axle heave rates), which change the downforce: a short fixed-point iteration finds
+the consistent state.  Works on numpy arrays (broadcast) and, except for the iteration count,
+on casadi symbols.
 """
 
 from __future__ import annotations
