@@ -373,3 +373,28 @@ def test_mloa_on_a_planned_line_takes_its_reference_on_its_own_lines(cfg, tmp_pa
     np.testing.assert_allclose(seen["lines"]["min_curvature"], own["min_curvature"])
     qss = solve_qss(seen["car"], mcp_path(seen["track"], own))["lap_time_s"]
     assert rep["qss_lap_time_s"] == pytest.approx(qss)
+
+
+def test_a_car_none_of_the_fixtures_has_gets_a_flying_lap_that_ends_as_it_starts(tmp_path):
+    # the TUM F1 car with a yaw and a pitch inertia (its own config has none) on the shipped
+    # hairpin, driven by the thesis test car's suspension.  Its whole-lap solve from the sweeps'
+    # start ends 0.44 m/s faster than it starts; carrying the start to the end crept up by
+    # 0.1-0.4 m/s per carry and the lap was reported unconverged (21.140 s, session 29).  The
+    # solve that owns the start speed (session 30) ends it within 0.01 m/s of its start, 21.078 s
+    car = tmp_path / "f1_inertias.yaml"
+    car.write_text(CAR.read_text().replace("  total: 733 kg", "  total: 733 kg\n  yaw_inertia: 1000 kg*m^2\n"
+                                                             "  pitch_inertia: 900 kg*m^2", 1))
+    out = tmp_path / "lap.h5"
+    res = CliRunner().invoke(app, ["lts", str(ROOT / "configs" / "lts" / "demo_bahrain_mloa.yaml"),
+                                   "--car", str(car), "--track", str(ROOT / "tracks" / "hairpin.yaml"),
+                                   "--params", str(ROOT / "configs" / "cars" / "thesis_test_car.yaml"),
+                                   "-o", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    rep = json.loads(res.stdout)
+    assert rep["converged"] and rep["within_track"]
+    assert rep["polish"]["taken"] and rep["polish"]["carries"] == 0
+    u = read_lap(out).histories["u"]
+    # FLYING_TOL (0.1 m/s) is what "ends as it starts" means; the penalty holds ~0.01 m/s here
+    assert abs(u[-1] - u[0]) <= 0.02
+    # the issue's band around our QSS on the same car, line and limits
+    assert -0.03 <= rep["lap_time_s"] / rep["qss_lap_time_s"] - 1.0 <= 0.02

@@ -219,6 +219,10 @@ class Recorder:
         return self._chosen()[1]
 
 
+#: the unit [-] in which a periodic whole-lap solve moves the relative start speed (1 %: about as
+#: far as a pedal offset's unit moves the lap; :func:`solve_lbfgsb`)
+START_UNIT = 0.01
+
 #: weight [s/(m/s)^2] and onset width [m/s] of the flying-lap penalty (end speed below start speed)
 FLYING_WEIGHT, FLYING_WIDTH = 10.0, 0.1
 
@@ -227,6 +231,18 @@ def simulate_stretch(nlp, y, x, a, e, p, n_dec) -> np.ndarray:
     """States after steps ``a..e-1`` of the car driven by decision ``y`` from state ``x`` at ``a``."""
     pd = nlp.inp.pd_numeric(y[:p], y[p:n_dec])[:, a:e]
     return nlp.maps(x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e])
+
+
+def periodic_penalty(flying):
+    """The two-sided flying-lap penalty [s] of a periodic lap: ``W (softplus(f)^2 +
+    softplus(-f)^2)`` of ``flying`` ``f`` [m/s] (start minus end speed), weight and width those of
+    the one-sided penalty (:data:`FLYING_WEIGHT`, :data:`FLYING_WIDTH`).
+
+    Symmetric, so its slope is 0 where the lap ends as it starts; its curvature there,
+    ``W (1 + ln 2)`` ~ 17 s/(m/s)^2, holds a start whose speed buys ~0.1 s of lap time per m/s
+    within ~0.01 m/s of its end.
+    """
+    return FLYING_WEIGHT * (_softplus(flying, FLYING_WIDTH) ** 2 + _softplus(-flying, FLYING_WIDTH) ** 2)
 
 
 def _softplus(x, width: float):
@@ -243,28 +259,42 @@ class _Stalled(Exception):
     (:func:`stalled` over evaluations)."""
 
 
-def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
+def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0, periodic: bool = False) -> dict:
     """Exterior-penalty L-BFGS-B (see module docstring).  Returns the solver report.
 
     ``stall_eval`` > 0: converged also when the last ``stall_eval`` evaluations lowered the
     penalised cost by less than ``st.tol`` (relative; :func:`stalled` over the evaluations), the whole-lap
     solve's ``MloaSettings.polish_stall_eval``.
+
+    ``periodic``: the lap must end as fast as it starts, neither slower nor faster (a flying
+    lap whose start is its own end, :mod:`.mloa_polish`): the flying-lap penalty acts on both
+    signs of ``flying`` (:func:`periodic_penalty`), and L-BFGS-B moves the start speed (the last
+    decision) in units of :data:`START_UNIT` (the solver's variable is ``y / scale``).
     """
     from scipy.optimize import minimize
 
     P, pv = nlp.params()
+    # the solver's variables z = y / scale: 1 everywhere but, periodic, the start speed.  Its own
+    # unit (relative) made the penalty's curvature along it ~17 u^2 ~ 1e5 s against the pedal
+    # offsets' ~1-10: the F1 car's whole lap on the hairpin stalled after 8 iterations at the
+    # sweeps' cost 21.6931; in START_UNIT, 67 iterations to 21.6657 (docs/lts.md session 30)
+    scale = np.ones(len(nlp.y0))
+    if periodic:
+        scale[-1] = START_UNIT
+    z_lb, z_ub = np.asarray(nlp.lb, float) / scale, np.asarray(nlp.ub, float) / scale
 
     def build():
         excess = _softplus(nlp.excess + st.penalty_margin, st.penalty_width)
         pen = st.penalty_weight * ca.sum1(ca.DM(nlp.h2) * excess ** 2)
-        pen_fly = FLYING_WEIGHT * _softplus(nlp.flying, FLYING_WIDTH) ** 2
+        pen_fly = periodic_penalty(nlp.flying) if periodic else FLYING_WEIGHT * _softplus(
+            nlp.flying, FLYING_WIDTH) ** 2
         cost = st.q1 * nlp.lap + st.q2 * nlp.rms
         J = cost + pen + pen_fly
         return ca.Function("mloa_cost", [nlp.y, P], [J, ca.gradient(J, nlp.y), nlp.lap, nlp.rms, cost,
                                                      ca.mmax(nlp.excess), nlp.flying])
 
-    Fp = nlp.function(("lbfgsb", st.q1, st.q2, st.penalty_margin, st.penalty_width, st.penalty_weight),
-                      build)
+    Fp = nlp.function(("lbfgsb", st.q1, st.q2, st.penalty_margin, st.penalty_width, st.penalty_weight,
+                       bool(periodic)), build)
 
     recent: dict = {}      # the last few points' outputs: scipy asks again for its start and restarts
 
@@ -283,17 +313,18 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
     t_end = time.perf_counter() + st.time_limit if st.time_limit > 0 else np.inf
     n_eval = [0]
     out0 = F(nlp.y0)       # the start, evaluated once: its value and slope are the first "good" pair
-    good = [float(out0[0]), np.asarray(out0[1], float).ravel()]
+    good = [float(out0[0]), np.asarray(out0[1], float).ravel() * scale]
     lowest = [float(out0[0])]   # the lowest merit after each evaluation (stall_eval), [0]: the start
 
-    def fun(y):
+    def fun(z):
         if time.perf_counter() > t_end:
             raise _Stop
         n_eval[0] += 1
         if stall_eval and stalled(lowest, st.tol, stall_eval):
             raise _Stalled
+        y = np.asarray(z, float) * scale
         out = [np.asarray(v, float).ravel() for v in F(y)]
-        j, g = float(out[0][0]), out[1]
+        j, g = float(out[0][0]), out[1] * scale
         if not (np.isfinite(j) and np.all(np.isfinite(g))):
             # the car spun (the distance-domain model has no time left): a clearly worse value
             # with the last good slope makes the line search bracket and shorten the step
@@ -312,8 +343,8 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
         y = np.asarray(y, float)
         return seen.get(y.tobytes()) or _values(F, y)
 
-    def callback(y):
-        y = np.asarray(y, float)
+    def callback(z):
+        y = np.asarray(z, float) * scale
         vals, j = cache.get(y.tobytes()) or _values(F, y, with_merit=True)
         rec.record(y, vals, merit=j)
         seen[y.tobytes()] = vals
@@ -329,12 +360,12 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
     vals0 = tuple(float(out0[i]) for i in (2, 3, 4, 5, 6))
     rec.record(nlp.y0, vals0, merit=float(out0[0]))
     seen[np.asarray(nlp.y0, float).tobytes()] = vals0
-    y, status, success, restarts = nlp.y0.copy(), "", False, 0
-    bounds = list(zip(nlp.lb, nlp.ub, strict=True))
+    z, status, success, restarts = np.asarray(nlp.y0, float) / scale, "", False, 0
+    bounds = list(zip(z_lb, z_ub, strict=True))
     budget = int(st.max_iter)
     try:
         while budget > 0:
-            res = minimize(fun, y, jac=True, method="L-BFGS-B", bounds=bounds, callback=callback,
+            res = minimize(fun, z, jac=True, method="L-BFGS-B", bounds=bounds, callback=callback,
                            options={"maxiter": budget, "ftol": FTOL, "gtol": float(st.gtol),
                                     "maxcor": 20})
             budget -= max(int(res.nit), 1)
@@ -353,12 +384,12 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
                 # Wolfe curvature condition, which a kink (pedal or grip saturation) can deny
                 # every step; a plain backtracking search along the same direction asks only
                 # for a lower cost (:func:`_kick`)
-                kicked = _kick(fun, y, nlp.lb, nlp.ub) if restarts <= st.restarts else None
+                kicked = _kick(fun, z, z_lb, z_ub) if restarts <= st.restarts else None
                 if kicked is not None:
-                    y = kicked
+                    z = kicked
                     restarts += 1
                     try:
-                        callback(y)
+                        callback(z)
                     except StopIteration:
                         success = True
                         status = (f"converged: the penalised cost fell by less than {st.tol:g} "
@@ -377,7 +408,7 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0) -> dict:
             # best point with a fresh curvature memory (a restart that cannot move either is the
             # kink case above)
             restarts += 1
-            y = rec.best[1] if rec.best is not None else np.asarray(res.x, float)
+            z = rec.best[1] / scale if rec.best is not None else np.asarray(res.x, float)
             if restarts > st.restarts:
                 break
     except _Stop:

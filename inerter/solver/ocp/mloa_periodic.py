@@ -2,7 +2,9 @@
 
 A flying lap's start state is its own end state: the car crosses the line as it left it a
 lap earlier.  The whole-lap NLP (:mod:`.mloa_nlp`) can make the start speed a decision
-(``start_range``) and ask the end to be at least as fast; the window sweeps
+(``start_range``) and ask the end to be at least as fast; after the sweeps, the whole-lap solve
+of a periodic lap owns the start speed and asks the end to match it (:mod:`.mloa_polish`); the
+window sweeps
 (:mod:`.mloa_windows`) own no decision at the line, so with a start state fixed at the initial
 guess's, the last window must reach the guess's end speed whatever its line costs (Monza with
 ``k_understeer`` 0.3: the Parabolica's exit, the lap's last corner, ends 0.6 m past the track

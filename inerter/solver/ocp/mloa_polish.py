@@ -28,6 +28,11 @@ from inerter.solver.ocp.mloa_nlp import FLYING_TOL, solve_lbfgsb
 #: past it (docs/lts.md session 24)
 WARM_EXCESS = 0.25
 
+#: bound on the relative start-speed change [-] a periodic whole-lap solve may make (its last
+#: decision, ``sigma_0`` of :mod:`.mloa_nlp`): the start carried to the end by the solves
+#: before it moved by 1.5 m/s of ~60 (the F1 car on the hairpin, session 29)
+PERIODIC_RANGE = 0.05
+
 #: times the whole-lap solve is run again with more of the sweeps' decisions held where its lap
 #: sat on a spin edge (:func:`polish`)
 HOLD_TRIES = 2
@@ -36,9 +41,16 @@ HOLD_TRIES = 2
 def polish(nlp, rep: dict, y: np.ndarray, st, bar, time_left: float = 0.0) -> dict:
     """Whole-lap L-BFGS-B from the window solver's lap ``y`` (report ``rep``).
 
-    With ``periodic_start`` the lap must end as it starts: when a solve leaves the lap ending
-    more than :data:`~.mloa_nlp.FLYING_TOL` away from its start speed (the whole-lap solver holds
-    the start; ending faster costs it nothing), the start is carried to the end
+    With ``periodic_start`` the lap must end as it starts.  The first solve holds the start (the
+    sweeps' own); when its lap ends more than :data:`~.mloa_nlp.FLYING_TOL` from its start speed
+    (ending faster costs a held start nothing), the next solve owns the start speed (the last
+    decision, within :data:`PERIODIC_RANGE`) and its penalty asks the end speed to be the start
+    speed, neither slower nor faster (``solve_lbfgsb(periodic=True)``); the start speed found is
+    then written into the start (:func:`_bake`).  Before (session 30) the start was carried to
+    the end instead, and each carry raised it again: the F1 car on the hairpin went through six
+    solves whose starts crept up by 0.44, 0.18, 0.15, 0.13, 0.10, 0.08 m/s to a lap dearer than
+    the sweeps' (cost 21.701 against 21.693).  A lap that still does not end as it starts (the
+    start's other states, or the range) has its start carried to its end
     (:meth:`.mloa_periodic.PeriodicStart.carry`) and the solve goes on from there, within the
     one budget.
 
@@ -116,16 +128,17 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
 
     lb, ub = np.array(nlp.lb, float), np.array(nlp.ub, float)
     lb[held], ub[held] = y[held], y[held]
-    whole = dataclasses.replace(nlp, y0=np.array(y, float), lb=lb, ub=ub)
     x_start = rep.get("x_start")
+    whole = dataclasses.replace(nlp, y0=np.array(y, float), lb=lb, ub=ub)
     if x_start is not None and nlp.p is not None:
         whole.x_start = np.array(x_start, float)
         whole.p_value = ca.DM(whole.x_start)
     periodic = None
     if st.periodic_start and nlp.p is not None and nlp.x_end is not None:
-        F = lap_eval_function(nlp, st.q1, st.q2)
-        periodic = PeriodicStart(whole, F, nlp.line_reset)
-    budget, carries = int(st.polish_iter), 0
+        periodic = PeriodicStart(whole, lap_eval_function(nlp, st.q1, st.q2), nlp.line_reset)
+    # joint: the solve owns the start speed and asks the end to match it (module docstring), from
+    # the first lap that does not end as it starts on
+    budget, carries, joint = int(st.polish_iter), 0, False
     out: dict = {"y": np.array(y, float), "values": rep["evaluate"](y), "success": False,
                  "x_start": None if whole.x_start is None else np.array(whole.x_start),
                  "return_status": "no time left for the whole lap"}
@@ -134,7 +147,7 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
         while budget > 0 and time.perf_counter() < t_end:
             left = t_end - time.perf_counter() if np.isfinite(t_end) else 0.0
             sub = dataclasses.replace(st, solver="lbfgsb", max_iter=budget, time_limit=left)
-            r = solve_lbfgsb(whole, sub, task, stall_eval=st.polish_stall_eval)
+            r = solve_lbfgsb(whole, sub, task, stall_eval=st.polish_stall_eval, periodic=joint)
             # the recorder's first entry is the solve's start (the lap before it)
             steps = r["recorder"].history[1:]
             budget -= max(len(steps), 1)
@@ -142,13 +155,16 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
             n0 = len(totals["history"])
             totals["history"] += [dict(h, iteration=n0 + k) for k, h in enumerate(steps)]
             y_r = np.asarray(r["y"], float)
+            if joint:
+                y_r = _bake(periodic, y_r)
             vals = periodic.values(y_r) if periodic is not None else r["evaluate"](y_r)
             ends_as_starts = periodic is None or abs(vals[4]) <= FLYING_TOL
             out = {"y": y_r, "x_start": None if whole.x_start is None else np.array(whole.x_start),
                    "values": vals, "success": bool(r["success"]) and ends_as_starts,
                    "return_status": str(r["return_status"]) if ends_as_starts else
                    f"not a flying lap: it ends {-vals[4]:+.2f} m/s from its start speed (tolerance "
-                   f"{FLYING_TOL:g} m/s) after {carries} carried starts; last solve: {r['return_status']}"}
+                   f"{FLYING_TOL:g} m/s) with the start speed solved for and {carries} carried starts; "
+                   f"last solve: {r['return_status']}"}
             # the best of the solves: valid (finite, within the track, ending at least as fast
             # as it starts), a lap that ends as it starts before one that does not, then the
             # cheaper.  (By cost alone, the F1 car on the hairpin kept its lap after the first
@@ -157,9 +173,17 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
             if better((np.nan, np.nan, np.inf), vals, FLYING_TOL) and (
                     best is None or _rank(vals, periodic) < _rank(best["values"], periodic)):
                 best = out
-            if ends_as_starts or not np.isfinite(vals[0]) or periodic.carry() == 0.0:
+            if ends_as_starts or not np.isfinite(vals[0]):
                 break
-            carries += 1
+            if not joint:
+                # it ends faster than it starts (the held start): the next solves own it
+                joint = True
+                whole.lb, whole.ub = np.array(lb), np.array(ub)
+                whole.lb[-1], whole.ub[-1] = -PERIODIC_RANGE, PERIODIC_RANGE
+            elif periodic.carry() == 0.0:
+                break
+            else:
+                carries += 1
             whole.y0 = y_r
     totals["carries"] += carries
     # a carried start can take the lap off the track: the cheapest valid lap of the solves is it
@@ -168,6 +192,18 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
     out["held"] = np.flatnonzero(held)
     out["fragile"] = best is not None and _fragile(nlp, out, y, x_start, st.spin_margin)
     return out
+
+
+def _bake(periodic, y: np.ndarray) -> np.ndarray:
+    """Write the start-speed decision of ``y`` (its last entry, relative) into the start of
+    ``periodic`` (:func:`.mloa_nlp.start_state`); returns ``y`` with that entry 0, the same lap."""
+    from inerter.solver.ocp.mloa_nlp import start_state
+
+    y = np.array(y, float)
+    if y[-1] != 0.0:
+        periodic.set(start_state(np.asarray(periodic.nlp.x_start, float), float(y[-1])))
+        y[-1] = 0.0
+    return y
 
 
 def _rank(vals: tuple, periodic) -> tuple:

@@ -63,6 +63,42 @@ def test_solvers_find_the_constrained_optimum_of_a_toy_lap(solver):
     assert rep["recorder"].iterations >= 2 and rep["recorder"].best is not None
 
 
+def _end_and_start(periodic_y0=(0.0, 0.0)) -> LapNlp:
+    """A 'lap' with an end speed y0 and a start speed y1 [m/s, relative]: lap = 10 + (y0 - 1)^2 / 2
+    + y1^2 / 2, flying = y1 - y0.  With the end only asked to be at least as fast, the optimum
+    ends 1 m/s faster than it starts (y0 = 1, y1 = 0); a lap that ends as it starts has y0 = y1
+    = 0.5."""
+    y = ca.MX.sym("y", 2)
+    h = np.full(10, 0.1)
+    return LapNlp(y=y, lap=10.0 + 0.5 * (y[0] - 1.0) ** 2 + 0.5 * y[1] ** 2, rms=0.0 * y[1] + 0.1,
+                  excess=ca.DM(-np.ones(20)) + 0.0 * y[1], h2=np.concatenate([h, h]),
+                  flying=y[1] - y[0], y0=np.array(periodic_y0, float), lb=-2 * np.ones(2),
+                  ub=2 * np.ones(2), n_design=2)
+
+
+def test_lbfgsb_periodic_asks_the_lap_to_end_as_it_starts_not_faster():
+    from inerter.solver.ocp.mloa_nlp import FLYING_WEIGHT, periodic_penalty
+
+    st = MloaSettings(solver="lbfgsb", max_iter=200, q2=0.0, tol=1e-12)
+    one_sided = solve_lbfgsb(_end_and_start(), st, _Task())
+    periodic = solve_lbfgsb(_end_and_start(), st, _Task(), periodic=True)
+    y1, y2 = np.asarray(one_sided["y"], float), np.asarray(periodic["y"], float)
+    # one-sided: the softplus penalty at -1 m/s is ~1e-7, so the free optimum (1, 0)
+    assert y1 == pytest.approx([1.0, 0.0], abs=1e-3)
+    # periodic: the penalty's curvature W (1 + ln 2) ~ 17 against the lap's 1 holds the lap within
+    # 0.5 / 17 ~ 0.03 m/s of ending as it starts, around y0 = y1 = 0.5
+    assert abs(y2[1] - y2[0]) < 0.05 and y2 == pytest.approx([0.5, 0.5], abs=0.05)
+    # the penalty: symmetric, flat where the lap ends as it starts, curvature W (1 + ln 2) (read
+    # 1e-6 m/s off 0: the softplus's max(x, 0) and |x| pieces, smooth in sum, have their kink at
+    # 0, where algorithmic differentiation takes one side of each)
+    f = ca.MX.sym("f")
+    P = ca.Function("P", [f], [periodic_penalty(f), ca.gradient(periodic_penalty(f), f),
+                               ca.hessian(periodic_penalty(f), f)[0]])
+    assert float(P(0.3)[0]) == pytest.approx(float(P(-0.3)[0]), rel=1e-12)
+    assert float(P(0.0)[1]) == pytest.approx(0.0, abs=1e-12)
+    assert float(P(1e-6)[2]) == pytest.approx(FLYING_WEIGHT * (1 + np.log(2)), rel=1e-6)
+
+
 def _kinked() -> LapNlp:
     """lap = 10 + max(y0, -2 y0): the minimum on the kink at y0 = 0, within the track (y1 idle)."""
     y = ca.MX.sym("y", 2)

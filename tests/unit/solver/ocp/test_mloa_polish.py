@@ -53,9 +53,9 @@ def test_the_whole_lap_solve_gets_its_evaluation_window(car, oval, monkeypatch):
 
     seen = []
 
-    def solve(nlp, st, task, stall_eval=0):
+    def solve(nlp, st, task, stall_eval=0, periodic=False):
         seen.append(stall_eval)
-        return mn.solve_lbfgsb(nlp, st, task, stall_eval=stall_eval)
+        return mn.solve_lbfgsb(nlp, st, task, stall_eval=stall_eval, periodic=periodic)
 
     monkeypatch.setattr(mp, "solve_lbfgsb", solve)
     lap = solve_mloa(car, oval, {"window_iter": 5, "max_sweeps": 1, "polish_iter": 3,
@@ -347,21 +347,24 @@ def test_the_whole_lap_keeps_the_lap_that_ends_as_it_starts_over_a_cheaper_one_t
         def carry(self):
             return 0.1
 
-    def solve(whole, sub, task, stall_eval=0):
+    def solve(whole, sub, task, stall_eval=0, periodic=False):
         k = next(solves)
+        # (the last decision: the start speed, which these solves leave where it was)
         return {"recorder": SimpleNamespace(history=[{}, {"cost": laps[k][2]}]), "n_eval": 2,
-                "y": np.array([float(k)]), "success": True, "return_status": "converged: stall"}
+                "y": np.array([float(k), 0.0]), "success": True, "return_status": "converged: stall"}
 
     monkeypatch.setattr(mper, "PeriodicStart", Periodic)
     monkeypatch.setattr(mper, "lap_eval_function", lambda nlp, q1, q2: None)
     monkeypatch.setattr(mp, "solve_lbfgsb", solve)
     monkeypatch.setattr(mp, "_fragile", lambda *a: False)
-    nlp = Nlp(np.zeros(1), np.full(1, 9.0), np.zeros(1))
+    nlp = Nlp(np.zeros(2), np.full(2, 9.0), np.zeros(2))
     rep = {"x_start": np.zeros(3), "evaluate": lambda y: (21.14, 1.1, 21.693, -0.09, -0.013)}
     totals = {"n_eval": 0, "carries": 0, "history": []}
-    out = mp._whole_lap(nlp, rep, np.zeros(1), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
-                        np.inf, np.zeros(1, bool), totals)
-    assert out["values"] == laps[-1] and out["success"] and totals["carries"] == 5
+    out = mp._whole_lap(nlp, rep, np.zeros(2), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
+                        np.inf, np.zeros(2, bool), totals)
+    # (the first lap that does not end as it starts hands the start speed to the solves: the
+    # second solve owns it, no carry before it; this script's laps stay off by then)
+    assert out["values"] == laps[-1] and out["success"] and totals["carries"] == 4
     # without a periodic start the cheapest valid lap of the solves, as before
     assert mp._rank(laps[1], None) < mp._rank(laps[-1], None)
     assert mp._rank(laps[-1], object()) < mp._rank(laps[1], object())
@@ -377,3 +380,72 @@ def test_a_lap_that_ends_as_it_starts_replaces_one_that_does_not_whatever_the_co
     sweeps_flying = (21.14, 1.1, 21.690, -0.09, -0.01)
     assert not replaces(sweeps_flying, periodic, FLYING_TOL, periodic=True)  # both flying: cost
     assert not replaces(sweeps_off, (20.95, 1.5, 21.701, 0.01, -0.05), FLYING_TOL, periodic=True)  # off track
+
+
+def test_a_periodic_whole_lap_solves_for_its_start_speed_once_a_held_start_does_not_end_as_it_starts(
+        monkeypatch):
+    # periodic: the first solve holds the sweeps' start; its lap ends 0.44 m/s faster than it
+    # starts, so the next solve owns the start speed (the last decision, within PERIODIC_RANGE)
+    # and asks the lap to end as it starts (periodic=True); the start speed it found is written
+    # into the start, the decision back to 0, so the lap returned is the same lap from a plain start
+    import dataclasses
+    from contextlib import nullcontext
+    from types import SimpleNamespace
+
+    import inerter.solver.ocp.mloa_periodic as mper
+    import inerter.solver.ocp.mloa_polish as mp
+    from inerter.model.vehicle.dynamics import IDX, STATE_NAMES
+    from inerter.solver.ocp.mloa_nlp import start_state
+    from inerter.solver.ocp.mloa_settings import MloaSettings
+
+    @dataclasses.dataclass
+    class Nlp:
+        lb: np.ndarray
+        ub: np.ndarray
+        y0: np.ndarray
+        p: object = 1
+        x_end: object = 1
+        x_start: np.ndarray | None = None
+        p_value: object = None
+        line_reset: tuple = ()
+
+    laps = {0.1: (21.07, 1.22, 21.68, -0.09, -0.44), 0.3: (21.08, 1.19, 21.672, -0.09, 0.001)}
+
+    class Periodic:
+        def __init__(self, nlp, *a):
+            self.nlp = nlp
+
+        def set(self, x):
+            self.nlp.x_start = np.array(x, float)
+
+        def values(self, y):
+            assert y[-1] == 0.0          # (the start speed lives in the start by now)
+            return laps[float(y[0])]
+
+        def carry(self):
+            raise AssertionError("no carry: the start speed is solved for")
+
+    calls = []
+
+    def solve(whole, sub, task, stall_eval=0, periodic=False):
+        calls.append((periodic, whole.lb[-1], whole.ub[-1]))
+        y = np.array([0.3, 0.02]) if periodic else np.array([0.1, 0.0])
+        return {"recorder": SimpleNamespace(history=[{}, {"cost": 21.6}]), "n_eval": 2,
+                "y": y, "success": True, "return_status": "converged: stall"}
+
+    monkeypatch.setattr(mper, "PeriodicStart", Periodic)
+    monkeypatch.setattr(mper, "lap_eval_function", lambda nlp, q1, q2: None)
+    monkeypatch.setattr(mp, "solve_lbfgsb", solve)
+    monkeypatch.setattr(mp, "_fragile", lambda *a: False)
+    x0 = np.arange(1.0, len(STATE_NAMES) + 2)
+    nlp = Nlp(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), np.zeros(2))
+    rep = {"x_start": x0, "evaluate": lambda y: (21.14, 1.1, 21.693, -0.09, -0.013)}
+    totals = {"n_eval": 0, "carries": 0, "history": []}
+    out = mp._whole_lap(nlp, rep, np.zeros(2), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
+                        np.inf, np.zeros(2, bool), totals)
+    assert calls == [(False, 0.0, 0.0), (True, -mp.PERIODIC_RANGE, mp.PERIODIC_RANGE)]
+    assert out["success"] and totals["carries"] == 0 and out["values"] == laps[0.3]
+    assert out["y"].tolist() == [0.3, 0.0]
+    np.testing.assert_array_equal(out["x_start"], start_state(x0, 0.02))
+    assert out["x_start"][IDX["u"]] == pytest.approx(1.02 * x0[IDX["u"]], rel=1e-15)
+    assert nlp.lb[-1] == 0.0 and nlp.ub[-1] == 0.0      # (the caller's NLP keeps its bounds)
