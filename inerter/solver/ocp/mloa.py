@@ -360,7 +360,7 @@ def _solve_mloa(car, track, settings, ride, road, progress, lines, v_ref, jit_di
         timings["load_modes"] = time.perf_counter() - t_mark
     if show:
         _progress.log(f"mloa: lap {result['lap_time_s']:.3f} s, converged={converged} ({status}), "
-            f"{rec.iterations} iterations, {result['solve_time_s']:.1f} s")
+            f"{result['iterations']} iterations, {result['solve_time_s']:.1f} s")
     return result
 
 
