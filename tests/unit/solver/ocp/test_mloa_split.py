@@ -118,3 +118,60 @@ def test_window_work_is_horizon_steps_times_the_time_lost_to_the_reference():
     np.testing.assert_allclose(window_work(nlp, np.array([0.0]), plan, 1, 1), [60 * 30.0, 60 * 30.0])
     # at the reference speed nothing is lost: the floor, 1 % of the horizon's reference time
     np.testing.assert_allclose(window_work(nlp, np.array([1.0]), plan, 1, 1), [60 * 0.3, 60 * 0.3])
+
+
+def _scripted_split(monkeypatch, spins):
+    """split_sweep over a scripted chain of 4 windows split at window 2: the first half sets its
+    decisions to 1, the second half its own to 2; ``spins(y)`` says whether a lap spins."""
+    from types import SimpleNamespace
+
+    import inerter.solver.ocp.mloa_split as ms
+
+    n = 8
+    first = np.array([0, 1, 2, 3, 4, 5, 6, 7, 8])       # decision i first acts at step i; the last: the start
+    plan = [(0, 2, 3), (2, 4, 5), (4, 6, 7), (6, 8, 8)]
+
+    class Ctx:
+        def __init__(self):
+            self.plan, self.first, self.p, self.n_dec = plan, first, 8, 8
+            self.nlp = SimpleNamespace(x_start=np.zeros(2), inp=SimpleNamespace(n_steps=n))
+
+        def run(self, y, x, windows, sweep, rms0, task, note=""):
+            for i in windows:
+                a = plan[i][0]
+                nxt = plan[i + 1][0] if i + 1 < len(plan) else n
+                y[(first >= a) & (first < nxt)] = 1.0 if note else 2.0
+            return {"log": [{"window": i + 1, "status": "converged"} for i in windows], "n_eval": 1,
+                    "all_ok": True, "status": ""}
+
+    def stretch(nlp, y, x, a, e, p, n_dec):
+        bad = e == n and spins(np.asarray(y, float))
+        return np.full((2, max(e - a, 1)), np.nan if bad else 0.0)
+
+    monkeypatch.setattr(ms, "simulate_stretch", stretch)
+    monkeypatch.setattr(ms, "run_aside", lambda fn: fn)
+    y = np.zeros(9)
+    out = ms.split_sweep(Ctx(), y, 2, 0, 1.0, None)
+    return y, out
+
+
+def test_a_split_sweeps_second_half_that_spins_the_merged_lap_is_dropped(monkeypatch):
+    # the F1 car on Zandvoort (session 30): the second half, solved from the stale state, spun the
+    # car from the state the first half left; the sweeps then stopped at the initial guess's lap
+    y, out = _scripted_split(monkeypatch, lambda y: bool(np.any(y == 2.0)))
+    assert y[:4].tolist() == [1.0] * 4 and y[4:].tolist() == [0.0] * 5     # first half kept, second back
+    assert not out["all_ok"] and out["split"]
+    assert all("dropped" in w["status"] for w in out["log"] if w["window"] > 2)
+    assert not any("dropped" in w["status"] for w in out["log"] if w["window"] <= 2)
+
+
+def test_a_split_sweep_whose_first_half_alone_spins_the_lap_leaves_the_lap_before_it(monkeypatch):
+    y, out = _scripted_split(monkeypatch, lambda y: bool(np.any(y != 0.0)))
+    assert y.tolist() == [0.0] * 9 and not out["all_ok"]
+    assert all(w["status"].endswith("alone") for w in out["log"])
+
+
+def test_a_split_sweep_whose_merged_lap_holds_keeps_both_halves(monkeypatch):
+    y, out = _scripted_split(monkeypatch, lambda y: False)
+    assert y[:4].tolist() == [1.0] * 4 and y[4:8].tolist() == [2.0] * 4 and y[8] == 0.0
+    assert out["all_ok"] and not any("dropped" in w["status"] for w in out["log"])
