@@ -276,8 +276,9 @@ def solve_lbfgsb(nlp: LapNlp, st, task, stall_eval: int = 0, periodic: bool = Fa
     P, pv = nlp.params()
     # the solver's variables z = y / scale: 1 everywhere but, periodic, the start speed.  Its own
     # unit (relative) made the penalty's curvature along it ~17 u^2 ~ 1e5 s against the pedal
-    # offsets' ~1-10: the F1 car's whole lap on the hairpin stalled after 8 iterations at the
-    # sweeps' cost 21.6931; in START_UNIT, 67 iterations to 21.6657 (docs/lts.md session 30)
+    # offsets' ~1-10: the F1 car's whole lap on the hairpin, owning its start from the sweeps'
+    # lap on, stalled after 8 iterations at their cost 21.6931; in START_UNIT it made 67
+    # iterations to 21.6657 (docs/lts.md session 30)
     scale = np.ones(len(nlp.y0))
     if periodic:
         scale[-1] = START_UNIT

@@ -163,8 +163,8 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
                    "values": vals, "success": bool(r["success"]) and ends_as_starts,
                    "return_status": str(r["return_status"]) if ends_as_starts else
                    f"not a flying lap: it ends {-vals[4]:+.2f} m/s from its start speed (tolerance "
-                   f"{FLYING_TOL:g} m/s) with the start speed solved for and {carries} carried starts; "
-                   f"last solve: {r['return_status']}"}
+                   f"{FLYING_TOL:g} m/s) {'with the start speed solved for and ' if joint else 'after '}"
+                   f"{carries} carried starts; last solve: {r['return_status']}"}
             # the best of the solves: valid (finite, within the track, ending at least as fast
             # as it starts), a lap that ends as it starts before one that does not, then the
             # cheaper.  (By cost alone, the F1 car on the hairpin kept its lap after the first
