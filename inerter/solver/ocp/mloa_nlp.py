@@ -233,6 +233,12 @@ def simulate_stretch(nlp, y, x, a, e, p, n_dec) -> np.ndarray:
     return nlp.maps(x, nlp.pn[:, a:e], pd, nlp.inp.h[a:e])
 
 
+def run_finite(nlp, y, x, a, e, p, n_dec) -> bool:
+    """True when the car driven by decision ``y`` from state ``x`` at step ``a`` keeps every state
+    finite to ``e`` (a spin can leave the last state finite: docs/lts.md session 19)."""
+    return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, p, n_dec)).all())
+
+
 def periodic_penalty(flying):
     """The two-sided flying-lap penalty [s] of a periodic lap: ``W (softplus(f)^2 +
     softplus(-f)^2)`` of ``flying`` ``f`` [m/s] (start minus end speed), weight and width those of

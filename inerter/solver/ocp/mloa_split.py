@@ -20,7 +20,7 @@ import numpy as np
 
 from inerter.model.vehicle.dynamics import IDX
 from inerter.progress import null_task  # (the second process of a split sweep: the bar is the first's)
-from inerter.solver.ocp.mloa_nlp import simulate_stretch
+from inerter.solver.ocp.mloa_nlp import run_finite, simulate_stretch
 
 #: windows a split sweep's second half solves before the first one it keeps (module docstring)
 SPLIT_OVERLAP = 1
@@ -136,15 +136,15 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     out2 = wait()
     own = np.flatnonzero(ctx.first >= a_k)      # (a start-speed decision, last in y, is no window's)
     y[own] = out2["y"][own]
-    dropped = ""
-    if not _lap_finite(ctx, y, x0):
+    dropped, n = "", nlp.inp.n_steps
+    if not run_finite(nlp, y, x0, 0, n, ctx.p, ctx.n_dec):
         # the second half's decisions, solved from the stale state, spin the car from the state
         # the first half leaves (the F1 car on Zandvoort: the merged lap spun past 2234 m, the
         # next sweep had no start there and the sweeps stopped at the initial guess's lap): they
         # are dropped, and the next (unsplit) sweep solves those windows from the true state
         y[own] = y_before[own]
         dropped = "; dropped: with the first half's decisions the lap spun the car"
-        if not _lap_finite(ctx, y, x0):          # (the first half's own spins it: the lap before)
+        if not run_finite(nlp, y, x0, 0, n, ctx.p, ctx.n_dec):   # (the first half's own spins it too)
             y[:] = y_before
             dropped = "; dropped: the merged lap spun the car, and so did the first half's alone"
     for entry in out1["log"] + out2["log"]:
@@ -154,13 +154,6 @@ def split_sweep(ctx, y: np.ndarray, k: int, sweep: int, rms0: float, task) -> di
     return {"log": out1["log"] + out2["log"], "n_eval": out1["n_eval"] + out2["n_eval"],
             "all_ok": out1["all_ok"] and out2["all_ok"] and not dropped,
             "status": out1["status"] or out2["status"], "split": True}
-
-
-def _lap_finite(ctx, y: np.ndarray, x0: np.ndarray) -> bool:
-    """Whether the car driven by ``y`` from ``x0`` keeps every state finite over the whole lap
-    (a spin can leave the lap's last state finite: docs/lts.md session 19)."""
-    X = simulate_stretch(ctx.nlp, y, x0, 0, ctx.nlp.inp.n_steps, ctx.p, ctx.n_dec)
-    return bool(np.all(np.isfinite(np.asarray(X))))
 
 
 def run_aside(fn):

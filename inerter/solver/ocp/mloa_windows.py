@@ -69,7 +69,7 @@ from scipy import sparse
 
 from inerter.model.vehicle.dynamics import IDX
 from inerter.solver.ocp.mloa_guess import corner_windows
-from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, simulate_stretch
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, run_finite, simulate_stretch
 from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
 from inerter.solver.ocp.mloa_robust import robust_solution, window_feasible
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
@@ -482,11 +482,6 @@ def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, end=None):
     return None
 
 
-def _run_finite(nlp, y, x, a, e, p, n_dec) -> bool:
-    """True when the car driven by decision ``y`` from state ``x`` at step ``a`` stays finite to ``e``."""
-    return e <= a or bool(np.isfinite(simulate_stretch(nlp, y, x, a, e, p, n_dec)).all())
-
-
 def _track_excess(nlp, X: np.ndarray, a: int) -> float:
     """Largest excess [m] over the track limits of states ``X`` after steps ``a, a+1, ...``
     (NaN when they are not finite)."""
@@ -540,7 +535,7 @@ def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool
         return False
     y_old = y.copy()
     y_old[prob.D] = prob.nlp.y0
-    return _run_finite(nlp, y_old, x, prob.a, e_next, p, n_dec)
+    return run_finite(nlp, y_old, x, prob.a, e_next, p, n_dec)
 
 
 class _Sub:

@@ -144,11 +144,15 @@ def _scripted_split(monkeypatch, spins):
             return {"log": [{"window": i + 1, "status": "converged"} for i in windows], "n_eval": 1,
                     "all_ok": True, "status": ""}
 
-    def stretch(nlp, y, x, a, e, p, n_dec):
-        bad = e == n and spins(np.asarray(y, float))
-        return np.full((2, max(e - a, 1)), np.nan if bad else 0.0)
+    def stretch(nlp, y, x, a, e, p, n_dec):       # (the junction state)
+        return np.zeros((2, max(e - a, 1)))
+
+    def finite(nlp, y, x, a, e, p, n_dec):         # (the merged lap)
+        assert (a, e) == (0, n)
+        return not spins(np.asarray(y, float))
 
     monkeypatch.setattr(ms, "simulate_stretch", stretch)
+    monkeypatch.setattr(ms, "run_finite", finite)
     monkeypatch.setattr(ms, "run_aside", lambda fn: fn)
     y = np.zeros(9)
     out = ms.split_sweep(Ctx(), y, 2, 0, 1.0, None)
