@@ -4,6 +4,8 @@ calls converged ends as it starts."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from lap_nlps import RIDE
@@ -11,6 +13,20 @@ from lap_nlps import RIDE
 from inerter.solver.ocp.mloa import solve_mloa
 from inerter.solver.ocp.mloa_nlp import FLYING_TOL
 from inerter.solver.ocp.mloa_polish import better
+
+
+@dataclasses.dataclass
+class _ScriptedNlp:
+    """The few fields of a LapNlp that ``mloa_polish._whole_lap`` reads (its solves scripted)."""
+
+    lb: np.ndarray
+    ub: np.ndarray
+    y0: np.ndarray
+    p: object = 1
+    x_end: object = 1
+    x_start: np.ndarray | None = None
+    p_value: object = None
+    line_reset: tuple = ()
 
 
 @pytest.fixture(scope="module")
@@ -313,7 +329,6 @@ def test_the_whole_lap_keeps_the_lap_that_ends_as_it_starts_over_a_cheaper_one_t
     # ends faster than it starts, each carried start raises the start and the line deviation;
     # the sixth lap ends as it starts.  By cost alone the second (0.18 m/s off) was kept and the
     # lap reported unconverged
-    import dataclasses
     from contextlib import nullcontext
     from types import SimpleNamespace
 
@@ -325,17 +340,6 @@ def test_the_whole_lap_keeps_the_lap_that_ends_as_it_starts_over_a_cheaper_one_t
             (21.0066, 1.338, 21.6758, -0.092, -0.151), (20.9853, 1.391, 21.6806, -0.086, -0.131),
             (20.9636, 1.452, 21.6897, -0.082, -0.103), (20.9462, 1.510, 21.7011, -0.078, -0.084)]
     solves = iter(range(len(laps)))
-
-    @dataclasses.dataclass
-    class Nlp:
-        lb: np.ndarray
-        ub: np.ndarray
-        y0: np.ndarray
-        p: object = 1
-        x_end: object = 1
-        x_start: np.ndarray | None = None
-        p_value: object = None
-        line_reset: tuple = ()
 
     class Periodic:
         def __init__(self, *a):
@@ -357,7 +361,7 @@ def test_the_whole_lap_keeps_the_lap_that_ends_as_it_starts_over_a_cheaper_one_t
     monkeypatch.setattr(mper, "lap_eval_function", lambda nlp, q1, q2: None)
     monkeypatch.setattr(mp, "solve_lbfgsb", solve)
     monkeypatch.setattr(mp, "_fragile", lambda *a: False)
-    nlp = Nlp(np.zeros(2), np.full(2, 9.0), np.zeros(2))
+    nlp = _ScriptedNlp(np.zeros(2), np.full(2, 9.0), np.zeros(2))
     rep = {"x_start": np.zeros(3), "evaluate": lambda y: (21.14, 1.1, 21.693, -0.09, -0.013)}
     totals = {"n_eval": 0, "carries": 0, "history": []}
     out = mp._whole_lap(nlp, rep, np.zeros(2), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
@@ -388,7 +392,6 @@ def test_a_periodic_whole_lap_solves_for_its_start_speed_once_a_held_start_does_
     # starts, so the next solve owns the start speed (the last decision, within PERIODIC_RANGE)
     # and asks the lap to end as it starts (periodic=True); the start speed it found is written
     # into the start, the decision back to 0, so the lap returned is the same lap from a plain start
-    import dataclasses
     from contextlib import nullcontext
     from types import SimpleNamespace
 
@@ -397,17 +400,6 @@ def test_a_periodic_whole_lap_solves_for_its_start_speed_once_a_held_start_does_
     from inerter.model.vehicle.dynamics import IDX, STATE_NAMES
     from inerter.solver.ocp.mloa_nlp import start_state
     from inerter.solver.ocp.mloa_settings import MloaSettings
-
-    @dataclasses.dataclass
-    class Nlp:
-        lb: np.ndarray
-        ub: np.ndarray
-        y0: np.ndarray
-        p: object = 1
-        x_end: object = 1
-        x_start: np.ndarray | None = None
-        p_value: object = None
-        line_reset: tuple = ()
 
     laps = {0.1: (21.07, 1.22, 21.68, -0.09, -0.44), 0.3: (21.08, 1.19, 21.672, -0.09, 0.001)}
 
@@ -438,7 +430,7 @@ def test_a_periodic_whole_lap_solves_for_its_start_speed_once_a_held_start_does_
     monkeypatch.setattr(mp, "solve_lbfgsb", solve)
     monkeypatch.setattr(mp, "_fragile", lambda *a: False)
     x0 = np.arange(1.0, len(STATE_NAMES) + 2)
-    nlp = Nlp(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), np.zeros(2))
+    nlp = _ScriptedNlp(np.array([-1.0, 0.0]), np.array([1.0, 0.0]), np.zeros(2))
     rep = {"x_start": x0, "evaluate": lambda y: (21.14, 1.1, 21.693, -0.09, -0.013)}
     totals = {"n_eval": 0, "carries": 0, "history": []}
     out = mp._whole_lap(nlp, rep, np.zeros(2), MloaSettings(), lambda *a, **k: nullcontext(), "whole lap",
