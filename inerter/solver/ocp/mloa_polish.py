@@ -19,7 +19,7 @@ import time
 import casadi as ca
 import numpy as np
 
-from inerter.solver.ocp.mloa_nlp import FLYING_TOL, solve_lbfgsb
+from inerter.solver.ocp.mloa_nlp import FLYING_TOL, solve_lbfgsb, start_state
 
 #: how far [m] past the track's edge a warm lap may go for :func:`warm_whole_lap` to start from it
 #: (a flying lap too): the warm laps of damping x 0.7-1.4, inertance x 0.5-2 and spring x 1.25 on
@@ -128,8 +128,8 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
 
     lb, ub = np.array(nlp.lb, float), np.array(nlp.ub, float)
     lb[held], ub[held] = y[held], y[held]
-    x_start = rep.get("x_start")
     whole = dataclasses.replace(nlp, y0=np.array(y, float), lb=lb, ub=ub)
+    x_start = rep.get("x_start")
     if x_start is not None and nlp.p is not None:
         whole.x_start = np.array(x_start, float)
         whole.p_value = ca.DM(whole.x_start)
@@ -197,8 +197,6 @@ def _whole_lap(nlp, rep: dict, y: np.ndarray, st, bar, name: str, t_end: float, 
 def _bake(periodic, y: np.ndarray) -> np.ndarray:
     """Write the start-speed decision of ``y`` (its last entry, relative) into the start of
     ``periodic`` (:func:`.mloa_nlp.start_state`); returns ``y`` with that entry 0, the same lap."""
-    from inerter.solver.ocp.mloa_nlp import start_state
-
     y = np.array(y, float)
     if y[-1] != 0.0:
         periodic.set(start_state(np.asarray(periodic.nlp.x_start, float), float(y[-1])))
