@@ -16,3 +16,6 @@ MAX_RIDE_HEIGHT = 1.0
 MAX_AERO_AREA = 20.0
 #: tyre radius [m]
 MAX_TYRE_RADIUS = 1.5
+#: aero balance (front share of the downforce) [-]: one axle may lift by up to half the total
+#: downforce (a real car's share lies within about 0.3-0.6; a map near the ground may leave 0-1)
+BALANCE_RANGE = (-0.5, 1.5)

@@ -73,11 +73,14 @@ def register(name: str):
 class VerticalTyre:
     """Base class.  Subclasses set ``PARAMETERS`` (name -> SI unit) and the curves.
 
-    Parameters are keyword arguments in SI units, each >= 0.
+    Parameters are keyword arguments in SI units, each >= 0 and at most its ``MAXIMA`` entry
+    (if any).
     """
 
     name = ""
     PARAMETERS: dict = {}
+    #: name -> largest plausible value (SI); a value past it is read as a unit slip
+    MAXIMA: dict = {}
 
     def __init__(self, **params: float) -> None:
         for key in params:
@@ -89,8 +92,10 @@ class VerticalTyre:
                 raise InputError(f"missing parameter of the {self.name!r} tyre", field=key,
                                  expected=f"a value in {unit}")
             val = float(params[key])
-            if not np.isfinite(val) or val < 0:
-                raise InputError(f"value {val:g} out of range", field=key, expected=f">= 0 {unit}")
+            hi = self.MAXIMA.get(key, np.inf)
+            if not np.isfinite(val) or val < 0 or val > hi:
+                raise InputError(f"value {val:g} out of range", field=key,
+                                 expected=f">= 0 {unit}" if np.isinf(hi) else f"0 to {hi:g} {unit}")
             setattr(self, key, val)
 
     def as_dict(self) -> dict:
@@ -216,6 +221,10 @@ class ExponentialTyre(VerticalTyre):
     """
 
     PARAMETERS = {"a": "N/m", "b": "1/m", "k_t0": "N/m", "d": "N*s/m", "n": "s/m", "c_t0": "N*s/m"}
+    #: b <= 1e5 1/m (a 10-micrometre decay length) and n <= 1e4 s/m (a 0.1 mm/s decay rate): the
+    #: table 5-6 values (1250 1/m, 45 s/m) typed with the thesis's printed "mm^-1" / "s/mm" units
+    #: give 1.25e6 1/m and 4.5e4 s/m, which these refuse.  The rig fits use the same ceilings.
+    MAXIMA = {"b": 1e5, "n": 1e4}
 
     def stiffness(self, x):
         return exponential_stiffness(np.asarray(x, dtype=float), self.a, self.b, self.k_t0)  # eq. (5.7)
@@ -274,7 +283,8 @@ def make_vertical_tyre(name: str, params, *, file=None, field=None) -> VerticalT
                          expected="one of " + ", ".join(VERTICAL_TYRES))
     cls = VERTICAL_TYRES[name]
     if isinstance(params, ConfigNode):
-        vals = {k: params.quantity(k, unit, min=0) for k, unit in cls.PARAMETERS.items()}
+        vals = {k: params.quantity(k, unit, min=0, max=cls.MAXIMA.get(k))
+                for k, unit in cls.PARAMETERS.items()}
         return cls(**vals)
     if not isinstance(params, Mapping):
         raise InputError(f"got {type(params).__name__}", file=file, field=field,

@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from inerter.config import ConfigNode
+from inerter.config.limits import BALANCE_RANGE, MAX_RIDE_HEIGHT
 from inerter.config.limits import MAX_AERO_AREA as MAX_AREA
-from inerter.config.limits import MAX_RIDE_HEIGHT
 from inerter.errors import InputError
 from inerter.model.vehicle.registry import Registry
 from inerter.model.vehicle.tables import Table2
@@ -189,12 +189,14 @@ class RideHeightMapAero(Aero):
 
 def check_ride_height_map(aero, h_front: float, h_rear: float, node, n: int = 21) -> None:
     """Refuse a ride-height aero map that gives non-finite, negative-drag or oversized forces
-    (``|C_L| A`` or ``C_D A`` above :data:`MAX_AREA`) anywhere between the ground and twice the
+    (``|C_L| A`` or ``C_D A`` above :data:`MAX_AREA`) or a balance outside
+    :data:`~inerter.config.limits.BALANCE_RANGE` anywhere between the ground and twice the
     static ride heights ``h_front``, ``h_rear`` [m], where the lap takes the car (the map is
     extrapolated beyond its points there).  ``node`` is the car's ``aero`` config node: the
     :class:`~inerter.errors.InputError` names it."""
     hf, hr = np.meshgrid(np.linspace(0.0, 2.0 * h_front, n), np.linspace(0.0, 2.0 * h_rear, n))
     field = "table" if "table" in node else "polynomial"
+    lo, hi = BALANCE_RANGE
     with np.errstate(all="ignore"):
         cl, cd, bal = (np.asarray(f(hf, hr), float) * k for f, k in
                        ((aero.cl, aero.area), (aero.cd, aero.area), (aero.balance, 1.0)))
@@ -202,8 +204,9 @@ def check_ride_height_map(aero, h_front: float, h_rear: float, node, n: int = 21
             ("cl", cl, np.isfinite(cl) & (np.abs(cl) <= MAX_AREA), f"|C_L| x area <= {MAX_AREA:g} m^2"),
             ("cd", cd, np.isfinite(cd) & (cd >= 0.0) & (cd <= MAX_AREA),
              f"0 <= C_D x area <= {MAX_AREA:g} m^2"),
-            ("balance", bal, np.isfinite(bal) & (np.abs(cl * bal) <= MAX_AREA)
-             & (np.abs(cl * (1.0 - bal)) <= MAX_AREA), f"each axle's |C_L| x area <= {MAX_AREA:g} m^2")):
+            ("balance", bal, np.isfinite(bal) & (bal >= lo) & (bal <= hi) & (np.abs(cl * bal) <= MAX_AREA)
+             & (np.abs(cl * (1.0 - bal)) <= MAX_AREA),
+             f"a balance of {lo:g} to {hi:g} and each axle's |C_L| x area <= {MAX_AREA:g} m^2")):
         if not np.all(ok):
             i = np.unravel_index(np.argmin(ok), ok.shape)
             raise node.error(

@@ -15,6 +15,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from inerter.errors import AnalysisError
+from inerter.model.tyres.vertical import ExponentialTyre
 from inerter.solver.estimation.network_fit import residual_autocorrelation
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(48)
@@ -178,12 +179,12 @@ def fit_exponential_tyre(
     free_k = {
         "k_t0": (0.8 * kmed, 1e-3 * kmed, 10 * kmed),
         "a": (0.5 * kmed, 1e-4 * kmed, 20 * kmed),
-        "b": (500.0, 1.0, 1e5),
+        "b": (500.0, 1.0, ExponentialTyre.MAXIMA["b"]),
     }
     free_c = {
         "c_t0": (0.3 * cmed, 1e-4 * cmed, 10 * cmed),
         "d": (2 * cmed, 1e-3 * cmed, 100 * cmed),
-        "n": (20.0, 0.05, 1e4),
+        "n": (20.0, 0.05, ExponentialTyre.MAXIMA["n"]),
     }
     for dct in (free_k, free_c):
         for n in dct:

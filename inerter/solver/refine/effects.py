@@ -15,6 +15,7 @@ import re
 import numpy as np
 
 from inerter.model.networks import parse_network
+from inerter.model.tyres.vertical import ExponentialTyre
 from inerter.solver.refine.model import AXLES, RefineModel
 
 EFFECTS: dict[str, type] = {}
@@ -208,10 +209,10 @@ class TyreNonlinear(Effect):
                 {
                     ("tyre", ax, "k_t0"): (0.1 * k, 3.0 * k),
                     ("tyre", ax, "a"): (1e-3 * k, 5.0 * k),
-                    ("tyre", ax, "b"): (1.0, 1e5),
+                    ("tyre", ax, "b"): (1.0, ExponentialTyre.MAXIMA["b"]),
                     ("tyre", ax, "c_t0"): (1e-3 * c, 5.0 * c),
                     ("tyre", ax, "d"): (1e-3 * c, 100.0 * c),
-                    ("tyre", ax, "n"): (0.05, 1e4),
+                    ("tyre", ax, "n"): (0.05, ExponentialTyre.MAXIMA["n"]),
                 }
             )
         m.tyre = new

@@ -93,6 +93,21 @@ def test_config_node_and_errors():
         tyre_preset("f1-2024")
 
 
+def test_table_5_6_typed_in_its_printed_units_is_refused():
+    # 1250 "mm^-1" and 45 "s/mm" as printed would be a 0.8-micrometre decay length and a
+    # 0.02 mm/s decay rate: a unit slip, refused by name at the load boundary, as a mapping, as
+    # a config node and as keyword arguments; the ceilings themselves are accepted
+    with pytest.raises(InputError, match=r"car.yaml: b: value 1.25e\+06 .*\(expected 0 to 100000 1/m\)"):
+        make_vertical_tyre("exponential", {**FRONT, "b": "1250 1/mm"}, file="car.yaml")
+    node = ConfigNode({**FRONT, "n": "45 s/mm"}, "car.yaml", "tyres.front")
+    with pytest.raises(InputError, match=r"car.yaml: tyres.front.n: value 45000 s/m out of range"):
+        make_vertical_tyre("exponential", node)
+    with pytest.raises(InputError, match="n: value 20000 out of range"):
+        ExponentialTyre(**{**FRONT, "n": 2e4})
+    edge = ExponentialTyre(**{**FRONT, "b": 1e5, "n": 1e4})
+    assert (edge.b, edge.n) == (1e5, 1e4)
+
+
 def test_exponential_tangents_of_table_5_6():
     tyre = tyre_preset("thesis-table-5-6-front")
     dfdx, dfdv = tyre.jacobian(np.array([0.0, 2.0 / 1250.0]), np.array([0.0, 2.0 / 45.0]))

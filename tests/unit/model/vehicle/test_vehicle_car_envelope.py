@@ -69,6 +69,9 @@ def test_bad_car_configs_name_file_and_field(tmp_path, mutate, match):
         (lambda d: d["aero"]["polynomial"]["cd"].__setitem__(0, -2.0),
          r"aero.polynomial.cd: .*0 <= C_D x area"),
         (lambda d: d["aero"]["polynomial"]["balance"].__setitem__(0, 1e12), r"aero.polynomial.balance: "),
+        # a front share of 3 (the rear lifting twice the total downforce) once drove a 296-s lap
+        (lambda d: d["aero"]["polynomial"]["balance"].__setitem__(0, 3.0),
+         r"aero.polynomial.balance: the map gives balance 2.97 .*a balance of -0.5 to 1.5"),
         (lambda d: d["aero"].update(area="30 m^2"), r"aero.area: value 30 m\^2 out of range"),
         (lambda d: d["geometry"].update(wheelbase="1.565 km"), r"geometry.wheelbase: .*expected <= 10 m"),
         (lambda d: d["tyres"]["rear"].update(radius="26 m"), r"tyres.rear.radius: .*expected <= 1.5 m"),
