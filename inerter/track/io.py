@@ -5,7 +5,8 @@
   ``# x_m,y_m,w_tr_right_m,w_tr_left_m`` and one centreline point per line,
   about 5 m apart, closed circuit with the last point not repeated.  Racing
   lines (``racelines/*.csv``) hold ``# x_m,y_m`` only.  Columns are found by
-  their header names; without a header the order above is assumed.
+  their header names (a first line of names without the ``#`` is a header too);
+  without a header the order above is assumed.
 """
 
 from __future__ import annotations
@@ -25,9 +26,18 @@ _CENTRELINE_COLUMNS = ("x_m", "y_m", "w_tr_right_m", "w_tr_left_m")
 _LINE_COLUMNS = ("x_m", "y_m")
 
 
+def _is_number(cell: str) -> bool:
+    try:
+        float(cell)
+    except ValueError:
+        return False
+    return True
+
+
 def read_columns(path: str | Path, columns: tuple[str, ...],
                  optional: tuple[str, ...] = ()) -> dict[str, np.ndarray]:
-    """Read named numeric columns of a CSV file with an optional ``# name,name`` header.
+    """Read named numeric columns of a CSV file with an optional ``# name,name`` header (or a
+    first line of names without the ``#``).
 
     ``optional`` columns are returned only when the header names them.
 
@@ -48,7 +58,11 @@ def read_columns(path: str | Path, columns: tuple[str, ...],
             if header is None and not rows:
                 header = [h.strip() for h in next(csv.reader([stripped.lstrip("#")]))]
             continue
-        rows.append((lineno, [c.strip() for c in next(csv.reader([stripped]))]))
+        cells = [c.strip() for c in next(csv.reader([stripped]))]
+        if header is None and not rows and not any(_is_number(c) for c in cells):
+            header = cells       # a plain header row (as pandas' to_csv writes it)
+            continue
+        rows.append((lineno, cells))
     if header is None:
         header = list(columns)
     missing = [c for c in columns if c not in header]

@@ -100,6 +100,23 @@ def test_csv_errors_name_line_and_column(tmp_path):
         load_track(tmp_path / "missing.csv")
 
 
+def test_a_plain_header_row_is_a_header(tmp_path):
+    # pandas' to_csv writes "x_m,y_m" without the "#": same columns, found by name in any order;
+    # a bad cell on a later line is still an error, and a header-less file keeps the default order
+    p = tmp_path / "line.csv"
+    p.write_text("y_m,x_m\n0,0\n0,1\n1,2\n1,3\n")
+    cols = read_columns(p, ("x_m", "y_m"))
+    assert cols["x_m"].tolist() == [0, 1, 2, 3] and cols["y_m"].tolist() == [0, 0, 1, 1]
+    p.write_text("x_m,y_m\n0,0\n1,0\nx_m,y_m\n3,1\n4,1\n")
+    with pytest.raises(InputError, match="line 4: x_m: 'x_m' is not a number"):
+        read_columns(p, ("x_m", "y_m"))
+    p.write_text("0,0\n1,0\n2,1\n3,1\n")
+    assert read_columns(p, ("x_m", "y_m"))["y_m"].tolist() == [0, 0, 1, 1]
+    p.write_text("x,y\n0,0\n1,0\n2,1\n3,1\n")
+    with pytest.raises(InputError, match="missing column 'x_m'"):
+        read_columns(p, ("x_m", "y_m"))
+
+
 @needs_db
 def test_every_raceline_lies_within_its_track():
     # load_raceline raises InputError for a point outside the track; the database's lines keep
