@@ -382,12 +382,24 @@ class _Chain:
                                      time_limit=0.0 if not np.isfinite(remaining) else remaining)
         label = f"mloa sweep {sweep + 1} line window{note}"
         rep, y_w, before, after = self._solve(prob, sub_st, task, label)
-        y[D] = y_w
+        kept = ""
+        y_new = y.copy()
+        y_new[D] = y_w
+        if run_finite(nlp, y_new, x0, 0, inp.n_steps, p, n_dec) or not run_finite(
+                nlp, y, x0, 0, inp.n_steps, p, n_dec):
+            y[D] = y_w
+        else:
+            # its decisions also steer the lap's start, driven from the lap's own start state
+            # and on past the horizon's stretch over the line, which the window does not see:
+            # on Zandvoort the F1 car's section weight over the line spun it at 1073 m from the
+            # lap's start, after every window had converged (docs/lts.md session 31)
+            after = before
+            kept = "; kept the start point: the solution spins the car from the lap's start"
         n = int(rep.get("n_eval", 0)) or rep["recorder"].iterations
         return [{"sweep": sweep + 1, "window": len(self.plan) + 1, "s_start_m": float(inp.nodes[a]),
                  "s_end_m": float(inp.nodes[inp.n_steps]), "n_decisions": int(len(D)),
                  "iterations": int(rep["recorder"].iterations), "converged": bool(rep["success"]),
-                 "status": str(rep["return_status"]) + LINE_WINDOW_NOTE,
+                 "status": str(rep["return_status"]) + kept + LINE_WINDOW_NOTE,
                  "cost_change": float(after - before), "wall_s": float(time.perf_counter() - t0),
                  "split": False, "reverted": False}], n
 

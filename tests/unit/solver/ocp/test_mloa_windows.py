@@ -333,6 +333,57 @@ def test_a_window_without_a_start_point_undoes_the_windows_before_it(monkeypatch
     np.testing.assert_array_equal(y, [0.5, 0.7, 0.5])      # and y is left as it was
 
 
+def _scripted_line_window(monkeypatch, spins):
+    """``_Chain._line`` on a scripted lap of 10 steps whose line window (from step 6) owns
+    decisions 0 and 3 and sets them to 1; ``spins(y)`` says whether the lap from its start spins."""
+    from types import SimpleNamespace
+
+    import inerter.solver.ocp.mloa_windows as mw
+
+    n, D = 10, np.array([0, 3])
+    nlp = SimpleNamespace(inp=SimpleNamespace(nodes=np.arange(n + 1.0), n_steps=n))
+
+    class Prob:
+        def __init__(self, nlp, y, D, a, e, x, rms0, cache, end):
+            self.nlp = SimpleNamespace(y0=np.array(y[D], float))
+
+        def wraps(self):
+            return False
+
+    rep = {"success": True, "return_status": "converged", "recorder": SimpleNamespace(iterations=3),
+           "n_eval": 3}
+
+    def finite(nlp_, y, x, a, e, p, n_dec):
+        assert (a, e) == (0, n)                      # the whole lap, from the lap's start
+        return not spins(np.asarray(y, float))
+
+    monkeypatch.setattr(mw, "WindowProblem", Prob)
+    monkeypatch.setattr(mw, "_spin_step", lambda prob: None)
+    monkeypatch.setattr(mw, "simulate_stretch", lambda *args: np.zeros((1, 6)))
+    monkeypatch.setattr(mw, "run_finite", finite)
+    chain = mw._Chain(nlp, MloaSettings(), [(0, 6, 8), (6, 10, 10)], None, 4, 4, None, np.inf)
+    chain.line, chain.end = (D, 1), object()
+    monkeypatch.setattr(chain, "_solve", lambda prob, st, task, label: (rep, np.ones(2), 5.0, 4.0))
+    y = np.zeros(4)
+    log, n_eval = chain._line(y, np.zeros(1), 0, 1.0, None, "")
+    return y, log[0]
+
+
+def test_a_line_window_solution_that_spins_the_lap_from_its_start_keeps_its_start_point(monkeypatch):
+    # the F1 car with the high-downforce car's suspension on Zandvoort (session 31): the line
+    # window's section weight also steers the lap's start, past the stretch its horizon sees, and
+    # spun the car at 1073 m after every window of the sweep had converged
+    y, entry = _scripted_line_window(monkeypatch, lambda y: bool(np.any(y == 1.0)))
+    assert y.tolist() == [0.0] * 4
+    assert "kept the start point: the solution spins the car from the lap's start" in entry["status"]
+    assert entry["status"].endswith(LINE_WINDOW_NOTE) and entry["cost_change"] == 0.0
+    # a lap that holds takes the solution; so does one that spun before it too (no worse)
+    for spins in (lambda y: False, lambda y: True):
+        y, entry = _scripted_line_window(monkeypatch, spins)
+        assert y.tolist() == [1.0, 0.0, 0.0, 1.0] and entry["cost_change"] == -1.0
+        assert "kept" not in entry["status"]
+
+
 def test_lap_reports_its_tyre_load_modes(lap, car):
     # fig. 6-33 from every lap (lap_linear.lap_load_modes): the lap model linearised at its own
     # states; a smooth road gives no H1 spectrum (NaN)
