@@ -73,7 +73,7 @@ from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, run_finite
 from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
 from inerter.solver.ocp.mloa_robust import robust_solution, window_feasible
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
-from inerter.solver.ocp.mloa_window_nlp import WindowProblem
+from inerter.solver.ocp.mloa_window_nlp import SLIP_SCALE, WindowProblem
 
 
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
@@ -495,15 +495,23 @@ def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, end=None):
 
 
 def _track_excess(nlp, X: np.ndarray, a: int) -> float:
-    """Largest excess [m] over the track limits of states ``X`` after steps ``a, a+1, ...``
-    (NaN when they are not finite)."""
+    """Largest excess [m] of states ``X`` after steps ``a, a+1, ...`` over the constraints of a
+    window's NLP: the track limits and, when the lap has a ``slip_limit``, the slip angles'
+    bound in metres (:data:`.mloa_window_nlp.SLIP_SCALE`); NaN when they are not finite."""
     inp = nlp.inp
     k = X.shape[1]
     n = X[IDX["n"], :]
     if not np.all(np.isfinite(X)):
         return float("nan")
+    if not k:
+        return -np.inf
     exc = np.maximum(n - inp.w_left_lim_all[a + 1:a + 1 + k], -n - inp.w_right_lim_all[a + 1:a + 1 + k])
-    return float(np.max(exc)) if k else -np.inf
+    if getattr(nlp, "slip_limit", 0.0) > 0:
+        # a car that has spun can stay finite: the GT-like car on the hairpin slid at 1.15 rad
+        # in the next window's horizon after a window's solution that stayed within the track
+        for name in ("alpha_f", "alpha_r"):
+            exc = np.maximum(exc, SLIP_SCALE * (np.sqrt(X[IDX[name], :] ** 2 + 1e-6) - nlp.slip_limit))
+    return float(np.max(exc))
 
 
 def _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) -> np.ndarray | None:
@@ -517,20 +525,20 @@ def _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) -> np.ndarray | None:
 
 
 def _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:
-    """True when window ``prob``'s solution ``y_w`` takes the car off the track (or spins it)
-    between its horizon's end and ``e_next`` while its start point keeps it on (a window that
-    ends inside a corner complex: it cannot see the corner it arrives at too fast).  ``X_on``:
-    the solution's states to ``e_next`` (:func:`_run_on`) when already simulated."""
+    """True when window ``prob``'s solution ``y_w`` takes the car off the track, past the slip
+    limit or into a spin between its horizon's end and ``e_next`` (a window that ends inside a
+    corner complex: it cannot see the corner it arrives at too fast).  ``X_on``: the
+    solution's states to ``e_next`` (:func:`_run_on`) when already simulated.
+
+    Its start point may do so too (a carried start 1.1 m/s faster than the one its decisions
+    were solved from: the GT-like car on the hairpin, docs/lts.md session 31); the window is
+    then solved again over the next window's horizon all the same, since the next window,
+    handed that state, may find no feasible point."""
     X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) if X_on is None else X_on
     if X_on is None:
         return False
     new = _track_excess(nlp, X_on, prob.a)
-    if np.isfinite(new) and new <= 1e-3:
-        return False
-    y_old = y.copy()
-    y_old[prob.D] = prob.nlp.y0
-    old = _track_excess(nlp, simulate_stretch(nlp, y_old, x, prob.a, e_next, p, n_dec), prob.a)
-    return bool(np.isfinite(old) and old <= 1e-3)
+    return not (np.isfinite(new) and new <= 1e-3)
 
 
 def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:

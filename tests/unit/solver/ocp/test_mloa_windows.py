@@ -226,8 +226,8 @@ def test_a_window_solution_that_spins_the_car_in_the_next_window_gives_way_to_it
 def test_a_window_solution_that_runs_off_the_track_beyond_its_horizon_is_flagged():
     """``_leaves_track`` on the toy lap with a left limit 12 (the state plays the lateral offset):
     a solution that is on the track over its own horizon but sends the car off it before the
-    next window's horizon ends, where the start point does not, is flagged (the chain then
-    solves the window again over that horizon too)."""
+    next window's horizon ends is flagged, whether or not its start point does too (the chain
+    then solves the window again over that horizon too)."""
     import types
 
     from inerter.solver.ocp.mloa_windows import _leaves_track, _track_excess
@@ -247,13 +247,37 @@ def test_a_window_solution_that_runs_off_the_track_beyond_its_horizon_is_flagged
     # step 17 on (its own horizon, steps 0-4, ends at 3.5 m)
     assert flagged(0.9, 0.5)
     assert not flagged(0.9, 0.8)              # 4.5 + 7.1 = 11.5 m: on the track
-    assert not flagged(0.5, 0.4)              # the start point is off the track too
+    # the start point is off the track too: flagged all the same (the GT-like car on the hairpin,
+    # session 31: a carried start took the old decisions off too, and the next window, handed the
+    # solution's state, found no feasible point)
+    assert flagged(0.5, 0.4)
     assert flagged(0.9, 1.5)                  # the solution spins the car (NaN): off as well
     assert not flagged(0.9, 0.5, e_next=5)    # no next horizon beyond its own
     assert not flagged(0.9, None)             # the start point itself
     X = np.array([[3.0, 13.0, -101.0]])
     assert _track_excess(nlp, X, 0) == 1.0 and _track_excess(nlp, X * np.nan, 0) != 0.0
     assert _track_excess(nlp, np.array([[1.0, 2.0]]), 10) == -10.0
+
+
+def test_a_car_past_the_slip_limit_exceeds_as_the_window_nlps_constraint_says():
+    """``_track_excess`` counts the slip-angle bound in metres, as the window NLPs do: a car that
+    slid at 1.15 rad (a spin with every state finite) within the track is over its limits."""
+    import types
+
+    from inerter.model.vehicle.dynamics import IDX
+    from inerter.solver.ocp.mloa_window_nlp import SLIP_SCALE
+    from inerter.solver.ocp.mloa_windows import _track_excess
+
+    inp = types.SimpleNamespace(w_left_lim_all=np.full(4, 5.0), w_right_lim_all=np.full(4, 5.0))
+    X = np.zeros((len(IDX), 3))
+    X[IDX["n"]] = [1.0, 2.0, 1.0]                       # 3 m inside the left limit at most
+    X[IDX["alpha_r"]] = [0.05, 1.15, 0.1]
+    free, limited = (types.SimpleNamespace(inp=inp, slip_limit=lim) for lim in (0.0, 0.2))
+    assert _track_excess(free, X, 0) == pytest.approx(-3.0)         # no slip limit: the track alone
+    over = _track_excess(limited, X, 0)
+    assert over == pytest.approx(SLIP_SCALE * (np.sqrt(1.15 ** 2 + 1e-6) - 0.2))     # 9.5 m
+    X[IDX["alpha_r"], 1] = 0.15                        # within the slip limit: the track again
+    assert _track_excess(limited, X, 0) == pytest.approx(-0.5, abs=1e-4)
 
 
 def test_a_carried_start_that_spins_the_first_window_falls_back_to_the_last_start(car, oval, monkeypatch):
