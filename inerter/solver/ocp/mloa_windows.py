@@ -526,19 +526,20 @@ def _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) -> np.ndarray | None:
 
 def _leaves_track(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:
     """True when window ``prob``'s solution ``y_w`` takes the car off the track, past the slip
-    limit or into a spin between its horizon's end and ``e_next`` (a window that ends inside a
-    corner complex: it cannot see the corner it arrives at too fast).  ``X_on``: the
-    solution's states to ``e_next`` (:func:`_run_on`) when already simulated.
-
-    Its start point may do so too (a carried start 1.1 m/s faster than the one its decisions
-    were solved from: the GT-like car on the hairpin, docs/lts.md session 31); the window is
-    then solved again over the next window's horizon all the same, since the next window,
-    handed that state, may find no feasible point."""
+    limit or into a spin between its horizon's end and ``e_next`` while its start point keeps it
+    within them (a window that ends inside a corner complex: it cannot see the corner it arrives
+    at too fast).  ``X_on``: the solution's states to ``e_next`` (:func:`_run_on`) when already
+    simulated."""
     X_on = _run_on(nlp, y, prob, y_w, x, e_next, p, n_dec) if X_on is None else X_on
     if X_on is None:
         return False
     new = _track_excess(nlp, X_on, prob.a)
-    return not (np.isfinite(new) and new <= 1e-3)
+    if np.isfinite(new) and new <= 1e-3:
+        return False
+    y_old = y.copy()
+    y_old[prob.D] = prob.nlp.y0
+    old = _track_excess(nlp, simulate_stretch(nlp, y_old, x, prob.a, e_next, p, n_dec), prob.a)
+    return bool(np.isfinite(old) and old <= 1e-3)
 
 
 def _downstream_check(nlp, y, prob, y_w, x, e_next, p, n_dec, X_on=None) -> bool:
