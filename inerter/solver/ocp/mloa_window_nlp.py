@@ -40,6 +40,13 @@ def _free_part(Ms, D: np.ndarray, yl):
 SLIP_SCALE = 10.0
 
 
+def slip_excess(alpha, slip_limit: float, sqrt=ca.sqrt):
+    """Excess [m] of slip angles ``alpha`` [rad] over ``slip_limit`` [rad] as the window NLPs
+    weigh it: ``SLIP_SCALE (|alpha| - slip_limit)`` with a smooth ``|alpha|``.  ``sqrt``:
+    ``ca.sqrt`` for casadi expressions, ``np.sqrt`` for arrays."""
+    return SLIP_SCALE * (sqrt(alpha * alpha + 1e-6) - slip_limit)
+
+
 class _Segment:
     """Steps ``a..e-1`` of a window driven from state ``x_in``: the decision maps' rows there,
     their parameters (the contributions of the decisions the window does not own) and the
@@ -72,7 +79,7 @@ class _Segment:
         if nlp.slip_limit > 0:      # the slip-angle bound, in metres of track-limit excess
             for name in ("alpha_f", "alpha_r"):
                 alpha = X[IDX[name], :].T
-                excess.append(SLIP_SCALE * (ca.sqrt(alpha * alpha + 1e-6) - nlp.slip_limit))
+                excess.append(slip_excess(alpha, nlp.slip_limit))
         self.X, self.S = X, ca.sum1(ca.DM(h) * dev ** 2)
         self.excess, self.weights = excess, [h] * len(excess)
         self.params = [*[c.T for c in c_rows], c_w]
@@ -187,4 +194,4 @@ class WindowProblem:
         return bool(np.isfinite(float(self._tpl.lap(self.nlp.y0, self._pv))))
 
 
-__all__ = ["SLIP_SCALE", "WindowTemplate", "WindowProblem"]
+__all__ = ["SLIP_SCALE", "WindowTemplate", "WindowProblem", "slip_excess"]

@@ -73,7 +73,7 @@ from inerter.solver.ocp.mloa_nlp import FLYING_TOL, LapNlp, Recorder, run_finite
 from inerter.solver.ocp.mloa_periodic import EndTerms, PeriodicStart, lap_eval_function
 from inerter.solver.ocp.mloa_robust import robust_solution, window_feasible
 from inerter.solver.ocp.mloa_split import split_index, split_sweep, straight_time, window_work
-from inerter.solver.ocp.mloa_window_nlp import SLIP_SCALE, WindowProblem
+from inerter.solver.ocp.mloa_window_nlp import WindowProblem, slip_excess
 
 
 def window_plan(s: np.ndarray, v: np.ndarray, n_steps: int) -> list[tuple[int, int, int]]:
@@ -497,7 +497,7 @@ def _start_problem(nlp, y, a, b, e, x, rms0, cache, first, p, end=None):
 def _track_excess(nlp, X: np.ndarray, a: int) -> float:
     """Largest excess [m] of states ``X`` after steps ``a, a+1, ...`` over the constraints of a
     window's NLP: the track limits and, when the lap has a ``slip_limit``, the slip angles'
-    bound in metres (:data:`.mloa_window_nlp.SLIP_SCALE`); NaN when they are not finite."""
+    bound in metres (:func:`.mloa_window_nlp.slip_excess`); NaN when they are not finite."""
     inp = nlp.inp
     k = X.shape[1]
     n = X[IDX["n"], :]
@@ -510,7 +510,7 @@ def _track_excess(nlp, X: np.ndarray, a: int) -> float:
         # a car that has spun can stay finite: the GT-like car on the hairpin slid at 1.15 rad
         # in the next window's horizon after a window's solution that stayed within the track
         for name in ("alpha_f", "alpha_r"):
-            exc = np.maximum(exc, SLIP_SCALE * (np.sqrt(X[IDX[name], :] ** 2 + 1e-6) - nlp.slip_limit))
+            exc = np.maximum(exc, slip_excess(X[IDX[name], :], nlp.slip_limit, np.sqrt))
     return float(np.max(exc))
 
 
