@@ -69,3 +69,13 @@ def to_si(value, unit: str, *, file=None, field=None) -> float:
         raise InputError(f"got non-finite value {value!r}", file=file, field=field,
                          expected="a finite number" if plain else f"a finite number in {unit}")
     return out
+
+
+def is_number_text(text: str) -> bool:
+    """True when ``float`` reads the text (a CSV cell: ``"1e3"``, ``" -2 "``, ``"nan"``)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+

@@ -25,7 +25,7 @@ import pint
 import yaml
 
 from inerter.config import ConfigNode, load_yaml, read_text
-from inerter.config.units import registry
+from inerter.config.units import is_number_text, registry
 from inerter.errors import InputError
 from inerter.progress import progress
 from inerter.rig.format import (
@@ -185,7 +185,7 @@ def read_csv_columns(path: Path, layout: CsvLayout, wanted: list[str]) -> dict[s
         try:
             out[name] = np.array(cells, dtype=float)
         except ValueError:
-            k = next(k for k, c in enumerate(cells) if not _is_number(c))
+            k = next(k for k, c in enumerate(cells) if not is_number_text(c))
             raise InputError(f"cell {rows[k + 1][j]!r} is not a number", file=path,
                              field=f"line {lines[k + 1][0]}, column {name!r}",
                              expected="a number") from None
@@ -195,14 +195,6 @@ def read_csv_columns(path: Path, layout: CsvLayout, wanted: list[str]) -> dict[s
             raise InputError(f"non-finite value {rows[k + 1][j].strip()!r}", file=path,
                              field=f"line {lines[k + 1][0]}, column {name!r}", expected="a finite number")
     return out
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 # ----------------------------------------------------------------------------- the session

@@ -18,20 +18,13 @@ from pathlib import Path
 import numpy as np
 
 from inerter.config import load_yaml, read_text
+from inerter.config.units import is_number_text
 from inerter.errors import InputError
 from inerter.track.segments import SegmentLayout
 from inerter.track.track import DEFAULT_SMOOTHING_LENGTH, Track, from_centreline
 
 _CENTRELINE_COLUMNS = ("x_m", "y_m", "w_tr_right_m", "w_tr_left_m")
 _LINE_COLUMNS = ("x_m", "y_m")
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        float(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def read_columns(path: str | Path, columns: tuple[str, ...],
@@ -59,7 +52,7 @@ def read_columns(path: str | Path, columns: tuple[str, ...],
                 header = [h.strip() for h in next(csv.reader([stripped.lstrip("#")]))]
             continue
         cells = [c.strip() for c in next(csv.reader([stripped]))]
-        if header is None and not rows and not any(_is_number(c) for c in cells):
+        if header is None and not rows and not any(is_number_text(c) for c in cells):
             header = cells       # a plain header row (as pandas' to_csv writes it)
             continue
         rows.append((lineno, cells))
