@@ -78,4 +78,3 @@ def is_number_text(text: str) -> bool:
     except ValueError:
         return False
     return True
-
